@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.20)
+project(gencode VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(GENCODE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GENCODE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(GENCODE_TOOLS "Build gltf_tool (needs tinygltf, Draco)" ON)
+option(GENCODE_TESTS "Build the tests (needs GoogleTest)" ON)
+
+# Bit-exactness: no fused multiply-add contraction, no fast-math, anywhere.
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+if(GENCODE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(GENCODE_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Where the shared corpus lives, when it is there (tests that use it skip nothing else).
+set(GENCODE_CORPUS_DIR "${CMAKE_SOURCE_DIR}/../shared/corpus" CACHE PATH "The shared mesh corpus")
+set(GENCODE_TESTDATA_DIR "${CMAKE_SOURCE_DIR}/testdata")
+
+add_subdirectory(codec)
+if(GENCODE_TOOLS)
+  add_subdirectory(gltf_tool)
+endif()
+if(GENCODE_TESTS AND GENCODE_TOOLS)
+  add_subdirectory(conformance)
+endif()

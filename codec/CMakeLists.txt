@@ -1,0 +1,36 @@
+set(GENCODE_SOURCES
+  src/range_coder.cpp
+  src/quantization.cpp
+  src/kdtree_coder.cpp
+  src/stream_format.cpp
+  src/gencode.cpp)
+
+add_library(gencode_objects OBJECT ${GENCODE_SOURCES})
+target_include_directories(gencode_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+add_library(gencode_static STATIC $<TARGET_OBJECTS:gencode_objects>)
+set_target_properties(gencode_static PROPERTIES OUTPUT_NAME gencode)
+target_include_directories(gencode_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(gencode::gencode ALIAS gencode_static)
+add_library(gencode_shared SHARED $<TARGET_OBJECTS:gencode_objects>)
+set_target_properties(gencode_shared PROPERTIES OUTPUT_NAME gencode)
+target_include_directories(gencode_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+if(GENCODE_TESTS)
+  add_executable(codec_tests
+    test/range_coder_test.cpp
+    test/quantization_test.cpp
+    test/kdtree_coder_test.cpp
+    test/stream_format_test.cpp)
+  target_include_directories(codec_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(codec_tests PRIVATE gencode_static GTest::gtest_main)
+  gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(GENCODE_FUZZ)
+  add_executable(fuzz_decode fuzz/fuzz_decode.cpp)
+  target_compile_options(fuzz_decode PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_decode PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_decode PRIVATE gencode_static)
+endif()

@@ -1,0 +1,135 @@
+// GEncode: geometry-driven compression of general meshes.
+//
+// Implements T. Lewiner, M. Craizer, H. Lopes, S. Pesco, L. Velho, E. Medeiros,
+// "GEncode: Geometry-driven compression for general meshes" (PUC-Rio preprint MAT 02/06, 2006).
+// The bitstream is specified in extension_spec/README.md ("Bitstream"); this header is the API
+// documentation of the library.
+//
+// Stage 1 (this version): the vertex positions of a point set of any ambient dimension are
+// quantised on a 2^bits grid and coded by a binary space partition (the paper's "synthesis"
+// geometry coder, section 3). Later stages (connectivity, attributes) are carried by further
+// sections of the same stream.
+//
+// Thread safety: every function is reentrant; the library has no global mutable state.
+// Errors: functions return a Status; they never throw for bad input, never abort.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gencode {
+
+// Format version written by this library. A decoder reads every stream with the same major
+// version and a minor version up to its own; see the spec's "Versioning" section.
+constexpr uint32_t kVersionMajor = 0;
+constexpr uint32_t kVersionMinor = 1;
+
+constexpr uint32_t kMaxDimension = 16;  // ambient dimensions 1..16
+constexpr uint32_t kMinBits = 1;        // quantisation bits per coordinate
+constexpr uint32_t kMaxBits = 30;       // grid coordinates stay exact in uint32 and in float64
+
+struct Status {
+  bool ok = true;
+  std::string message;  // empty when ok
+
+  static Status success() { return {}; }
+  static Status failure(std::string why) { return {false, std::move(why)}; }
+  explicit operator bool() const { return ok; }
+};
+
+// Decoder limits for untrusted input. A stream that exceeds one is refused with a message
+// before anything is allocated for it.
+struct Limits {
+  uint64_t max_vertices = uint64_t(1) << 27;
+  uint32_t max_dimension = kMaxDimension;
+  // A stream of B bytes may declare at most max_vertices_per_byte * B vertices. Only a point set
+  // made almost entirely of coincident points compresses better than this.
+  uint64_t max_vertices_per_byte = uint64_t(1) << 12;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Quantisation (same meaning as Draco's -qp N): origin = bounding-box minimum,
+// step = largest side of the box / (2^bits - 1); grid coordinate q = round((x - origin) / step).
+// Dequantisation, exact and identical everywhere (float64 operations, no contraction):
+//   x = float32(origin[a] + double(q) * step)
+struct Quantization {
+  uint32_t dimension = 0;
+  uint32_t bits = 0;
+  std::vector<double> origin;     // dimension entries
+  double step = 1.0;              // > 0 and finite
+  std::vector<uint32_t> extent;   // per axis, the largest grid coordinate used (<= 2^bits - 1)
+};
+
+// Computes the grid of a point set (row-major, vertex_count * dimension values) and its grid
+// coordinates. Refuses NaN or infinite coordinates, naming the first bad vertex.
+Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t bits,
+                Quantization& grid, std::vector<uint32_t>& grid_coords);
+
+double dequantize(const Quantization& grid, uint32_t axis, uint32_t q);
+
+// ---------------------------------------------------------------------------------------------
+// Encoding
+
+struct EncodeOptions {
+  uint32_t bits = 12;
+};
+
+struct EncodeResult {
+  std::vector<uint8_t> stream;
+  // order[i] is the input index of the i-th decoded vertex. The decoded order is the kd-tree
+  // order (deterministic); later stages and callers use it to carry per-vertex data along.
+  std::vector<uint32_t> order;
+  size_t geometry_bytes = 0;
+};
+
+// Codes a point set given as vertex_count * dimension row-major float64 coordinates.
+Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension,
+                     const EncodeOptions& options, EncodeResult& result);
+
+// ---------------------------------------------------------------------------------------------
+// Decoding
+
+enum class SectionType : uint32_t {
+  Geometry = 1,  // kd-tree coded vertex positions
+  // 2 = connectivity, 3 = attribute: reserved for later versions
+};
+
+struct SectionInfo {
+  uint32_t type = 0;
+  uint64_t offset = 0;  // from the start of the stream
+  uint64_t size = 0;
+};
+
+struct StreamInfo {
+  uint32_t version_major = 0;
+  uint32_t version_minor = 0;
+  uint32_t flags = 0;
+  uint64_t vertex_count = 0;
+  Quantization grid;
+  std::vector<SectionInfo> sections;
+  uint64_t header_bytes = 0;
+  uint64_t total_bytes = 0;
+};
+
+// Reads and validates the header and the section table. Cheap: no section is decoded. A caller
+// that decodes into its own buffers reads the output sizes from here first.
+Status read_stream_info(const uint8_t* data, size_t size, StreamInfo& info,
+                        const Limits& limits = {});
+
+// Decodes into caller buffers of info.vertex_count * dimension entries each; either pointer may
+// be null when that output is not wanted. positions are dequantised as documented above.
+Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, float* positions,
+                     const Limits& limits = {});
+
+struct DecodedPoints {
+  StreamInfo info;
+  std::vector<uint32_t> grid_coords;  // vertex_count * dimension
+  std::vector<float> positions;       // vertex_count * dimension
+};
+
+// Convenience: reads the info, allocates and decodes.
+Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits& limits = {});
+
+}  // namespace gencode

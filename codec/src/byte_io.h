@@ -1,0 +1,86 @@
+// Little-endian fixed-width fields and LEB128 varints, with a sticky error on the reader so
+// that a decoder can read a whole header and check once (every read past the end yields 0).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace gencode {
+
+class ByteWriter {
+ public:
+  explicit ByteWriter(std::vector<uint8_t>& out) : out_(out) {}
+  void u8(uint32_t v) { out_.push_back(uint8_t(v)); }
+  void u16(uint32_t v) { for (int i = 0; i < 2; ++i) out_.push_back(uint8_t(v >> (8 * i))); }
+  void u32(uint32_t v) { for (int i = 0; i < 4; ++i) out_.push_back(uint8_t(v >> (8 * i))); }
+  void u64(uint64_t v) { for (int i = 0; i < 8; ++i) out_.push_back(uint8_t(v >> (8 * i))); }
+  void f64(double v) {
+    uint64_t bits;
+    std::memcpy(&bits, &v, 8);
+    u64(bits);
+  }
+  void varint(uint64_t v) {
+    while (v >= 0x80) {
+      out_.push_back(uint8_t(v | 0x80));
+      v >>= 7;
+    }
+    out_.push_back(uint8_t(v));
+  }
+  void bytes(const uint8_t* p, size_t n) { out_.insert(out_.end(), p, p + n); }
+  size_t size() const { return out_.size(); }
+
+ private:
+  std::vector<uint8_t>& out_;
+};
+
+class ByteReader {
+ public:
+  ByteReader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
+  uint32_t u8() { return pos_ < size_ ? data_[pos_++] : (fail(), 0u); }
+  uint32_t u16() { return uint32_t(fixed(2)); }
+  uint32_t u32() { return uint32_t(fixed(4)); }
+  uint64_t u64() { return fixed(8); }
+  double f64() {
+    const uint64_t bits = fixed(8);
+    double v;
+    std::memcpy(&v, &bits, 8);
+    return v;
+  }
+  // At most 10 bytes; the 10th may only carry the top bit; the last byte must not be a zero
+  // continuation (no overlong forms), so every value has exactly one encoding.
+  uint64_t varint() {
+    uint64_t v = 0;
+    for (int i = 0; i < 10; ++i) {
+      const uint32_t b = u8();
+      if (failed_) return 0;
+      if (i == 9 && b > 1) return fail(), 0;
+      v |= uint64_t(b & 0x7F) << (7 * i);
+      if ((b & 0x80) == 0) {
+        if (i > 0 && b == 0) return fail(), 0;
+        return v;
+      }
+    }
+    return fail(), 0;
+  }
+  size_t position() const { return pos_; }
+  size_t remaining() const { return size_ - pos_; }
+  bool failed() const { return failed_; }
+
+ private:
+  uint64_t fixed(int n) {
+    if (size_ - pos_ < size_t(n)) return fail(), 0;
+    uint64_t v = 0;
+    for (int i = 0; i < n; ++i) v |= uint64_t(data_[pos_ + i]) << (8 * i);
+    pos_ += n;
+    return v;
+  }
+  void fail() { failed_ = true; pos_ = size_; }
+  const uint8_t* data_;
+  size_t size_;
+  size_t pos_ = 0;
+  bool failed_ = false;
+};
+
+}  // namespace gencode

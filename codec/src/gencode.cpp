@@ -1,0 +1,72 @@
+// Public API of the codec: quantise, code the stages, assemble the stream; and the reverse.
+#include "gencode.h"
+
+#include "kdtree_coder.h"
+#include "stream_format.h"
+
+namespace gencode {
+
+namespace {
+// The first section byte names the geometry method, so that later methods fit the same type.
+constexpr uint8_t kGeometryKdTree = 0;
+}  // namespace
+
+Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension,
+                     const EncodeOptions& options, EncodeResult& result) {
+  result = EncodeResult{};
+  if (coords == nullptr && vertex_count > 0) return Status::failure("null coordinates");
+  Quantization grid;
+  std::vector<uint32_t> q;
+  Status st = quantize(coords, vertex_count, dimension, options.bits, grid, q);
+  if (!st) return st;
+  std::vector<SectionPayload> sections(1);
+  sections[0].type = uint32_t(SectionType::Geometry);
+  sections[0].bytes.push_back(kGeometryKdTree);
+  kdtree_encode(grid, q.data(), vertex_count, result.order, sections[0].bytes);
+  result.geometry_bytes = sections[0].bytes.size();
+  write_stream(grid, vertex_count, sections, result.stream);
+  return Status::success();
+}
+
+Status read_stream_info(const uint8_t* data, size_t size, StreamInfo& info, const Limits& limits) {
+  return parse_stream(data, size, limits, info);
+}
+
+Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, float* positions,
+                     const Limits& limits) {
+  StreamInfo info;
+  Status st = parse_stream(data, size, limits, info);
+  if (!st) return st;
+  const SectionInfo* geometry = nullptr;
+  for (const SectionInfo& s : info.sections)
+    if (s.type == uint32_t(SectionType::Geometry)) geometry = &s;
+  const uint8_t* payload = data + geometry->offset;
+  if (geometry->size < 1) return Status::failure("empty geometry section");
+  if (payload[0] != kGeometryKdTree)
+    return Status::failure("unknown geometry method " + std::to_string(payload[0]));
+  const uint32_t d = info.grid.dimension;
+  std::vector<uint32_t> own;
+  uint32_t* q = grid_coords;
+  if (q == nullptr) {
+    own.resize(info.vertex_count * d);
+    q = own.data();
+  }
+  st = kdtree_decode(info.grid, info.vertex_count, payload + 1, geometry->size - 1, q);
+  if (!st) return st;
+  if (positions != nullptr)
+    for (size_t i = 0; i < info.vertex_count * d; ++i)
+      positions[i] = float(dequantize(info.grid, uint32_t(i % d), q[i]));
+  return Status::success();
+}
+
+Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits& limits) {
+  out = DecodedPoints{};
+  Status st = parse_stream(data, size, limits, out.info);
+  if (!st) return st;
+  const size_t values = out.info.vertex_count * out.info.grid.dimension;
+  out.grid_coords.resize(values);
+  out.positions.resize(values);
+  return decode_points(data, size, out.grid_coords.data(), out.positions.data(), limits);
+}
+
+}  // namespace gencode

@@ -1,0 +1,123 @@
+#include "range_coder.h"
+
+namespace gencode {
+
+namespace {
+constexpr uint32_t kTop = 1u << 24;
+}
+
+void RangeEncoder::shift_low() {
+  // A byte can only be emitted once no carry can reach it: while the top byte of low is 0xFF
+  // the byte run stays pending (cache_size_), and a later carry turns the run into 00..00 + 1.
+  if (uint32_t(low_) < 0xFF000000u || (low_ >> 32) != 0) {
+    const uint8_t carry = uint8_t(low_ >> 32);
+    uint8_t byte = cache_;
+    do {
+      if (first_byte_)
+        first_byte_ = false;
+      else
+        out_.push_back(uint8_t(byte + carry));
+      byte = 0xFF;
+    } while (--cache_size_ != 0);
+    cache_ = uint8_t(low_ >> 24);
+  }
+  ++cache_size_;
+  low_ = (low_ & 0x00FFFFFFu) << 8;
+}
+
+void RangeEncoder::encode(BitModel& m, uint32_t bit) {
+  const uint32_t bound = (range_ >> kProbBits) * m.p0;
+  if (bit == 0) {
+    range_ = bound;
+  } else {
+    low_ += bound;
+    range_ -= bound;
+  }
+  adapt(m, bit);
+  while (range_ < kTop) {
+    range_ <<= 8;
+    shift_low();
+  }
+}
+
+void RangeEncoder::encode_bypass(uint32_t value, uint32_t bit_count) {
+  while (bit_count-- > 0) {
+    range_ >>= 1;
+    if ((value >> bit_count) & 1) low_ += range_;
+    while (range_ < kTop) {
+      range_ <<= 8;
+      shift_low();
+    }
+  }
+}
+
+void RangeEncoder::finish() {
+  for (int i = 0; i < 5; ++i) shift_low();
+}
+
+RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size_(size) {
+  for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | next_byte();
+}
+
+uint32_t RangeDecoder::decode(BitModel& m) {
+  const uint32_t bound = (range_ >> kProbBits) * m.p0;
+  uint32_t bit;
+  if (code_ < bound) {
+    range_ = bound;
+    bit = 0;
+  } else {
+    code_ -= bound;
+    range_ -= bound;
+    bit = 1;
+  }
+  adapt(m, bit);
+  while (range_ < kTop) {
+    range_ <<= 8;
+    code_ = (code_ << 8) | next_byte();
+  }
+  return bit;
+}
+
+uint32_t RangeDecoder::decode_bypass(uint32_t bit_count) {
+  uint32_t value = 0;
+  while (bit_count-- > 0) {
+    range_ >>= 1;
+    // A corrupt stream can leave code >= 2 * range; the comparison still yields a bit, and
+    // the subtraction keeps code below range from here on, so decoding stays defined.
+    uint32_t bit = code_ >= range_ ? 1u : 0u;
+    if (bit) code_ -= range_;
+    value = (value << 1) | bit;
+    while (range_ < kTop) {
+      range_ <<= 8;
+      code_ = (code_ << 8) | next_byte();
+    }
+  }
+  return value;
+}
+
+void encode_exp_golomb(RangeEncoder& enc, BitModel* prefix_models, uint32_t value) {
+  const uint64_t v = uint64_t(value) + 1;
+  uint32_t k = 0;
+  while ((v >> (k + 1)) != 0) ++k;
+  for (uint32_t i = 0; i < k; ++i)
+    enc.encode(prefix_models[i < kExpGolombContexts ? i : kExpGolombContexts - 1], 1);
+  enc.encode(prefix_models[k < kExpGolombContexts ? k : kExpGolombContexts - 1], 0);
+  if (k > 0) enc.encode_bypass(uint32_t(v - (uint64_t(1) << k)), k);
+}
+
+bool decode_exp_golomb(RangeDecoder& dec, BitModel* prefix_models, uint32_t max_value,
+                       uint32_t& value) {
+  const uint64_t limit = uint64_t(max_value) + 1;
+  uint32_t k = 0;
+  while (dec.decode(prefix_models[k < kExpGolombContexts ? k : kExpGolombContexts - 1])) {
+    ++k;
+    // The smallest value with prefix k is 2^k - 1; stop reading once it is already too big.
+    if ((uint64_t(1) << k) > limit) return false;
+  }
+  const uint64_t v = (uint64_t(1) << k) + (k > 0 ? dec.decode_bypass(k) : 0);
+  if (v > limit) return false;
+  value = uint32_t(v - 1);
+  return true;
+}
+
+}  // namespace gencode

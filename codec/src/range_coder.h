@@ -1,0 +1,95 @@
+// Adaptive binary range coder: the entropy coder of every GEncode section.
+//
+// An LZMA-style carry-less-decoder binary range coder (32-bit range, byte-wise renormalisation,
+// carries resolved in the encoder with a cache byte) over 16-bit probabilities with a
+// count-driven adaptation rate. Specified bit for bit in extension_spec/README.md, "Entropy coder".
+// Why binary: every GEncode symbol (kd-tree node codes, counts, range indices, ranks) is binarised
+// with its own contexts, so one small exactly-defined coder serves all stages.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace gencode {
+
+// Probability that the next bit is 0, in units of 2^-16, and how many bits it has seen.
+// The adaptation shift grows with the count (fast learning first, stable estimates later).
+struct BitModel {
+  uint16_t p0 = 1u << 15;
+  uint16_t count = 0;
+};
+
+constexpr uint32_t kProbBits = 16;
+constexpr uint32_t kMaxAdaptShift = 7;
+
+// Shift for a model that has seen `count` bits: floor(log2(count + 2)), at most kMaxAdaptShift.
+inline uint32_t adapt_shift(uint32_t count) {
+  uint32_t v = count + 2, s = 0;
+  while (v >>= 1) ++s;
+  return s < kMaxAdaptShift ? s : kMaxAdaptShift;
+}
+
+inline void adapt(BitModel& m, uint32_t bit) {
+  const uint32_t s = adapt_shift(m.count);
+  if (bit)
+    m.p0 = uint16_t(m.p0 - (m.p0 >> s));
+  else
+    m.p0 = uint16_t(m.p0 + ((65536u - m.p0) >> s));
+  if (m.count < 255) ++m.count;
+}
+
+class RangeEncoder {
+ public:
+  explicit RangeEncoder(std::vector<uint8_t>& out) : out_(out) {}
+  void encode(BitModel& m, uint32_t bit);
+  // Equiprobable bits, most significant first (up to 32 at a time).
+  void encode_bypass(uint32_t value, uint32_t bit_count);
+  // Writes the final bytes. Must be called once; the encoder is unusable afterwards.
+  void finish();
+
+ private:
+  void shift_low();
+  std::vector<uint8_t>& out_;
+  uint64_t low_ = 0;
+  uint32_t range_ = 0xFFFFFFFFu;
+  uint8_t cache_ = 0;
+  uint64_t cache_size_ = 1;
+  bool first_byte_ = true;  // the first byte LZMA's scheme emits is always 0: it is not stored
+};
+
+// Reading past the end of the input yields zero bytes and sets overrun(): valid streams never
+// do, so callers report it as a truncated or corrupt stream. Decoding never fails otherwise:
+// every bit pattern is a valid code, bounds are the callers' job.
+class RangeDecoder {
+ public:
+  RangeDecoder(const uint8_t* data, size_t size);
+  uint32_t decode(BitModel& m);
+  uint32_t decode_bypass(uint32_t bit_count);
+  bool overrun() const { return overrun_; }
+
+ private:
+  uint8_t next_byte() {
+    if (pos_ < size_) return data_[pos_++];
+    overrun_ = true;
+    return 0;
+  }
+  const uint8_t* data_;
+  size_t size_;
+  size_t pos_ = 0;
+  uint32_t range_ = 0xFFFFFFFFu;
+  uint32_t code_ = 0;
+  bool overrun_ = false;
+};
+
+// Binarisations shared by all stages. An Exp-Golomb code of order 0 whose prefix bits are
+// adaptive (context i for the i-th prefix bit, the last context repeating) and whose suffix bits
+// are bypass: the cost of a value v grows like 2 log2(v) bits at worst, and the decoder can
+// bound it (`max_value`) before reading the suffix.
+constexpr uint32_t kExpGolombContexts = 16;
+void encode_exp_golomb(RangeEncoder& enc, BitModel* prefix_models, uint32_t value);
+// Returns false (value untouched) when the coded value would exceed max_value.
+bool decode_exp_golomb(RangeDecoder& dec, BitModel* prefix_models, uint32_t max_value,
+                       uint32_t& value);
+
+}  // namespace gencode

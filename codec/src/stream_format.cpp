@@ -1,0 +1,129 @@
+#include "stream_format.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "byte_io.h"
+
+namespace gencode {
+
+void write_stream(const Quantization& grid, uint64_t vertex_count,
+                  const std::vector<SectionPayload>& sections, std::vector<uint8_t>& out) {
+  ByteWriter w(out);
+  w.bytes(kMagic, 4);
+  w.u8(kVersionMajor);
+  w.u8(kVersionMinor);
+  w.u16(0);  // flags: none defined yet
+  w.varint(grid.dimension);
+  w.u8(grid.bits);
+  w.varint(vertex_count);
+  w.f64(grid.step);
+  for (double o : grid.origin) w.f64(o);
+  for (uint32_t e : grid.extent) w.varint(e);
+  w.varint(sections.size());
+  for (const SectionPayload& s : sections) {
+    w.varint(s.type);
+    w.varint(s.bytes.size());
+  }
+  for (const SectionPayload& s : sections) w.bytes(s.bytes.data(), s.bytes.size());
+}
+
+Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, StreamInfo& info) {
+  info = StreamInfo{};
+  if (data == nullptr && size > 0) return Status::failure("null stream");
+  ByteReader r(data, size);
+  if (size < 8) return Status::failure("not a GEncode stream: " + std::to_string(size) + " bytes is shorter than the fixed header");
+  for (uint8_t m : kMagic)
+    if (r.u8() != m) return Status::failure("not a GEncode stream: bad magic");
+  info.version_major = r.u8();
+  info.version_minor = r.u8();
+  if (info.version_major != kVersionMajor || info.version_minor > kVersionMinor)
+    return Status::failure("unsupported stream version " + std::to_string(info.version_major) +
+                           "." + std::to_string(info.version_minor) + " (this decoder reads " +
+                           std::to_string(kVersionMajor) + ".0 to " + std::to_string(kVersionMajor) +
+                           "." + std::to_string(kVersionMinor) + ")");
+  info.flags = r.u16();
+  if (info.flags != 0) return Status::failure("unknown stream flags " + std::to_string(info.flags));
+
+  const uint64_t dimension = r.varint();
+  if (r.failed()) return Status::failure("truncated header (dimension)");
+  if (dimension < 1 || dimension > kMaxDimension || dimension > limits.max_dimension)
+    return Status::failure("ambient dimension " + std::to_string(dimension) + " is outside 1.." +
+                           std::to_string(std::min(kMaxDimension, limits.max_dimension)));
+  const uint32_t d = uint32_t(dimension);
+  Quantization& g = info.grid;
+  g.dimension = d;
+  g.bits = r.u8();
+  if (r.failed()) return Status::failure("truncated header (bits)");
+  if (g.bits < kMinBits || g.bits > kMaxBits)
+    return Status::failure("quantisation bits " + std::to_string(g.bits) + " is outside " +
+                           std::to_string(kMinBits) + ".." + std::to_string(kMaxBits));
+  info.vertex_count = r.varint();
+  if (r.failed()) return Status::failure("truncated header (vertex count)");
+  if (info.vertex_count > limits.max_vertices || info.vertex_count > 0xFFFFFFFFull)
+    return Status::failure("vertex count " + std::to_string(info.vertex_count) +
+                           " exceeds the decoder limit of " + std::to_string(limits.max_vertices));
+  // Fixed-size fields next: check the bytes are there before reading d of them.
+  if (r.remaining() < 8 * (size_t(d) + 1)) return Status::failure("truncated header (grid)");
+  g.step = r.f64();
+  if (!std::isfinite(g.step) || !(g.step > 0))
+    return Status::failure("quantisation step must be positive and finite");
+  g.origin.resize(d);
+  for (double& o : g.origin) {
+    o = r.f64();
+    if (!std::isfinite(o)) return Status::failure("quantisation origin must be finite");
+  }
+  const uint64_t max_q = (uint64_t(1) << g.bits) - 1;
+  g.extent.resize(d);
+  for (uint32_t& e : g.extent) {
+    const uint64_t v = r.varint();
+    if (r.failed()) return Status::failure("truncated header (extent)");
+    if (v > max_q) return Status::failure("grid extent " + std::to_string(v) + " exceeds 2^bits - 1");
+    e = uint32_t(v);
+  }
+  const uint64_t section_count = r.varint();
+  if (r.failed()) return Status::failure("truncated header (section count)");
+  if (section_count > kMaxSections)
+    return Status::failure("section count " + std::to_string(section_count) + " exceeds " +
+                           std::to_string(kMaxSections));
+  uint64_t total = 0;
+  bool geometry = false;
+  for (uint64_t i = 0; i < section_count; ++i) {
+    SectionInfo s;
+    const uint64_t type = r.varint();
+    s.size = r.varint();
+    if (r.failed()) return Status::failure("truncated section table");
+    if (type == 0 || type > 0xFFFFFFFFull) return Status::failure("invalid section type " + std::to_string(type));
+    s.type = uint32_t(type);
+    if (s.type == uint32_t(SectionType::Geometry)) {
+      if (geometry) return Status::failure("more than one geometry section");
+      geometry = true;
+    } else if (s.type < kFirstAncillarySection) {
+      return Status::failure("unknown critical section type " + std::to_string(s.type) +
+                             " (the stream needs a newer decoder)");
+    }
+    if (s.size > size) return Status::failure("section " + std::to_string(i) + " is larger than the stream");
+    total += s.size;
+    info.sections.push_back(s);
+  }
+  if (!geometry) return Status::failure("the stream has no geometry section");
+  info.header_bytes = r.position();
+  if (total != r.remaining())
+    return Status::failure("the sections declare " + std::to_string(total) + " bytes, the stream holds " +
+                           std::to_string(r.remaining()) + " after the header" +
+                           (total > r.remaining() ? " (truncated stream)" : " (trailing bytes)"));
+  uint64_t offset = info.header_bytes;
+  for (SectionInfo& s : info.sections) {
+    s.offset = offset;
+    offset += s.size;
+    if (s.type == uint32_t(SectionType::Geometry) &&
+        info.vertex_count > limits.max_vertices_per_byte * (s.size + 1))
+      return Status::failure("the geometry section (" + std::to_string(s.size) + " bytes) cannot hold " +
+                             std::to_string(info.vertex_count) + " vertices within the decoder's limits");
+  }
+  info.total_bytes = size;
+  return Status::success();
+}
+
+}  // namespace gencode

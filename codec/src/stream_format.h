@@ -1,0 +1,30 @@
+// The GEncode stream container: magic, version, flags, header (dimension, vertex count,
+// quantisation grid), a table of sections with byte lengths, then the sections' payloads.
+// Specified in extension_spec/README.md, "Stream container".
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "gencode.h"
+
+namespace gencode {
+
+constexpr uint8_t kMagic[4] = {'G', 'E', 'N', 'C'};
+constexpr uint32_t kMaxSections = 64;
+// Section types below this value are critical: a decoder that does not know one refuses the
+// stream. Types at or above it are ancillary and may be skipped.
+constexpr uint32_t kFirstAncillarySection = 64;
+
+struct SectionPayload {
+  uint32_t type;
+  std::vector<uint8_t> bytes;
+};
+
+void write_stream(const Quantization& grid, uint64_t vertex_count,
+                  const std::vector<SectionPayload>& sections, std::vector<uint8_t>& out);
+
+Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, StreamInfo& info);
+
+}  // namespace gencode
