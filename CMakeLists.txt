@@ -17,6 +17,11 @@ option(GENCODE_TESTS "Build the tests (needs GoogleTest)" ON)
 # Bit-exactness: no fused multiply-add contraction, no fast-math, anywhere.
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+if(GENCODE_FUZZ)
+  # Coverage instrumentation for the library; the fuzz targets add the libFuzzer driver.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -g -O1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(GENCODE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
   add_link_options(-fsanitize=address,undefined)

@@ -30,7 +30,6 @@ endif()
 
 if(GENCODE_FUZZ)
   add_executable(fuzz_decode fuzz/fuzz_decode.cpp)
-  target_compile_options(fuzz_decode PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz_decode PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_decode PRIVATE -fsanitize=fuzzer)
   target_link_libraries(fuzz_decode PRIVATE gencode_static)
 endif()

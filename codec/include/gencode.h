@@ -74,6 +74,11 @@ double dequantize(const Quantization& grid, uint32_t axis, uint32_t q);
 
 struct EncodeOptions {
   uint32_t bits = 12;
+  // Below the level where a vertex becomes alone in its cell, how many levels are coded with
+  // adaptive contexts (the rest are stored raw). 0..255. Each level saves a little (about 0.2%
+  // for the first on scanned surfaces) and costs decoding time; 0, the default, decodes faster
+  // than Draco's kd-tree coder.
+  uint32_t context_levels = 0;
 };
 
 struct EncodeResult {

@@ -84,3 +84,83 @@ class ByteReader {
 };
 
 }  // namespace gencode
+
+namespace gencode {
+
+// Raw bits, most significant first within each byte, the last byte zero-padded: for the bits no
+// model predicts, which are cheaper to store and much faster to read outside the range coder.
+class RawBitWriter {
+ public:
+  void put(uint32_t bit) {
+    acc_ = (acc_ << 1) | (bit & 1);
+    if (++count_ == 8) {
+      bytes_.push_back(uint8_t(acc_));
+      acc_ = 0;
+      count_ = 0;
+    }
+  }
+  // The low `count` bits of value, most significant first.
+  void put_bits(uint32_t value, uint32_t count) {
+    while (count-- > 0) put(value >> count);
+  }
+  // Returns the bytes, padding the last one with zero bits.
+  std::vector<uint8_t> finish() {
+    if (count_ > 0) bytes_.push_back(uint8_t(acc_ << (8 - count_)));
+    acc_ = count_ = 0;
+    return std::move(bytes_);
+  }
+
+ private:
+  std::vector<uint8_t> bytes_;
+  uint32_t acc_ = 0, count_ = 0;
+};
+
+// Reading past the end yields 0 bits and sets overrun().
+class RawBitReader {
+ public:
+  RawBitReader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
+  uint32_t get() {
+    if (avail_ == 0) refill();
+    --avail_;
+    return uint32_t(buf_ >> avail_) & 1;
+  }
+  // count <= 32 bits, most significant first.
+  uint32_t get_bits(uint32_t count) {
+    if (count <= avail_) {
+      avail_ -= count;
+      return uint32_t((buf_ >> avail_) & ((uint64_t(1) << count) - 1));
+    }
+    uint32_t v = 0;
+    while (count-- > 0) v = (v << 1) | get();
+    return v;
+  }
+  bool overrun() const { return overrun_; }
+  // Bytes that hold at least one bit read so far.
+  size_t bytes_used() const { return pos_ - avail_ / 8; }
+  size_t size() const { return size_; }
+
+ private:
+  void refill() {
+    if (size_ - pos_ >= 8) {
+      uint64_t v = 0;
+      for (int i = 0; i < 8; ++i) v = (v << 8) | data_[pos_ + i];
+      buf_ = v;
+      pos_ += 8;
+      avail_ = 64;
+    } else if (pos_ < size_) {
+      buf_ = data_[pos_++];
+      avail_ = 8;
+    } else {
+      buf_ = 0;
+      avail_ = 64;
+      overrun_ = true;
+    }
+  }
+  const uint8_t* data_;
+  size_t size_, pos_ = 0;
+  uint64_t buf_ = 0;
+  uint32_t avail_ = 0;
+  bool overrun_ = false;
+};
+
+}  // namespace gencode

@@ -1,6 +1,7 @@
 // Public API of the codec: quantise, code the stages, assemble the stream; and the reverse.
 #include "gencode.h"
 
+#include "dequantize.h"
 #include "kdtree_coder.h"
 #include "stream_format.h"
 
@@ -15,6 +16,8 @@ Status encode_points(const double* coords, size_t vertex_count, uint32_t dimensi
                      const EncodeOptions& options, EncodeResult& result) {
   result = EncodeResult{};
   if (coords == nullptr && vertex_count > 0) return Status::failure("null coordinates");
+  if (options.context_levels > 255)
+    return Status::failure("context_levels " + std::to_string(options.context_levels) + " exceeds 255");
   Quantization grid;
   std::vector<uint32_t> q;
   Status st = quantize(coords, vertex_count, dimension, options.bits, grid, q);
@@ -22,7 +25,7 @@ Status encode_points(const double* coords, size_t vertex_count, uint32_t dimensi
   std::vector<SectionPayload> sections(1);
   sections[0].type = uint32_t(SectionType::Geometry);
   sections[0].bytes.push_back(kGeometryKdTree);
-  kdtree_encode(grid, q.data(), vertex_count, result.order, sections[0].bytes);
+  kdtree_encode(grid, q.data(), vertex_count, options.context_levels, result.order, sections[0].bytes);
   result.geometry_bytes = sections[0].bytes.size();
   write_stream(grid, vertex_count, sections, result.stream);
   return Status::success();
@@ -51,11 +54,11 @@ Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, fl
     own.resize(info.vertex_count * d);
     q = own.data();
   }
-  st = kdtree_decode(info.grid, info.vertex_count, payload + 1, geometry->size - 1, q);
+  st = kdtree_decode(info.grid, info.vertex_count, payload + 1, size_t(geometry->size - 1), q);
   if (!st) return st;
   if (positions != nullptr)
-    for (size_t i = 0; i < info.vertex_count * d; ++i)
-      positions[i] = float(dequantize(info.grid, uint32_t(i % d), q[i]));
+    for (size_t i = 0; i < info.vertex_count; ++i)
+      for (uint32_t a = 0; a < d; ++a) positions[i * d + a] = float(dequantize_value(info.grid.origin[a], info.grid.step, q[i * d + a]));
   return Status::success();
 }
 

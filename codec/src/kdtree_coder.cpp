@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "byte_io.h"
 #include "range_coder.h"
 
 namespace gencode {
@@ -38,12 +39,46 @@ struct KdModels {
   std::vector<BitModel> low_lone;     // [level][sibling kind]: low half lone (1) or many (0)
   std::vector<BitModel> high_lone;    // [level][sibling kind][low half lone]
   BitModel multiplicity[kExpGolombContexts];
+  // [levels since the node became lone, in passes over the axes (0, 1, 2, 3+)]
+  // [where the previously decoded point lies on this axis, relative to the cell: 7 classes]
+  BitModel lone_bit[4][7];
 };
+
+// The previous point in decoding order is the nearest point in key order: usually a spatial
+// neighbour. Its coordinate, relative to the halves of the lone point's cell on the split
+// axis, predicts the next bit: 0 far below, 1 just below, 2 in the low half, 3 in the high
+// half, 4 just above, 5 far above (distances in half-cell widths), 6 no previous point.
+inline uint32_t neighbour_class(const uint32_t* prev, uint32_t axis, uint32_t lo, uint32_t b) {
+  if (prev == nullptr) return 6;
+  const int64_t t = (int64_t(prev[axis]) - int64_t(lo)) >> b;  // floor division by 2^b
+  return uint32_t((t < -2 ? -2 : t > 3 ? 3 : t) + 2);
+}
 
 struct Schedule {
   uint32_t dimension, bits, levels;
   uint32_t axis(uint32_t level) const { return level % dimension; }
   uint32_t bit(uint32_t level) const { return bits - 1 - level / dimension; }
+};
+
+// Walks the levels below a lone node without a division per level (they dominate otherwise).
+// The number of bits of axis a not yet split at level l (levels l.. split them): bits
+// raw_top_bit - 1 down to 0.
+inline uint32_t raw_top_bit(const Schedule& s, uint32_t level, uint32_t axis) {
+  // Axis a's next split at or after `level` is at bit s.bit(level) if a >= level mod d, else one lower.
+  const uint32_t b = s.bit(level);
+  return axis >= s.axis(level) ? b + 1 : b;
+}
+
+// pass_index counts whole passes over the d axes since the node became lone; pass is the same
+// number capped at 3, the model index.
+struct LevelCursor {
+  uint32_t axis, bit, pass = 0, pass_index = 0, in_pass = 0;
+  uint32_t dimension;
+  LevelCursor(const Schedule& s, uint32_t level) : axis(s.axis(level)), bit(s.bit(level)), dimension(s.dimension) {}
+  void next() {
+    if (++axis == dimension) axis = 0, --bit;
+    if (++in_pass == dimension) in_pass = 0, ++pass_index, pass += pass < 3;
+  }
 };
 
 // True when the two nodes' points differ first at a bit that orders p before q in the
@@ -85,14 +120,31 @@ inline Kind kind_of(uint32_t count) { return count == 0 ? kEmpty : count == 1 ? 
 }  // namespace
 
 void kdtree_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
-                   std::vector<uint32_t>& order, std::vector<uint8_t>& out) {
+                   uint32_t context_levels, std::vector<uint32_t>& order, std::vector<uint8_t>& out) {
   const uint32_t d = grid.dimension;
   const Schedule sched{d, grid.bits, d * grid.bits};
   order.resize(vertex_count);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), KdLess{grid_coords, d});
+  if (size_t(d) * grid.bits <= 64) {
+    // The interleaved key fits a word: sorting (key, index) pairs is several times faster than
+    // comparing coordinates, and the index keeps coincident points in input order.
+    std::vector<std::pair<uint64_t, uint32_t>> keys(vertex_count);
+    for (size_t i = 0; i < vertex_count; ++i) {
+      const uint32_t* p = grid_coords + i * d;
+      uint64_t key = 0;
+      for (uint32_t b = grid.bits; b-- > 0;)
+        for (uint32_t a = 0; a < d; ++a) key = (key << 1) | ((p[a] >> b) & 1);
+      keys[i] = {key, uint32_t(i)};
+    }
+    std::sort(keys.begin(), keys.end());
+    for (size_t i = 0; i < vertex_count; ++i) order[i] = keys[i].second;
+  } else {
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), KdLess{grid_coords, d});
+  }
 
-  RangeEncoder enc(out);
+  std::vector<uint8_t> coded;
+  RangeEncoder enc(coded);
+  RawBitWriter raw;
   KdModels models(sched.levels);
   const uint32_t* extent = grid.extent.data();
   auto coord = [&](uint32_t sorted_index, uint32_t axis) {
@@ -107,11 +159,29 @@ void kdtree_encode(const Quantization& grid, const uint32_t* grid_coords, size_t
     stack.pop_back();
     const uint32_t count = node.end - node.begin;
     if (count == 1) {
-      for (uint32_t l = node.level; l < sched.levels; ++l) {
-        const uint32_t a = sched.axis(l), b = sched.bit(l);
-        const uint32_t q = coord(node.begin, a);
-        const uint32_t lo = (q >> b >> 1 << 1) << b;  // the cell's low corner on axis a
-        if (uint64_t(lo) + (uint64_t(1) << b) <= extent[a]) enc.encode_bypass((q >> b) & 1, 1);
+      const uint32_t* p = grid_coords + size_t(order[node.begin]) * d;
+      const uint32_t* prev = node.begin > 0 ? grid_coords + size_t(order[node.begin - 1]) * d : nullptr;
+      LevelCursor c(sched, node.level);
+      uint32_t l = node.level;
+      for (; l < sched.levels && l - node.level < context_levels; ++l, c.next()) {
+        const uint32_t a = c.axis, b = c.bit;
+        const uint32_t lo = (p[a] >> b >> 1 << 1) << b;  // the cell's low corner on axis a
+        if (uint64_t(lo) + (uint64_t(1) << b) > extent[a]) continue;
+        enc.encode(models.lone_bit[c.pass][neighbour_class(prev, a, lo, b)], (p[a] >> b) & 1);
+      }
+      // The rest, raw, axis by axis: for each axis its remaining bits, most significant first,
+      // each one only when its high half is possible.
+      for (uint32_t a = 0; a < d && l < sched.levels; ++a) {
+        const uint32_t top = raw_top_bit(sched, l, a);  // bits top-1 .. 0 of axis a remain
+        const uint32_t known = p[a] >> top << top;
+        if (uint64_t(known) + (uint64_t(1) << top) - 1 <= extent[a]) {
+          raw.put_bits(p[a], top);  // the whole cell is inside the extent: every bit is coded
+          continue;
+        }
+        for (uint32_t b = top; b-- > 0;) {
+          const uint32_t lo = (p[a] >> b >> 1 << 1) << b;
+          if (uint64_t(lo) + (uint64_t(1) << b) <= extent[a]) raw.put((p[a] >> b) & 1);
+        }
       }
       continue;
     }
@@ -138,7 +208,7 @@ void kdtree_encode(const Quantization& grid, const uint32_t* grid_coords, size_t
       const bool one_empty = low == kEmpty || high == kEmpty;
       enc.encode(models.one_empty[ctx], one_empty);
       if (one_empty) {
-        enc.encode(models.which_empty[ctx], low == kEmpty);
+        raw.put(low == kEmpty);
       } else {
         enc.encode(models.low_lone[ctx], low == kLone);
         enc.encode(models.high_lone[ctx * 2 + (low == kLone)], high == kLone);
@@ -149,6 +219,12 @@ void kdtree_encode(const Quantization& grid, const uint32_t* grid_coords, size_t
     if (low != kEmpty) stack.push_back({node.begin, split, next, uint8_t(high)});
   }
   enc.finish();
+  const std::vector<uint8_t> raw_bytes = raw.finish();
+  ByteWriter w(out);
+  w.u8(context_levels);
+  w.varint(coded.size());
+  w.bytes(coded.data(), coded.size());
+  w.bytes(raw_bytes.data(), raw_bytes.size());
 }
 
 Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_t* data,
@@ -156,18 +232,27 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
   const uint32_t d = grid.dimension;
   const Schedule sched{d, grid.bits, d * grid.bits};
   const uint32_t* extent = grid.extent.data();
-  RangeDecoder dec(data, size);
+  ByteReader header(data, size);
+  const uint32_t context_levels = header.u8();
+  const uint64_t coded_size = header.varint();
+  if (header.failed()) return Status::failure("geometry section: truncated header");
+  if (coded_size > header.remaining())
+    return Status::failure("geometry section: the coded part is larger than the section");
+  const uint8_t* coded = data + header.position();
+  RangeDecoder dec(coded, size_t(coded_size));
+  RawBitReader raw(coded + coded_size, header.remaining() - size_t(coded_size));
   KdModels models(sched.levels);
 
   // Each stack slot owns the low corner of its cell; the stack never holds more than one node
-  // per level plus the root.
-  std::vector<DecNode> stack;
-  std::vector<uint32_t> corners;
-  stack.reserve(sched.levels + 2);
-  corners.reserve(size_t(sched.levels + 2) * d);
+  // per level plus the root, so it is allocated once.
+  const size_t capacity = size_t(sched.levels) + 2;
+  std::vector<DecNode> stack(capacity);
+  std::vector<uint32_t> corners(capacity * d);
+  size_t top = 0;
   auto push = [&](const DecNode& n, const uint32_t* corner) {
-    stack.push_back(n);
-    corners.insert(corners.end(), corner, corner + d);
+    stack[top] = n;
+    std::copy(corner, corner + d, corners.data() + top * d);
+    ++top;
   };
   std::vector<uint32_t> cell(d, 0);
 
@@ -183,19 +268,30 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
       std::copy(p, p + d, grid_coords + written * d);
   };
 
-  while (!stack.empty()) {
-    const DecNode node = stack.back();
-    stack.pop_back();
-    std::copy(corners.end() - d, corners.end(), cell.begin());
-    corners.resize(corners.size() - d);
+  while (top > 0) {
+    --top;
+    const DecNode node = stack[top];
+    std::copy(corners.data() + top * d, corners.data() + (top + 1) * d, cell.begin());
 
     if (node.kind == kLone) {
-      for (uint32_t l = node.level; l < sched.levels; ++l) {
-        const uint32_t a = sched.axis(l), b = sched.bit(l);
-        if (uint64_t(cell[a]) + (uint64_t(1) << b) <= extent[a] && dec.decode_bypass(1))
-          cell[a] += uint32_t(1) << b;
+      const uint32_t* prev = written > 0 ? grid_coords + (written - 1) * d : nullptr;
+      LevelCursor c(sched, node.level);
+      uint32_t l = node.level;
+      for (; l < sched.levels && l - node.level < context_levels; ++l, c.next()) {
+        const uint32_t a = c.axis, b = c.bit;
+        if (uint64_t(cell[a]) + (uint64_t(1) << b) > extent[a]) continue;
+        cell[a] += dec.decode(models.lone_bit[c.pass][neighbour_class(prev, a, cell[a], b)]) << b;
       }
-      if (dec.overrun()) return Status::failure("geometry section is truncated");
+      for (uint32_t a = 0; a < d && l < sched.levels; ++a) {
+        const uint32_t top = raw_top_bit(sched, l, a);
+        if (uint64_t(cell[a]) + (uint64_t(1) << top) - 1 <= extent[a]) {
+          cell[a] += raw.get_bits(top);
+          continue;
+        }
+        for (uint32_t b = top; b-- > 0;)
+          if (uint64_t(cell[a]) + (uint64_t(1) << b) <= extent[a]) cell[a] += raw.get() << b;
+      }
+      if (dec.overrun() || raw.overrun()) return Status::failure("geometry section is truncated");
       emit(cell.data(), 1);
       continue;
     }
@@ -214,7 +310,7 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
     if (uint64_t(cell[a]) + (uint64_t(1) << b) <= extent[a]) {
       const uint32_t ctx = node.level * 3 + node.sibling;
       if (dec.decode(models.one_empty[ctx])) {
-        if (dec.decode(models.which_empty[ctx])) std::swap(low, high);
+        if (raw.get()) std::swap(low, high);
       } else {
         low = dec.decode(models.low_lone[ctx]) ? kLone : kMany;
         high = dec.decode(models.high_lone[ctx * 2 + (low == kLone)]) ? kLone : kMany;
@@ -231,7 +327,10 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
     }
     if (low != kEmpty) push({next, uint8_t(low), uint8_t(high)}, cell.data());
   }
-  if (dec.overrun()) return Status::failure("geometry section is truncated");
+  if (dec.overrun() || raw.overrun()) return Status::failure("geometry section is truncated");
+  if (raw.bytes_used() != raw.size())
+    return Status::failure("geometry section: " + std::to_string(raw.size() - raw.bytes_used()) +
+                           " unused bytes after the raw bits");
   if (written != vertex_count)
     return Status::failure("geometry section holds " + std::to_string(written) +
                            " vertices, the header declares " + std::to_string(vertex_count));

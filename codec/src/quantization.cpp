@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "dequantize.h"
 #include "gencode.h"
 
 namespace gencode {
@@ -64,9 +65,7 @@ Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, u
 }
 
 double dequantize(const Quantization& grid, uint32_t axis, uint32_t q) {
-  // Two separately rounded float64 operations (the build forbids contraction into an FMA).
-  const double scaled = double(q) * grid.step;
-  return grid.origin[axis] + scaled;
+  return dequantize_value(grid.origin[axis], grid.step, q);
 }
 
 }  // namespace gencode

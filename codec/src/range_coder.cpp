@@ -56,26 +56,7 @@ void RangeEncoder::finish() {
 }
 
 RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size_(size) {
-  for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | next_byte();
-}
-
-uint32_t RangeDecoder::decode(BitModel& m) {
-  const uint32_t bound = (range_ >> kProbBits) * m.p0;
-  uint32_t bit;
-  if (code_ < bound) {
-    range_ = bound;
-    bit = 0;
-  } else {
-    code_ -= bound;
-    range_ -= bound;
-    bit = 1;
-  }
-  adapt(m, bit);
-  while (range_ < kTop) {
-    range_ <<= 8;
-    code_ = (code_ << 8) | next_byte();
-  }
-  return bit;
+  for (int i = 0; i < 4; ++i) code_ = ((code_ << 8) | next_byte()) & 0xFFFFFFFFu;
 }
 
 uint32_t RangeDecoder::decode_bypass(uint32_t bit_count) {
@@ -89,7 +70,7 @@ uint32_t RangeDecoder::decode_bypass(uint32_t bit_count) {
     value = (value << 1) | bit;
     while (range_ < kTop) {
       range_ <<= 8;
-      code_ = (code_ << 8) | next_byte();
+      code_ = ((code_ << 8) | next_byte()) & 0xFFFFFFFFu;
     }
   }
   return value;

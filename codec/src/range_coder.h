@@ -25,18 +25,18 @@ constexpr uint32_t kMaxAdaptShift = 7;
 
 // Shift for a model that has seen `count` bits: floor(log2(count + 2)), at most kMaxAdaptShift.
 inline uint32_t adapt_shift(uint32_t count) {
-  uint32_t v = count + 2, s = 0;
-  while (v >>= 1) ++s;
+  const uint32_t s = 31u - uint32_t(__builtin_clz(count + 2));
   return s < kMaxAdaptShift ? s : kMaxAdaptShift;
 }
 
+// Written without branches on the bit: coded bits are close to random, so branches on them
+// mispredict about half the time in the hot loops.
 inline void adapt(BitModel& m, uint32_t bit) {
   const uint32_t s = adapt_shift(m.count);
-  if (bit)
-    m.p0 = uint16_t(m.p0 - (m.p0 >> s));
-  else
-    m.p0 = uint16_t(m.p0 + ((65536u - m.p0) >> s));
-  if (m.count < 255) ++m.count;
+  const uint32_t p = m.p0;
+  const uint32_t up = p + ((65536u - p) >> s), down = p - (p >> s);
+  m.p0 = uint16_t(bit ? down : up);
+  m.count = uint16_t(m.count + (m.count < 255));
 }
 
 class RangeEncoder {
@@ -64,7 +64,18 @@ class RangeEncoder {
 class RangeDecoder {
  public:
   RangeDecoder(const uint8_t* data, size_t size);
-  uint32_t decode(BitModel& m);
+  inline uint32_t decode(BitModel& m) {
+    const uint64_t bound = (range_ >> kProbBits) * m.p0;
+    const uint32_t bit = code_ >= bound;
+    code_ -= bit ? bound : 0;
+    range_ = bit ? range_ - bound : bound;
+    adapt(m, bit);
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      code_ = ((code_ << 8) | next_byte()) & 0xFFFFFFFFu;
+    }
+    return bit;
+  }
   uint32_t decode_bypass(uint32_t bit_count);
   bool overrun() const { return overrun_; }
 
@@ -77,8 +88,10 @@ class RangeDecoder {
   const uint8_t* data_;
   size_t size_;
   size_t pos_ = 0;
-  uint32_t range_ = 0xFFFFFFFFu;
-  uint32_t code_ = 0;
+  // 32-bit quantities held in 64-bit variables: a uint32_t member could alias every uint32_t
+  // the caller stores (decoded coordinates), and the compiler would then keep it in memory.
+  uint64_t range_ = 0xFFFFFFFFu;
+  uint64_t code_ = 0;
   bool overrun_ = false;
 };
 

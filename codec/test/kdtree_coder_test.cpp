@@ -12,10 +12,10 @@ namespace {
 
 // Encodes, decodes and checks: the decoded points are the quantised input, vertex by vertex,
 // in the order the encoder reported; their multiset is the input's. Returns the stream size.
-size_t check_round_trip(const std::vector<double>& p, uint32_t d, uint32_t bits) {
+size_t check_round_trip(const std::vector<double>& p, uint32_t d, uint32_t bits, uint32_t context_levels = 0) {
   const size_t n = p.size() / d;
   EncodeResult enc;
-  Status st = encode_points(p.data(), n, d, EncodeOptions{bits}, enc);
+  Status st = encode_points(p.data(), n, d, EncodeOptions{bits, context_levels}, enc);
   EXPECT_TRUE(st) << st.message;
   Quantization g;
   std::vector<uint32_t> q;
@@ -74,6 +74,19 @@ TEST(KdTreeCoder, CoincidentPointsAreKept) {
   // Coincident after quantisation only.
   std::vector<double> near = {0, 0, 1e-9, 1e-9, 2e-9, 0, 10, 10};
   check_round_trip(near, 2, 8);
+}
+
+TEST(KdTreeCoder, ContextCodedLoneLevels) {
+  const auto sphere = testing::sphere_points(20000, 8);
+  const size_t raw = check_round_trip(sphere, 3, 12, 0);
+  const size_t ctx = check_round_trip(sphere, 3, 12, 6);
+  EXPECT_LT(ctx, raw) << "context-coded levels predict a surface's points";
+  for (uint32_t k : {1u, 3u, 40u, 255u}) {
+    check_round_trip(testing::clustered_points(3000, 3, k), 3, 14, k);
+    check_round_trip(testing::uniform_points(500, 5, k), 5, 7, k);
+  }
+  EncodeResult enc;
+  EXPECT_FALSE(encode_points(sphere.data(), 10, 3, EncodeOptions{12, 256}, enc));
 }
 
 TEST(KdTreeCoder, DecodedOrderIsTheInterleavedKeyOrder) {

@@ -1,0 +1,26 @@
+find_package(draco REQUIRED)
+
+# Mesh file formats (OBJ, OFF/nOFF, PLY, TetGen .node/.ele, Medit .mesh): shared by the CLI,
+# the bench and the tests.
+add_library(gencode_io STATIC mesh_io.cpp)
+target_include_directories(gencode_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The Draco baseline the bench compares against.
+add_library(gencode_draco_baseline STATIC draco_baseline.cpp)
+target_include_directories(gencode_draco_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gencode_draco_baseline PUBLIC draco::draco)
+
+add_executable(gencode main.cpp)
+target_link_libraries(gencode PRIVATE gencode_static gencode_io)
+
+add_executable(gencode_bench bench.cpp)
+target_link_libraries(gencode_bench PRIVATE gencode_static gencode_io gencode_draco_baseline)
+
+if(GENCODE_TESTS)
+  add_executable(gltf_tool_tests test/mesh_io_test.cpp test/draco_baseline_test.cpp test/corpus_roundtrip_test.cpp)
+  target_link_libraries(gltf_tool_tests PRIVATE gencode_io gencode_draco_baseline gencode_static GTest::gtest_main)
+  target_compile_definitions(gltf_tool_tests PRIVATE
+    GENCODE_TESTDATA_DIR="${GENCODE_TESTDATA_DIR}" GENCODE_CORPUS_DIR="${GENCODE_CORPUS_DIR}")
+  gtest_discover_tests(gltf_tool_tests DISCOVERY_TIMEOUT 60)
+  add_test(NAME gencode_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.sh $<TARGET_FILE:gencode> ${GENCODE_TESTDATA_DIR})
+endif()

@@ -1,0 +1,293 @@
+// gencode: the command-line front end of the GEncode codec.
+//   gencode encode IN OUT.gnc [--bits N]
+//   gencode decode IN.gnc OUT
+//   gencode info IN.gnc [--json]
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "gencode.h"
+#include "mesh_io.h"
+
+namespace {
+
+const char* kUsage =
+    "usage:\n"
+    "  gencode encode IN OUT.gnc [--bits N] [--context-levels K] [--quiet]\n"
+    "      IN: .obj .off (also nOFF) .ply (ascii, binary) .node/.ele .mesh\n"
+    "      --bits N   quantisation bits per coordinate, 1..30 (default 12); the same meaning as\n"
+    "                 Draco's -qp N: step = largest side of the bounding box / (2^N - 1)\n"
+    "      --context-levels K   0..255 (default 0): code K levels below each isolated vertex\n"
+    "                 with adaptive contexts: slightly smaller streams, slower decoding\n"
+    "  gencode decode IN.gnc OUT [--quiet]\n"
+    "      OUT by extension: .ply .obj .off .node\n"
+    "  gencode info IN.gnc [--json]\n"
+    "  gencode dump IN.gnc   the canonical text dump of the decoded stream (conformance/)\n"
+    "  gencode --help | --version\n"
+    "This version codes the vertex positions (kd-tree geometry coder); cells of an input mesh\n"
+    "are not coded yet and are reported on stderr.\n";
+
+int usage_error(const std::string& why) {
+  std::fprintf(stderr, "gencode: %s\n%s", why.c_str(), kUsage);
+  return 2;
+}
+
+int fail(const std::string& why) {
+  std::fprintf(stderr, "gencode: error: %s\n", why.c_str());
+  return 1;
+}
+
+bool read_file(const std::string& path, std::vector<uint8_t>& bytes, std::string& error) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return error = "cannot open " + path, false;
+  bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  if (f.bad()) return error = "cannot read " + path, false;
+  return true;
+}
+
+bool write_file(const std::string& path, const std::vector<uint8_t>& bytes, std::string& error) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) return error = "cannot create " + path, false;
+  f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (!f) return error = "cannot write " + path, false;
+  return true;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct Args {
+  std::vector<std::string> positional;
+  uint32_t bits = 12, context_levels = 0;
+  bool json = false, quiet = false;
+};
+
+// Parses options after the command; returns an empty string or the error.
+std::string parse_args(int argc, char** argv, const std::string& command, Args& args) {
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--bits" || a == "-qp") {
+      if (command != "encode") return a + " is an option of encode";
+      if (i + 1 >= argc) return a + " needs a value";
+      const std::string v = argv[++i];
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < long(gencode::kMinBits) || n > long(gencode::kMaxBits))
+        return "--bits wants a whole number from " + std::to_string(gencode::kMinBits) + " to " +
+               std::to_string(gencode::kMaxBits) + ", not '" + v + "'";
+      args.bits = uint32_t(n);
+    } else if (a == "--context-levels") {
+      if (command != "encode") return a + " is an option of encode";
+      if (i + 1 >= argc) return a + " needs a value";
+      const std::string v = argv[++i];
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 0 || n > 255)
+        return "--context-levels wants a whole number from 0 to 255, not '" + v + "'";
+      args.context_levels = uint32_t(n);
+    } else if (a == "--json") {
+      if (command != "info") return "--json is an option of info";
+      args.json = true;
+    } else if (a == "--quiet" || a == "-q") {
+      args.quiet = true;
+    } else if (a.size() > 1 && a[0] == '-') {
+      return "unknown option '" + a + "'";
+    } else {
+      args.positional.push_back(a);
+    }
+  }
+  return {};
+}
+
+int cmd_encode(const Args& args) {
+  if (args.positional.size() != 2) return usage_error("encode takes IN and OUT.gnc");
+  const std::string& in = args.positional[0];
+  const std::string& out = args.positional[1];
+  gencode::io::Mesh mesh;
+  std::string error;
+  std::vector<std::string> warnings;
+  auto t0 = std::chrono::steady_clock::now();
+  if (!gencode::io::read_mesh(in, mesh, error, &warnings)) return fail(error);
+  const double read_ms = ms_since(t0);
+  for (const std::string& w : warnings) std::fprintf(stderr, "gencode: warning: %s\n", w.c_str());
+  const size_t cells = mesh.polygon_count() + mesh.simplex_count() + mesh.edges.size() / 2;
+  if (cells > 0)
+    std::fprintf(stderr,
+                 "gencode: note: %s has %zu cells; this version codes its %zu vertices only "
+                 "(connectivity coding comes with the next format version)\n",
+                 in.c_str(), cells, mesh.vertex_count());
+  gencode::EncodeResult result;
+  t0 = std::chrono::steady_clock::now();
+  gencode::Status st = gencode::encode_points(mesh.positions.data(), mesh.vertex_count(),
+                                              mesh.dimension, gencode::EncodeOptions{args.bits, args.context_levels}, result);
+  const double encode_ms = ms_since(t0);
+  if (!st) return fail(in + ": " + st.message);
+  if (!write_file(out, result.stream, error)) return fail(error);
+
+  // Decode the stream back at once: the report states what a reader of OUT will get.
+  gencode::DecodedPoints decoded;
+  t0 = std::chrono::steady_clock::now();
+  st = gencode::decode(result.stream.data(), result.stream.size(), decoded);
+  const double decode_ms = ms_since(t0);
+  if (!st) return fail("internal error: the stream just written does not decode: " + st.message);
+  double max_error = 0;
+  const uint32_t d = mesh.dimension;
+  for (size_t i = 0; i < mesh.vertex_count(); ++i)
+    for (uint32_t a = 0; a < d; ++a) {
+      const double e = std::abs(gencode::dequantize(decoded.info.grid, a, decoded.grid_coords[i * d + a]) -
+                                mesh.positions[size_t(result.order[i]) * d + a]);
+      if (e > max_error) max_error = e;
+    }
+  if (!args.quiet) {
+    const size_t n = mesh.vertex_count();
+    const double raw = double(n) * d * 4;
+    std::printf("%s -> %s\n", in.c_str(), out.c_str());
+    std::printf("  vertices          %zu (dimension %u)\n", n, d);
+    std::printf("  quantisation      %u bits, step %.9g\n", args.bits, decoded.info.grid.step);
+    std::printf("  stream            %zu bytes (geometry %zu)\n", result.stream.size(), result.geometry_bytes);
+    std::printf("  bits per vertex   %.3f\n", n ? result.stream.size() * 8.0 / n : 0.0);
+    std::printf("  vs float32        %.2fx smaller\n", result.stream.size() ? raw / result.stream.size() : 0.0);
+    std::printf("  round trip        ok, max error %.3g (%.3f steps)\n", max_error,
+                max_error / decoded.info.grid.step);
+    std::printf("  time              read %.1f ms, encode %.1f ms, decode %.1f ms\n", read_ms, encode_ms,
+                decode_ms);
+  }
+  return 0;
+}
+
+// Reads and decodes a stream file; the error names the file.
+bool load_stream(const std::string& path, gencode::DecodedPoints& decoded, std::string& error,
+                 double* decode_ms = nullptr) {
+  std::vector<uint8_t> bytes;
+  if (!read_file(path, bytes, error)) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  gencode::Status st = gencode::decode(bytes.data(), bytes.size(), decoded);
+  if (decode_ms) *decode_ms = ms_since(t0);
+  if (!st) return error = path + ": " + st.message, false;
+  return true;
+}
+
+int cmd_decode(const Args& args) {
+  if (args.positional.size() != 2) return usage_error("decode takes IN.gnc and OUT");
+  std::string error;
+  gencode::DecodedPoints decoded;
+  double decode_ms = 0;
+  if (!load_stream(args.positional[0], decoded, error, &decode_ms)) return fail(error);
+  gencode::io::Mesh mesh;
+  mesh.dimension = decoded.info.grid.dimension;
+  mesh.positions.resize(decoded.grid_coords.size());
+  // Files get the float64 dequantisation: exact at every supported bit depth.
+  for (size_t i = 0; i < decoded.grid_coords.size(); ++i)
+    mesh.positions[i] = gencode::dequantize(decoded.info.grid, uint32_t(i % mesh.dimension), decoded.grid_coords[i]);
+  if (!gencode::io::write_mesh(args.positional[1], mesh, error, decoded.info.grid.bits > 24)) return fail(error);
+  if (!args.quiet)
+    std::printf("%s -> %s: %" PRIu64 " vertices, dimension %u, decoded in %.1f ms\n",
+                args.positional[0].c_str(), args.positional[1].c_str(), decoded.info.vertex_count,
+                mesh.dimension, decode_ms);
+  return 0;
+}
+
+const char* section_name(uint32_t type) {
+  return type == uint32_t(gencode::SectionType::Geometry) ? "geometry" : "unknown";
+}
+
+// The canonical dump conformance/ compares decoders with: header fields, then one line per
+// vertex in decoded order: grid coordinates, then float32 positions as exact hex floats.
+int cmd_dump(const Args& args) {
+  if (args.positional.size() != 1) return usage_error("dump takes IN.gnc");
+  std::string error;
+  gencode::DecodedPoints decoded;
+  if (!load_stream(args.positional[0], decoded, error)) return fail(error);
+  const auto& g = decoded.info.grid;
+  std::printf("gencode-dump 1\nversion %u.%u\nvertices %" PRIu64 "\ndimension %u\nbits %u\nstep %a\norigin",
+              decoded.info.version_major, decoded.info.version_minor, decoded.info.vertex_count, g.dimension,
+              g.bits, g.step);
+  for (double o : g.origin) std::printf(" %a", o);
+  std::printf("\n");
+  for (size_t i = 0; i < decoded.info.vertex_count; ++i) {
+    std::printf("v");
+    for (uint32_t a = 0; a < g.dimension; ++a) std::printf(" %u", decoded.grid_coords[i * g.dimension + a]);
+    for (uint32_t a = 0; a < g.dimension; ++a) std::printf(" %a", double(decoded.positions[i * g.dimension + a]));
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int cmd_info(const Args& args) {
+  if (args.positional.size() != 1) return usage_error("info takes IN.gnc");
+  std::vector<uint8_t> bytes;
+  std::string error;
+  if (!read_file(args.positional[0], bytes, error)) return fail(error);
+  gencode::StreamInfo info;
+  gencode::Status st = gencode::read_stream_info(bytes.data(), bytes.size(), info);
+  if (!st) return fail(args.positional[0] + ": " + st.message);
+  uint64_t geometry = 0;
+  for (const auto& s : info.sections)
+    if (s.type == uint32_t(gencode::SectionType::Geometry)) geometry = s.size;
+  const auto& g = info.grid;
+  const double bpv = info.vertex_count ? bytes.size() * 8.0 / double(info.vertex_count) : 0.0;
+  if (args.json) {
+    std::printf("{\"file\": \"%s\", \"version\": \"%u.%u\", \"flags\": %u, \"vertices\": %" PRIu64
+                ", \"ambient_dimension\": %u, \"bits\": %u, \"step\": %.17g, \"origin\": [",
+                args.positional[0].c_str(), info.version_major, info.version_minor, info.flags,
+                info.vertex_count, g.dimension, g.bits, g.step);
+    for (uint32_t a = 0; a < g.dimension; ++a) std::printf("%s%.17g", a ? ", " : "", g.origin[a]);
+    std::printf("], \"extent\": [");
+    for (uint32_t a = 0; a < g.dimension; ++a) std::printf("%s%u", a ? ", " : "", g.extent[a]);
+    std::printf("], \"bytes\": %zu, \"header_bytes\": %" PRIu64 ", \"geometry_bytes\": %" PRIu64
+                ", \"bits_per_vertex\": %.4f, \"sections\": [",
+                bytes.size(), info.header_bytes, geometry, bpv);
+    for (size_t i = 0; i < info.sections.size(); ++i)
+      std::printf("%s{\"type\": %u, \"name\": \"%s\", \"offset\": %" PRIu64 ", \"bytes\": %" PRIu64 "}",
+                  i ? ", " : "", info.sections[i].type, section_name(info.sections[i].type),
+                  info.sections[i].offset, info.sections[i].size);
+    std::printf("]}\n");
+    return 0;
+  }
+  std::printf("%s: GEncode stream version %u.%u\n", args.positional[0].c_str(), info.version_major,
+              info.version_minor);
+  std::printf("  vertices          %" PRIu64 "\n", info.vertex_count);
+  std::printf("  ambient dimension %u\n", g.dimension);
+  std::printf("  quantisation      %u bits, step %.17g\n", g.bits, g.step);
+  std::printf("  origin           ");
+  for (uint32_t a = 0; a < g.dimension; ++a) std::printf(" %.17g", g.origin[a]);
+  std::printf("\n  extent           ");
+  for (uint32_t a = 0; a < g.dimension; ++a) std::printf(" %u", g.extent[a]);
+  std::printf("\n  bytes             %zu (header %" PRIu64 ")\n", bytes.size(), info.header_bytes);
+  for (const auto& s : info.sections)
+    std::printf("  section %-9s %" PRIu64 " bytes at %" PRIu64 "\n", section_name(s.type), s.size, s.offset);
+  std::printf("  bits per vertex   %.3f\n", bpv);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage_error("no command given");
+  const std::string command = argv[1];
+  if (command == "--help" || command == "-h" || command == "help") {
+    std::printf("gencode %u.%u: geometry-driven mesh compression (Lewiner et al.)\n%s",
+                gencode::kVersionMajor, gencode::kVersionMinor, kUsage);
+    return 0;
+  }
+  if (command == "--version") {
+    std::printf("gencode stream format %u.%u\n", gencode::kVersionMajor, gencode::kVersionMinor);
+    return 0;
+  }
+  if (command != "encode" && command != "decode" && command != "info" && command != "dump")
+    return usage_error("unknown command '" + command + "'");
+  Args args;
+  const std::string error = parse_args(argc, argv, command, args);
+  if (!error.empty()) return usage_error(error);
+  if (command == "encode") return cmd_encode(args);
+  if (command == "decode") return cmd_decode(args);
+  if (command == "dump") return cmd_dump(args);
+  return cmd_info(args);
+}

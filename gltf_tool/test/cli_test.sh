@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Black-box tests of the gencode CLI: exit codes, messages, and encode/decode/info round trips.
+# usage: cli_test.sh GENCODE_BINARY TESTDATA_DIR
+set -u
+bin=$1
+data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+check() {  # check NAME EXPECTED_STATUS COMMAND...
+  local name=$1 want=$2
+  shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    echo "FAIL $name: exit $got, wanted $want"; cat "$tmp/out" "$tmp/err"; failures=$((failures + 1))
+  else
+    echo "ok   $name"
+  fi
+}
+expect_text() {  # expect_text NAME FILE PATTERN
+  if ! grep -q -- "$3" "$2"; then echo "FAIL $1: '$3' not in output"; cat "$2"; failures=$((failures + 1)); fi
+}
+
+check help 0 "$bin" --help
+expect_text help "$tmp/out" "gencode encode"
+check no-command 2 "$bin"
+check unknown-command 2 "$bin" frobnicate
+check unknown-option 2 "$bin" encode "$data/samples/fandisk_points.ply" "$tmp/a.gnc" --frob
+expect_text unknown-option "$tmp/err" "unknown option '--frob'"
+check bits-too-big 2 "$bin" encode "$data/samples/fandisk_points.ply" "$tmp/a.gnc" --bits 31
+expect_text bits-too-big "$tmp/err" "whole number from 1 to 30"
+check bits-not-a-number 2 "$bin" encode "$data/samples/fandisk_points.ply" "$tmp/a.gnc" --bits 12x
+check bits-missing 2 "$bin" encode "$data/samples/fandisk_points.ply" "$tmp/a.gnc" --bits
+check missing-input 1 "$bin" encode "$tmp/nope.ply" "$tmp/a.gnc"
+check encode 0 "$bin" encode "$data/samples/fandisk_points.ply" "$tmp/a.gnc" --bits 12
+expect_text encode "$tmp/out" "vertices          6475"
+check info 0 "$bin" info "$tmp/a.gnc"
+check info-json 0 "$bin" info "$tmp/a.gnc" --json
+for key in '"vertices": 6475' '"ambient_dimension": 3' '"bits": 12' '"bytes":' '"geometry_bytes":'; do
+  expect_text info-json "$tmp/out" "$key"
+done
+for ext in ply obj off node; do
+  check "decode-$ext" 0 "$bin" decode "$tmp/a.gnc" "$tmp/back.$ext"
+  check "reencode-$ext" 0 "$bin" encode "$tmp/back.$ext" "$tmp/b.gnc" --bits 12 --quiet
+  # Decoded positions lie on the grid: coding them again gives the same grid points, hence a
+  # geometry section of the same size (the header's step may differ in its last bits).
+  g1=$("$bin" info "$tmp/a.gnc" --json | grep -o '"geometry_bytes": [0-9]*')
+  g2=$("$bin" info "$tmp/b.gnc" --json | grep -o '"geometry_bytes": [0-9]*')
+  if [ "$g1" != "$g2" ]; then echo "FAIL reencode-$ext: $g1 vs $g2"; failures=$((failures + 1)); fi
+done
+check decode-bad-extension 1 "$bin" decode "$tmp/a.gnc" "$tmp/back.xyz"
+head -c 20 "$tmp/a.gnc" >"$tmp/trunc.gnc"
+check decode-truncated 1 "$bin" decode "$tmp/trunc.gnc" "$tmp/t.ply"
+expect_text decode-truncated "$tmp/err" "error"
+check info-not-a-stream 1 "$bin" info "$data/samples/fandisk_points.ply"
+expect_text info-not-a-stream "$tmp/err" "not a GEncode stream"
+# A mesh: its vertices are coded and the cells reported.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' >"$tmp/tri.obj"
+check encode-mesh 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri.gnc"
+expect_text encode-mesh "$tmp/err" "codes its 3 vertices only"
+# 4-D .node round trip.
+printf '3 4 0 0\n0 0 0 0 0\n1 1 2 3 4\n2 -1 0.5 7 2\n' >"$tmp/p4.node"
+check encode-4d 0 "$bin" encode "$tmp/p4.node" "$tmp/p4.gnc" --bits 16
+check decode-4d 0 "$bin" decode "$tmp/p4.gnc" "$tmp/p4_back.node"
+check info-4d 0 "$bin" info "$tmp/p4.gnc" --json
+expect_text info-4d "$tmp/out" '"ambient_dimension": 4'
+printf 'v 0 nan 0\n' >"$tmp/nan.obj"
+check encode-nan 1 "$bin" encode "$tmp/nan.obj" "$tmp/nan.gnc"
+[ "$failures" -eq 0 ] && echo "all CLI tests passed" || { echo "$failures CLI test(s) failed"; exit 1; }

@@ -1,0 +1,74 @@
+// Round trips of real files: the sample in testdata always, and every mesh and point cloud of
+// the shared corpus when ../shared/corpus is there.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "gencode.h"
+#include "mesh_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Decoded vertex i must be input vertex order[i] within half a step, and order a permutation.
+void check_file(const fs::path& path, uint32_t bits) {
+  SCOPED_TRACE(path.string() + " at " + std::to_string(bits) + " bits");
+  gencode::io::Mesh mesh;
+  std::string error;
+  ASSERT_TRUE(gencode::io::read_mesh(path.string(), mesh, error)) << error;
+  const size_t n = mesh.vertex_count();
+  const uint32_t d = mesh.dimension;
+  gencode::EncodeResult enc;
+  gencode::Status st = gencode::encode_points(mesh.positions.data(), n, d, gencode::EncodeOptions{bits}, enc);
+  ASSERT_TRUE(st) << st.message;
+  gencode::DecodedPoints out;
+  st = gencode::decode(enc.stream.data(), enc.stream.size(), out);
+  ASSERT_TRUE(st) << st.message;
+  ASSERT_EQ(out.info.vertex_count, n);
+  std::vector<bool> seen(n, false);
+  double worst = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t src = enc.order[i];
+    ASSERT_LT(src, n);
+    ASSERT_FALSE(seen[src]);
+    seen[src] = true;
+    for (uint32_t a = 0; a < d; ++a)
+      worst = std::max(worst, std::abs(gencode::dequantize(out.info.grid, a, out.grid_coords[i * d + a]) -
+                                       mesh.positions[size_t(src) * d + a]));
+  }
+  EXPECT_LE(worst, 0.5 * out.info.grid.step * (1 + 1e-9));
+}
+
+std::vector<fs::path> corpus_files() {
+  const fs::path root = GENCODE_CORPUS_DIR;
+  std::vector<fs::path> files;
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return files;
+  for (const char* dir : {"surfaces", "polygons", "synthetic", "points", "volumes", "higher"})
+    for (const auto& e : fs::directory_iterator(root / dir, ec)) {
+      const std::string ext = e.path().extension().string();
+      if (ext == ".obj" || ext == ".ply" || ext == ".node") files.push_back(e.path());
+    }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(CorpusRoundTrip, ShippedSample) {
+  check_file(fs::path(GENCODE_TESTDATA_DIR) / "samples" / "fandisk_points.ply", 12);
+  check_file(fs::path(GENCODE_TESTDATA_DIR) / "samples" / "fandisk_points.ply", 20);
+}
+
+TEST(CorpusRoundTrip, SharedCorpus) {
+  const auto files = corpus_files();
+  if (files.empty()) {
+    std::printf("note: %s is absent; only the shipped sample was round-tripped\n", GENCODE_CORPUS_DIR);
+    return;
+  }
+  EXPECT_GE(files.size(), 30u);
+  for (const fs::path& f : files)
+    for (uint32_t bits : {12u, 16u}) check_file(f, bits);
+}
+
+}  // namespace
