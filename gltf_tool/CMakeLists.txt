@@ -1,4 +1,13 @@
 find_package(draco REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+
+# tinygltf's implementation, compiled once, with Draco support for reading Draco-compressed
+# glTF. The transcoder (`gencode compress`) builds on it.
+add_library(gencode_tinygltf STATIC tinygltf_impl.cpp)
+target_include_directories(gencode_tinygltf PUBLIC ${STB_INCLUDE_DIR})
+target_link_libraries(gencode_tinygltf PUBLIC nlohmann_json::nlohmann_json draco::draco)
 
 # Mesh file formats (OBJ, OFF/nOFF, PLY, TetGen .node/.ele, Medit .mesh): shared by the CLI,
 # the bench and the tests.
@@ -11,16 +20,20 @@ target_include_directories(gencode_draco_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(gencode_draco_baseline PUBLIC draco::draco)
 
 add_executable(gencode main.cpp)
-target_link_libraries(gencode PRIVATE gencode_static gencode_io)
+target_link_libraries(gencode PRIVATE gencode_static gencode_io nlohmann_json::nlohmann_json)
 
 add_executable(gencode_bench bench.cpp)
-target_link_libraries(gencode_bench PRIVATE gencode_static gencode_io gencode_draco_baseline)
+target_link_libraries(gencode_bench PRIVATE gencode_static gencode_io gencode_draco_baseline nlohmann_json::nlohmann_json)
 
 if(GENCODE_TESTS)
-  add_executable(gltf_tool_tests test/mesh_io_test.cpp test/draco_baseline_test.cpp test/corpus_roundtrip_test.cpp)
-  target_link_libraries(gltf_tool_tests PRIVATE gencode_io gencode_draco_baseline gencode_static GTest::gtest_main)
+  add_executable(gltf_tool_tests test/mesh_io_test.cpp test/draco_baseline_test.cpp test/corpus_roundtrip_test.cpp
+    test/tinygltf_test.cpp)
+  target_link_libraries(gltf_tool_tests PRIVATE gencode_io gencode_draco_baseline gencode_tinygltf gencode_static GTest::gtest_main)
   target_compile_definitions(gltf_tool_tests PRIVATE
     GENCODE_TESTDATA_DIR="${GENCODE_TESTDATA_DIR}" GENCODE_CORPUS_DIR="${GENCODE_CORPUS_DIR}")
   gtest_discover_tests(gltf_tool_tests DISCOVERY_TIMEOUT 60)
+  # The bench as a smoke test: both coders' round trips are checked (its exit status); no timing
+  # is asserted (times are for the bench's reader, not for tests).
+  add_test(NAME bench_smoke COMMAND gencode_bench --repeats 1 ${GENCODE_TESTDATA_DIR}/samples)
   add_test(NAME gencode_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.sh $<TARGET_FILE:gencode> ${GENCODE_TESTDATA_DIR})
 endif()

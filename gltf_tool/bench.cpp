@@ -1,16 +1,20 @@
 // gencode_bench: GEncode against Draco on the same inputs, the same quantisation, in one run.
-//   gencode_bench [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] FILE_OR_DIR...
+//   gencode_bench [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]... FILE_OR_DIR...
 // For every input's vertex set: GEncode's kd-tree geometry coder and Draco's kd-tree point-cloud
 // coder (compression level L, default 10), both round trips checked, sizes in bits per vertex
 // and their ratio, encode/decode milliseconds as medians of R in-process repeats. Times are for
 // comparing the two coders side by side on one machine; quote ratios, not absolute times.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <random>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "draco_baseline.h"
 #include "gencode.h"
@@ -76,6 +80,20 @@ bool run_gencode(const gencode::io::Mesh& mesh, const gencode::EncodeOptions& op
   return true;
 }
 
+// n points on the unit sphere, a scan-like surface sample of any size, reproducible.
+gencode::io::Mesh sphere_sample(size_t n) {
+  gencode::io::Mesh m;
+  m.positions.resize(n * 3);
+  std::mt19937_64 rng(n);
+  std::normal_distribution<double> g(0, 1);
+  for (size_t i = 0; i < n; ++i) {
+    double v[3] = {g(rng), g(rng), g(rng)};
+    const double r = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 1e-300;
+    for (int a = 0; a < 3; ++a) m.positions[i * 3 + a] = v[a] / r;
+  }
+  return m;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,6 +101,7 @@ int main(int argc, char** argv) {
   int repeats = 5, cl = 10;
   bool json = false;
   std::vector<fs::path> inputs;
+  std::vector<size_t> synthetic;  // --synthetic N: a sphere sample of N points
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](int lo, int hi) {
@@ -97,8 +116,9 @@ int main(int argc, char** argv) {
     else if (a == "--context-levels") context_levels = uint32_t(value(0, 255));
     else if (a == "--cl") cl = value(0, 10);
     else if (a == "--json") json = true;
+    else if (a == "--synthetic") synthetic.push_back(size_t(value(1, 100000000)));
     else if (a == "--help" || a == "-h") {
-      std::printf("usage: gencode_bench [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] FILE_OR_DIR...\n");
+      std::printf("usage: gencode_bench [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]... FILE_OR_DIR...\n");
       return 0;
     } else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "gencode_bench: unknown option %s\n", a.c_str()); return 2; }
     else inputs.push_back(a);
@@ -116,16 +136,22 @@ int main(int argc, char** argv) {
       files.push_back(p);
     }
   }
-  if (files.empty()) { std::fprintf(stderr, "gencode_bench: no input files\n"); return 2; }
+  if (files.empty() && synthetic.empty()) { std::fprintf(stderr, "gencode_bench: no input files\n"); return 2; }
 
   std::vector<Row> rows;
   int failures = 0;
-  for (const fs::path& f : files) {
+  const size_t inputs_count = files.size() + synthetic.size();
+  for (size_t input = 0; input < inputs_count; ++input) {
     Row row;
-    row.name = f.filename().string();
     gencode::io::Mesh mesh;
     std::string error;
-    if (!gencode::io::read_mesh(f.string(), mesh, error)) { row.error = error; ++failures; rows.push_back(row); continue; }
+    if (input < files.size()) {
+      row.name = files[input].filename().string();
+      if (!gencode::io::read_mesh(files[input].string(), mesh, error)) { row.error = error; ++failures; rows.push_back(row); continue; }
+    } else {
+      row.name = "sphere_" + std::to_string(synthetic[input - files.size()]);
+      mesh = sphere_sample(synthetic[input - files.size()]);
+    }
     row.vertices = mesh.vertex_count();
     row.dimension = mesh.dimension;
     if (!run_gencode(mesh, gencode::EncodeOptions{bits, context_levels}, repeats, row)) { ++failures; rows.push_back(row); continue; }
@@ -156,25 +182,39 @@ int main(int argc, char** argv) {
     }
   }
   if (json) {
-    std::printf("{\"bits\": %u, \"draco_compression_level\": %d, \"repeats\": %d, \"files\": [\n", bits, cl, repeats);
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const Row& r = rows[i];
-      std::printf("  {\"file\": \"%s\", \"vertices\": %zu, \"dimension\": %u, \"gencode_bytes\": %zu, "
-                  "\"gencode_bpv\": %.4f, \"gencode_encode_ms\": %.3f, \"gencode_decode_ms\": %.3f",
-                  r.name.c_str(), r.vertices, r.dimension, r.gencode_bytes,
-                  r.vertices ? r.gencode_bytes * 8.0 / r.vertices : 0.0, r.gencode_encode_ms, r.gencode_decode_ms);
-      if (r.draco_ok)
-        std::printf(", \"draco_bytes\": %zu, \"draco_bpv\": %.4f, \"draco_encode_ms\": %.3f, \"draco_decode_ms\": %.3f, "
-                    "\"size_ratio\": %.4f",
-                    r.draco_bytes, r.draco_bytes * 8.0 / r.vertices, r.draco_encode_ms, r.draco_decode_ms,
-                    double(r.gencode_bytes) / r.draco_bytes);
-      if (!r.error.empty()) std::printf(", \"error\": \"%s\"", r.error.c_str());
-      std::printf("}%s\n", i + 1 < rows.size() ? "," : "");
+    nlohmann::ordered_json j;
+    j["bits"] = bits;
+    j["context_levels"] = context_levels;
+    j["draco_compression_level"] = cl;
+    j["repeats"] = repeats;
+    j["files"] = nlohmann::ordered_json::array();
+    for (const Row& r : rows) {
+      nlohmann::ordered_json f;
+      f["file"] = r.name;
+      f["vertices"] = r.vertices;
+      f["dimension"] = r.dimension;
+      f["gencode_bytes"] = r.gencode_bytes;
+      f["gencode_bpv"] = r.vertices ? r.gencode_bytes * 8.0 / r.vertices : 0.0;
+      f["gencode_encode_ms"] = r.gencode_encode_ms;
+      f["gencode_decode_ms"] = r.gencode_decode_ms;
+      if (r.draco_ok) {
+        f["draco_bytes"] = r.draco_bytes;
+        f["draco_bpv"] = r.draco_bytes * 8.0 / r.vertices;
+        f["draco_encode_ms"] = r.draco_encode_ms;
+        f["draco_decode_ms"] = r.draco_decode_ms;
+        f["size_ratio"] = double(r.gencode_bytes) / r.draco_bytes;
+      }
+      if (!r.error.empty()) f["error"] = r.error;
+      j["files"].push_back(f);
     }
-    std::printf("], \"total\": {\"vertices\": %zu, \"gencode_bytes\": %zu, \"draco_bytes\": %zu, \"size_ratio\": %.4f, "
-                "\"encode_time_ratio\": %.3f, \"decode_time_ratio\": %.3f}, \"failures\": %d}\n",
-                total_vd, total_gd, total_d, total_d ? double(total_gd) / total_d : 0.0, de > 0 ? ge / de : 0.0,
-                dd > 0 ? gd / dd : 0.0, failures);
+    j["total"] = {{"vertices", total_vd},
+                  {"gencode_bytes", total_gd},
+                  {"draco_bytes", total_d},
+                  {"size_ratio", total_d ? double(total_gd) / total_d : 0.0},
+                  {"encode_time_ratio", de > 0 ? ge / de : 0.0},
+                  {"decode_time_ratio", dd > 0 ? gd / dd : 0.0}};
+    j["failures"] = failures;
+    std::printf("%s\n", j.dump(2).c_str());
     return failures ? 1 : 0;
   }
   std::printf("GEncode kd-tree vs Draco kd-tree point cloud (cl %d), %u bits, median of %d runs\n", cl, bits, repeats);

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "gencode.h"
 #include "mesh_io.h"
 
@@ -234,21 +236,25 @@ int cmd_info(const Args& args) {
   const auto& g = info.grid;
   const double bpv = info.vertex_count ? bytes.size() * 8.0 / double(info.vertex_count) : 0.0;
   if (args.json) {
-    std::printf("{\"file\": \"%s\", \"version\": \"%u.%u\", \"flags\": %u, \"vertices\": %" PRIu64
-                ", \"ambient_dimension\": %u, \"bits\": %u, \"step\": %.17g, \"origin\": [",
-                args.positional[0].c_str(), info.version_major, info.version_minor, info.flags,
-                info.vertex_count, g.dimension, g.bits, g.step);
-    for (uint32_t a = 0; a < g.dimension; ++a) std::printf("%s%.17g", a ? ", " : "", g.origin[a]);
-    std::printf("], \"extent\": [");
-    for (uint32_t a = 0; a < g.dimension; ++a) std::printf("%s%u", a ? ", " : "", g.extent[a]);
-    std::printf("], \"bytes\": %zu, \"header_bytes\": %" PRIu64 ", \"geometry_bytes\": %" PRIu64
-                ", \"bits_per_vertex\": %.4f, \"sections\": [",
-                bytes.size(), info.header_bytes, geometry, bpv);
-    for (size_t i = 0; i < info.sections.size(); ++i)
-      std::printf("%s{\"type\": %u, \"name\": \"%s\", \"offset\": %" PRIu64 ", \"bytes\": %" PRIu64 "}",
-                  i ? ", " : "", info.sections[i].type, section_name(info.sections[i].type),
-                  info.sections[i].offset, info.sections[i].size);
-    std::printf("]}\n");
+    nlohmann::ordered_json j;
+    j["file"] = args.positional[0];
+    j["version"] = std::to_string(info.version_major) + "." + std::to_string(info.version_minor);
+    j["flags"] = info.flags;
+    j["vertices"] = info.vertex_count;
+    j["ambient_dimension"] = g.dimension;
+    j["bits"] = g.bits;
+    j["step"] = g.step;
+    j["origin"] = g.origin;
+    j["extent"] = g.extent;
+    j["bytes"] = bytes.size();
+    j["header_bytes"] = info.header_bytes;
+    j["geometry_bytes"] = geometry;
+    j["bits_per_vertex"] = bpv;
+    j["sections"] = nlohmann::ordered_json::array();
+    for (const auto& sec : info.sections)
+      j["sections"].push_back({{"type", sec.type}, {"name", section_name(sec.type)}, {"offset", sec.offset},
+                               {"bytes", sec.size}});
+    std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
   std::printf("%s: GEncode stream version %u.%u\n", args.positional[0].c_str(), info.version_major,

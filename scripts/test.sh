@@ -23,7 +23,18 @@ echo "== libFuzzer (clang), ${fuzz_seconds}s per target"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DGENCODE_FUZZ=ON -DGENCODE_TOOLS=OFF -DGENCODE_TESTS=OFF >/dev/null
 cmake --build build-fuzz -j"$jobs"
 work=$(mktemp -d)
-cp codec/fuzz/seeds/* "$work/"
-build-fuzz/codec/fuzz_decode -max_total_time="$fuzz_seconds" -rss_limit_mb=2048 -timeout=10 \
-  -print_final_stats=1 "$work" 2>&1 | tail -n 12
+mkdir -p "$work/decode" "$work/mesh_io"
+cp codec/fuzz/seeds/* "$work/decode/"
+# Mesh reader seeds: the format selector byte (obj off ply node mesh = 0..4), then the file.
+i=0
+for f in testdata/formats/*; do
+  case "$f" in *.obj) s=0;; *.off) s=1;; *.ply) s=2;; *.node) s=3;; *.mesh) s=4;; *) continue;; esac
+  { printf "\\$(printf '%03o' "$s")"; cat "$f"; } >"$work/mesh_io/seed$i"
+  i=$((i + 1))
+done
+for target in decode mesh_io; do
+  echo "-- fuzz_$target"
+  build-fuzz/fuzz_"$target" -max_total_time="$fuzz_seconds" -rss_limit_mb=2048 -timeout=10 \
+    -print_final_stats=1 "$work/$target" 2>&1 | tail -n 4
+done
 echo "== all tests passed"

@@ -7,12 +7,18 @@
 // halves: ++, +1, 1+, 11, +0, 0+ (empty 0, lone 1, many +). A node that holds one point ("lone")
 // spends one bit per remaining level, as Gandoin & Devillers do; a many node that reaches the
 // last level is a grid point holding several coincident vertices, and codes their number.
-// Departures from the paper, kept because they measured smaller (bench numbers in the README):
+// Departures from the paper, kept because they measured better (bench numbers in the README):
 //  * halves that lie beyond the per-axis extent stored in the header are known to be empty, and
 //    nothing is coded for them (flat or elongated models do not pay for the empty part of the
 //    cube grid);
 //  * the six-symbol code is binarised, and each binary decision has a context made of the level
-//    and of the state of the node's sibling.
+//    and of the state of the node's sibling; the one decision that measured incompressible
+//    (which half of a one-sided split is empty) is stored raw;
+//  * bits that no context predicts go to a raw bit stream beside the range-coded one: a lone
+//    point's bits, axis by axis, are then read a word at a time. Optionally the first levels
+//    below a lone node are range coded with the previous point as context (context_levels).
+//    Raw bits keep decoding faster than Draco's kd-tree decoder; the context levels trade that
+//    speed for a fraction of a percent of size.
 // The traversal is depth first, low half before high half, so the decoded order is the order of
 // the points' bit-interleaved keys.
 #include "kdtree_coder.h"
@@ -32,10 +38,8 @@ enum Kind : uint8_t { kEmpty = 0, kLone = 1, kMany = 2 };
 // All adaptive models of the geometry section, laid out exactly as the spec's context table.
 struct KdModels {
   explicit KdModels(uint32_t levels)
-      : one_empty(levels * 3), which_empty(levels * 3), low_lone(levels * 3),
-        high_lone(levels * 6) {}
+      : one_empty(levels * 3), low_lone(levels * 3), high_lone(levels * 6) {}
   std::vector<BitModel> one_empty;    // [level][sibling kind]: is one half empty?
-  std::vector<BitModel> which_empty;  // [level][sibling kind]: 0 = high half empty, 1 = low
   std::vector<BitModel> low_lone;     // [level][sibling kind]: low half lone (1) or many (0)
   std::vector<BitModel> high_lone;    // [level][sibling kind][low half lone]
   BitModel multiplicity[kExpGolombContexts];
