@@ -1,0 +1,90 @@
+// CandidateQuery: the spatial index of the connectivity stage (Lewiner et al., GEncode, section 4,
+// "the binary space partition of the geometric encoding is used to accelerate the localisation
+// of the candidates"). A static kd-tree over the decoded vertices, which the geometry stage
+// already delivers in kd-tree order: the tree is the geometry coder's own partition with
+// one-child chains collapsed, built in O(n) from the sorted points, with a tight integer box
+// per node. Queries are exact: squared distances are computed in 128-bit integers, so the
+// encoder and every decoder find exactly the same candidates.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace gencode {
+
+using u128 = unsigned __int128;
+
+class CandidateQuery {
+ public:
+  // grid_coords: n points of d coordinates (< 2^30), in kd-tree order (sorted by interleaved
+  // key, as kdtree_decode outputs them). Referenced, not copied: they must outlive the query.
+  void build(const uint32_t* grid_coords, size_t n, uint32_t d, uint32_t bits);
+
+  // Calls visit(i) for every point i with lo <= |scale * p_i - centre|^2 < hi, in increasing
+  // order of i. centre has d entries; with centre = the sum of a face's k vertices and
+  // scale = k the distance is k times the distance to the face's barycentre, exactly.
+  // |centre[a]| and scale * 2^30 must stay below 2^40 (true for k <= 1024).
+  template <class Visit>
+  void annulus(const int64_t* centre, int64_t scale, u128 lo, u128 hi, Visit&& visit) const;
+
+  size_t node_count() const { return nodes_.size(); }
+
+ private:
+  struct Node {
+    uint32_t begin, end;  // the points of the node
+    uint32_t right;       // index of the second child; 0 for a leaf (the first child is next)
+  };
+  static constexpr uint32_t kLeafSize = 8;
+
+  uint32_t build_node(uint32_t begin, uint32_t end);
+
+  const uint32_t* coords_ = nullptr;
+  uint32_t d_ = 0, bits_ = 0;
+  std::vector<Node> nodes_;
+  std::vector<uint32_t> boxes_;  // per node: d minima then d maxima
+};
+
+template <class Visit>
+void CandidateQuery::annulus(const int64_t* centre, int64_t scale, u128 lo, u128 hi,
+                             Visit&& visit) const {
+  if (nodes_.empty() || lo >= hi) return;
+  // A small fixed stack: the tree depth is bounded by the number of kd levels (d * bits).
+  uint32_t stack[16 * 30 + 2];
+  uint32_t top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const uint32_t id = stack[--top];
+    const Node& node = nodes_[id];
+    const uint32_t* box_lo = boxes_.data() + size_t(id) * 2 * d_;
+    const uint32_t* box_hi = box_lo + d_;
+    u128 near = 0, far = 0;
+    for (uint32_t a = 0; a < d_; ++a) {
+      const int64_t t_lo = scale * int64_t(box_lo[a]) - centre[a];
+      const int64_t t_hi = scale * int64_t(box_hi[a]) - centre[a];
+      const int64_t n = t_lo > 0 ? t_lo : t_hi < 0 ? -t_hi : 0;
+      const int64_t f = -t_lo > t_hi ? -t_lo : t_hi;
+      near += u128(uint64_t(n)) * uint64_t(n);
+      far += u128(uint64_t(f)) * uint64_t(f);
+    }
+    if (near >= hi || far < lo) continue;
+    if (node.right == 0) {
+      for (uint32_t i = node.begin; i < node.end; ++i) {
+        const uint32_t* p = coords_ + size_t(i) * d_;
+        u128 dist = 0;
+        for (uint32_t a = 0; a < d_; ++a) {
+          const int64_t t = scale * int64_t(p[a]) - centre[a];
+          const uint64_t m = uint64_t(t < 0 ? -t : t);
+          dist += u128(m) * m;
+        }
+        if (dist >= lo && dist < hi) visit(i);
+      }
+      continue;
+    }
+    // Second child pushed first, so the first child (lower indices) is visited first.
+    stack[top++] = node.right;
+    stack[top++] = id + 1;
+  }
+}
+
+}  // namespace gencode

@@ -1,0 +1,121 @@
+#include "candidate_query.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "front_queue.h"
+#include "gencode.h"
+#include "test_points.h"
+
+namespace gencode {
+namespace {
+
+// Decoded (kd-ordered) grid points of a generated set, as the connectivity stage sees them.
+DecodedPoints decoded_points(const std::vector<double>& p, uint32_t d, uint32_t bits) {
+  EncodeResult enc;
+  EXPECT_TRUE(encode_points(p.data(), p.size() / d, d, EncodeOptions{bits}, enc));
+  DecodedPoints out;
+  EXPECT_TRUE(decode(enc.stream.data(), enc.stream.size(), out));
+  return out;
+}
+
+u128 scaled_distance(const uint32_t* p, const int64_t* centre, int64_t scale, uint32_t d) {
+  u128 s = 0;
+  for (uint32_t a = 0; a < d; ++a) {
+    const int64_t t = scale * int64_t(p[a]) - centre[a];
+    s += u128(uint64_t(t < 0 ? -t : t)) * uint64_t(t < 0 ? -t : t);
+  }
+  return s;
+}
+
+void check_against_brute_force(const DecodedPoints& pts, uint32_t seed, int queries) {
+  const uint32_t d = pts.info.grid.dimension;
+  const size_t n = pts.info.vertex_count;
+  CandidateQuery query;
+  query.build(pts.grid_coords.data(), n, d, pts.info.grid.bits);
+  EXPECT_LE(query.node_count(), 2 * n + 1);
+  std::mt19937_64 rng(seed);
+  for (int q = 0; q < queries; ++q) {
+    // Centre: the sum of k random points, as a face's barycentre scaled by k.
+    const int64_t k = 1 + int64_t(rng() % 4);
+    std::vector<int64_t> centre(d, 0);
+    for (int64_t j = 0; j < k; ++j) {
+      const uint32_t* p = pts.grid_coords.data() + (rng() % n) * d;
+      for (uint32_t a = 0; a < d; ++a) centre[a] += p[a];
+    }
+    // Annulus bounds from the distances of two random points (plus empty and full cases).
+    u128 x = scaled_distance(pts.grid_coords.data() + (rng() % n) * d, centre.data(), k, d);
+    u128 y = scaled_distance(pts.grid_coords.data() + (rng() % n) * d, centre.data(), k, d);
+    if (x > y) std::swap(x, y);
+    if (q % 10 == 0) x = 0;
+    if (q % 17 == 0) y = ~u128(0);
+    std::vector<uint32_t> got, want;
+    query.annulus(centre.data(), k, x, y, [&](uint32_t i) { got.push_back(i); });
+    for (uint32_t i = 0; i < n; ++i) {
+      const u128 s = scaled_distance(pts.grid_coords.data() + size_t(i) * d, centre.data(), k, d);
+      if (s >= x && s < y) want.push_back(i);
+    }
+    ASSERT_EQ(got, want) << "query " << q;
+  }
+}
+
+TEST(CandidateQuery, MatchesBruteForce) {
+  check_against_brute_force(decoded_points(testing::sphere_points(3000, 1), 3, 12), 1, 300);
+  check_against_brute_force(decoded_points(testing::clustered_points(2000, 3, 2), 3, 16), 2, 300);
+  check_against_brute_force(decoded_points(testing::uniform_points(800, 2, 3), 2, 10), 3, 300);
+  check_against_brute_force(decoded_points(testing::uniform_points(500, 5, 4), 5, 8), 4, 200);
+  check_against_brute_force(decoded_points(testing::uniform_points(300, 16, 5), 16, 30), 5, 100);
+  check_against_brute_force(decoded_points(testing::uniform_points(400, 1, 6), 1, 30), 6, 200);
+}
+
+TEST(CandidateQuery, CoincidentPointsAndEdgeCases) {
+  std::vector<double> p;
+  for (int i = 0; i < 40; ++i) p.insert(p.end(), {1.0, 1.0, 1.0});
+  for (int i = 0; i < 40; ++i) p.insert(p.end(), {double(i % 5), 0.0, 2.0});
+  const auto pts = decoded_points(p, 3, 12);
+  check_against_brute_force(pts, 7, 200);
+  CandidateQuery query;
+  query.build(pts.grid_coords.data(), pts.info.vertex_count, 3, 12);
+  const int64_t centre[3] = {0, 0, 0};
+  size_t count = 0;
+  query.annulus(centre, 1, 5, 5, [&](uint32_t) { ++count; });  // empty annulus
+  EXPECT_EQ(count, 0u);
+  CandidateQuery empty;
+  empty.build(nullptr, 0, 3, 12);
+  empty.annulus(centre, 1, 0, ~u128(0), [&](uint32_t) { ++count; });
+  EXPECT_EQ(count, 0u);
+}
+
+TEST(FrontQueue, LargestKeyFirstTiesInPushOrder) {
+  FrontQueue q;
+  const uint64_t keys[] = {5, 9, 5, 1, 9, 9, 0, 5};
+  for (uint32_t i = 0; i < 8; ++i) q.push(keys[i], i);
+  std::vector<uint32_t> order;
+  while (!q.empty()) order.push_back(q.pop());
+  EXPECT_EQ(order, (std::vector<uint32_t>{1, 4, 5, 0, 2, 7, 3, 6}));
+}
+
+TEST(FrontQueue, InterleavedPushPopMatchesAStableSort) {
+  std::mt19937 rng(3);
+  FrontQueue q;
+  std::vector<std::pair<uint64_t, uint32_t>> pending;  // (key, push index)
+  uint32_t next = 0;
+  for (int step = 0; step < 20000; ++step) {
+    if (pending.empty() || rng() % 3 != 0) {
+      const uint64_t key = rng() % 50;
+      q.push(key, next);
+      pending.push_back({key, next++});
+    } else {
+      auto best = pending.begin();
+      for (auto it = pending.begin(); it != pending.end(); ++it)
+        if (it->first > best->first || (it->first == best->first && it->second < best->second)) best = it;
+      ASSERT_EQ(q.pop(), best->second);
+      pending.erase(best);
+    }
+  }
+  EXPECT_EQ(q.size(), pending.size());
+}
+
+}  // namespace
+}  // namespace gencode
