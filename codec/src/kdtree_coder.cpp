@@ -64,7 +64,6 @@ struct Schedule {
   uint32_t bit(uint32_t level) const { return bits - 1 - level / dimension; }
 };
 
-// Walks the levels below a lone node without a division per level (they dominate otherwise).
 // The number of bits of axis a not yet split at level l (levels l.. split them): bits
 // raw_top_bit - 1 down to 0.
 inline uint32_t raw_top_bit(const Schedule& s, uint32_t level, uint32_t axis) {
@@ -73,15 +72,16 @@ inline uint32_t raw_top_bit(const Schedule& s, uint32_t level, uint32_t axis) {
   return axis >= s.axis(level) ? b + 1 : b;
 }
 
-// pass_index counts whole passes over the d axes since the node became lone; pass is the same
-// number capped at 3, the model index.
+// Walks the levels below a lone node without a division per level (they dominate otherwise).
+// pass counts whole passes over the d axes since the node became lone, capped at 3: the model
+// index of the context-coded levels.
 struct LevelCursor {
-  uint32_t axis, bit, pass = 0, pass_index = 0, in_pass = 0;
+  uint32_t axis, bit, pass = 0, in_pass = 0;
   uint32_t dimension;
   LevelCursor(const Schedule& s, uint32_t level) : axis(s.axis(level)), bit(s.bit(level)), dimension(s.dimension) {}
   void next() {
     if (++axis == dimension) axis = 0, --bit;
-    if (++in_pass == dimension) in_pass = 0, ++pass_index, pass += pass < 3;
+    if (++in_pass == dimension) in_pass = 0, pass += pass < 3;
   }
 };
 
