@@ -24,7 +24,7 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz -DGENCODE_FUZZ=ON -DGENCODE_TOOLS=
 cmake --build build-fuzz -j"$jobs"
 work=$(mktemp -d)
 mkdir -p "$work/decode" "$work/mesh_io"
-cp codec/fuzz/seeds/* "$work/decode/"
+cp conformance/streams/valid/*.gnc conformance/streams/invalid/*.gnc "$work/decode/"
 # Mesh reader seeds: the format selector byte (obj off ply node mesh = 0..4), then the file.
 i=0
 for f in testdata/formats/*; do
