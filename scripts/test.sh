@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Quick start, step 2: install what is missing, build, run the whole test suite: the unit and
-# round-trip tests (Release), the same tests under AddressSanitizer + UndefinedBehaviorSanitizer,
+# round-trip tests (Release, with g++ and with clang: the checked-in conformance streams pin the
+# decoder's output on both), the same tests under AddressSanitizer + UndefinedBehaviorSanitizer,
 # and the libFuzzer targets for a bounded time. Uses ../shared/corpus when it is there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,6 +13,11 @@ echo "== Release build and tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
+
+echo "== clang Release build and tests (the conformance streams decode bit for bit alike)"
+CC=clang CXX=clang++ cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build-clang -j"$jobs"
+ctest --test-dir build-clang --output-on-failure -j"$jobs"
 
 echo "== ASan + UBSan build and tests"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DGENCODE_SANITIZE=ON >/dev/null
