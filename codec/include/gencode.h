@@ -47,6 +47,10 @@ struct Limits {
   // A stream of B bytes may declare at most max_vertices_per_byte * B vertices. Only a point set
   // made almost entirely of coincident points compresses better than this.
   uint64_t max_vertices_per_byte = uint64_t(1) << 12;
+  // The same for cells, against the connectivity section's size: a mesh that the geometry
+  // predicts perfectly costs little more than nothing per cell.
+  uint64_t max_cells = uint64_t(1) << 28;
+  uint64_t max_cells_per_byte = uint64_t(1) << 16;
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -1,0 +1,38 @@
+// ConnectivityCoder: the connectivity stage, Lewiner et al., "GEncode: Geometry-driven
+// compression for general meshes", sections 4 and 5 (Algorithms 1 gencode and 2 gdecode).
+// With the vertices already decoded, a pure simplicial complex of any cell dimension k >= 1 in
+// any ambient dimension d >= k is coded as an advancing front: each front face tau names its
+// uncoded incident cells tau * w by a quantised geometric range and the rank of w among the
+// vertices in that range, ordered by a geometric prior; then an end marker.
+//
+// This version implements the general path (any topology: boundaries, non-manifold faces,
+// non-orientable or inconsistently oriented cells, repeated cells, many components) with the
+// distance prior: range and rank both from |w - barycentre(tau)|, normalised by tau's size.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "gencode.h"
+
+namespace gencode {
+
+struct ConnectivityOptions {
+  uint32_t range_precision = 1;  // fraction bits of the log2 range index: 0 rough, 1 regular, 2 detailed
+};
+
+// cells: cell_count * cell_size vertex indices into grid_coords (the decoded, kd-tree order).
+// cell_size = cell dimension + 1, 2..17.
+void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
+                         uint32_t cell_size, const uint32_t* cells, size_t cell_count,
+                         const ConnectivityOptions& options, std::vector<uint8_t>& out);
+
+// Decodes a connectivity section: cells receives cell_count * cell_size vertex indices; each
+// decoded cell is an input cell with the same orientation (an even permutation of its tuple);
+// the cells come in decoding order.
+Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
+                           const uint8_t* data, size_t size, const Limits& limits,
+                           uint32_t& cell_size, std::vector<uint32_t>& cells);
+
+}  // namespace gencode

@@ -1,0 +1,299 @@
+#include "connectivity_coder.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <random>
+
+#include "gencode.h"
+#include "kdtree_coder.h"
+
+namespace gencode {
+namespace {
+
+struct Complex {
+  uint32_t dimension = 3;
+  std::vector<double> points;
+  uint32_t cell_size = 3;
+  std::vector<uint32_t> cells;
+  size_t vertex_count() const { return points.size() / dimension; }
+};
+
+// A cell up to orientation-preserving permutations: its sorted vertices and the parity of the
+// sort. Cells with a repeated vertex have no orientation: they are compared as tuples.
+std::vector<uint32_t> canonical(const uint32_t* c, uint32_t size) {
+  std::vector<uint32_t> v(c, c + size);
+  uint32_t parity = 0;
+  for (uint32_t i = 0; i < size; ++i)
+    for (uint32_t j = 0; j + 1 < size - i; ++j)
+      if (v[j] > v[j + 1]) std::swap(v[j], v[j + 1]), parity ^= 1;
+  if (std::adjacent_find(v.begin(), v.end()) != v.end()) return std::vector<uint32_t>(c, c + size);
+  v.push_back(parity);
+  return v;
+}
+
+std::map<std::vector<uint32_t>, int> cell_multiset(const std::vector<uint32_t>& cells, uint32_t size) {
+  std::map<std::vector<uint32_t>, int> m;
+  for (size_t i = 0; i + size <= cells.size(); i += size) ++m[canonical(cells.data() + i, size)];
+  return m;
+}
+
+// Quantises and kd-orders the points like the geometry stage, renumbers the cells to the decoded
+// order, codes them, decodes them, and checks the multiset of oriented cells. Returns the bytes.
+size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision = 1) {
+  const uint32_t d = x.dimension;
+  const size_t n = x.vertex_count();
+  Quantization grid;
+  std::vector<uint32_t> q;
+  EXPECT_TRUE(quantize(x.points.data(), n, d, bits, grid, q));
+  std::vector<uint32_t> order;
+  std::vector<uint8_t> geometry;
+  kdtree_encode(grid, q.data(), n, 0, order, geometry);
+  std::vector<uint32_t> decoded(n * d), rank_of(n);
+  for (size_t i = 0; i < n; ++i) {
+    rank_of[order[i]] = uint32_t(i);
+    std::copy(q.begin() + order[i] * d, q.begin() + (order[i] + 1) * d, decoded.begin() + i * d);
+  }
+  std::vector<uint32_t> cells(x.cells.size());
+  for (size_t i = 0; i < cells.size(); ++i) cells[i] = rank_of[x.cells[i]];
+  std::vector<uint8_t> stream;
+  connectivity_encode(grid, decoded.data(), n, x.cell_size, cells.data(), cells.size() / x.cell_size,
+                      ConnectivityOptions{precision}, stream);
+  uint32_t cell_size = 0;
+  std::vector<uint32_t> back;
+  Status st = connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size(), Limits{}, cell_size, back);
+  EXPECT_TRUE(st) << st.message;
+  EXPECT_EQ(cell_size, x.cell_size);
+  EXPECT_EQ(back.size(), cells.size());
+  EXPECT_TRUE(cell_multiset(back, x.cell_size) == cell_multiset(cells, x.cell_size)) << "cells differ";
+  // Every prefix of the section is refused cleanly (bounded work, no crash).
+  for (size_t len = 0; len < stream.size(); len += 1 + stream.size() / 40) {
+    std::vector<uint32_t> junk;
+    uint32_t cs;
+    EXPECT_FALSE(connectivity_decode(grid, decoded.data(), n, stream.data(), len, Limits{}, cs, junk)) << len;
+  }
+  return stream.size();
+}
+
+// A triangulated (nx+1) x (ny+1) grid on a smooth height field: a disc with boundary.
+Complex grid_surface(uint32_t nx, uint32_t ny) {
+  Complex c;
+  for (uint32_t y = 0; y <= ny; ++y)
+    for (uint32_t x = 0; x <= nx; ++x)
+      c.points.insert(c.points.end(), {double(x), double(y), 0.3 * std::sin(x * 0.4) * std::cos(y * 0.3)});
+  auto id = [&](uint32_t x, uint32_t y) { return y * (nx + 1) + x; };
+  for (uint32_t y = 0; y < ny; ++y)
+    for (uint32_t x = 0; x < nx; ++x) {
+      c.cells.insert(c.cells.end(), {id(x, y), id(x + 1, y), id(x + 1, y + 1)});
+      c.cells.insert(c.cells.end(), {id(x, y), id(x + 1, y + 1), id(x, y + 1)});
+    }
+  return c;
+}
+
+// The octahedron subdivided `levels` times and projected on the sphere: closed, consistent.
+Complex icosphere(int levels) {
+  Complex c;
+  c.points = {1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1};
+  c.cells = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+    auto midpoint = [&](uint32_t a, uint32_t b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      double p[3], r = 0;
+      for (int i = 0; i < 3; ++i) {
+        p[i] = c.points[a * 3 + i] + c.points[b * 3 + i];
+        r += p[i] * p[i];
+      }
+      for (int i = 0; i < 3; ++i) c.points.push_back(p[i] / std::sqrt(r));
+      return mid[key] = uint32_t(c.points.size() / 3 - 1);
+    };
+    std::vector<uint32_t> next;
+    for (size_t t = 0; t < c.cells.size(); t += 3) {
+      const uint32_t a = c.cells[t], b = c.cells[t + 1], d = c.cells[t + 2];
+      const uint32_t ab = midpoint(a, b), bd = midpoint(b, d), da = midpoint(d, a);
+      next.insert(next.end(), {a, ab, da, ab, b, bd, da, bd, d, ab, bd, da});
+    }
+    c.cells = next;
+  }
+  return c;
+}
+
+// Kuhn triangulation of a grid of cubes in dimension d: d! simplices per cube, positively
+// oriented, a pure d-manifold with boundary.
+Complex kuhn_grid(uint32_t d, uint32_t side) {
+  Complex c;
+  c.dimension = d;
+  c.cell_size = d + 1;
+  std::vector<uint32_t> stride(d, 1);
+  for (uint32_t a = 1; a < d; ++a) stride[a] = stride[a - 1] * (side + 1);
+  uint32_t total = 1;
+  for (uint32_t a = 0; a < d; ++a) total *= side + 1;
+  std::mt19937 rng(d);
+  for (uint32_t i = 0; i < total; ++i)
+    for (uint32_t a = 0, r = i; a < d; ++a, r /= side + 1)
+      c.points.push_back((r % (side + 1)) + 0.01 * (rng() % 7));  // perturbed: general position
+  std::vector<uint32_t> perm(d);
+  for (uint32_t i = 0; i < total; ++i) {
+    bool inside = true;
+    for (uint32_t a = 0, r = i; a < d; ++a, r /= side + 1) inside &= (r % (side + 1)) < side;
+    if (!inside) continue;
+    std::iota(perm.begin(), perm.end(), 0);
+    do {
+      uint32_t v = i;
+      std::vector<uint32_t> s{v};
+      for (uint32_t j = 0; j < d; ++j) s.push_back(v += stride[perm[j]]);
+      // Orientation of this Kuhn simplex is the sign of the permutation; make it positive.
+      uint32_t inv = 0;
+      for (uint32_t x = 0; x < d; ++x)
+        for (uint32_t y = x + 1; y < d; ++y) inv += perm[x] > perm[y];
+      if (inv & 1) std::swap(s[0], s[1]);
+      c.cells.insert(c.cells.end(), s.begin(), s.end());
+    } while (std::next_permutation(perm.begin(), perm.end()));
+  }
+  return c;
+}
+
+TEST(ConnectivityCoder, TriangleSurfaces) {
+  const size_t disc = check_round_trip(grid_surface(30, 20));
+  EXPECT_LT(disc * 8.0 / (31 * 21), 4.0) << "a regular triangulation costs a few bits per vertex at most";
+  const Complex sphere = icosphere(4);
+  const size_t closed = check_round_trip(sphere);
+  EXPECT_LT(closed * 8.0 / sphere.vertex_count(), 4.0);
+  for (uint32_t precision : {0u, 2u}) check_round_trip(sphere, 12, precision);
+  check_round_trip(sphere, 6);
+  check_round_trip(sphere, 20);
+}
+
+TEST(ConnectivityCoder, VolumesAndHigherDimensions) {
+  check_round_trip(kuhn_grid(3, 4));
+  check_round_trip(kuhn_grid(2, 6));
+  check_round_trip(kuhn_grid(4, 2));
+  Complex in4 = icosphere(2);  // a surface in R^4 (codimension 2)
+  std::vector<double> p;
+  for (size_t i = 0; i < in4.vertex_count(); ++i)
+    p.insert(p.end(), {in4.points[i * 3], in4.points[i * 3 + 1], in4.points[i * 3 + 2], in4.points[i * 3] * in4.points[i * 3 + 1]});
+  in4.points = p;
+  in4.dimension = 4;
+  check_round_trip(in4);
+}
+
+TEST(ConnectivityCoder, CurvesAndGraphs) {
+  Complex curve;
+  curve.cell_size = 2;
+  for (int i = 0; i < 200; ++i) curve.points.insert(curve.points.end(), {std::cos(i * 0.1), std::sin(i * 0.1), i * 0.01});
+  for (uint32_t i = 0; i + 1 < 200; ++i) curve.cells.insert(curve.cells.end(), {i, i + 1});
+  curve.cells.insert(curve.cells.end(), {199, 0});
+  curve.cells.insert(curve.cells.end(), {50, 150});  // a chord: vertices of degree 3
+  curve.cells.insert(curve.cells.end(), {7, 6});     // a reversed, repeated edge
+  check_round_trip(curve);
+  Complex line1d;  // a 1-D complex in R^1
+  line1d.dimension = 1;
+  line1d.cell_size = 2;
+  for (int i = 0; i < 50; ++i) line1d.points.push_back(i * i * 0.1);
+  for (uint32_t i = 0; i + 1 < 50; ++i) line1d.cells.insert(line1d.cells.end(), {i, i + 1});
+  check_round_trip(line1d);
+}
+
+TEST(ConnectivityCoder, AnyTopology) {
+  // Book: three triangles on one edge; plus a pinched pair of spheres sharing a vertex.
+  Complex book;
+  book.points = {0, 0, 0, 0, 0, 1, 1, 0, 0, -1, 0, 0, 0, 1, 0};
+  book.cells = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+  check_round_trip(book);
+  Complex pinched = icosphere(2);
+  const uint32_t offset = uint32_t(pinched.vertex_count());
+  const size_t cells = pinched.cells.size();
+  for (size_t i = 0; i < offset; ++i)
+    pinched.points.insert(pinched.points.end(), {pinched.points[i * 3] + 2, pinched.points[i * 3 + 1], pinched.points[i * 3 + 2]});
+  for (size_t i = 0; i < cells; ++i) pinched.cells.push_back(pinched.cells[i] + offset);
+  // Glue: the second sphere's vertex (-1,0,0)+2 = (1,0,0) is the first sphere's vertex 0.
+  for (size_t i = cells; i < pinched.cells.size(); ++i)
+    if (pinched.cells[i] == offset + 1) pinched.cells[i] = 0;
+  check_round_trip(pinched);
+  // Moebius strip: non-orientable.
+  Complex mobius;
+  const uint32_t segments = 40;
+  for (uint32_t i = 0; i < segments; ++i)
+    for (int s = -1; s <= 1; s += 2) {
+      const double t = 2 * M_PI * i / segments, w = 0.3 * s;
+      mobius.points.insert(mobius.points.end(), {(1 + w * std::cos(t / 2)) * std::cos(t), (1 + w * std::cos(t / 2)) * std::sin(t), w * std::sin(t / 2)});
+    }
+  for (uint32_t i = 0; i < segments; ++i) {
+    const uint32_t a = 2 * i, b = 2 * i + 1;
+    uint32_t c = 2 * ((i + 1) % segments), d = c + 1;
+    if (i + 1 == segments) std::swap(c, d);  // the half twist
+    mobius.cells.insert(mobius.cells.end(), {a, c, b, b, c, d});
+  }
+  check_round_trip(mobius);
+  // Inconsistent orientation, repeated cells, cells with a repeated vertex, unused and
+  // coincident vertices, several components.
+  Complex messy = grid_surface(8, 8);
+  std::mt19937 rng(5);
+  for (size_t t = 0; t < messy.cells.size(); t += 3)
+    if (rng() % 3 == 0) std::swap(messy.cells[t], messy.cells[t + 1]);
+  messy.cells.insert(messy.cells.end(), {0, 1, 10, 0, 1, 10, 1, 0, 10});
+  messy.cells.insert(messy.cells.end(), {3, 3, 4, 5, 5, 5});
+  for (int i = 0; i < 10; ++i) messy.points.insert(messy.points.end(), {50.0 + i, 0.0, 0.0});  // unused
+  const uint32_t base = uint32_t(messy.vertex_count());
+  messy.points.insert(messy.points.end(), {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0});  // coincident copies
+  messy.cells.insert(messy.cells.end(), {base, base + 1, base + 2, base + 3, base + 2, base + 1});
+  check_round_trip(messy);
+  Complex single;
+  single.points = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  single.cells = {0, 1, 2};
+  check_round_trip(single);
+  Complex none;
+  none.points = {0, 0, 0, 1, 1, 1};
+  check_round_trip(none);
+}
+
+TEST(ConnectivityCoder, ConsistentOrientationCostsAlmostNothing) {
+  const Complex sphere = icosphere(4);
+  Complex flipped = sphere;
+  std::mt19937 rng(9);
+  for (size_t t = 0; t < flipped.cells.size(); t += 3)
+    if (rng() % 2) std::swap(flipped.cells[t], flipped.cells[t + 1]);
+  const size_t consistent = check_round_trip(sphere), random = check_round_trip(flipped);
+  // Random orientations cost about a bit per cell; consistent ones nearly nothing.
+  EXPECT_GT(random * 8.0 - consistent * 8.0, 0.8 * (sphere.cells.size() / 3));
+}
+
+TEST(ConnectivityCoder, CorruptSectionsFailCleanly) {
+  const Complex sphere = icosphere(3);
+  Quantization grid;
+  std::vector<uint32_t> q, order;
+  std::vector<uint8_t> geometry, stream;
+  ASSERT_TRUE(quantize(sphere.points.data(), sphere.vertex_count(), 3, 12, grid, q));
+  kdtree_encode(grid, q.data(), sphere.vertex_count(), 0, order, geometry);
+  std::vector<uint32_t> decoded(q.size()), rank_of(order.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    rank_of[order[i]] = uint32_t(i);
+    std::copy(q.begin() + order[i] * 3, q.begin() + order[i] * 3 + 3, decoded.begin() + i * 3);
+  }
+  std::vector<uint32_t> cells(sphere.cells.size());
+  for (size_t i = 0; i < cells.size(); ++i) cells[i] = rank_of[sphere.cells[i]];
+  connectivity_encode(grid, decoded.data(), order.size(), 3, cells.data(), cells.size() / 3, {}, stream);
+  size_t refused = 0;
+  for (size_t i = 0; i < stream.size(); ++i)
+    for (uint8_t mask : {0x01, 0x10, 0xFF}) {
+      auto bad = stream;
+      bad[i] ^= mask;
+      uint32_t cs;
+      std::vector<uint32_t> out;
+      Status st = connectivity_decode(grid, decoded.data(), order.size(), bad.data(), bad.size(), Limits{}, cs, out);
+      if (!st) {
+        ++refused;
+        EXPECT_FALSE(st.message.empty());
+      } else {
+        for (uint32_t v : out) ASSERT_LT(v, order.size());
+      }
+    }
+  EXPECT_GT(refused, stream.size());
+}
+
+}  // namespace
+}  // namespace gencode
