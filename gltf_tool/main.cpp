@@ -32,8 +32,8 @@ const char* kUsage =
     "  gencode info IN.gnc [--json]\n"
     "  gencode dump IN.gnc   the canonical text dump of the decoded stream (conformance/)\n"
     "  gencode --help | --version\n"
-    "This version codes the vertex positions (kd-tree geometry coder); cells of an input mesh\n"
-    "are not coded yet and are reported on stderr.\n";
+    "Vertices are coded by the kd-tree geometry coder, cells (edges, triangles, tetrahedra, ...\n"
+    "of any dimension) by the advancing-front connectivity coder; polygons are triangulated.\n";
 
 int usage_error(const std::string& why) {
   std::fprintf(stderr, "gencode: %s\n%s", why.c_str(), kUsage);
@@ -119,16 +119,17 @@ int cmd_encode(const Args& args) {
   if (!gencode::io::read_mesh(in, mesh, error, &warnings)) return fail(error);
   const double read_ms = ms_since(t0);
   for (const std::string& w : warnings) std::fprintf(stderr, "gencode: warning: %s\n", w.c_str());
-  const size_t cells = mesh.polygon_count() + mesh.simplex_count() + mesh.edges.size() / 2;
-  if (cells > 0)
-    std::fprintf(stderr,
-                 "gencode: note: %s has %zu cells; this version codes its %zu vertices only "
-                 "(connectivity coding comes with the next format version)\n",
-                 in.c_str(), cells, mesh.vertex_count());
+  uint32_t cell_size = 0;
+  std::vector<uint32_t> cells;
+  std::vector<std::string> notes;
+  gencode::io::simplicial_cells(mesh, cell_size, cells, notes);
+  for (const std::string& n : notes) std::fprintf(stderr, "gencode: warning: %s: %s\n", in.c_str(), n.c_str());
+  const size_t cell_count = cell_size ? cells.size() / cell_size : 0;
   gencode::EncodeResult result;
   t0 = std::chrono::steady_clock::now();
-  gencode::Status st = gencode::encode_points(mesh.positions.data(), mesh.vertex_count(),
-                                              mesh.dimension, gencode::EncodeOptions{args.bits, args.context_levels}, result);
+  gencode::Status st = gencode::encode_mesh(mesh.positions.data(), mesh.vertex_count(), mesh.dimension, cell_size,
+                                            cells.data(), cell_count,
+                                            gencode::EncodeOptions{args.bits, args.context_levels}, result);
   const double encode_ms = ms_since(t0);
   if (!st) return fail(in + ": " + st.message);
   if (!write_file(out, result.stream, error)) return fail(error);
@@ -147,17 +148,27 @@ int cmd_encode(const Args& args) {
                                 mesh.positions[size_t(result.order[i]) * d + a]);
       if (e > max_error) max_error = e;
     }
+  // The decoded cells, renumbered to input vertices, must be the input's oriented cells.
+  std::vector<uint32_t> back(decoded.cells.size());
+  for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
+  if (decoded.cell_size != (cell_count ? cell_size : 0) || !gencode::io::same_oriented_cells(cells, back, cell_size))
+    return fail("internal error: the decoded cells differ from the input's");
   if (!args.quiet) {
     const size_t n = mesh.vertex_count();
     const double raw = double(n) * d * 4;
     std::printf("%s -> %s\n", in.c_str(), out.c_str());
     std::printf("  vertices          %zu (dimension %u)\n", n, d);
+    if (cell_count)
+      std::printf("  cells             %zu of dimension %u\n", cell_count, cell_size - 1);
     std::printf("  quantisation      %u bits, step %.9g\n", args.bits, decoded.info.grid.step);
-    std::printf("  stream            %zu bytes (geometry %zu)\n", result.stream.size(), result.geometry_bytes);
-    std::printf("  bits per vertex   %.3f\n", n ? result.stream.size() * 8.0 / n : 0.0);
+    std::printf("  stream            %zu bytes (geometry %zu, connectivity %zu)\n", result.stream.size(),
+                result.geometry_bytes, result.connectivity_bytes);
+    const double per = n ? 8.0 / n : 0.0;
+    std::printf("  bits per vertex   %.3f (geometry %.3f, connectivity %.3f)\n", result.stream.size() * per,
+                result.geometry_bytes * per, result.connectivity_bytes * per);
     std::printf("  vs float32        %.2fx smaller\n", result.stream.size() ? raw / result.stream.size() : 0.0);
-    std::printf("  round trip        ok, max error %.3g (%.3f steps)\n", max_error,
-                max_error / decoded.info.grid.step);
+    std::printf("  round trip        ok, max error %.3g (%.3f steps)%s\n", max_error,
+                max_error / decoded.info.grid.step, cell_count ? ", cells and orientations identical" : "");
     std::printf("  time              read %.1f ms, encode %.1f ms, decode %.1f ms\n", read_ms, encode_ms,
                 decode_ms);
   }
@@ -188,16 +199,20 @@ int cmd_decode(const Args& args) {
   // Files get the float64 dequantisation: exact at every supported bit depth.
   for (size_t i = 0; i < decoded.grid_coords.size(); ++i)
     mesh.positions[i] = gencode::dequantize(decoded.info.grid, uint32_t(i % mesh.dimension), decoded.grid_coords[i]);
+  mesh.simplex_size = decoded.cell_size;
+  mesh.simplices = decoded.cells;
   if (!gencode::io::write_mesh(args.positional[1], mesh, error, decoded.info.grid.bits > 24)) return fail(error);
   if (!args.quiet)
-    std::printf("%s -> %s: %" PRIu64 " vertices, dimension %u, decoded in %.1f ms\n",
+    std::printf("%s -> %s: %" PRIu64 " vertices, dimension %u, %zu cells, decoded in %.1f ms\n",
                 args.positional[0].c_str(), args.positional[1].c_str(), decoded.info.vertex_count,
-                mesh.dimension, decode_ms);
+                mesh.dimension, decoded.cell_count(), decode_ms);
   return 0;
 }
 
 const char* section_name(uint32_t type) {
-  return type == uint32_t(gencode::SectionType::Geometry) ? "geometry" : "unknown";
+  return type == uint32_t(gencode::SectionType::Geometry)       ? "geometry"
+         : type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
+                                                                 : "unknown";
 }
 
 // The canonical dump conformance/ compares decoders with: header fields, then one line per
@@ -230,9 +245,11 @@ int cmd_info(const Args& args) {
   gencode::StreamInfo info;
   gencode::Status st = gencode::read_stream_info(bytes.data(), bytes.size(), info);
   if (!st) return fail(args.positional[0] + ": " + st.message);
-  uint64_t geometry = 0;
-  for (const auto& s : info.sections)
+  uint64_t geometry = 0, connectivity = 0;
+  for (const auto& s : info.sections) {
     if (s.type == uint32_t(gencode::SectionType::Geometry)) geometry = s.size;
+    if (s.type == uint32_t(gencode::SectionType::Connectivity)) connectivity = s.size;
+  }
   const auto& g = info.grid;
   const double bpv = info.vertex_count ? bytes.size() * 8.0 / double(info.vertex_count) : 0.0;
   if (args.json) {
@@ -249,6 +266,9 @@ int cmd_info(const Args& args) {
     j["bytes"] = bytes.size();
     j["header_bytes"] = info.header_bytes;
     j["geometry_bytes"] = geometry;
+    j["cells"] = info.cell_count;
+    j["cell_dimension"] = info.cell_size ? int(info.cell_size) - 1 : 0;
+    j["connectivity_bytes"] = connectivity;
     j["bits_per_vertex"] = bpv;
     j["sections"] = nlohmann::ordered_json::array();
     for (const auto& sec : info.sections)
@@ -260,6 +280,7 @@ int cmd_info(const Args& args) {
   std::printf("%s: GEncode stream version %u.%u\n", args.positional[0].c_str(), info.version_major,
               info.version_minor);
   std::printf("  vertices          %" PRIu64 "\n", info.vertex_count);
+  if (info.cell_count) std::printf("  cells             %" PRIu64 " of dimension %u\n", info.cell_count, info.cell_size - 1);
   std::printf("  ambient dimension %u\n", g.dimension);
   std::printf("  quantisation      %u bits, step %.17g\n", g.bits, g.step);
   std::printf("  origin           ");
@@ -268,7 +289,7 @@ int cmd_info(const Args& args) {
   for (uint32_t a = 0; a < g.dimension; ++a) std::printf(" %u", g.extent[a]);
   std::printf("\n  bytes             %zu (header %" PRIu64 ")\n", bytes.size(), info.header_bytes);
   for (const auto& s : info.sections)
-    std::printf("  section %-9s %" PRIu64 " bytes at %" PRIu64 "\n", section_name(s.type), s.size, s.offset);
+    std::printf("  section %-12s %" PRIu64 " bytes at %" PRIu64 "\n", section_name(s.type), s.size, s.offset);
   std::printf("  bits per vertex   %.3f\n", bpv);
   return 0;
 }

@@ -83,3 +83,17 @@ size_t triangulate_polygons(Mesh& mesh);
 bool validate_mesh(const Mesh& mesh, std::string& error);
 
 }  // namespace gencode::io
+
+namespace gencode::io {
+
+// The pure simplicial complex a mesh file stands for, as the codec takes it: simplices as they
+// are; else polygons, fan-triangulated when larger than triangles; else edges. Lower-dimensional
+// cells beside higher ones are dropped. `notes` says what was changed or dropped.
+void simplicial_cells(const Mesh& mesh, uint32_t& cell_size, std::vector<uint32_t>& cells,
+                      std::vector<std::string>& notes);
+
+// Whether two cell lists hold the same cells with the same orientations (each cell up to an even
+// permutation of its vertices; cells with a repeated vertex compared as tuples), as multisets.
+bool same_oriented_cells(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b, uint32_t cell_size);
+
+}  // namespace gencode::io

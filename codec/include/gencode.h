@@ -5,10 +5,11 @@
 // The bitstream is specified in extension_spec/README.md ("Bitstream"); this header is the API
 // documentation of the library.
 //
-// Stage 1 (this version): the vertex positions of a point set of any ambient dimension are
-// quantised on a 2^bits grid and coded by a binary space partition (the paper's "synthesis"
-// geometry coder, section 3). Later stages (connectivity, attributes) are carried by further
-// sections of the same stream.
+// Stage 1: the vertex positions of a point set of any ambient dimension are quantised on a
+// 2^bits grid and coded by a binary space partition (the paper's "synthesis" geometry coder,
+// section 3). Stage 2: the cells of a pure simplicial complex (edges, triangles, tetrahedra,
+// ... of any dimension up to the ambient one) are coded from the geometry by an advancing front
+// (sections 4 and 5). Attributes come with later format versions, as further sections.
 //
 // Thread safety: every function is reentrant; the library has no global mutable state.
 // Errors: functions return a Status; they never throw for bad input, never abort.
@@ -24,7 +25,7 @@ namespace gencode {
 // Format version written by this library. A decoder reads every stream with the same major
 // version and a minor version up to its own; see the spec's "Versioning" section.
 constexpr uint32_t kVersionMajor = 0;
-constexpr uint32_t kVersionMinor = 1;
+constexpr uint32_t kVersionMinor = 2;
 
 constexpr uint32_t kMaxDimension = 16;  // ambient dimensions 1..16
 constexpr uint32_t kMinBits = 1;        // quantisation bits per coordinate
@@ -91,18 +92,28 @@ struct EncodeResult {
   // order (deterministic); later stages and callers use it to carry per-vertex data along.
   std::vector<uint32_t> order;
   size_t geometry_bytes = 0;
+  size_t connectivity_bytes = 0;
 };
 
 // Codes a point set given as vertex_count * dimension row-major float64 coordinates.
 Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension,
                      const EncodeOptions& options, EncodeResult& result);
 
+// Codes a pure simplicial complex: the points as above, and cell_count cells of cell_size
+// vertices each (2 edges, 3 triangles, 4 tetrahedra, ... up to dimension + 1), as indices into
+// the input vertices. Any topology; orientation (the parity of each cell's vertex order) is
+// kept; cells with a repeated vertex are kept as they are. cell_count = 0 is a point set.
+Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t cell_size,
+                   const uint32_t* cells, size_t cell_count, const EncodeOptions& options,
+                   EncodeResult& result);
+
 // ---------------------------------------------------------------------------------------------
 // Decoding
 
 enum class SectionType : uint32_t {
-  Geometry = 1,  // kd-tree coded vertex positions
-  // 2 = connectivity, 3 = attribute: reserved for later versions
+  Geometry = 1,      // kd-tree coded vertex positions
+  Connectivity = 2,  // advancing-front coded cells
+  // 3 = attribute: reserved for later versions
 };
 
 struct SectionInfo {
@@ -117,6 +128,10 @@ struct StreamInfo {
   uint32_t flags = 0;
   uint64_t vertex_count = 0;
   Quantization grid;
+  // From the connectivity section's header, when there is one: cell_count cells of cell_size
+  // vertices (cell dimension + 1). 0 and 0 for a point set.
+  uint32_t cell_size = 0;
+  uint64_t cell_count = 0;
   std::vector<SectionInfo> sections;
   uint64_t header_bytes = 0;
   uint64_t total_bytes = 0;
@@ -136,9 +151,15 @@ struct DecodedPoints {
   StreamInfo info;
   std::vector<uint32_t> grid_coords;  // vertex_count * dimension
   std::vector<float> positions;       // vertex_count * dimension
+  // The cells, when the stream has a connectivity section: cell_count() * cell_size indices
+  // into the decoded vertices. Each is an input cell with its orientation (an even permutation
+  // of its vertex order), in decoding order.
+  uint32_t cell_size = 0;
+  std::vector<uint32_t> cells;
+  size_t cell_count() const { return cell_size ? cells.size() / cell_size : 0; }
 };
 
-// Convenience: reads the info, allocates and decodes.
+// Convenience: reads the info, allocates and decodes every section.
 Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits& limits = {});
 
 }  // namespace gencode

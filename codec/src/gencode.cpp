@@ -1,6 +1,7 @@
 // Public API of the codec: quantise, code the stages, assemble the stream; and the reverse.
 #include "gencode.h"
 
+#include "connectivity_coder.h"
 #include "dequantize.h"
 #include "kdtree_coder.h"
 #include "stream_format.h"
@@ -14,8 +15,25 @@ constexpr uint8_t kGeometryKdTree = 0;
 
 Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension,
                      const EncodeOptions& options, EncodeResult& result) {
+  return encode_mesh(coords, vertex_count, dimension, 0, nullptr, 0, options, result);
+}
+
+Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t cell_size,
+                   const uint32_t* cells, size_t cell_count, const EncodeOptions& options,
+                   EncodeResult& result) {
   result = EncodeResult{};
   if (coords == nullptr && vertex_count > 0) return Status::failure("null coordinates");
+  if (cell_count > 0) {
+    if (cells == nullptr) return Status::failure("null cells");
+    if (cell_size < 2 || cell_size > dimension + 1 || cell_size > 17)
+      return Status::failure("cells of " + std::to_string(cell_size) + " vertices cannot be coded in dimension " +
+                             std::to_string(dimension) + " (2 .. dimension + 1, at most 17)");
+    if (cell_count > 0xFFFFFFFFull / cell_size) return Status::failure("too many cells");
+    for (size_t i = 0; i < cell_count * cell_size; ++i)
+      if (cells[i] >= vertex_count)
+        return Status::failure("cell " + std::to_string(i / cell_size) + " refers to vertex " +
+                               std::to_string(cells[i]) + " of " + std::to_string(vertex_count));
+  }
   if (options.context_levels > 255)
     return Status::failure("context_levels " + std::to_string(options.context_levels) + " exceeds 255");
   Quantization grid;
@@ -27,6 +45,22 @@ Status encode_points(const double* coords, size_t vertex_count, uint32_t dimensi
   sections[0].bytes.push_back(kGeometryKdTree);
   kdtree_encode(grid, q.data(), vertex_count, options.context_levels, result.order, sections[0].bytes);
   result.geometry_bytes = sections[0].bytes.size();
+  if (cell_count > 0) {
+    // The connectivity stage sees what the decoder sees: grid points in decoded order.
+    std::vector<uint32_t> decoded(vertex_count * dimension), decoded_index(vertex_count);
+    for (size_t i = 0; i < vertex_count; ++i) {
+      const uint32_t src = result.order[i];
+      decoded_index[src] = uint32_t(i);
+      std::copy(q.begin() + size_t(src) * dimension, q.begin() + size_t(src + 1) * dimension,
+                decoded.begin() + i * dimension);
+    }
+    std::vector<uint32_t> renumbered(cell_count * cell_size);
+    for (size_t i = 0; i < renumbered.size(); ++i) renumbered[i] = decoded_index[cells[i]];
+    sections.push_back({uint32_t(SectionType::Connectivity), {}});
+    connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count,
+                        ConnectivityOptions{}, sections[1].bytes);
+    result.connectivity_bytes = sections[1].bytes.size();
+  }
   write_stream(grid, vertex_count, sections, result.stream);
   return Status::success();
 }
@@ -69,7 +103,15 @@ Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits
   const size_t values = out.info.vertex_count * out.info.grid.dimension;
   out.grid_coords.resize(values);
   out.positions.resize(values);
-  return decode_points(data, size, out.grid_coords.data(), out.positions.data(), limits);
+  st = decode_points(data, size, out.grid_coords.data(), out.positions.data(), limits);
+  if (!st) return st;
+  for (const SectionInfo& s : out.info.sections)
+    if (s.type == uint32_t(SectionType::Connectivity)) {
+      st = connectivity_decode(out.info.grid, out.grid_coords.data(), out.info.vertex_count, data + s.offset,
+                               size_t(s.size), limits, out.cell_size, out.cells);
+      if (!st) return st;
+    }
+  return Status::success();
 }
 
 }  // namespace gencode

@@ -88,7 +88,7 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
     return Status::failure("section count " + std::to_string(section_count) + " exceeds " +
                            std::to_string(kMaxSections));
   uint64_t total = 0;
-  bool geometry = false;
+  bool geometry = false, connectivity = false;
   for (uint64_t i = 0; i < section_count; ++i) {
     SectionInfo s;
     const uint64_t type = r.varint();
@@ -99,6 +99,9 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
     if (s.type == uint32_t(SectionType::Geometry)) {
       if (geometry) return Status::failure("more than one geometry section");
       geometry = true;
+    } else if (s.type == uint32_t(SectionType::Connectivity)) {
+      if (connectivity) return Status::failure("more than one connectivity section");
+      connectivity = true;
     } else if (s.type < kFirstAncillarySection) {
       return Status::failure("unknown critical section type " + std::to_string(s.type) +
                              " (the stream needs a newer decoder)");
@@ -121,6 +124,20 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
         info.vertex_count > limits.max_vertices_per_byte * (s.size + 1))
       return Status::failure("the geometry section (" + std::to_string(s.size) + " bytes) cannot hold " +
                              std::to_string(info.vertex_count) + " vertices within the decoder's limits");
+  }
+  for (const SectionInfo& s : info.sections) {
+    if (s.type != uint32_t(SectionType::Connectivity)) continue;
+    ByteReader c(data + s.offset, size_t(s.size));
+    c.u8();  // method, checked by the connectivity decoder
+    info.cell_size = c.u8();
+    info.cell_count = c.varint();
+    if (c.failed()) return Status::failure("truncated connectivity section header");
+    if (info.cell_size < 2 || info.cell_size > 17 || info.cell_size > info.grid.dimension + 1)
+      return Status::failure("connectivity section: cells of " + std::to_string(info.cell_size) +
+                             " vertices in dimension " + std::to_string(info.grid.dimension));
+    if (info.cell_count > limits.max_cells || info.cell_count > limits.max_cells_per_byte * (s.size + 1))
+      return Status::failure("connectivity section: " + std::to_string(info.cell_count) +
+                             " cells exceed the decoder's limits");
   }
   info.total_bytes = size;
   return Status::success();

@@ -55,10 +55,24 @@ check decode-truncated 1 "$bin" decode "$tmp/trunc.gnc" "$tmp/t.ply"
 expect_text decode-truncated "$tmp/err" "error"
 check info-not-a-stream 1 "$bin" info "$data/samples/fandisk_points.ply"
 expect_text info-not-a-stream "$tmp/err" "not a GEncode stream"
-# A mesh: its vertices are coded and the cells reported.
-printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' >"$tmp/tri.obj"
+# Meshes: cells are coded, decoded with their orientation, and written back.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nf 1 2 3\nf 2 4 3\nf 1 5 2\n' >"$tmp/tri.obj"
 check encode-mesh 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri.gnc"
-expect_text encode-mesh "$tmp/err" "codes its 3 vertices only"
+expect_text encode-mesh "$tmp/out" "cells             3 of dimension 2"
+expect_text encode-mesh "$tmp/out" "cells and orientations identical"
+check info-mesh 0 "$bin" info "$tmp/tri.gnc" --json
+for key in '"cells": 3' '"cell_dimension": 2' '"connectivity_bytes":'; do expect_text info-mesh "$tmp/out" "$key"; done
+check decode-mesh-obj 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.obj"
+[ "$(grep -c '^f ' "$tmp/tri_back.obj")" -eq 3 ] || { echo "FAIL decode-mesh-obj: 3 faces expected"; failures=$((failures + 1)); }
+check decode-mesh-node 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.node"
+[ -f "$tmp/tri_back.ele" ] || { echo "FAIL decode-mesh-node: no .ele"; failures=$((failures + 1)); }
+check reencode-mesh 0 "$bin" encode "$tmp/tri_back.obj" "$tmp/tri2.gnc" --quiet
+printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n' >"$tmp/quad.obj"
+check encode-quad 0 "$bin" encode "$tmp/quad.obj" "$tmp/quad.gnc"
+expect_text encode-quad "$tmp/err" "triangulated"
+printf 'v 0 0 0\nv 1 0 0\nv 2 1 0\nl 1 2 3\n' >"$tmp/line.obj"
+check encode-lines 0 "$bin" encode "$tmp/line.obj" "$tmp/line.gnc"
+expect_text encode-lines "$tmp/out" "cells             2 of dimension 1"
 # 4-D .node round trip.
 printf '3 4 0 0\n0 0 0 0 0\n1 1 2 3 4\n2 -1 0.5 7 2\n' >"$tmp/p4.node"
 check encode-4d 0 "$bin" encode "$tmp/p4.node" "$tmp/p4.gnc" --bits 16

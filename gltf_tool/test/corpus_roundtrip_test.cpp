@@ -12,7 +12,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Decoded vertex i must be input vertex order[i] within half a step, and order a permutation.
+// Decoded vertex i must be input vertex order[i] within half a step, order a permutation, and
+// the decoded cells the input's cells with their orientations.
 void check_file(const fs::path& path, uint32_t bits) {
   SCOPED_TRACE(path.string() + " at " + std::to_string(bits) + " bits");
   gencode::io::Mesh mesh;
@@ -20,8 +21,14 @@ void check_file(const fs::path& path, uint32_t bits) {
   ASSERT_TRUE(gencode::io::read_mesh(path.string(), mesh, error)) << error;
   const size_t n = mesh.vertex_count();
   const uint32_t d = mesh.dimension;
+  uint32_t cell_size = 0;
+  std::vector<uint32_t> cells;
+  std::vector<std::string> notes;
+  gencode::io::simplicial_cells(mesh, cell_size, cells, notes);
+  const size_t cell_count = cell_size ? cells.size() / cell_size : 0;
   gencode::EncodeResult enc;
-  gencode::Status st = gencode::encode_points(mesh.positions.data(), n, d, gencode::EncodeOptions{bits}, enc);
+  gencode::Status st = gencode::encode_mesh(mesh.positions.data(), n, d, cell_size, cells.data(), cell_count,
+                                            gencode::EncodeOptions{bits}, enc);
   ASSERT_TRUE(st) << st.message;
   gencode::DecodedPoints out;
   st = gencode::decode(enc.stream.data(), enc.stream.size(), out);
@@ -39,6 +46,11 @@ void check_file(const fs::path& path, uint32_t bits) {
                                        mesh.positions[size_t(src) * d + a]));
   }
   EXPECT_LE(worst, 0.5 * out.info.grid.step * (1 + 1e-9));
+  // The cells, renumbered to input vertices: the same oriented cells.
+  ASSERT_EQ(out.cell_count(), cell_count);
+  std::vector<uint32_t> back(out.cells.size());
+  for (size_t i = 0; i < back.size(); ++i) back[i] = enc.order[out.cells[i]];
+  EXPECT_TRUE(gencode::io::same_oriented_cells(cells, back, cell_size)) << "cells differ";
 }
 
 std::vector<fs::path> corpus_files() {
@@ -67,8 +79,10 @@ TEST(CorpusRoundTrip, SharedCorpus) {
     return;
   }
   EXPECT_GE(files.size(), 30u);
+  for (const fs::path& f : files) check_file(f, 12);
+  // Geometry alone at another depth (the connectivity is independent of it).
   for (const fs::path& f : files)
-    for (uint32_t bits : {12u, 16u}) check_file(f, bits);
+    if (f.extension() == ".ply") check_file(f, 16);
 }
 
 }  // namespace
