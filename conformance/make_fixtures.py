@@ -14,12 +14,20 @@ tmp = tempfile.mkdtemp()
 rng = random.Random(2026)
 
 
-def encode(name, points, dim, bits, extra=()):
+def encode(name, points, dim, bits, extra=(), cells=None):
     node = os.path.join(tmp, name + ".node")
     with open(node, "w") as f:
         f.write(f"{len(points)} {dim} 0 0\n")
         for i, p in enumerate(points):
             f.write(f"{i} " + " ".join(repr(float(x)) for x in p) + "\n")
+    ele = node[:-5] + ".ele"
+    if os.path.exists(ele):
+        os.remove(ele)
+    if cells:
+        with open(ele, "w") as f:
+            f.write(f"{len(cells)} {len(cells[0])} 0\n")
+            for i, c in enumerate(cells):
+                f.write(f"{i} " + " ".join(str(v) for v in c) + "\n")
     out = os.path.join(tmp, name + ".gnc")
     subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--quiet", *extra], check=True)
     return open(out, "rb").read()
@@ -65,6 +73,35 @@ valid("sphere_300", encode("sph", sphere, 3, 12))
 valid("sphere_300_context_levels_6", encode("sphc", sphere, 3, 12, ("--context-levels", "6")))
 flat = [[i * 0.5, (i % 3) * 0.001, 0.0] for i in range(100)]
 valid("flat_extents", encode("flat", flat, 3, 12))
+
+# Meshes (format 0.2): connectivity sections.
+octa = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]]
+octa_cells = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]]
+valid("octahedron_closed_surface", encode("octa", octa, 3, 12, cells=octa_cells))
+grid = [[x, y, 0.1 * ((x * 7 + y * 3) % 5)] for y in range(6) for x in range(6)]
+grid_cells = []
+for y in range(5):
+    for x in range(5):
+        a = y * 6 + x
+        grid_cells += [[a, a + 1, a + 7], [a, a + 7, a + 6]]
+valid("grid_surface_with_boundary", encode("grid", grid, 3, 12, cells=grid_cells))
+book = [[0, 0, 0], [0, 0, 1], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [3, 3, 3]]
+valid("book_nonmanifold_unused_vertex", encode("book", book, 3, 12, cells=[[0, 1, 2], [1, 0, 3], [0, 1, 4], [0, 1, 2], [2, 2, 3]]))
+tets = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]]
+valid("two_tetrahedra", encode("tets", tets, 3, 12, cells=[[0, 1, 2, 3], [1, 2, 3, 4]]))
+valid("curve_in_4d", encode("curve4", [[i, i * i % 7, i % 3, 1] for i in range(12)], 4, 10, cells=[[i, i + 1] for i in range(11)] + [[11, 0]]))
+valid("simplex_4d", encode("s4", [[0, 0, 0, 0], [1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]], 4, 8, cells=[[0, 1, 2, 3, 4]]))
+mesh_base = encode("grid_inv", grid, 3, 12, cells=grid_cells)
+info = subprocess.run([gencode, "info", os.path.join(root, "valid", "grid_surface_with_boundary.gnc"), "--json"], check=True, capture_output=True, text=True).stdout
+import json
+sections = json.loads(info)["sections"]
+c_off = [s for s in sections if s["name"] == "connectivity"][0]["offset"]
+b = bytearray(mesh_base); b[c_off] = 9; invalid("unknown_connectivity_method", bytes(b), "unknown method 9")
+b = bytearray(mesh_base); b[c_off + 1] = 5; invalid("cells_larger_than_dimension", bytes(b), "cells of 5 vertices")
+b = bytearray(mesh_base); b[c_off + 3] = 7; invalid("unknown_range_precision", bytes(b), "range precision 7")
+b = bytearray(mesh_base); b[c_off + 4] = 4; invalid("unknown_topology", bytes(b), "unknown topology 4")
+invalid("connectivity_truncated", mesh_base[:-3], "")
+b = bytearray(mesh_base); b[c_off + 2] = 0x7F; invalid("cell_count_too_large", bytes(b), "")
 
 base = encode("sph_inv", sphere[:50], 3, 12)
 for cut in (0, 3, 7, 20, len(base) // 2, len(base) - 1):

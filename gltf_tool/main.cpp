@@ -234,6 +234,14 @@ int cmd_dump(const Args& args) {
     for (uint32_t a = 0; a < g.dimension; ++a) std::printf(" %a", double(decoded.positions[i * g.dimension + a]));
     std::printf("\n");
   }
+  if (decoded.cell_size > 0) {
+    std::printf("cells %zu size %u\n", decoded.cell_count(), decoded.cell_size);
+    for (size_t c = 0; c < decoded.cell_count(); ++c) {
+      std::printf("c");
+      for (uint32_t j = 0; j < decoded.cell_size; ++j) std::printf(" %u", decoded.cells[c * decoded.cell_size + j]);
+      std::printf("\n");
+    }
+  }
   return 0;
 }
 
