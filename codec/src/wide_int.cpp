@@ -122,8 +122,10 @@ uint32_t divide_exact_magnitudes(uint64_t* a, uint32_t an, uint64_t* b, uint32_t
   uint32_t z = 0;
   while (b[z] == 0) ++z;
   const uint32_t twos = 64 * z + uint32_t(__builtin_ctzll(b[z]));
-  bn = shift_right_in_place(b, bn, twos);
-  an = shift_right_in_place(a, an, twos);
+  if (twos != 0) {
+    bn = shift_right_in_place(b, bn, twos);
+    an = shift_right_in_place(a, an, twos);
+  }
   if (an < bn) return 0;
   // a < 2^(64 an) and b >= 2^(64 (bn - 1)), so the quotient has at most an - bn + 1 limbs.
   const uint32_t qn = std::min(an - bn + 1, cap);
