@@ -94,12 +94,121 @@ gencode::io::Mesh sphere_sample(size_t n) {
   return m;
 }
 
+// --mesh: whole meshes, geometry and connectivity, against Draco's mesh coder (edgebreaker) at
+// compression levels 10 and 7, for triangle meshes in 3-D; other complexes show GEncode alone.
+struct MeshRow {
+  std::string name, error;
+  size_t vertices = 0, cells = 0;
+  uint32_t cell_size = 0, dimension = 0;
+  size_t geometry_bytes = 0, connectivity_bytes = 0, total_bytes = 0;
+  double encode_ms = 0, decode_ms = 0;
+  gencode::baseline::DracoResult draco10, draco7;
+};
+
+int run_mesh_bench(const std::vector<fs::path>& files, uint32_t bits, int repeats, bool json) {
+  std::vector<MeshRow> rows;
+  int failures = 0;
+  for (const fs::path& f : files) {
+    MeshRow row;
+    row.name = f.filename().string();
+    gencode::io::Mesh mesh;
+    std::vector<uint32_t> cells;
+    std::vector<std::string> notes;
+    if (!gencode::io::read_mesh(f.string(), mesh, row.error)) { ++failures; rows.push_back(row); continue; }
+    gencode::io::simplicial_cells(mesh, row.cell_size, cells, notes);
+    row.vertices = mesh.vertex_count();
+    row.dimension = mesh.dimension;
+    row.cells = row.cell_size ? cells.size() / row.cell_size : 0;
+    std::vector<double> enc_ms, dec_ms;
+    gencode::EncodeResult result;
+    gencode::DecodedPoints decoded;
+    bool ok = true;
+    for (int r = 0; r < repeats && ok; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      gencode::Status st = gencode::encode_mesh(mesh.positions.data(), row.vertices, mesh.dimension, row.cell_size,
+                                                cells.data(), row.cells, gencode::EncodeOptions{bits}, result);
+      enc_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      t0 = std::chrono::steady_clock::now();
+      if (st) st = gencode::decode(result.stream.data(), result.stream.size(), decoded);
+      dec_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (!st) row.error = st.message, ok = false;
+    }
+    if (ok) {
+      std::vector<uint32_t> back(decoded.cells.size());
+      for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
+      if (!gencode::io::same_oriented_cells(cells, back, row.cell_size)) row.error = "decoded cells differ", ok = false;
+    }
+    if (!ok) { ++failures; rows.push_back(row); continue; }
+    row.geometry_bytes = result.geometry_bytes;
+    row.connectivity_bytes = result.connectivity_bytes;
+    row.total_bytes = result.stream.size();
+    row.encode_ms = median(enc_ms);
+    row.decode_ms = median(dec_ms);
+    if (row.cell_size == 3 && mesh.dimension == 3) {
+      row.draco10 = gencode::baseline::draco_mesh(mesh.positions.data(), row.vertices, cells.data(), row.cells, int(bits), 10, repeats);
+      row.draco7 = gencode::baseline::draco_mesh(mesh.positions.data(), row.vertices, cells.data(), row.cells, int(bits), 7, repeats);
+    }
+    rows.push_back(row);
+  }
+  if (json) {
+    nlohmann::ordered_json j;
+    j["bits"] = bits;
+    j["repeats"] = repeats;
+    j["files"] = nlohmann::ordered_json::array();
+    for (const MeshRow& r : rows) {
+      nlohmann::ordered_json f{{"file", r.name}, {"vertices", r.vertices}, {"cells", r.cells},
+                               {"cell_dimension", r.cell_size ? r.cell_size - 1 : 0}};
+      if (r.error.empty()) {
+        const double per = r.vertices ? 8.0 / r.vertices : 0;
+        f["geometry_bpv"] = r.geometry_bytes * per;
+        f["connectivity_bpv"] = r.connectivity_bytes * per;
+        f["total_bpv"] = r.total_bytes * per;
+        f["encode_ms"] = r.encode_ms;
+        f["decode_ms"] = r.decode_ms;
+        for (const auto* d : {&r.draco10, &r.draco7})
+          if (d->ok)
+            f[d == &r.draco10 ? "draco_cl10" : "draco_cl7"] = {
+                {"total_bpv", d->bytes * per}, {"encode_ms", d->encode_ms}, {"decode_ms", d->decode_ms}};
+      } else {
+        f["error"] = r.error;
+      }
+      j["files"].push_back(f);
+    }
+    j["failures"] = failures;
+    std::printf("%s\n", j.dump(2).c_str());
+    return failures ? 1 : 0;
+  }
+  std::printf("GEncode meshes vs Draco edgebreaker (cl 10 and 7, positions only), %u bits, median of %d runs\n", bits, repeats);
+  std::printf("%-26s %7s %7s %2s | %6s %6s %6s | %6s %6s %5s | %8s %8s %8s %8s\n", "file", "verts", "cells", "k",
+              "geo", "conn", "total", "drc10", "drc7", "ratio", "gnc enc", "drc enc", "gnc dec", "drc dec");
+  size_t sv = 0, sg = 0, sd = 0;
+  for (const MeshRow& r : rows) {
+    if (!r.error.empty()) { std::printf("%-26s FAILED: %s\n", r.name.c_str(), r.error.c_str()); continue; }
+    const double per = r.vertices ? 8.0 / r.vertices : 0;
+    std::printf("%-26s %7zu %7zu %2u | %6.2f %6.3f %6.2f |", r.name.c_str(), r.vertices, r.cells,
+                r.cell_size ? r.cell_size - 1 : 0, r.geometry_bytes * per, r.connectivity_bytes * per, r.total_bytes * per);
+    if (r.draco10.ok) {
+      std::printf(" %6.2f %6.2f %5.3f | %7.1fms %7.1fms %7.1fms %7.1fms\n", r.draco10.bytes * per,
+                  r.draco7.ok ? r.draco7.bytes * per : 0.0, double(r.total_bytes) / r.draco10.bytes, r.encode_ms,
+                  r.draco10.encode_ms, r.decode_ms, r.draco10.decode_ms);
+      sv += r.vertices;
+      sg += r.total_bytes;
+      sd += r.draco10.bytes;
+    } else {
+      std::printf(" %6s %6s %5s | %7.1fms %8s %7.1fms %8s\n", "-", "-", "-", r.encode_ms, "-", r.decode_ms, "-");
+    }
+  }
+  if (sd) std::printf("%-26s %7zu %7s %2s | %6s %6s %6.2f | %6.2f %6s %5.3f |\n", "TOTAL (triangle meshes)", sv, "", "",
+                      "", "", sg * 8.0 / sv, sd * 8.0 / sv, "", double(sg) / sd);
+  return failures ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   uint32_t bits = 12, context_levels = 0;
   int repeats = 5, cl = 10;
-  bool json = false;
+  bool json = false, mesh_mode = false;
   std::vector<fs::path> inputs;
   std::vector<size_t> synthetic;  // --synthetic N: a sphere sample of N points
   for (int i = 1; i < argc; ++i) {
@@ -116,9 +225,11 @@ int main(int argc, char** argv) {
     else if (a == "--context-levels") context_levels = uint32_t(value(0, 255));
     else if (a == "--cl") cl = value(0, 10);
     else if (a == "--json") json = true;
+    else if (a == "--mesh") mesh_mode = true;
     else if (a == "--synthetic") synthetic.push_back(size_t(value(1, 100000000)));
     else if (a == "--help" || a == "-h") {
-      std::printf("usage: gencode_bench [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]... FILE_OR_DIR...\n");
+      std::printf("usage: gencode_bench [--mesh] [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]... FILE_OR_DIR...\n"
+                  "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n");
       return 0;
     } else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "gencode_bench: unknown option %s\n", a.c_str()); return 2; }
     else inputs.push_back(a);
@@ -137,6 +248,7 @@ int main(int argc, char** argv) {
     }
   }
   if (files.empty() && synthetic.empty()) { std::fprintf(stderr, "gencode_bench: no input files\n"); return 2; }
+  if (mesh_mode) return run_mesh_bench(files, bits, repeats, json);
 
   std::vector<Row> rows;
   int failures = 0;

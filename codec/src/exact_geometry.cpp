@@ -13,7 +13,6 @@ constexpr int64_t kComponentLimit = int64_t(1) << kExactCoordinateBits;
 constexpr uint32_t kMaxEdgeValues = kMaxExactSimplexDimension * kMaxExactDimension;
 // The largest matrix eliminated: the Gram matrix of 16 edges bordered by one row and column.
 constexpr uint32_t kMaxOrder = kMaxExactSimplexDimension + 1;
-constexpr uint32_t kMaxPacked = kMaxOrder * (kMaxOrder + 1) / 2;
 
 using EdgeArray = std::array<int64_t, kMaxEdgeValues>;
 
@@ -89,11 +88,21 @@ void fill_gram(const int64_t* v, uint32_t k, uint32_t d, uint32_t n, WideInt* a)
       a[packed(i, j, n)] = WideInt::from_i128(dot(v + i * d, v + j * d, d));
 }
 
-WideInt gram_bareiss(const int64_t* v, uint32_t k, uint32_t d) {
-  std::array<WideInt, kMaxPacked> a;
+// The matrices live on the stack, in an array for order N: small orders get a small one, so
+// that a tetrahedron does not construct (or reserve 25 KB for) the 153 entries of order 17.
+constexpr uint32_t kSmallOrder = 5;
+
+template <uint32_t N>
+WideInt gram_bareiss_order(const int64_t* v, uint32_t k, uint32_t d) {
+  std::array<WideInt, N * (N + 1) / 2> a;
   fill_gram(v, k, d, k, a.data());
   if (!bareiss_symmetric(a.data(), k)) return WideInt(0);
   return a[packed(k - 1, k - 1, k)];
+}
+
+WideInt gram_bareiss(const int64_t* v, uint32_t k, uint32_t d) {
+  return k <= kSmallOrder ? gram_bareiss_order<kSmallOrder>(v, k, d)
+                          : gram_bareiss_order<kMaxOrder>(v, k, d);
 }
 
 // Requires 1 <= k <= d <= 16 and components below 2^30.
@@ -118,15 +127,21 @@ WideInt gram_fast(const int64_t* v, uint32_t k, uint32_t d) {
   return gram_bareiss(v, k, d);
 }
 
-ExactRational circumradius_bareiss(const int64_t* v, uint32_t k, uint32_t d) {
+template <uint32_t N>
+ExactRational circumradius_bareiss_order(const int64_t* v, uint32_t k, uint32_t d) {
   // B = [[G, b], [b^T, 0]], b_i = G_ii. After elimination: (k-1, k-1) = det G, (k, k) = det B.
   const uint32_t n = k + 1;
-  std::array<WideInt, kMaxPacked> a;
+  std::array<WideInt, N * (N + 1) / 2> a;
   fill_gram(v, k, d, n, a.data());
   for (uint32_t i = 0; i < k; ++i) a[packed(i, k, n)] = a[packed(i, i, n)];
   a[packed(k, k, n)] = WideInt(0);
   if (!bareiss_symmetric(a.data(), n)) return infinite_rational();
   return ExactRational{-a[packed(k, k, n)], a[packed(k - 1, k - 1, n)].shifted_left(2)};
+}
+
+ExactRational circumradius_bareiss(const int64_t* v, uint32_t k, uint32_t d) {
+  return k + 1 <= kSmallOrder ? circumradius_bareiss_order<kSmallOrder>(v, k, d)
+                              : circumradius_bareiss_order<kMaxOrder>(v, k, d);
 }
 
 // Closed forms of b^T adj(G) b and 4 det(G) (the same integers as circumradius_bareiss).

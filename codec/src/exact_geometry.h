@@ -29,6 +29,7 @@
 // Hence WideInt (1216 bits) holds every stored or returned value with 78 bits to spare, and
 // WideInt2 (2432 bits) every product of two WideInts: Bareiss steps, and compare().
 // log2_floor_scaled works on fourth powers of WideInts times at most 2^4, in 4 * 19 + 1 limbs.
+// No heap: the largest elimination (k = 16) keeps its 153 entries, about 25 KB, on the stack.
 //
 // Out-of-range input is defined, never undefined: coordinates >= 2^30 (or Gram vector
 // components of magnitude >= 2^30) make a simplex count as degenerate (volume 0, circumradius
