@@ -7,7 +7,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gencode::Limits limits;
-  limits.max_vertices = 1u << 20;  // keeps each run small; the limit logic is what is tested
+  limits.max_vertices = 1u << 16;  // keeps each run small; the limit logic is what is tested
+  limits.max_cells = 1u << 12;
   gencode::DecodedPoints out;
   gencode::Status st = gencode::decode(data, size, out, limits);
   if (st) {
@@ -15,6 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (out.grid_coords.size() != out.info.vertex_count * out.info.grid.dimension) __builtin_trap();
     for (size_t i = 0; i < out.grid_coords.size(); ++i)
       if (out.grid_coords[i] > out.info.grid.extent[i % out.info.grid.dimension]) __builtin_trap();
+    for (uint32_t v : out.cells)
+      if (v >= out.info.vertex_count) __builtin_trap();
   } else if (st.message.empty()) {
     __builtin_trap();
   }

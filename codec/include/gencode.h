@@ -51,7 +51,7 @@ struct Limits {
   // The same for cells, against the connectivity section's size: a mesh that the geometry
   // predicts perfectly costs little more than nothing per cell.
   uint64_t max_cells = uint64_t(1) << 28;
-  uint64_t max_cells_per_byte = uint64_t(1) << 16;
+  uint64_t max_cells_per_byte = uint64_t(1) << 12;
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace gencode {
@@ -22,7 +23,7 @@ class CandidateQuery {
   void build(const uint32_t* grid_coords, size_t n, uint32_t d, uint32_t bits);
 
   // Calls visit(i) for every point i with lo <= |scale * p_i - centre|^2 < hi, in increasing
-  // order of i. centre has d entries; with centre = the sum of a face's k vertices and
+  // order of i, while visit returns true (a visitor that returns void visits them all). centre has d entries; with centre = the sum of a face's k vertices and
   // scale = k the distance is k times the distance to the face's barycentre, exactly.
   // |centre[a]| and scale * 2^30 must stay below 2^40 (true for k <= 1024).
   template <class Visit>
@@ -77,7 +78,13 @@ void CandidateQuery::annulus(const int64_t* centre, int64_t scale, u128 lo, u128
           const uint64_t m = uint64_t(t < 0 ? -t : t);
           dist += u128(m) * m;
         }
-        if (dist >= lo && dist < hi) visit(i);
+        if (dist >= lo && dist < hi) {
+          if constexpr (std::is_same_v<decltype(visit(i)), bool>) {
+            if (!visit(i)) return;
+          } else {
+            visit(i);
+          }
+        }
       }
       continue;
     }

@@ -28,6 +28,9 @@ namespace {
 constexpr uint32_t kMaxCellSize = 17;
 constexpr uint8_t kMethodAdvancingFront = 0;
 constexpr int64_t kMaxRangeDelta = int64_t(1) << 20;  // |range index| beyond this is corrupt
+// A range never lists more candidates than this (normative): it bounds the decoder's work per
+// cell. The encoder names an apex whose range would list more by its raw index instead.
+constexpr size_t kMaxCandidates = 4096;
 
 uint32_t bit_length(uint64_t v) { return v ? 64u - uint32_t(__builtin_clzll(v)) : 0u; }
 uint32_t bit_length128(u128 v) {
@@ -104,15 +107,19 @@ struct Models {
   BitModel orientation;
 };
 
+// range == kRawApex: the escape symbol with zigzag value 0 (range 0 never needs the escape),
+// meaning that the apex follows as a raw vertex index.
+constexpr int64_t kRawApex = INT64_MIN;
+
 void encode_range(RangeEncoder& enc, Models& m, int64_t range) {
-  const int64_t u = range + kRangeOffset;
+  const int64_t u = range == kRawApex ? -1 : range + kRangeOffset;
   const uint32_t symbol = u >= 0 && u < int64_t(kRangeSymbols) - 1 ? uint32_t(u) : kRangeSymbols - 1;
   for (uint32_t node = 1, b = kRangeTreeBits; b-- > 0;) {
     const uint32_t bit = (symbol >> b) & 1;
     enc.encode(m.range_tree[node], bit);
     node = node * 2 + bit;
   }
-  if (symbol == kRangeSymbols - 1) encode_exp_golomb(enc, m.range_escape, uint32_t(zigzag(range)));
+  if (symbol == kRangeSymbols - 1) encode_exp_golomb(enc, m.range_escape, range == kRawApex ? 0 : uint32_t(zigzag(range)));
 }
 
 bool decode_range(RangeDecoder& dec, Models& m, int64_t& range) {
@@ -125,7 +132,7 @@ bool decode_range(RangeDecoder& dec, Models& m, int64_t& range) {
   }
   uint32_t z = 0;
   if (!decode_exp_golomb(dec, m.range_escape, uint32_t(2 * kMaxRangeDelta), z)) return false;
-  range = unzigzag(z);
+  range = z == 0 ? kRawApex : unzigzag(z);
   return true;
 }
 
@@ -172,6 +179,14 @@ class Front {
       for (uint32_t j = 0; j <= k_; ++j) used_[cell[j]] = 1;
   }
 
+  // Whether w can never be an apex of face: a vertex of the face, or one the manifold prior
+  // filters out. (A raw apex must pass the same test.)
+  bool excluded(uint32_t face, uint32_t w) const {
+    const uint32_t* tau = faces_.sorted_vertices(face);
+    if (std::binary_search(tau, tau + k_, w)) return true;
+    return manifold_ && (w == first_apex_[face] || (used_[w] && open_faces_[w] == 0));
+  }
+
   // Manifold prior: a face with two cells is complete and is skipped without a symbol.
   bool complete(uint32_t face) const { return manifold_ && cells_on_face_[face] >= 2; }
 
@@ -195,6 +210,8 @@ class Front {
   }
 
   // The candidates of range r around face: vertices not in the face, ordered by (G, index).
+  // More than kMaxCandidates of them: the range is too wide, and the list is returned with
+  // kMaxCandidates + 1 entries, unsorted, for the caller to refuse.
   const std::vector<std::pair<u128, uint32_t>>& candidates(uint32_t face, int64_t r) {
     candidates_.clear();
     u128 lo, hi;
@@ -209,11 +226,12 @@ class Front {
     // apex of the face's one cell (a manifold has no repeated cells).
     const uint32_t excluded = manifold_ ? first_apex_[face] : UINT32_MAX;
     query_.annulus(centre, int64_t(k_), lo, hi, [&](uint32_t v) {
-      if (std::binary_search(tau, tau + k_, v) || v == excluded) return;
-      if (manifold_ && used_[v] && open_faces_[v] == 0) return;
+      if (std::binary_search(tau, tau + k_, v) || v == excluded) return true;
+      if (manifold_ && used_[v] && open_faces_[v] == 0) return true;
       candidates_.push_back({scaled_distance(v, centre), v});
+      return candidates_.size() <= kMaxCandidates;
     });
-    std::sort(candidates_.begin(), candidates_.end());
+    if (candidates_.size() <= kMaxCandidates) std::sort(candidates_.begin(), candidates_.end());
     return candidates_;
   }
 
@@ -383,6 +401,11 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
           const u128 g = front.prior(f, apex);
           const int64_t range = front.range_index(f, g);
           const auto& list = front.candidates(f, range);
+          if (list.size() > kMaxCandidates) {  // too wide a range: the raw index instead
+            if (manifold && front.excluded(f, apex)) return false;
+            pending.push_back({kRawApex, 0, r, apex});
+            continue;
+          }
           const auto it = std::lower_bound(list.begin(), list.end(), std::make_pair(g, apex));
           if (it == list.end() || it->second != apex) return false;  // filtered out: not a manifold
           pending.push_back({range, uint32_t(it - list.begin()), r, apex});
@@ -396,7 +419,10 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
       for (const Pending& p : pending) {
         enc.encode(models.another[std::min(count, 2u)], 1);
         encode_range(enc, models, p.range);
-        encode_exp_golomb(enc, models.rank, p.rank);
+        if (p.range == kRawApex)
+          raw.put_bits(p.apex, index_bits);
+        else
+          encode_exp_golomb(enc, models.rank, p.rank);
         front.base_tuple(f, p.apex, tuple);
         const uint32_t flip = permutation_parity(cells + size_t(in.regular[p.cell]) * cell_size, tuple, cell_size);
         enc.encode(models.orientation, flip);
@@ -510,10 +536,19 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
         uint32_t rank = 0;
         if (!decode_range(dec, models, range))
           return Status::failure("connectivity section: range index out of bounds");
-        const auto& list = front.candidates(f, range);
-        if (list.empty() || !decode_exp_golomb(dec, models.rank, uint32_t(list.size() - 1), rank))
-          return Status::failure("connectivity section: an apex rank beyond its candidates");
-        front.base_tuple(f, list[rank].second, tuple);
+        uint32_t apex = 0;
+        if (range == kRawApex) {
+          if (!read_index(apex) || front.excluded(f, apex))
+            return Status::failure("connectivity section: a bad raw apex");
+        } else {
+          const auto& list = front.candidates(f, range);
+          if (list.size() > kMaxCandidates)
+            return Status::failure("connectivity section: a range with more than 4096 candidates");
+          if (list.empty() || !decode_exp_golomb(dec, models.rank, uint32_t(list.size() - 1), rank))
+            return Status::failure("connectivity section: an apex rank beyond its candidates");
+          apex = list[rank].second;
+        }
+        front.base_tuple(f, apex, tuple);
         if (dec.decode(models.orientation)) std::swap(tuple[0], tuple[1]);
         if (dec.overrun()) return Status::failure("connectivity section is truncated");
         cells.insert(cells.end(), tuple, tuple + cell_size);

@@ -251,6 +251,24 @@ TEST(ConnectivityCoder, AnyTopology) {
   check_round_trip(none);
 }
 
+TEST(ConnectivityCoder, CrowdedRangesNameTheApexRaw) {
+  // Edge (0,1) with a near triangle, and a far triangle whose apex sits among 6000 vertices at
+  // the same distance: its range would list more than 4096 candidates, so it is coded raw.
+  Complex c;
+  c.points = {0, 0, 0, 1, 0, 0, 0.5, 0.8, 0};
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0, 1);
+  for (int i = 0; i < 6000; ++i) {
+    double v[3] = {g(rng), g(rng), g(rng)};
+    const double r = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    c.points.insert(c.points.end(), {0.5 + 10.5 * v[0] / r, 10.5 * v[1] / r, 10.5 * v[2] / r});
+  }
+  c.cells = {0, 1, 2, 1, 0, 1000};
+  check_round_trip(c);
+  c.cells.insert(c.cells.end(), {1, 0, 2000});  // a non-manifold third cell: the general path
+  check_round_trip(c);
+}
+
 TEST(ConnectivityCoder, ConsistentOrientationCostsAlmostNothing) {
   const Complex sphere = icosphere(4);
   Complex flipped = sphere;
