@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <algorithm>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -29,9 +30,52 @@ class CandidateQuery {
   template <class Visit>
   void annulus(const int64_t* centre, int64_t scale, u128 lo, u128 hi, Visit&& visit) const;
 
+  // Calls visit(G, i) for the points i with lo <= G = |scale * p_i - centre|^2 < hi in
+  // increasing (G, i) order, while visit returns true: a best-first search, so finding the
+  // first few costs O(log n), whatever the number of points in the range. Not reentrant (it
+  // reuses an internal heap).
+  template <class Visit>
+  void nearest_first(const int64_t* centre, int64_t scale, u128 lo, u128 hi, Visit&& visit);
+
   size_t node_count() const { return nodes_.size(); }
 
  private:
+  struct HeapEntry {
+    u128 key;        // a node's nearest possible G, or a point's G
+    uint32_t id;     // node or point index
+    uint32_t point;  // 0 node, 1 point: nodes first among equal keys, so equal G come out in index order
+  };
+  static bool heap_after(const HeapEntry& a, const HeapEntry& b) {
+    if (a.key != b.key) return a.key > b.key;
+    if (a.point != b.point) return a.point > b.point;
+    return a.id > b.id;
+  }
+  std::vector<HeapEntry> heap_;
+  void box_bounds(uint32_t id, const int64_t* centre, int64_t scale, u128& near, u128& far) const {
+    const uint32_t* box_lo = boxes_.data() + size_t(id) * 2 * d_;
+    const uint32_t* box_hi = box_lo + d_;
+    near = 0;
+    far = 0;
+    for (uint32_t a = 0; a < d_; ++a) {
+      const int64_t t_lo = scale * int64_t(box_lo[a]) - centre[a];
+      const int64_t t_hi = scale * int64_t(box_hi[a]) - centre[a];
+      const int64_t n = t_lo > 0 ? t_lo : t_hi < 0 ? -t_hi : 0;
+      const int64_t f = -t_lo > t_hi ? -t_lo : t_hi;
+      near += u128(uint64_t(n)) * uint64_t(n);
+      far += u128(uint64_t(f)) * uint64_t(f);
+    }
+  }
+  u128 point_distance(uint32_t i, const int64_t* centre, int64_t scale) const {
+    const uint32_t* p = coords_ + size_t(i) * d_;
+    u128 dist = 0;
+    for (uint32_t a = 0; a < d_; ++a) {
+      const int64_t t = scale * int64_t(p[a]) - centre[a];
+      const uint64_t m = uint64_t(t < 0 ? -t : t);
+      dist += u128(m) * m;
+    }
+    return dist;
+  }
+
   struct Node {
     uint32_t begin, end;  // the points of the node
     uint32_t right;       // index of the second child; 0 for a leaf (the first child is next)
@@ -57,27 +101,12 @@ void CandidateQuery::annulus(const int64_t* centre, int64_t scale, u128 lo, u128
   while (top > 0) {
     const uint32_t id = stack[--top];
     const Node& node = nodes_[id];
-    const uint32_t* box_lo = boxes_.data() + size_t(id) * 2 * d_;
-    const uint32_t* box_hi = box_lo + d_;
-    u128 near = 0, far = 0;
-    for (uint32_t a = 0; a < d_; ++a) {
-      const int64_t t_lo = scale * int64_t(box_lo[a]) - centre[a];
-      const int64_t t_hi = scale * int64_t(box_hi[a]) - centre[a];
-      const int64_t n = t_lo > 0 ? t_lo : t_hi < 0 ? -t_hi : 0;
-      const int64_t f = -t_lo > t_hi ? -t_lo : t_hi;
-      near += u128(uint64_t(n)) * uint64_t(n);
-      far += u128(uint64_t(f)) * uint64_t(f);
-    }
+    u128 near, far;
+    box_bounds(id, centre, scale, near, far);
     if (near >= hi || far < lo) continue;
     if (node.right == 0) {
       for (uint32_t i = node.begin; i < node.end; ++i) {
-        const uint32_t* p = coords_ + size_t(i) * d_;
-        u128 dist = 0;
-        for (uint32_t a = 0; a < d_; ++a) {
-          const int64_t t = scale * int64_t(p[a]) - centre[a];
-          const uint64_t m = uint64_t(t < 0 ? -t : t);
-          dist += u128(m) * m;
-        }
+        const u128 dist = point_distance(i, centre, scale);
         if (dist >= lo && dist < hi) {
           if constexpr (std::is_same_v<decltype(visit(i)), bool>) {
             if (!visit(i)) return;
@@ -91,6 +120,41 @@ void CandidateQuery::annulus(const int64_t* centre, int64_t scale, u128 lo, u128
     // Second child pushed first, so the first child (lower indices) is visited first.
     stack[top++] = node.right;
     stack[top++] = id + 1;
+  }
+}
+
+template <class Visit>
+void CandidateQuery::nearest_first(const int64_t* centre, int64_t scale, u128 lo, u128 hi, Visit&& visit) {
+  heap_.clear();
+  if (nodes_.empty() || lo >= hi) return;
+  auto push = [&](const HeapEntry& e) {
+    heap_.push_back(e);
+    std::push_heap(heap_.begin(), heap_.end(), heap_after);
+  };
+  u128 near, far;
+  box_bounds(0, centre, scale, near, far);
+  if (near >= hi || far < lo) return;
+  push({near, 0, 0});
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), heap_after);
+    const HeapEntry e = heap_.back();
+    heap_.pop_back();
+    if (e.point) {
+      if (!visit(e.key, e.id)) return;
+      continue;
+    }
+    const Node& node = nodes_[e.id];
+    if (node.right == 0) {
+      for (uint32_t i = node.begin; i < node.end; ++i) {
+        const u128 g = point_distance(i, centre, scale);
+        if (g >= lo && g < hi) push({g, i, 1});
+      }
+      continue;
+    }
+    for (uint32_t child : {e.id + 1, node.right}) {
+      box_bounds(child, centre, scale, near, far);
+      if (near < hi && far >= lo) push({near, child, 0});
+    }
   }
 }
 

@@ -17,6 +17,7 @@
 
 #include "byte_io.h"
 #include "candidate_query.h"
+#include "circumcentre_prior.h"
 #include "face_table.h"
 #include "front_queue.h"
 #include "range_coder.h"
@@ -28,9 +29,13 @@ namespace {
 constexpr uint32_t kMaxCellSize = 17;
 constexpr uint8_t kMethodAdvancingFront = 0;
 constexpr int64_t kMaxRangeDelta = int64_t(1) << 20;  // |range index| beyond this is corrupt
-// A range never lists more candidates than this (normative): it bounds the decoder's work per
-// cell. The encoder names an apex whose range would list more by its raw index instead.
-constexpr size_t kMaxCandidates = 4096;
+// Ranks in a range are below this (normative): it bounds the decoder's work per cell. The
+// encoder names an apex of a larger rank by its raw index instead.
+constexpr uint32_t kMaxRank = 4096;
+// The near list: the kNearCount valid candidates nearest to the face's barycentre, ordered by
+// the prior. Most apexes are in it (first, for a good prior), and then cost neither range nor
+// rank: only their place in the list.
+constexpr uint32_t kNearCount = 8;
 
 uint32_t bit_length(uint64_t v) { return v ? 64u - uint32_t(__builtin_clzll(v)) : 0u; }
 uint32_t bit_length128(u128 v) {
@@ -101,6 +106,7 @@ constexpr int64_t kRangeOffset = kRangeSymbols / 2;
 
 struct Models {
   BitModel another[3];  // [cells already coded on this face: 0, 1, 2+]
+  BitModel near[kNearCount];  // unary place in the near list, kNearCount = not in it
   BitModel range_tree[kRangeSymbols];
   BitModel range_escape[kExpGolombContexts];
   BitModel rank[kExpGolombContexts];
@@ -145,6 +151,7 @@ class Front {
       : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(precision), manifold_(manifold) {
     faces_.reset(k_, expected_cells * (k_ + 1) / 2 + 16);
     query_.build(coords, n, d_, grid.bits);
+    circumcentre_prior_ = 2 * grid.bits + bit_length(d_ - 1) <= 62;
     if (manifold_) {
       used_.assign(n, 0);
       open_faces_.assign(n, 0);
@@ -168,9 +175,9 @@ class Front {
       }
       oriented_.insert(oriented_.end(), face, face + k_);
       sign_.push_back(uint8_t(i & 1));
+      first_apex_.push_back(cell[i]);
       if (manifold_) {
         cells_on_face_.push_back(1);
-        first_apex_.push_back(cell[i]);
         for (uint32_t j = 0; j < k_; ++j) ++open_faces_[sorted[j]];
       }
       queue_.push(face_key(sorted), id);
@@ -209,32 +216,55 @@ class Front {
     return r > 0 ? r : 0;
   }
 
-  // The candidates of range r around face: vertices not in the face, ordered by (G, index).
-  // More than kMaxCandidates of them: the range is too wide, and the list is returned with
-  // kMaxCandidates + 1 entries, unsorted, for the caller to refuse.
-  const std::vector<std::pair<u128, uint32_t>>& candidates(uint32_t face, int64_t r) {
-    candidates_.clear();
+  // The near list of face: the first kNearCount valid candidates of range 0 (the ball) by
+  // (G, index), reordered by the prior (the signed circumradius for triangles, else G itself).
+  const std::vector<uint32_t>& near_list(uint32_t face) {
+    near_.clear();
+    ball_.clear();
     u128 lo, hi;
-    if (r < 0) return candidates_;
-    log_interval(r + log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
-    if (r == 0) lo = 0;
-    if (lo >= hi) return candidates_;
+    log_interval(log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
     int64_t centre[kMaxDimension];
     face_centre(face, centre);
-    const uint32_t* tau = faces_.sorted_vertices(face);
-    // Manifold prior (the paper's Figure 6b): no vertex whose star is already closed, and not the
-    // apex of the face's one cell (a manifold has no repeated cells).
-    const uint32_t excluded = manifold_ ? first_apex_[face] : UINT32_MAX;
-    query_.annulus(centre, int64_t(k_), lo, hi, [&](uint32_t v) {
-      if (std::binary_search(tau, tau + k_, v) || v == excluded) return true;
-      if (manifold_ && used_[v] && open_faces_[v] == 0) return true;
-      candidates_.push_back({scaled_distance(v, centre), v});
-      return candidates_.size() <= kMaxCandidates;
+    query_.annulus(centre, int64_t(k_), 0, hi, [&](uint32_t v) {
+      if (!excluded(face, v)) ball_.push_back({scaled_distance(v, centre), v});
     });
-    if (candidates_.size() <= kMaxCandidates) std::sort(candidates_.begin(), candidates_.end());
-    return candidates_;
+    const size_t keep = std::min<size_t>(ball_.size(), kNearCount);
+    std::partial_sort(ball_.begin(), ball_.begin() + keep, ball_.end());
+    for (size_t i = 0; i < keep; ++i) near_.push_back(ball_[i].second);
+    if (k_ == 2 && circumcentre_prior_ && near_.size() > 1) {
+      const uint32_t* tau = faces_.sorted_vertices(face);
+      const uint32_t* a = coords_ + size_t(tau[0]) * d_;
+      const uint32_t* b = coords_ + size_t(tau[1]) * d_;
+      const uint32_t* c = coords_ + size_t(first_apex_[face]) * d_;
+      keys_.clear();
+      for (uint32_t v : near_) keys_.push_back(circumcentre_key(a, b, coords_ + size_t(v) * d_, c, d_, v));
+      std::sort(keys_.begin(), keys_.end(), circumcentre_less);
+      for (size_t i = 0; i < near_.size(); ++i) near_[i] = keys_[i].vertex;
+    }
+    return near_;
   }
 
+  // The candidate of range r and rank `rank` (valid vertices in the range by (G, index)), or
+  // UINT32_MAX when the range holds fewer.
+  uint32_t ranked_candidate(uint32_t face, int64_t r, uint32_t rank) {
+    uint32_t found = UINT32_MAX, seen = 0;
+    visit_range(face, r, [&](uint32_t v) {
+      if (seen++ == rank) found = v;
+      return found == UINT32_MAX;
+    });
+    return found;
+  }
+
+  // The rank of apex in its range r, or kMaxRank when it is kMaxRank or more.
+  uint32_t rank_of(uint32_t face, int64_t r, uint32_t apex) {
+    uint32_t rank = 0;
+    bool found = false;
+    visit_range(face, r, [&](uint32_t v) {
+      if (v == apex) return !(found = true);
+      return ++rank < kMaxRank;
+    });
+    return found ? rank : kMaxRank;
+  }
   // The cell tau * w whose orientation continues the creating cell's consistently: it induces on
   // tau the opposite of the orientation the creating cell induced. (tau, w) induces (-1)^k.
   void base_tuple(uint32_t face, uint32_t w, uint32_t* out) const {
@@ -246,6 +276,20 @@ class Front {
   }
 
  private:
+  template <class Visit>
+  void visit_range(uint32_t face, int64_t r, Visit&& visit) {
+    u128 lo, hi;
+    if (r < 0) return;
+    log_interval(r + log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
+    if (r == 0) lo = 0;
+    if (lo >= hi) return;
+    int64_t centre[kMaxDimension];
+    face_centre(face, centre);
+    query_.nearest_first(centre, int64_t(k_), lo, hi, [&](u128, uint32_t v) {
+      return excluded(face, v) ? true : visit(v);
+    });
+  }
+
   void face_centre(uint32_t face, int64_t* centre) const {
     const uint32_t* tau = faces_.sorted_vertices(face);
     for (uint32_t a = 0; a < d_; ++a) {
@@ -290,14 +334,17 @@ class Front {
   bool manifold_;
   FaceTable faces_;
   std::vector<uint8_t> cells_on_face_;  // manifold prior only: 1 or 2
-  std::vector<uint32_t> first_apex_;    // manifold prior only
+  std::vector<uint32_t> first_apex_;    // the apex of the cell that created the face
   std::vector<uint8_t> used_;           // manifold prior only, per vertex
   std::vector<uint32_t> open_faces_;    // manifold prior only, per vertex: faces with one cell
   std::vector<uint32_t> oriented_;
   std::vector<uint8_t> sign_;
   FrontQueue queue_;
   CandidateQuery query_;
-  std::vector<std::pair<u128, uint32_t>> candidates_;
+  std::vector<uint32_t> near_;
+  std::vector<std::pair<u128, uint32_t>> ball_;
+  std::vector<CircumcentreKey> keys_;
+  bool circumcentre_prior_ = false;
 };
 
 bool has_repeated_vertex(const uint32_t* cell, uint32_t size) {
@@ -371,7 +418,8 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
   std::vector<uint8_t> coded(in.regular.size(), 0);
   size_t remaining = in.regular.size(), next_seed = 0;
   struct Pending {
-    int64_t range;
+    uint32_t near;  // place in the near list, kNearCount when not in it
+    int64_t range;  // when not in it: the range (or kRawApex) and rank
     uint32_t rank, cell, apex;
   };
   std::vector<Pending> pending;
@@ -398,31 +446,42 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
           uint32_t apex = cell[0];
           for (uint32_t j = 0; j < cell_size; ++j)
             if (!std::binary_search(tau, tau + k, cell[j])) apex = cell[j];
-          const u128 g = front.prior(f, apex);
-          const int64_t range = front.range_index(f, g);
-          const auto& list = front.candidates(f, range);
-          if (list.size() > kMaxCandidates) {  // too wide a range: the raw index instead
-            if (manifold && front.excluded(f, apex)) return false;
-            pending.push_back({kRawApex, 0, r, apex});
+          if (front.excluded(f, apex)) return false;  // filtered out by the manifold prior
+          const auto& near = front.near_list(f);
+          const auto in_near = std::find(near.begin(), near.end(), apex);
+          if (in_near != near.end()) {
+            const uint32_t place = uint32_t(in_near - near.begin());
+            pending.push_back({place, 0, 0, r, apex});
             continue;
           }
-          const auto it = std::lower_bound(list.begin(), list.end(), std::make_pair(g, apex));
-          if (it == list.end() || it->second != apex) return false;  // filtered out: not a manifold
-          pending.push_back({range, uint32_t(it - list.begin()), r, apex});
+          const int64_t range = front.range_index(f, front.prior(f, apex));
+          const uint32_t rank = front.rank_of(f, range, apex);
+          if (rank >= kMaxRank)  // a crowded range: the raw index instead
+            pending.push_back({kNearCount, kRawApex, 0, r, apex});
+          else
+            pending.push_back({kNearCount, range, rank, r, apex});
         }
         std::sort(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) {
-          return a.range != b.range ? a.range < b.range : a.rank != b.rank ? a.rank < b.rank : a.cell < b.cell;
+          if (a.near != b.near) return a.near < b.near;
+          if (a.range != b.range) return a.range < b.range;
+          return a.rank != b.rank ? a.rank < b.rank : a.cell < b.cell;
         });
       }
       if (manifold && pending.size() > 1) return false;
       uint32_t count = 0;
       for (const Pending& p : pending) {
         enc.encode(models.another[std::min(count, 2u)], 1);
-        encode_range(enc, models, p.range);
-        if (p.range == kRawApex)
-          raw.put_bits(p.apex, index_bits);
-        else
-          encode_exp_golomb(enc, models.rank, p.rank);
+        for (uint32_t i = 0; i < kNearCount; ++i) {
+          enc.encode(models.near[i], i < p.near);
+          if (i >= p.near) break;
+        }
+        if (p.near == kNearCount) {
+          encode_range(enc, models, p.range);
+          if (p.range == kRawApex)
+            raw.put_bits(p.apex, index_bits);
+          else
+            encode_exp_golomb(enc, models.rank, p.rank);
+        }
         front.base_tuple(f, p.apex, tuple);
         const uint32_t flip = permutation_parity(cells + size_t(in.regular[p.cell]) * cell_size, tuple, cell_size);
         enc.encode(models.orientation, flip);
@@ -532,21 +591,25 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
       if (front.complete(f)) continue;
       for (uint32_t count = 0; remaining > 0 && !(manifold && count == 1); ++count) {
         if (!dec.decode(models.another[std::min(count, 2u)])) break;
-        int64_t range = 0;
-        uint32_t rank = 0;
-        if (!decode_range(dec, models, range))
-          return Status::failure("connectivity section: range index out of bounds");
-        uint32_t apex = 0;
-        if (range == kRawApex) {
-          if (!read_index(apex) || front.excluded(f, apex))
-            return Status::failure("connectivity section: a bad raw apex");
+        uint32_t place = 0, apex = 0;
+        while (place < kNearCount && dec.decode(models.near[place])) ++place;
+        if (place < kNearCount) {
+          const auto& near = front.near_list(f);
+          if (place >= near.size()) return Status::failure("connectivity section: a place beyond the near list");
+          apex = near[place];
         } else {
-          const auto& list = front.candidates(f, range);
-          if (list.size() > kMaxCandidates)
-            return Status::failure("connectivity section: a range with more than 4096 candidates");
-          if (list.empty() || !decode_exp_golomb(dec, models.rank, uint32_t(list.size() - 1), rank))
-            return Status::failure("connectivity section: an apex rank beyond its candidates");
-          apex = list[rank].second;
+          int64_t range = 0;
+          uint32_t rank = 0;
+          if (!decode_range(dec, models, range))
+            return Status::failure("connectivity section: range index out of bounds");
+          if (range == kRawApex) {
+            if (!read_index(apex) || front.excluded(f, apex))
+              return Status::failure("connectivity section: a bad raw apex");
+          } else {
+            if (!decode_exp_golomb(dec, models.rank, kMaxRank - 1, rank) ||
+                (apex = front.ranked_candidate(f, range, rank)) == UINT32_MAX)
+              return Status::failure("connectivity section: an apex rank beyond its candidates");
+          }
         }
         front.base_tuple(f, apex, tuple);
         if (dec.decode(models.orientation)) std::swap(tuple[0], tuple[1]);

@@ -1,0 +1,104 @@
+// The signed-circumradius prior for triangles: the Delaunay criterion of greedy surface
+// reconstruction (Lewiner et al., GEncode, section 5, "Delaunay constraint"; ball pivoting),
+// made exact and one-sided. For the front edge tau = (a, b) and a candidate apex w, h(w) is the
+// signed offset, towards w, of the circumcentre of (a, b, w) from the midpoint of ab: the apex
+// of the empty-circle triangle on w's side has the smallest h. Candidates on the side of the
+// edge's existing triangle come after all others. Exact integer arithmetic:
+//   u = b - a, v = w - a, uu = u.u, vv = v.v, uv = u.v, D = uu vv - uv^2 (4 x area^2),
+//   h = |u| (vv - uv) / (2 sqrt(D)), so sign(h) = sign(vv - uv) and h^2 ~ (vv - uv)^2 / D;
+//   the side of w against the existing apex c: sign((w-a).(c-a) uu - (w-a).u (c-a).u).
+// Valid when 2 * bits + log2(d) <= 62: every dot product then stays below 2^62, D and
+// (vv - uv)^2 below 2^126, and their cross products are compared in 256 bits.
+#pragma once
+
+#include <cstdint>
+
+namespace gencode {
+
+using i128 = __int128;
+using u128 = unsigned __int128;
+
+struct U256 {
+  u128 hi, lo;
+};
+
+inline U256 mul_u128(u128 a, u128 b) {
+  const uint64_t a0 = uint64_t(a), a1 = uint64_t(a >> 64), b0 = uint64_t(b), b1 = uint64_t(b >> 64);
+  const u128 p00 = u128(a0) * b0, p01 = u128(a0) * b1, p10 = u128(a1) * b0, p11 = u128(a1) * b1;
+  const u128 mid = (p00 >> 64) + uint64_t(p01) + uint64_t(p10);
+  return {p11 + (p01 >> 64) + (p10 >> 64) + (mid >> 64), (mid << 64) | uint64_t(p00)};
+}
+
+inline int compare_u256(const U256& x, const U256& y) {
+  if (x.hi != y.hi) return x.hi < y.hi ? -1 : 1;
+  if (x.lo != y.lo) return x.lo < y.lo ? -1 : 1;
+  return 0;
+}
+
+// sign(a * b - c * d) for |a|, |b|, |c|, |d| < 2^126.
+inline int sign_of(i128 x) { return (x > 0) - (x < 0); }
+
+inline int compare_products(i128 a, i128 b, i128 c, i128 d) {
+  const int s1 = sign_of(a) * sign_of(b), s2 = sign_of(c) * sign_of(d);
+  if (s1 != s2) return s1 < s2 ? -1 : 1;
+  if (s1 == 0) return 0;
+  auto mag = [](i128 x) { return x < 0 ? u128(0) - u128(x) : u128(x); };
+  const int m = compare_u256(mul_u128(mag(a), mag(b)), mul_u128(mag(c), mag(d)));
+  return s1 > 0 ? m : -m;
+}
+
+// The key of one candidate, compared by circumcentre_less.
+struct CircumcentreKey {
+  uint32_t vertex;
+  int8_t same_side;  // 1 when w is on the existing triangle's side of ab (or on its line)
+  int8_t degenerate; // 1 when a, b, w are collinear: h is infinite
+  int8_t h_sign;     // sign of h
+  u128 num, den;     // h^2 = uu * num / (4 den): num = (vv - uv)^2, den = D
+};
+
+// Smaller keys are more likely apexes: other side first, then increasing h (negative h, a
+// circumcentre behind the edge, first), degenerate triangles last; equal keys by vertex index.
+inline bool circumcentre_less(const CircumcentreKey& x, const CircumcentreKey& y) {
+  if (x.same_side != y.same_side) return x.same_side < y.same_side;
+  if (x.degenerate != y.degenerate) return x.degenerate < y.degenerate;
+  if (!x.degenerate) {
+    if (x.h_sign != y.h_sign) return x.h_sign < y.h_sign;
+    if (x.h_sign != 0) {
+      // |h_x| vs |h_y|: num_x * den_y vs num_y * den_x.
+      const int c = compare_u256(mul_u128(x.num, y.den), mul_u128(y.num, x.den));
+      if (c != 0) return x.h_sign > 0 ? c < 0 : c > 0;
+    }
+  }
+  return x.vertex < y.vertex;
+}
+
+// a, b, w, c: grid points of d coordinates; c is the existing apex across ab.
+inline CircumcentreKey circumcentre_key(const uint32_t* a, const uint32_t* b, const uint32_t* w,
+                                        const uint32_t* c, uint32_t d, uint32_t vertex) {
+  i128 uu = 0, vv = 0, uv = 0, cv = 0, cu = 0;
+  for (uint32_t i = 0; i < d; ++i) {
+    const int64_t u = int64_t(b[i]) - int64_t(a[i]), v = int64_t(w[i]) - int64_t(a[i]);
+    const int64_t t = int64_t(c[i]) - int64_t(a[i]);
+    uu += i128(u) * u;
+    vv += i128(v) * v;
+    uv += i128(u) * v;
+    cv += i128(t) * v;
+    cu += i128(t) * u;
+  }
+  CircumcentreKey k;
+  k.vertex = vertex;
+  // Side: sign(v.t uu - v.u t.u) > 0 when w is on c's side; 0 (on the line ab) counts as c's side.
+  k.same_side = compare_products(cv, uu, uv, cu) >= 0 ? 1 : 0;
+  const i128 e = vv - uv;
+  // D = uu vv - uv^2 >= 0 (Cauchy-Schwarz); every term < 2^124 under the validity bound.
+  const u128 muv = u128(uv < 0 ? -uv : uv);
+  const u128 D = u128(uu) * u128(vv) - muv * muv;
+  k.degenerate = D == 0;
+  k.h_sign = int8_t((e > 0) - (e < 0));
+  const u128 me = u128(e < 0 ? -e : e);
+  k.num = me * me;
+  k.den = D;
+  return k;
+}
+
+}  // namespace gencode
