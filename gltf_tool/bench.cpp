@@ -105,16 +105,24 @@ struct MeshRow {
   gencode::baseline::DracoResult draco10, draco7;
 };
 
-int run_mesh_bench(const std::vector<fs::path>& files, uint32_t bits, int repeats, bool json) {
+gencode::io::Mesh grid_mesh(size_t triangles);
+
+int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>& synthetic, uint32_t bits,
+                   int repeats, bool json) {
   std::vector<MeshRow> rows;
   int failures = 0;
-  for (const fs::path& f : files) {
+  for (size_t input = 0; input < files.size() + synthetic.size(); ++input) {
     MeshRow row;
-    row.name = f.filename().string();
     gencode::io::Mesh mesh;
     std::vector<uint32_t> cells;
     std::vector<std::string> notes;
-    if (!gencode::io::read_mesh(f.string(), mesh, row.error)) { ++failures; rows.push_back(row); continue; }
+    if (input < files.size()) {
+      row.name = files[input].filename().string();
+      if (!gencode::io::read_mesh(files[input].string(), mesh, row.error)) { ++failures; rows.push_back(row); continue; }
+    } else {
+      row.name = "grid_" + std::to_string(synthetic[input - files.size()]);
+      mesh = grid_mesh(synthetic[input - files.size()]);
+    }
     gencode::io::simplicial_cells(mesh, row.cell_size, cells, notes);
     row.vertices = mesh.vertex_count();
     row.dimension = mesh.dimension;
@@ -203,6 +211,25 @@ int run_mesh_bench(const std::vector<fs::path>& files, uint32_t bits, int repeat
   return failures ? 1 : 0;
 }
 
+// A triangulated height field with about `triangles` triangles: a regular surface mesh of any
+// size, for the scaling runs (--synthetic-mesh N).
+gencode::io::Mesh grid_mesh(size_t triangles) {
+  const uint32_t side = uint32_t(std::ceil(std::sqrt(double(triangles) / 2)));
+  gencode::io::Mesh m;
+  for (uint32_t y = 0; y <= side; ++y)
+    for (uint32_t x = 0; x <= side; ++x)
+      m.positions.insert(m.positions.end(), {double(x), double(y), 3.0 * std::sin(x * 0.05) * std::cos(y * 0.07)});
+  m.polygon_offsets.push_back(0);
+  for (uint32_t y = 0; y < side; ++y)
+    for (uint32_t x = 0; x < side; ++x) {
+      const uint32_t a = y * (side + 1) + x;
+      for (uint32_t v : {a, a + 1, a + side + 2, a, a + side + 2, a + side + 1}) m.polygon_vertices.push_back(v);
+      m.polygon_offsets.push_back(uint32_t(m.polygon_vertices.size() - 3));
+      m.polygon_offsets.push_back(uint32_t(m.polygon_vertices.size()));
+    }
+  return m;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -211,6 +238,7 @@ int main(int argc, char** argv) {
   bool json = false, mesh_mode = false;
   std::vector<fs::path> inputs;
   std::vector<size_t> synthetic;  // --synthetic N: a sphere sample of N points
+  std::vector<size_t> synthetic_meshes;  // --synthetic-mesh N: a grid surface of about N triangles
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](int lo, int hi) {
@@ -227,9 +255,12 @@ int main(int argc, char** argv) {
     else if (a == "--json") json = true;
     else if (a == "--mesh") mesh_mode = true;
     else if (a == "--synthetic") synthetic.push_back(size_t(value(1, 100000000)));
+    else if (a == "--synthetic-mesh") synthetic_meshes.push_back(size_t(value(2, 100000000))), mesh_mode = true;
     else if (a == "--help" || a == "-h") {
-      std::printf("usage: gencode_bench [--mesh] [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]... FILE_OR_DIR...\n"
-                  "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n");
+      std::printf("usage: gencode_bench [--mesh] [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]...\n"
+                  "                     [--synthetic-mesh N]... FILE_OR_DIR...\n"
+                  "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n"
+                  "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n");
       return 0;
     } else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "gencode_bench: unknown option %s\n", a.c_str()); return 2; }
     else inputs.push_back(a);
@@ -247,8 +278,11 @@ int main(int argc, char** argv) {
       files.push_back(p);
     }
   }
-  if (files.empty() && synthetic.empty()) { std::fprintf(stderr, "gencode_bench: no input files\n"); return 2; }
-  if (mesh_mode) return run_mesh_bench(files, bits, repeats, json);
+  if (files.empty() && synthetic.empty() && synthetic_meshes.empty()) {
+    std::fprintf(stderr, "gencode_bench: no input files\n");
+    return 2;
+  }
+  if (mesh_mode) return run_mesh_bench(files, synthetic_meshes, bits, repeats, json);
 
   std::vector<Row> rows;
   int failures = 0;

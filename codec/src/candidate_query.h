@@ -51,7 +51,9 @@ class CandidateQuery {
     return a.id > b.id;
   }
   std::vector<HeapEntry> heap_;
-  void box_bounds(uint32_t id, const int64_t* centre, int64_t scale, u128& near, u128& far) const {
+  // The nearest and (when need_far) the farthest squared scaled distance from centre to the box.
+  void box_bounds(uint32_t id, const int64_t* centre, int64_t scale, u128& near, u128& far,
+                  bool need_far = true) const {
     const uint32_t* box_lo = boxes_.data() + size_t(id) * 2 * d_;
     const uint32_t* box_hi = box_lo + d_;
     near = 0;
@@ -60,9 +62,11 @@ class CandidateQuery {
       const int64_t t_lo = scale * int64_t(box_lo[a]) - centre[a];
       const int64_t t_hi = scale * int64_t(box_hi[a]) - centre[a];
       const int64_t n = t_lo > 0 ? t_lo : t_hi < 0 ? -t_hi : 0;
-      const int64_t f = -t_lo > t_hi ? -t_lo : t_hi;
       near += u128(uint64_t(n)) * uint64_t(n);
-      far += u128(uint64_t(f)) * uint64_t(f);
+      if (need_far) {
+        const int64_t f = -t_lo > t_hi ? -t_lo : t_hi;
+        far += u128(uint64_t(f)) * uint64_t(f);
+      }
     }
   }
   u128 point_distance(uint32_t i, const int64_t* centre, int64_t scale) const {
@@ -102,8 +106,8 @@ void CandidateQuery::annulus(const int64_t* centre, int64_t scale, u128 lo, u128
     const uint32_t id = stack[--top];
     const Node& node = nodes_[id];
     u128 near, far;
-    box_bounds(id, centre, scale, near, far);
-    if (near >= hi || far < lo) continue;
+    box_bounds(id, centre, scale, near, far, lo > 0);  // a ball (lo = 0) needs no far bound
+    if (near >= hi || (lo > 0 && far < lo)) continue;
     if (node.right == 0) {
       for (uint32_t i = node.begin; i < node.end; ++i) {
         const u128 dist = point_distance(i, centre, scale);
