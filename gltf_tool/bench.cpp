@@ -144,7 +144,7 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     if (ok) {
       std::vector<uint32_t> back(decoded.cells.size());
       for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
-      if (!gencode::io::same_oriented_cells(cells, back, row.cell_size)) row.error = "decoded cells differ", ok = false;
+      if (back.size() != cells.size() || !gencode::same_oriented_cells(cells.data(), back.data(), row.cells, row.cell_size)) row.error = "decoded cells differ", ok = false;
     }
     if (!ok) { ++failures; rows.push_back(row); continue; }
     row.geometry_bytes = result.geometry_bytes;

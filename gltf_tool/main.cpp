@@ -151,7 +151,7 @@ int cmd_encode(const Args& args) {
   // The decoded cells, renumbered to input vertices, must be the input's oriented cells.
   std::vector<uint32_t> back(decoded.cells.size());
   for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
-  if (decoded.cell_size != (cell_count ? cell_size : 0) || !gencode::io::same_oriented_cells(cells, back, cell_size))
+  if (decoded.cell_size != (cell_count ? cell_size : 0) || back.size() != cells.size() || !gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size))
     return fail("internal error: the decoded cells differ from the input's");
   if (!args.quiet) {
     const size_t n = mesh.vertex_count();

@@ -1548,30 +1548,4 @@ void simplicial_cells(const Mesh& mesh, uint32_t& cell_size, std::vector<uint32_
     notes.push_back(std::to_string(edge_count) + " edges dropped beside the higher-dimensional cells");
 }
 
-namespace {
-std::vector<uint32_t> canonical_cell(const uint32_t* c, uint32_t size) {
-  std::vector<uint32_t> v(c, c + size);
-  uint32_t parity = 0;
-  for (uint32_t i = 0; i < size; ++i)
-    for (uint32_t j = 0; j + 1 < size - i; ++j)
-      if (v[j] > v[j + 1]) std::swap(v[j], v[j + 1]), parity ^= 1;
-  if (std::adjacent_find(v.begin(), v.end()) != v.end()) return std::vector<uint32_t>(c, c + size);
-  v.push_back(parity);
-  return v;
-}
-}  // namespace
-
-bool same_oriented_cells(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b, uint32_t cell_size) {
-  if (a.size() != b.size()) return false;
-  if (cell_size == 0) return a.empty();
-  std::vector<std::vector<uint32_t>> ca, cb;
-  for (size_t i = 0; i + cell_size <= a.size(); i += cell_size) {
-    ca.push_back(canonical_cell(a.data() + i, cell_size));
-    cb.push_back(canonical_cell(b.data() + i, cell_size));
-  }
-  std::sort(ca.begin(), ca.end());
-  std::sort(cb.begin(), cb.end());
-  return ca == cb;
-}
-
 }  // namespace gencode::io

@@ -92,8 +92,4 @@ namespace gencode::io {
 void simplicial_cells(const Mesh& mesh, uint32_t& cell_size, std::vector<uint32_t>& cells,
                       std::vector<std::string>& notes);
 
-// Whether two cell lists hold the same cells with the same orientations (each cell up to an even
-// permutation of its vertices; cells with a repeated vertex compared as tuples), as multisets.
-bool same_oriented_cells(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b, uint32_t cell_size);
-
 }  // namespace gencode::io

@@ -162,4 +162,10 @@ struct DecodedPoints {
 // Convenience: reads the info, allocates and decodes every section.
 Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits& limits = {});
 
+// Whether two lists of cell_count cells of cell_size vertices hold the same cells with the same
+// orientations, as multisets: each cell up to an even permutation of its vertices (cells with a
+// repeated vertex, which have no orientation, compared as tuples). For checking round trips:
+// map the decoded cells through EncodeResult::order first.
+bool same_oriented_cells(const uint32_t* a, const uint32_t* b, size_t cell_count, uint32_t cell_size);
+
 }  // namespace gencode

@@ -1,6 +1,8 @@
 // Public API of the codec: quantise, code the stages, assemble the stream; and the reverse.
 #include "gencode.h"
 
+#include <algorithm>
+
 #include "connectivity_coder.h"
 #include "dequantize.h"
 #include "kdtree_coder.h"
@@ -112,6 +114,45 @@ Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits
       if (!st) return st;
     }
   return Status::success();
+}
+
+namespace {
+// Sorted vertices, then the parity of the sort (or, with a repeated vertex, the tuple itself
+// and a marker 2): equal rows exactly for cells equal up to an even permutation.
+void canonical_cell(const uint32_t* c, uint32_t size, uint32_t* out) {
+  std::copy(c, c + size, out);
+  uint32_t parity = 0;
+  for (uint32_t i = 0; i < size; ++i)
+    for (uint32_t j = 0; j + 1 < size - i; ++j)
+      if (out[j] > out[j + 1]) std::swap(out[j], out[j + 1]), parity ^= 1;
+  for (uint32_t j = 0; j + 1 < size; ++j)
+    if (out[j] == out[j + 1]) {
+      std::copy(c, c + size, out);
+      out[size] = 2;
+      return;
+    }
+  out[size] = parity;
+}
+
+std::vector<uint32_t> canonical_cells(const uint32_t* cells, size_t count, uint32_t size) {
+  const uint32_t stride = size + 1;
+  std::vector<uint32_t> rows(count * stride), order(count), sorted(count * stride);
+  for (size_t c = 0; c < count; ++c) canonical_cell(cells + c * size, size, rows.data() + c * stride);
+  for (size_t c = 0; c < count; ++c) order[c] = uint32_t(c);
+  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+    return std::lexicographical_compare(rows.begin() + size_t(x) * stride, rows.begin() + size_t(x + 1) * stride,
+                                        rows.begin() + size_t(y) * stride, rows.begin() + size_t(y + 1) * stride);
+  });
+  for (size_t c = 0; c < count; ++c)
+    std::copy(rows.begin() + size_t(order[c]) * stride, rows.begin() + size_t(order[c] + 1) * stride,
+              sorted.begin() + c * stride);
+  return sorted;
+}
+}  // namespace
+
+bool same_oriented_cells(const uint32_t* a, const uint32_t* b, size_t cell_count, uint32_t cell_size) {
+  if (cell_count == 0) return true;
+  return canonical_cells(a, cell_count, cell_size) == canonical_cells(b, cell_count, cell_size);
 }
 
 }  // namespace gencode

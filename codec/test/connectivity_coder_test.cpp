@@ -21,25 +21,6 @@ struct Complex {
   size_t vertex_count() const { return points.size() / dimension; }
 };
 
-// A cell up to orientation-preserving permutations: its sorted vertices and the parity of the
-// sort. Cells with a repeated vertex have no orientation: they are compared as tuples.
-std::vector<uint32_t> canonical(const uint32_t* c, uint32_t size) {
-  std::vector<uint32_t> v(c, c + size);
-  uint32_t parity = 0;
-  for (uint32_t i = 0; i < size; ++i)
-    for (uint32_t j = 0; j + 1 < size - i; ++j)
-      if (v[j] > v[j + 1]) std::swap(v[j], v[j + 1]), parity ^= 1;
-  if (std::adjacent_find(v.begin(), v.end()) != v.end()) return std::vector<uint32_t>(c, c + size);
-  v.push_back(parity);
-  return v;
-}
-
-std::map<std::vector<uint32_t>, int> cell_multiset(const std::vector<uint32_t>& cells, uint32_t size) {
-  std::map<std::vector<uint32_t>, int> m;
-  for (size_t i = 0; i + size <= cells.size(); i += size) ++m[canonical(cells.data() + i, size)];
-  return m;
-}
-
 // Quantises and kd-orders the points like the geometry stage, renumbers the cells to the decoded
 // order, codes them, decodes them, and checks the multiset of oriented cells. Returns the bytes.
 size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision = 1) {
@@ -67,7 +48,9 @@ size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision
   EXPECT_TRUE(st) << st.message;
   EXPECT_EQ(cell_size, x.cell_size);
   EXPECT_EQ(back.size(), cells.size());
-  EXPECT_TRUE(cell_multiset(back, x.cell_size) == cell_multiset(cells, x.cell_size)) << "cells differ";
+  EXPECT_TRUE(back.size() == cells.size() &&
+              same_oriented_cells(back.data(), cells.data(), cells.size() / x.cell_size, x.cell_size))
+      << "cells differ";
   // Every prefix of the section is refused cleanly (bounded work, no crash).
   for (size_t len = 0; len < stream.size(); len += 1 + stream.size() / 40) {
     std::vector<uint32_t> junk;
@@ -155,6 +138,22 @@ Complex kuhn_grid(uint32_t d, uint32_t side) {
     } while (std::next_permutation(perm.begin(), perm.end()));
   }
   return c;
+}
+
+TEST(SameOrientedCells, EvenPermutationsOnlyAndMultisets) {
+  const uint32_t a[] = {0, 1, 2, 2, 3, 4};
+  const uint32_t rotated[] = {3, 4, 2, 1, 2, 0};  // both cells rotated: same orientation
+  const uint32_t flipped[] = {1, 0, 2, 2, 3, 4};  // first cell reversed
+  EXPECT_TRUE(same_oriented_cells(a, rotated, 2, 3));
+  EXPECT_FALSE(same_oriented_cells(a, flipped, 2, 3));
+  const uint32_t twice[] = {0, 1, 2, 0, 1, 2}, once_each[] = {0, 1, 2, 2, 3, 4};
+  EXPECT_FALSE(same_oriented_cells(twice, once_each, 2, 3));
+  const uint32_t tet[] = {0, 1, 2, 3}, tet_even[] = {1, 0, 3, 2}, tet_odd[] = {1, 0, 2, 3};
+  EXPECT_TRUE(same_oriented_cells(tet, tet_even, 1, 4));
+  EXPECT_FALSE(same_oriented_cells(tet, tet_odd, 1, 4));
+  const uint32_t degenerate[] = {3, 3, 4}, degenerate_moved[] = {3, 4, 3};
+  EXPECT_TRUE(same_oriented_cells(degenerate, degenerate, 1, 3));
+  EXPECT_FALSE(same_oriented_cells(degenerate, degenerate_moved, 1, 3)) << "tuples, compared as they are";
 }
 
 TEST(ConnectivityCoder, TriangleSurfaces) {

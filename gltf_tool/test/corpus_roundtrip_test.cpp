@@ -50,7 +50,7 @@ void check_file(const fs::path& path, uint32_t bits) {
   ASSERT_EQ(out.cell_count(), cell_count);
   std::vector<uint32_t> back(out.cells.size());
   for (size_t i = 0; i < back.size(); ++i) back[i] = enc.order[out.cells[i]];
-  EXPECT_TRUE(gencode::io::same_oriented_cells(cells, back, cell_size)) << "cells differ";
+  EXPECT_TRUE(gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size)) << "cells differ";
 }
 
 std::vector<fs::path> corpus_files() {
