@@ -107,8 +107,9 @@ struct MeshRow {
 
 gencode::io::Mesh grid_mesh(size_t triangles);
 
-int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>& synthetic, uint32_t bits,
-                   int repeats, bool json) {
+int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>& synthetic,
+                   const gencode::EncodeOptions& options, int repeats, bool json) {
+  const uint32_t bits = options.bits;
   std::vector<MeshRow> rows;
   int failures = 0;
   for (size_t input = 0; input < files.size() + synthetic.size(); ++input) {
@@ -134,7 +135,7 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     for (int r = 0; r < repeats && ok; ++r) {
       auto t0 = std::chrono::steady_clock::now();
       gencode::Status st = gencode::encode_mesh(mesh.positions.data(), row.vertices, mesh.dimension, row.cell_size,
-                                                cells.data(), row.cells, gencode::EncodeOptions{bits}, result);
+                                                cells.data(), row.cells, options, result);
       enc_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       t0 = std::chrono::steady_clock::now();
       if (st) st = gencode::decode(result.stream.data(), result.stream.size(), decoded);
@@ -233,7 +234,7 @@ gencode::io::Mesh grid_mesh(size_t triangles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  uint32_t bits = 12, context_levels = 0;
+  uint32_t bits = 12, context_levels = 0, range_precision = 1, prior = 1;
   int repeats = 5, cl = 10;
   bool json = false, mesh_mode = false;
   std::vector<fs::path> inputs;
@@ -251,6 +252,8 @@ int main(int argc, char** argv) {
     if (a == "--bits") bits = uint32_t(value(1, 30));
     else if (a == "--repeats") repeats = value(1, 1000);
     else if (a == "--context-levels") context_levels = uint32_t(value(0, 255));
+    else if (a == "--range-precision") range_precision = uint32_t(value(0, 2));
+    else if (a == "--prior") prior = uint32_t(value(0, 1));
     else if (a == "--cl") cl = value(0, 10);
     else if (a == "--json") json = true;
     else if (a == "--mesh") mesh_mode = true;
@@ -260,7 +263,8 @@ int main(int argc, char** argv) {
       std::printf("usage: gencode_bench [--mesh] [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]...\n"
                   "                     [--synthetic-mesh N]... FILE_OR_DIR...\n"
                   "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n"
-                  "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n");
+                  "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n"
+                  "  --prior 0|1 (distance, circumradius), --range-precision 0|1|2: connectivity options\n");
       return 0;
     } else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "gencode_bench: unknown option %s\n", a.c_str()); return 2; }
     else inputs.push_back(a);
@@ -282,7 +286,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gencode_bench: no input files\n");
     return 2;
   }
-  if (mesh_mode) return run_mesh_bench(files, synthetic_meshes, bits, repeats, json);
+  if (mesh_mode)
+    return run_mesh_bench(files, synthetic_meshes, gencode::EncodeOptions{bits, context_levels, range_precision, prior},
+                          repeats, json);
 
   std::vector<Row> rows;
   int failures = 0;

@@ -21,10 +21,14 @@ namespace {
 
 const char* kUsage =
     "usage:\n"
-    "  gencode encode IN OUT.gnc [--bits N] [--context-levels K] [--quiet]\n"
+    "  gencode encode IN OUT.gnc [--bits N] [--prior P] [--range-precision R] [--context-levels K] [--quiet]\n"
     "      IN: .obj .off (also nOFF) .ply (ascii, binary) .node/.ele .mesh\n"
     "      --bits N   quantisation bits per coordinate, 1..30 (default 12); the same meaning as\n"
     "                 Draco's -qp N: step = largest side of the bounding box / (2^N - 1)\n"
+    "      --prior P  circumradius (default; the Delaunay criterion, for triangles) or distance:\n"
+    "                 how each front face's nearest candidate apexes are ordered\n"
+    "      --range-precision R  rough, regular (default) or detailed: the geometric range's\n"
+    "                 quantisation (also 0, 1, 2)\n"
     "      --context-levels K   0..255 (default 0): code K levels below each isolated vertex\n"
     "                 with adaptive contexts: slightly smaller streams, slower decoding\n"
     "  gencode decode IN.gnc OUT [--quiet]\n"
@@ -67,7 +71,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 struct Args {
   std::vector<std::string> positional;
-  uint32_t bits = 12, context_levels = 0;
+  uint32_t bits = 12, context_levels = 0, range_precision = 1, prior = 1;
   bool json = false, quiet = false;
 };
 
@@ -94,6 +98,20 @@ std::string parse_args(int argc, char** argv, const std::string& command, Args& 
       if (v.empty() || *end != '\0' || n < 0 || n > 255)
         return "--context-levels wants a whole number from 0 to 255, not '" + v + "'";
       args.context_levels = uint32_t(n);
+    } else if (a == "--prior" || a == "--range-precision") {
+      if (command != "encode") return a + " is an option of encode";
+      if (i + 1 >= argc) return a + " needs a value";
+      const std::string v = argv[++i];
+      if (a == "--prior") {
+        if (v == "distance") args.prior = 0;
+        else if (v == "circumradius" || v == "delaunay") args.prior = 1;
+        else return "--prior wants circumradius or distance, not '" + v + "'";
+      } else {
+        if (v == "rough" || v == "0") args.range_precision = 0;
+        else if (v == "regular" || v == "1") args.range_precision = 1;
+        else if (v == "detailed" || v == "2") args.range_precision = 2;
+        else return "--range-precision wants rough, regular or detailed, not '" + v + "'";
+      }
     } else if (a == "--json") {
       if (command != "info") return "--json is an option of info";
       args.json = true;
@@ -129,7 +147,7 @@ int cmd_encode(const Args& args) {
   t0 = std::chrono::steady_clock::now();
   gencode::Status st = gencode::encode_mesh(mesh.positions.data(), mesh.vertex_count(), mesh.dimension, cell_size,
                                             cells.data(), cell_count,
-                                            gencode::EncodeOptions{args.bits, args.context_levels}, result);
+                                            gencode::EncodeOptions{args.bits, args.context_levels, args.range_precision, args.prior}, result);
   const double encode_ms = ms_since(t0);
   if (!st) return fail(in + ": " + st.message);
   if (!write_file(out, result.stream, error)) return fail(error);

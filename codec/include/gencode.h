@@ -84,6 +84,12 @@ struct EncodeOptions {
   // for the first on scanned surfaces) and costs decoding time; 0, the default, decodes faster
   // than Draco's kd-tree coder.
   uint32_t context_levels = 0;
+  // Connectivity: the precision of the quantised geometric range (fraction bits of its log2:
+  // 0 rough, 1 regular, 2 detailed), and the prior that orders each front face's nearest
+  // candidates (0 distance to the face's barycentre, 1 signed circumradius: the Delaunay
+  // criterion, for triangles; other cells use the distance). Both are recorded in the stream.
+  uint32_t range_precision = 1;
+  uint32_t prior = 1;
 };
 
 struct EncodeResult {

@@ -146,12 +146,12 @@ bool decode_range(RangeDecoder& dec, Models& m, int64_t& range) {
 // spatial index. Faces keep the oriented tuple of the cell that created them.
 class Front {
  public:
-  Front(const Quantization& grid, const uint32_t* coords, size_t n, uint32_t cell_size, uint32_t precision,
-        bool manifold, size_t expected_cells)
-      : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(precision), manifold_(manifold) {
+  Front(const Quantization& grid, const uint32_t* coords, size_t n, uint32_t cell_size,
+        const ConnectivityOptions& options, bool manifold, size_t expected_cells)
+      : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(options.range_precision), manifold_(manifold) {
     faces_.reset(k_, expected_cells * (k_ + 1) / 2 + 16);
     query_.build(coords, n, d_, grid.bits);
-    circumcentre_prior_ = 2 * grid.bits + bit_length(d_ - 1) <= 62;
+    circumcentre_prior_ = options.prior == 1 && 2 * grid.bits + bit_length(d_ - 1) <= 62;
     if (manifold_) {
       used_.assign(n, 0);
       open_faces_.assign(n, 0);
@@ -404,7 +404,7 @@ void build_incidence(const uint32_t* cells, size_t cell_count, uint32_t cell_siz
 // One encoding pass. With the manifold prior it returns false as soon as the input turns out
 // not to satisfy it (a face with a third cell, or an apex that the prior filters out).
 bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
-                 uint32_t cell_size, const uint32_t* cells, const Incidence& in, uint32_t precision,
+                 uint32_t cell_size, const uint32_t* cells, const Incidence& in, const ConnectivityOptions& options,
                  bool manifold, std::vector<uint8_t>& coded_bytes, std::vector<uint8_t>& raw_bytes) {
   const uint32_t k = cell_size - 1;
   const uint32_t index_bits = bit_length(vertex_count > 0 ? vertex_count - 1 : 0);
@@ -414,7 +414,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
   for (uint32_t c : in.irregular)
     for (uint32_t j = 0; j < cell_size; ++j) raw.put_bits(cells[size_t(c) * cell_size + j], index_bits);
 
-  Front front(grid, grid_coords, vertex_count, cell_size, precision, manifold, in.regular.size());
+  Front front(grid, grid_coords, vertex_count, cell_size, options, manifold, in.regular.size());
   std::vector<uint8_t> coded(in.regular.size(), 0);
   size_t remaining = in.regular.size(), next_seed = 0;
   struct Pending {
@@ -511,20 +511,20 @@ void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, 
   build_incidence(cells, cell_count, cell_size, in);
   std::vector<uint8_t> coded_bytes, raw_bytes;
   bool manifold = in.at_most_two;
-  if (manifold && !encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options.range_precision,
-                               true, coded_bytes, raw_bytes)) {
+  if (manifold && !encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, true, coded_bytes,
+                               raw_bytes)) {
     manifold = false;
     coded_bytes.clear();
   }
   if (!manifold)
-    encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options.range_precision, false,
-                coded_bytes, raw_bytes);
+    encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, false, coded_bytes, raw_bytes);
   ByteWriter w(out);
   w.u8(kMethodAdvancingFront);
   w.u8(cell_size);
   w.varint(cell_count);
   w.u8(options.range_precision);
   w.u8(manifold ? 1 : 0);
+  w.u8(options.prior);
   w.varint(in.irregular.size());
   w.varint(coded_bytes.size());
   w.bytes(coded_bytes.data(), coded_bytes.size());
@@ -541,6 +541,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   const uint64_t cell_count = r.varint();
   const uint32_t precision = r.u8();
   const uint32_t topology = r.u8();
+  const uint32_t prior = r.u8();
   const uint64_t irregular = r.varint();
   const uint64_t coded_size = r.varint();
   if (r.failed()) return Status::failure("connectivity section: truncated header");
@@ -552,6 +553,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   if (precision > 2) return Status::failure("connectivity section: range precision " + std::to_string(precision));
   if (topology > 1) return Status::failure("connectivity section: unknown topology " + std::to_string(topology));
   const bool manifold = topology == 1;
+  if (prior > 1) return Status::failure("connectivity section: unknown prior " + std::to_string(prior));
   if (cell_count > limits.max_cells || cell_count > limits.max_cells_per_byte * (uint64_t(size) + 1))
     return Status::failure("connectivity section: " + std::to_string(cell_count) +
                            " cells exceed the decoder's limits");
@@ -575,7 +577,8 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
       cells.push_back(v);
     }
 
-  Front front(grid, grid_coords, vertex_count, cell_size, precision, manifold, size_t(cell_count - irregular));
+  Front front(grid, grid_coords, vertex_count, cell_size, ConnectivityOptions{precision, prior}, manifold,
+              size_t(cell_count - irregular));
   Models models;
   uint64_t remaining = cell_count - irregular;
   uint32_t tuple[kMaxCellSize];

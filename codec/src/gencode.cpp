@@ -36,6 +36,8 @@ Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension
         return Status::failure("cell " + std::to_string(i / cell_size) + " refers to vertex " +
                                std::to_string(cells[i]) + " of " + std::to_string(vertex_count));
   }
+  if (options.range_precision > 2) return Status::failure("range precision must be 0, 1 or 2");
+  if (options.prior > 1) return Status::failure("prior must be 0 (distance) or 1 (circumradius)");
   if (options.context_levels > 255)
     return Status::failure("context_levels " + std::to_string(options.context_levels) + " exceeds 255");
   Quantization grid;
@@ -60,7 +62,7 @@ Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension
     for (size_t i = 0; i < renumbered.size(); ++i) renumbered[i] = decoded_index[cells[i]];
     sections.push_back({uint32_t(SectionType::Connectivity), {}});
     connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count,
-                        ConnectivityOptions{}, sections[1].bytes);
+                        ConnectivityOptions{options.range_precision, options.prior}, sections[1].bytes);
     result.connectivity_bytes = sections[1].bytes.size();
   }
   write_stream(grid, vertex_count, sections, result.stream);

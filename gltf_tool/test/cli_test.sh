@@ -67,6 +67,13 @@ check decode-mesh-obj 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.obj"
 check decode-mesh-node 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.node"
 [ -f "$tmp/tri_back.ele" ] || { echo "FAIL decode-mesh-node: no .ele"; failures=$((failures + 1)); }
 check reencode-mesh 0 "$bin" encode "$tmp/tri_back.obj" "$tmp/tri2.gnc" --quiet
+for opts in "--prior distance" "--prior circumradius --range-precision rough" "--range-precision detailed"; do
+  # shellcheck disable=SC2086
+  check "encode-options ($opts)" 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri_o.gnc" $opts
+  expect_text "encode-options ($opts)" "$tmp/out" "cells and orientations identical"
+done
+check bad-prior 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --prior sideways
+check bad-precision 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --range-precision 3
 printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n' >"$tmp/quad.obj"
 check encode-quad 0 "$bin" encode "$tmp/quad.obj" "$tmp/quad.gnc"
 expect_text encode-quad "$tmp/err" "triangulated"
