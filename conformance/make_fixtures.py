@@ -102,7 +102,7 @@ b = bytearray(mesh_base); b[c_off + 3] = 7; invalid("unknown_range_precision", b
 b = bytearray(mesh_base); b[c_off + 4] = 4; invalid("unknown_topology", bytes(b), "unknown topology 4")
 b = bytearray(mesh_base); b[c_off + 5] = 9; invalid("unknown_prior", bytes(b), "unknown prior 9")
 valid("grid_surface_distance_prior", encode("gridd", grid, 3, 12, ("--prior", "distance"), cells=grid_cells))
-valid("grid_surface_rough_ranges", encode("gridr", grid, 3, 12, ("--range-precision", "rough"), cells=grid_cells))
+valid("grid_surface_detailed_ranges", encode("gridr", grid, 3, 12, ("--range-precision", "detailed"), cells=grid_cells))
 invalid("connectivity_truncated", mesh_base[:-3], "")
 b = bytearray(mesh_base); b[c_off + 2] = 0x7F; invalid("cell_count_too_large", bytes(b), "")
 

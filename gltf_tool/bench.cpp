@@ -234,7 +234,7 @@ gencode::io::Mesh grid_mesh(size_t triangles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  uint32_t bits = 12, context_levels = 0, range_precision = 1, prior = 1;
+  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 1;
   int repeats = 5, cl = 10;
   bool json = false, mesh_mode = false;
   std::vector<fs::path> inputs;

@@ -27,7 +27,7 @@ const char* kUsage =
     "                 Draco's -qp N: step = largest side of the bounding box / (2^N - 1)\n"
     "      --prior P  circumradius (default; the Delaunay criterion, for triangles) or distance:\n"
     "                 how each front face's nearest candidate apexes are ordered\n"
-    "      --range-precision R  rough, regular (default) or detailed: the geometric range's\n"
+    "      --range-precision R  rough (default), regular or detailed: the geometric range's\n"
     "                 quantisation (also 0, 1, 2)\n"
     "      --context-levels K   0..255 (default 0): code K levels below each isolated vertex\n"
     "                 with adaptive contexts: slightly smaller streams, slower decoding\n"
@@ -71,7 +71,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 struct Args {
   std::vector<std::string> positional;
-  uint32_t bits = 12, context_levels = 0, range_precision = 1, prior = 1;
+  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 1;
   bool json = false, quiet = false;
 };
 

@@ -88,7 +88,7 @@ struct EncodeOptions {
   // 0 rough, 1 regular, 2 detailed), and the prior that orders each front face's nearest
   // candidates (0 distance to the face's barycentre, 1 signed circumradius: the Delaunay
   // criterion, for triangles; other cells use the distance). Both are recorded in the stream.
-  uint32_t range_precision = 1;
+  uint32_t range_precision = 0;
   uint32_t prior = 1;
 };
 

@@ -67,7 +67,7 @@ check decode-mesh-obj 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.obj"
 check decode-mesh-node 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.node"
 [ -f "$tmp/tri_back.ele" ] || { echo "FAIL decode-mesh-node: no .ele"; failures=$((failures + 1)); }
 check reencode-mesh 0 "$bin" encode "$tmp/tri_back.obj" "$tmp/tri2.gnc" --quiet
-for opts in "--prior distance" "--prior circumradius --range-precision rough" "--range-precision detailed"; do
+for opts in "--prior distance" "--prior circumradius --range-precision regular" "--range-precision detailed"; do
   # shellcheck disable=SC2086
   check "encode-options ($opts)" 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri_o.gnc" $opts
   expect_text "encode-options ($opts)" "$tmp/out" "cells and orientations identical"
