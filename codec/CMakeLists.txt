@@ -29,7 +29,8 @@ if(GENCODE_TESTS)
     test/stream_format_test.cpp
     test/candidate_query_test.cpp
     test/connectivity_coder_test.cpp
-    test/exact_geometry_test.cpp)
+    test/exact_geometry_test.cpp
+    test/circumsphere_prior_test.cpp)
   target_include_directories(codec_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(codec_tests PRIVATE gencode_static GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60)

@@ -18,6 +18,7 @@
 #include "byte_io.h"
 #include "candidate_query.h"
 #include "circumcentre_prior.h"
+#include "circumsphere_prior.h"
 #include "face_table.h"
 #include "front_queue.h"
 #include "range_coder.h"
@@ -151,6 +152,7 @@ class Front {
       : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(options.range_precision), manifold_(manifold) {
     faces_.reset(k_, expected_cells * (k_ + 1) / 2 + 16);
     query_.build(coords, n, d_, grid.bits);
+    prior_ = options.prior;
     circumcentre_prior_ = options.prior == 1 && 2 * grid.bits + bit_length(d_ - 1) <= 62;
     if (manifold_) {
       used_.assign(n, 0);
@@ -231,6 +233,18 @@ class Front {
     const size_t keep = std::min<size_t>(ball_.size(), kNearCount);
     std::partial_sort(ball_.begin(), ball_.begin() + keep, ball_.end());
     for (size_t i = 0; i < keep; ++i) near_.push_back(ball_[i].second);
+    if (k_ >= 2 && prior_ == 1 && near_.size() > 1 && !(k_ == 2 && circumcentre_prior_)) {
+      // Cells above triangles (and triangles on grids too fine for the 128-bit path): the
+      // general exact circumsphere key.
+      const uint32_t* tau = faces_.sorted_vertices(face);
+      const uint32_t* points[kMaxCellSize];
+      for (uint32_t i = 0; i < k_; ++i) points[i] = coords_ + size_t(tau[i]) * d_;
+      sphere_face_.set(points, k_, coords_ + size_t(first_apex_[face]) * d_, d_);
+      sphere_keys_.clear();
+      for (uint32_t v : near_) sphere_keys_.push_back(sphere_face_.key(coords_ + size_t(v) * d_, v));
+      std::sort(sphere_keys_.begin(), sphere_keys_.end(), circumsphere_less);
+      for (size_t i = 0; i < near_.size(); ++i) near_[i] = sphere_keys_[i].vertex;
+    }
     if (k_ == 2 && circumcentre_prior_ && near_.size() > 1) {
       const uint32_t* tau = faces_.sorted_vertices(face);
       const uint32_t* a = coords_ + size_t(tau[0]) * d_;
@@ -344,7 +358,10 @@ class Front {
   std::vector<uint32_t> near_;
   std::vector<std::pair<u128, uint32_t>> ball_;
   std::vector<CircumcentreKey> keys_;
-  bool circumcentre_prior_ = false;
+  bool circumcentre_prior_ = false;  // the triangle fast path applies
+  uint32_t prior_ = 1;
+  CircumsphereFace sphere_face_;
+  std::vector<CircumsphereKey> sphere_keys_;
 };
 
 bool has_repeated_vertex(const uint32_t* cell, uint32_t size) {

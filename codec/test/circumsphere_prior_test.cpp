@@ -1,0 +1,76 @@
+#include "circumsphere_prior.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "circumcentre_prior.h"
+
+namespace gencode {
+namespace {
+
+// The general exact key (any k) and the 128-bit triangle key are two computations of one
+// definition: they must order any candidates identically.
+TEST(CircumspherePrior, AgreesWithTheTrianglePathExactly) {
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 300; ++trial) {
+    const uint32_t range = trial % 3 == 0 ? 8 : trial % 3 == 1 ? 4096 : (1u << 30) - 1;
+    auto random_point = [&](uint32_t* p) {
+      for (int a = 0; a < 3; ++a) p[a] = rng() % range;
+    };
+    uint32_t a[3], b[3], c[3], w[20][3];
+    random_point(a);
+    random_point(b);
+    random_point(c);
+    for (auto& p : w) random_point(p);
+    if (std::equal(a, a + 3, b)) continue;
+    std::vector<CircumcentreKey> fast;
+    std::vector<CircumsphereKey> general;
+    CircumsphereFace face;
+    const uint32_t* tau[2] = {a, b};
+    face.set(tau, 2, c, 3);
+    for (uint32_t i = 0; i < 20; ++i) {
+      fast.push_back(circumcentre_key(a, b, w[i], c, 3, i));
+      general.push_back(face.key(w[i], i));
+    }
+    std::sort(fast.begin(), fast.end(), circumcentre_less);
+    std::sort(general.begin(), general.end(), circumsphere_less);
+    for (uint32_t i = 0; i < 20; ++i) ASSERT_EQ(fast[i].vertex, general[i].vertex) << "trial " << trial;
+  }
+}
+
+TEST(CircumspherePrior, TetrahedraKnownOrder) {
+  // tau: the triangle (0,0,0), (4,0,0), (0,4,0); existing apex below it. Candidates above: the
+  // Delaunay apex is the one whose circumsphere centre is lowest, i.e. which is nearest to
+  // tau's circumcircle's axis at the right height; points below (c's side) come last.
+  const uint32_t t0[3] = {10, 10, 10}, t1[3] = {14, 10, 10}, t2[3] = {10, 14, 10}, c[3] = {11, 11, 5};
+  const uint32_t w0[3] = {12, 12, 12};  // close above: centre low
+  const uint32_t w1[3] = {12, 12, 30};  // far above: centre high
+  const uint32_t w2[3] = {11, 11, 8};   // below, on c's side
+  const uint32_t w3[3] = {30, 30, 11};  // above but far aside
+  const uint32_t* tau[3] = {t0, t1, t2};
+  CircumsphereFace face;
+  face.set(tau, 3, c, 3);
+  std::vector<CircumsphereKey> keys = {face.key(w1, 1), face.key(w2, 2), face.key(w0, 0), face.key(w3, 3)};
+  std::sort(keys.begin(), keys.end(), circumsphere_less);
+  EXPECT_EQ(keys.back().vertex, 2u) << "the existing apex's side comes last";
+  EXPECT_EQ(keys[0].vertex, 0u);
+  // w0's circumsphere centre: height h < that of w1's.
+  EXPECT_TRUE(circumsphere_less(face.key(w0, 0), face.key(w1, 1)));
+  // A coplanar apex is degenerate: after every proper one of its side.
+  const uint32_t flat[3] = {13, 13, 10};
+  EXPECT_TRUE(face.key(flat, 9).degenerate);
+}
+
+TEST(CircumspherePrior, ExactDeterminant) {
+  WideInt m[9] = {2, 0, 1, 1, 3, 2, 1, 1, 1};  // det = 2(3-2) - 0 + 1(1-3) = 0
+  EXPECT_TRUE(exact_determinant(m, 3).is_zero());
+  WideInt z[4] = {0, 1, 1, 0};  // needs a row swap: det = -1
+  EXPECT_EQ(exact_determinant(z, 2), WideInt(-1));
+  WideInt big[4] = {WideInt::from_i128(__int128(1) << 100), 3, 5, WideInt::from_i128(__int128(1) << 100)};
+  EXPECT_EQ(exact_determinant(big, 2).to_string(), (mul_wide(WideInt::from_i128(__int128(1) << 100), WideInt::from_i128(__int128(1) << 100)) - BasicWideInt<38>(15)).to_string());
+}
+
+}  // namespace
+}  // namespace gencode
