@@ -3,9 +3,10 @@
 // Stream order (the spec's "Connectivity section" gives every field): the cells with a repeated
 // vertex (not simplices: no face structure) raw; then, component by component, a seed cell's
 // vertices raw, and the advancing front: the front face tau of largest key pops; for each
-// uncoded cell tau * w incident to tau: a 1 ("another cell"), the range index of w (as a delta
-// from the previous one), the rank of w among the candidates of that range ordered by the
-// prior, and an orientation flag; then a 0. Once every cell is coded nothing more is written.
+// uncoded cell tau * w incident to tau: a 1 ("another cell"), w's place in tau's near list (or,
+// past it, the range index of w and its rank in that range), and an orientation flag; then a 0
+// (with the manifold prior, only for a face left without its second cell: a boundary flag).
+// Once every cell is coded nothing more is written.
 //
 // Every geometric decision is exact integer arithmetic on grid coordinates: G(tau, w) =
 // |k w - sum(tau)|^2 (k^2 times the squared distance to the barycentre) in 128 bits, the

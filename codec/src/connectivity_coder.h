@@ -5,9 +5,12 @@
 // uncoded incident cells tau * w by a quantised geometric range and the rank of w among the
 // vertices in that range, ordered by a geometric prior; then an end marker.
 //
-// This version implements the general path (any topology: boundaries, non-manifold faces,
-// non-orientable or inconsistently oriented cells, repeated cells, many components) with the
-// distance prior: range and rank both from |w - barycentre(tau)|, normalised by tau's size.
+// Any topology takes the general path (boundaries, non-manifold faces, non-orientable or
+// inconsistently oriented cells, repeated cells, many components); manifolds take the paper's
+// manifold prior when the encoder finds it holds. Each apex is first looked for among the 8
+// nearest valid vertices (the near list), ordered by the signed circumradius prior (the
+// Delaunay criterion, exact); the others are named by a range of |w - barycentre(tau)|,
+// normalised by tau's size, and their rank in it.
 #pragma once
 
 #include <cstddef>
