@@ -15,7 +15,7 @@ option(GENCODE_TOOLS "Build gltf_tool (needs tinygltf, Draco)" ON)
 option(GENCODE_TESTS "Build the tests (needs GoogleTest)" ON)
 
 # Bit-exactness: no fused multiply-add contraction, no fast-math, anywhere.
-add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -ffp-contract=off -fno-fast-math)
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 if(GENCODE_FUZZ)
   # Coverage instrumentation for the library; the fuzz targets add the libFuzzer driver.

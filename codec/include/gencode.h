@@ -9,7 +9,9 @@
 // 2^bits grid and coded by a binary space partition (the paper's "synthesis" geometry coder,
 // section 3). Stage 2: the cells of a pure simplicial complex (edges, triangles, tetrahedra,
 // ... of any dimension up to the ambient one) are coded from the geometry by an advancing front
-// (sections 4 and 5). Attributes come with later format versions, as further sections.
+// (sections 4 and 5). Stage 3 (format 0.3): per-vertex attributes (normals, tangents, texture
+// coordinates, colours, joints, weights, generic data) in decoded vertex order, predicted from
+// the decoded positions and cells.
 //
 // Thread safety: every function is reentrant; the library has no global mutable state.
 // Errors: functions return a Status; they never throw for bad input, never abort.
@@ -25,7 +27,7 @@ namespace gencode {
 // Format version written by this library. A decoder reads every stream with the same major
 // version and a minor version up to its own; see the spec's "Versioning" section.
 constexpr uint32_t kVersionMajor = 0;
-constexpr uint32_t kVersionMinor = 2;
+constexpr uint32_t kVersionMinor = 3;
 
 constexpr uint32_t kMaxDimension = 16;  // ambient dimensions 1..16
 constexpr uint32_t kMinBits = 1;        // quantisation bits per coordinate
@@ -74,6 +76,12 @@ Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, u
 
 double dequantize(const Quantization& grid, uint32_t axis, uint32_t q);
 
+// Grid coordinates of a point set on a grid given by the caller (origin, step and bits set;
+// extent is computed). Used for one grid across many meshes (a glTF scene), so that positions
+// shared by two meshes decode bit-identical. Refuses points that fall outside 0..2^bits - 1.
+Status quantize_on_grid(const double* coords, size_t vertex_count, Quantization& grid,
+                        std::vector<uint32_t>& grid_coords);
+
 // ---------------------------------------------------------------------------------------------
 // Encoding
 
@@ -90,6 +98,56 @@ struct EncodeOptions {
   // criterion, for triangles; other cells use the distance). Both are recorded in the stream.
   uint32_t range_precision = 0;
   uint32_t prior = 1;
+  // When grid_step > 0 the positions are quantised on this grid (grid_origin has dimension
+  // entries, bits as above) instead of their own bounding box; see quantize_on_grid.
+  std::vector<double> grid_origin;
+  double grid_step = 0.0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Attributes (format 0.3). Each attribute is one section of the stream, identified by an id the
+// container format (the glTF extension's "attributes" map) refers to. Values are per vertex,
+// coded in decoded vertex order and predicted from the decoded positions and cells; the vertex
+// count never changes (vertices that share a position but differ in an attribute stay apart).
+
+enum class AttributeKind : uint32_t {
+  Generic = 0,  // float components, each quantised uniformly with `bits` bits over the
+                // attribute's bounding box (largest side, like positions): texture
+                // coordinates, colours, custom data, morph target deltas
+  Normal = 1,   // 3 components, unit vectors: octahedral coordinates of `bits` bits each
+  Tangent = 2,  // 4 components: xyz a unit vector coded like Normal, w = +1 or -1 exactly
+  Weights = 3,  // components >= 0 summing to 1 per vertex (glTF WEIGHTS_n), `bits` bits each;
+                // the decoded weights of a vertex sum to exactly 2^bits - 1 quanta
+  Integer = 4,  // integer components, lossless (JOINTS_n, _FEATURE_ID_n, integer custom data)
+};
+
+// The element type the decoder writes (the glTF accessor's componentType). For a normalised
+// integer type the decoded float value v becomes round(v * max) (signed: max = 2^(b-1) - 1,
+// clamped at -max); Integer attributes are written as they are.
+enum class ComponentType : uint32_t { Float32 = 0, Int8 = 1, UInt8 = 2, Int16 = 3, UInt16 = 4, UInt32 = 5 };
+
+size_t component_type_size(ComponentType type);
+
+struct AttributeInput {
+  uint32_t id = 0;  // unique within the stream
+  AttributeKind kind = AttributeKind::Generic;
+  uint32_t components = 1;  // 1..16; Normal 3, Tangent 4
+  ComponentType type = ComponentType::Float32;
+  bool normalized = false;
+  uint32_t bits = 12;  // lossy kinds, 1..30 (Normal and Tangent 2..30); ignored for Integer
+  // vertex_count * components values in INPUT vertex order. Normalised integer data is given
+  // as its float meaning (v / max); Integer data as integers (exact in float64 up to 2^53).
+  const double* values = nullptr;
+};
+
+struct MeshInput {
+  const double* coords = nullptr;  // vertex_count * dimension, row-major
+  size_t vertex_count = 0;
+  uint32_t dimension = 3;
+  uint32_t cell_size = 0;          // 0 (point set), 2 edges, 3 triangles, ... dimension + 1
+  const uint32_t* cells = nullptr; // cell_count * cell_size indices into the input vertices
+  size_t cell_count = 0;
+  std::vector<AttributeInput> attributes;
 };
 
 struct EncodeResult {
@@ -99,7 +157,12 @@ struct EncodeResult {
   std::vector<uint32_t> order;
   size_t geometry_bytes = 0;
   size_t connectivity_bytes = 0;
+  std::vector<size_t> attribute_bytes;  // per MeshInput::attributes entry, its section's size
 };
+
+// Codes a mesh with its attributes (the general entry point; encode_points and encode_mesh are
+// shorthands for it without attributes).
+Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult& result);
 
 // Codes a point set given as vertex_count * dimension row-major float64 coordinates.
 Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension,
@@ -119,7 +182,19 @@ Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension
 enum class SectionType : uint32_t {
   Geometry = 1,      // kd-tree coded vertex positions
   Connectivity = 2,  // advancing-front coded cells
-  // 3 = attribute: reserved for later versions
+  Attribute = 3,     // one per attribute (format 0.3)
+};
+
+// An attribute's description, from its section's header.
+struct AttributeInfo {
+  uint32_t id = 0;
+  AttributeKind kind = AttributeKind::Generic;
+  uint32_t components = 0;
+  ComponentType type = ComponentType::Float32;
+  bool normalized = false;
+  uint32_t bits = 0;
+  uint32_t section = 0;       // index into StreamInfo::sections
+  uint64_t output_bytes = 0;  // vertex_count * components * component_type_size(type)
 };
 
 struct SectionInfo {
@@ -139,6 +214,7 @@ struct StreamInfo {
   uint32_t cell_size = 0;
   uint64_t cell_count = 0;
   std::vector<SectionInfo> sections;
+  std::vector<AttributeInfo> attributes;  // in section order
   uint64_t header_bytes = 0;
   uint64_t total_bytes = 0;
 };
@@ -163,7 +239,24 @@ struct DecodedPoints {
   uint32_t cell_size = 0;
   std::vector<uint32_t> cells;
   size_t cell_count() const { return cell_size ? cells.size() / cell_size : 0; }
+  // One entry per StreamInfo::attributes entry: vertex_count * components values of the
+  // attribute's component type, little-endian, in decoded vertex order.
+  std::vector<std::vector<uint8_t>> attributes;
 };
+
+// Decoding into buffers the caller owns, for engines: read_stream_info first for the sizes,
+// then point each wanted output at a buffer of that size (null = not wanted). Reentrant; the
+// only memory it allocates is working memory bounded by the limits.
+struct DecodeTargets {
+  float* positions = nullptr;      // vertex_count * dimension
+  uint32_t* grid_coords = nullptr; // vertex_count * dimension
+  uint32_t* cells = nullptr;       // cell_count * cell_size
+  // attribute_outputs[i] receives StreamInfo::attributes[i] (output_bytes bytes); the vector
+  // may be shorter than the attribute list, or hold nulls.
+  std::vector<void*> attribute_outputs;
+};
+Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& targets,
+                   const Limits& limits = {});
 
 // Convenience: reads the info, allocates and decodes every section.
 Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits& limits = {});

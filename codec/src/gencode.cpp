@@ -23,7 +23,24 @@ Status encode_points(const double* coords, size_t vertex_count, uint32_t dimensi
 Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t cell_size,
                    const uint32_t* cells, size_t cell_count, const EncodeOptions& options,
                    EncodeResult& result) {
+  MeshInput mesh;
+  mesh.coords = coords;
+  mesh.vertex_count = vertex_count;
+  mesh.dimension = dimension;
+  mesh.cell_size = cell_size;
+  mesh.cells = cells;
+  mesh.cell_count = cell_count;
+  return encode(mesh, options, result);
+}
+
+Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult& result) {
   result = EncodeResult{};
+  const double* coords = mesh.coords;
+  const size_t vertex_count = mesh.vertex_count;
+  const uint32_t dimension = mesh.dimension;
+  const uint32_t cell_size = mesh.cell_size;
+  const uint32_t* cells = mesh.cells;
+  const size_t cell_count = mesh.cell_count;
   if (coords == nullptr && vertex_count > 0) return Status::failure("null coordinates");
   if (cell_count > 0) {
     if (cells == nullptr) return Status::failure("null cells");
@@ -42,8 +59,18 @@ Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension
     return Status::failure("context_levels " + std::to_string(options.context_levels) + " exceeds 255");
   Quantization grid;
   std::vector<uint32_t> q;
-  Status st = quantize(coords, vertex_count, dimension, options.bits, grid, q);
+  Status st;
+  if (options.grid_step > 0.0) {
+    grid.dimension = dimension;
+    grid.bits = options.bits;
+    grid.origin = options.grid_origin;
+    grid.step = options.grid_step;
+    st = quantize_on_grid(coords, vertex_count, grid, q);
+  } else {
+    st = quantize(coords, vertex_count, dimension, options.bits, grid, q);
+  }
   if (!st) return st;
+  if (!mesh.attributes.empty()) return Status::failure("attribute coding is not built yet");
   std::vector<SectionPayload> sections(1);
   sections[0].type = uint32_t(SectionType::Geometry);
   sections[0].bytes.push_back(kGeometryKdTree);

@@ -64,6 +64,41 @@ Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, u
   return Status::success();
 }
 
+Status quantize_on_grid(const double* coords, size_t vertex_count, Quantization& grid,
+                        std::vector<uint32_t>& grid_coords) {
+  const uint32_t dimension = grid.dimension;
+  if (dimension < 1 || dimension > kMaxDimension || grid.origin.size() != dimension)
+    return Status::failure("the grid needs a dimension in 1.." + std::to_string(kMaxDimension) +
+                           " and one origin coordinate per axis");
+  if (grid.bits < kMinBits || grid.bits > kMaxBits)
+    return Status::failure("quantisation bits " + std::to_string(grid.bits) + " is outside " +
+                           std::to_string(kMinBits) + ".." + std::to_string(kMaxBits));
+  if (!(grid.step > 0.0) || !std::isfinite(grid.step))
+    return Status::failure("the grid step must be positive and finite");
+  for (double o : grid.origin)
+    if (!std::isfinite(o)) return Status::failure("the grid origin must be finite");
+  if (vertex_count > 0xFFFFFFFFull) return Status::failure("more than 2^32 - 1 vertices");
+  const double max_q = double((uint64_t(1) << grid.bits) - 1);
+  grid.extent.assign(dimension, 0);
+  grid_coords.resize(vertex_count * dimension);
+  for (size_t i = 0; i < vertex_count; ++i) {
+    for (uint32_t a = 0; a < dimension; ++a) {
+      const double x = coords[i * dimension + a];
+      if (!std::isfinite(x))
+        return Status::failure("vertex " + std::to_string(i) + " has a " + (std::isnan(x) ? "NaN" : "infinite") +
+                               " coordinate (axis " + std::to_string(a) + ")");
+      const double r = std::floor((x - grid.origin[a]) / grid.step + 0.5);
+      if (!(r >= 0.0) || !(r <= max_q))
+        return Status::failure("vertex " + std::to_string(i) + " lies outside the given grid (axis " +
+                               std::to_string(a) + ")");
+      const uint32_t q = uint32_t(r);
+      grid_coords[i * dimension + a] = q;
+      if (q > grid.extent[a]) grid.extent[a] = q;
+    }
+  }
+  return Status::success();
+}
+
 double dequantize(const Quantization& grid, uint32_t axis, uint32_t q) {
   return dequantize_value(grid.origin[axis], grid.step, q);
 }
