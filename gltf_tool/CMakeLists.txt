@@ -19,16 +19,21 @@ add_library(gencode_draco_baseline STATIC draco_baseline.cpp)
 target_include_directories(gencode_draco_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gencode_draco_baseline PUBLIC draco::draco)
 
+# The glTF transcoder (EXT_gencode_compression over tinygltf models).
+add_library(gencode_gltf STATIC gltf_transcoder.cpp gltf_commands.cpp)
+target_include_directories(gencode_gltf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gencode_gltf PUBLIC gencode_tinygltf gencode_static nlohmann_json::nlohmann_json)
+
 add_executable(gencode main.cpp)
-target_link_libraries(gencode PRIVATE gencode_static gencode_io nlohmann_json::nlohmann_json)
+target_link_libraries(gencode PRIVATE gencode_gltf gencode_static gencode_io nlohmann_json::nlohmann_json)
 
 add_executable(gencode_bench bench.cpp)
 target_link_libraries(gencode_bench PRIVATE gencode_static gencode_io gencode_draco_baseline nlohmann_json::nlohmann_json)
 
 if(GENCODE_TESTS)
   add_executable(gltf_tool_tests test/mesh_io_test.cpp test/draco_baseline_test.cpp test/corpus_roundtrip_test.cpp
-    test/tinygltf_test.cpp)
-  target_link_libraries(gltf_tool_tests PRIVATE gencode_io gencode_draco_baseline gencode_tinygltf gencode_static GTest::gtest_main)
+    test/tinygltf_test.cpp test/gltf_transcoder_test.cpp)
+  target_link_libraries(gltf_tool_tests PRIVATE gencode_gltf gencode_io gencode_draco_baseline gencode_tinygltf gencode_static GTest::gtest_main)
   target_compile_definitions(gltf_tool_tests PRIVATE
     GENCODE_TESTDATA_DIR="${GENCODE_TESTDATA_DIR}" GENCODE_CORPUS_DIR="${GENCODE_CORPUS_DIR}")
   gtest_discover_tests(gltf_tool_tests DISCOVERY_TIMEOUT 60)

@@ -15,12 +15,24 @@
 #include <nlohmann/json.hpp>
 
 #include "gencode.h"
+#include "gltf_commands.h"
 #include "mesh_io.h"
 
 namespace {
 
 const char* kUsage =
     "usage:\n"
+    "  gencode compress IN OUT [options]   glTF (.gltf or .glb) to EXT_gencode_compression\n"
+    "      --position-bits N (-qp, default 14)  --normal-bits N (-qn, 10)  --texcoord-bits N (-qt, 12)\n"
+    "      --color-bits N (-qc, 8)  --tangent-bits N (-qtg, 10)  --weight-bits N (-qw, 8)\n"
+    "      --generic-bits N (-qg, 12)  --prior P  --range-precision R (as for encode)\n"
+    "      --per-primitive-grid  one position grid per primitive instead of one for the asset\n"
+    "      --fallback   keep an uncompressed copy, so loaders without the extension still work\n"
+    "      --report out.json  --quiet\n"
+    "      Draco-compressed input (KHR_draco_mesh_compression) is decoded first.\n"
+    "  gencode decompress IN OUT [--report out.json] [--quiet]   back to plain glTF 2.0\n"
+    "  gencode info FILE.glb|FILE.gltf [--json]   per primitive: vertices, cells, section bytes\n"
+    "  gencode dump FILE.glb|FILE.gltf   the canonical text dump of the decoded asset (conformance/)\n"
     "  gencode encode IN OUT.gnc [--bits N] [--prior P] [--range-precision R] [--context-levels K] [--quiet]\n"
     "      IN: .obj .off (also nOFF) .ply (ascii, binary) .node/.ele .mesh\n"
     "      --bits N   quantisation bits per coordinate, 1..30 (default 12); the same meaning as\n"
@@ -334,6 +346,9 @@ int main(int argc, char** argv) {
     std::printf("gencode stream format %u.%u\n", gencode::kVersionMajor, gencode::kVersionMinor);
     return 0;
   }
+  if (command == "compress" || command == "decompress" ||
+      ((command == "info" || command == "dump") && argc >= 3 && gltf_commands::is_gltf_path(argv[argc - 1 - (std::string(argv[argc - 1]) == "--json")])))
+    return gltf_commands::run(argc, argv);
   if (command != "encode" && command != "decode" && command != "info" && command != "dump")
     return usage_error("unknown command '" + command + "'");
   Args args;

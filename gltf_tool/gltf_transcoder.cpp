@@ -1,0 +1,1031 @@
+// The glTF transcoder for EXT_gencode_compression (extension_spec/README.md, "glTF binding").
+// The model is edited in place: coded accessors lose their bufferView (kept ones are never
+// renumbered, so references from unknown extensions stay valid), an accessor shared with data
+// still needed elsewhere is duplicated instead, and the buffers are rebuilt at the end from the
+// buffer views that something still references.
+#include "gltf_transcoder.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "gencode.h"
+
+namespace gltf_transcoder {
+
+namespace {
+
+using tinygltf::Accessor;
+using tinygltf::Model;
+using tinygltf::Primitive;
+using tinygltf::Value;
+
+int component_count(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR: return 1;
+    case TINYGLTF_TYPE_VEC2: return 2;
+    case TINYGLTF_TYPE_VEC3: return 3;
+    case TINYGLTF_TYPE_VEC4: return 4;
+    case TINYGLTF_TYPE_MAT2: return 4;
+    case TINYGLTF_TYPE_MAT3: return 9;
+    case TINYGLTF_TYPE_MAT4: return 16;
+    default: return 0;
+  }
+}
+
+int component_bytes(int component_type) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: return 0;
+  }
+}
+
+bool to_codec_type(int component_type, gencode::ComponentType& out) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: out = gencode::ComponentType::Float32; return true;
+    case TINYGLTF_COMPONENT_TYPE_BYTE: out = gencode::ComponentType::Int8; return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out = gencode::ComponentType::UInt8; return true;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: out = gencode::ComponentType::Int16; return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: out = gencode::ComponentType::UInt16; return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: out = gencode::ComponentType::UInt32; return true;
+    default: return false;
+  }
+}
+
+double integer_max(int component_type) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: return 127.0;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 255.0;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: return 32767.0;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 65535.0;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return 4294967295.0;
+    default: return 1.0;
+  }
+}
+
+double read_component(const uint8_t* p, int component_type) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: return double(int8_t(p[0]));
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return double(p[0]);
+    case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return double(v); }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return double(v); }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p, 4); return double(v); }
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, p, 4); return double(v); }
+    default: return 0.0;
+  }
+}
+
+// Bytes [offset, offset + length) of a buffer view, checked.
+bool view_bytes(const Model& model, int view_index, size_t offset, size_t length, const uint8_t*& out,
+                size_t& stride, std::string& error) {
+  if (view_index < 0 || size_t(view_index) >= model.bufferViews.size())
+    return error = "buffer view " + std::to_string(view_index) + " does not exist", false;
+  const tinygltf::BufferView& view = model.bufferViews[size_t(view_index)];
+  if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
+    return error = "buffer view " + std::to_string(view_index) + " names a missing buffer", false;
+  const tinygltf::Buffer& buffer = model.buffers[size_t(view.buffer)];
+  if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset ||
+      offset > view.byteLength || length > view.byteLength - offset)
+    return error = "buffer view " + std::to_string(view_index) + " reaches past its buffer", false;
+  out = buffer.data.data() + view.byteOffset + offset;
+  stride = view.byteStride;
+  return true;
+}
+
+// An accessor's values as float64, count * components, sparse substitution applied. With
+// `as_stored` false, normalised integers are given their float meaning (v / max, at least -1).
+bool read_accessor(const Model& model, int index, bool as_stored, std::vector<double>& values, std::string& error) {
+  if (index < 0 || size_t(index) >= model.accessors.size())
+    return error = "accessor " + std::to_string(index) + " does not exist", false;
+  const Accessor& a = model.accessors[size_t(index)];
+  const int comps = component_count(a.type), bytes = component_bytes(a.componentType);
+  if (comps == 0 || bytes == 0) return error = "accessor " + std::to_string(index) + " has an unknown type", false;
+  const size_t count = a.count, element = size_t(comps) * size_t(bytes);
+  values.assign(count * size_t(comps), 0.0);
+  const double scale = (!as_stored && a.normalized) ? integer_max(a.componentType) : 1.0;
+  auto store = [&](size_t i, const uint8_t* p) {
+    for (int c = 0; c < comps; ++c) {
+      double v = read_component(p + size_t(c) * size_t(bytes), a.componentType);
+      if (scale != 1.0) v = std::max(v / scale, -1.0);
+      values[i * size_t(comps) + size_t(c)] = v;
+    }
+  };
+  if (a.bufferView >= 0) {
+    const uint8_t* base;
+    size_t stride;
+    const size_t span = count == 0 ? 0 : element;
+    if (!view_bytes(model, a.bufferView, a.byteOffset, 0, base, stride, error)) return false;
+    if (stride == 0) stride = element;
+    const size_t needed = count == 0 ? 0 : (count - 1) * stride + span;
+    if (!view_bytes(model, a.bufferView, a.byteOffset, needed, base, stride, error)) return false;
+    if (stride == 0) stride = element;
+    for (size_t i = 0; i < count; ++i) store(i, base + i * stride);
+  }
+  if (a.sparse.isSparse) {
+    const size_t n = size_t(a.sparse.count);
+    const uint8_t* idx;
+    const uint8_t* val;
+    size_t unused;
+    const int ibytes = component_bytes(a.sparse.indices.componentType);
+    if (ibytes == 0 || (ibytes == 4 && a.sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT))
+      return error = "accessor " + std::to_string(index) + " has bad sparse indices", false;
+    if (!view_bytes(model, a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset), n * size_t(ibytes), idx,
+                    unused, error) ||
+        !view_bytes(model, a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset), n * element, val, unused,
+                    error))
+      return false;
+    for (size_t k = 0; k < n; ++k) {
+      const double target = read_component(idx + k * size_t(ibytes), a.sparse.indices.componentType);
+      if (!(target < double(count))) return error = "accessor " + std::to_string(index) + ": sparse index out of range", false;
+      store(size_t(target), val + k * element);
+    }
+  }
+  return true;
+}
+
+// The cells of a primitive, strips, fans and loops converted; empty cell_size for points.
+bool primitive_cells(const Model& model, const Primitive& p, size_t vertex_count, uint32_t& cell_size,
+                     std::vector<uint32_t>& cells, std::string& mode, std::string& error) {
+  std::vector<uint32_t> idx;
+  if (p.indices >= 0) {
+    std::vector<double> raw;
+    if (!read_accessor(model, p.indices, true, raw, error)) return false;
+    idx.reserve(raw.size());
+    for (double v : raw) {
+      if (!(v >= 0 && v < double(vertex_count))) return error = "an index reaches past the vertices", false;
+      idx.push_back(uint32_t(v));
+    }
+  } else {
+    idx.resize(vertex_count);
+    for (size_t i = 0; i < vertex_count; ++i) idx[i] = uint32_t(i);
+  }
+  cells.clear();
+  const size_t n = idx.size();
+  switch (p.mode) {
+    case TINYGLTF_MODE_POINTS:
+      if (p.indices >= 0) return error = "indexed POINTS are left as they are", false;
+      cell_size = 0, mode = "points";
+      return true;
+    case TINYGLTF_MODE_LINE:
+      if (n % 2) return error = "a LINES primitive with an odd index count", false;
+      cell_size = 2, mode = "lines", cells = idx;
+      return true;
+    case TINYGLTF_MODE_LINE_STRIP:
+    case TINYGLTF_MODE_LINE_LOOP:
+      cell_size = 2, mode = "lines";
+      for (size_t i = 0; i + 1 < n; ++i) cells.insert(cells.end(), {idx[i], idx[i + 1]});
+      if (p.mode == TINYGLTF_MODE_LINE_LOOP && n > 2) cells.insert(cells.end(), {idx[n - 1], idx[0]});
+      return true;
+    case TINYGLTF_MODE_TRIANGLES:
+      if (n % 3) return error = "a TRIANGLES primitive whose index count is not a multiple of 3", false;
+      cell_size = 3, mode = "triangles", cells = idx;
+      return true;
+    case TINYGLTF_MODE_TRIANGLE_STRIP:
+    case TINYGLTF_MODE_TRIANGLE_FAN:
+      cell_size = 3, mode = "triangles";
+      // The glTF winding rules; the degenerate triangles that stitch strips are dropped.
+      for (size_t i = 0; i + 2 < n; ++i) {
+        uint32_t t[3];
+        if (p.mode == TINYGLTF_MODE_TRIANGLE_FAN) t[0] = idx[0], t[1] = idx[i + 1], t[2] = idx[i + 2];
+        else if (i % 2 == 0) t[0] = idx[i], t[1] = idx[i + 1], t[2] = idx[i + 2];
+        else t[0] = idx[i + 1], t[1] = idx[i], t[2] = idx[i + 2];
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+        cells.insert(cells.end(), t, t + 3);
+      }
+      return true;
+    default:
+      return error = "unknown primitive mode " + std::to_string(p.mode), false;
+  }
+}
+
+// How a semantic is coded.
+struct AttributePlan {
+  gencode::AttributeKind kind;
+  uint32_t bits;
+  bool as_stored;  // the codec gets the stored integers (lossless) rather than their float meaning
+};
+
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+AttributePlan plan_attribute(const std::string& semantic, const Accessor& a, bool morph, const CompressOptions& o) {
+  const bool is_float = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
+  const uint32_t type_bits = uint32_t(component_bytes(a.componentType)) * 8;
+  if (morph) {
+    // Morph targets hold displacements, not unit vectors: a uniform grid for all of them.
+    const uint32_t bits = semantic == "POSITION" ? o.position_bits : semantic == "NORMAL" ? o.normal_bits
+                          : semantic == "TANGENT" ? o.tangent_bits : o.generic_bits;
+    return {gencode::AttributeKind::Generic, bits, false};
+  }
+  if (semantic == "NORMAL" && is_float && a.type == TINYGLTF_TYPE_VEC3) return {gencode::AttributeKind::Normal, o.normal_bits, false};
+  if (semantic == "TANGENT" && is_float && a.type == TINYGLTF_TYPE_VEC4) return {gencode::AttributeKind::Tangent, o.tangent_bits, false};
+  if (starts_with(semantic, "WEIGHTS_")) return {gencode::AttributeKind::Weights, o.weight_bits, false};
+  if (starts_with(semantic, "JOINTS_") || (!is_float && !a.normalized)) return {gencode::AttributeKind::Integer, 0, true};
+  const uint32_t bits = starts_with(semantic, "TEXCOORD_") ? o.texcoord_bits
+                        : starts_with(semantic, "COLOR_") ? o.color_bits : o.generic_bits;
+  // Normalised integers asked for at least their own precision are kept exactly as stored.
+  if (!is_float && bits >= type_bits) return {gencode::AttributeKind::Integer, 0, true};
+  return {gencode::AttributeKind::Generic, bits, false};
+}
+
+// Accessor uses outside the mesh primitives' attribute/indices/target slots: these accessors
+// keep their data.
+std::vector<int> accessor_uses(const Model& model) {
+  std::vector<int> uses(model.accessors.size(), 0);
+  auto use = [&](int i) {
+    if (i >= 0 && size_t(i) < uses.size()) ++uses[size_t(i)];
+  };
+  for (const tinygltf::Mesh& m : model.meshes)
+    for (const Primitive& p : m.primitives) {
+      use(p.indices);
+      for (const auto& kv : p.attributes) use(kv.second);
+      for (const auto& t : p.targets)
+        for (const auto& kv : t) use(kv.second);
+    }
+  for (const tinygltf::Skin& s : model.skins) use(s.inverseBindMatrices);
+  for (const tinygltf::Animation& an : model.animations)
+    for (const tinygltf::AnimationSampler& s : an.samplers) use(s.input), use(s.output);
+  return uses;
+}
+
+// The accessor a coded primitive fills: the same one when no one else needs its data,
+// otherwise a copy of its description (appended, so no index moves).
+int claim_accessor(Model& model, std::vector<int>& uses, int index) {
+  if (--uses[size_t(index)] == 0) return index;
+  Accessor copy = model.accessors[size_t(index)];
+  model.accessors.push_back(copy);
+  uses.push_back(1);
+  return int(model.accessors.size() - 1);
+}
+
+void strip_accessor_data(Accessor& a) {
+  a.bufferView = -1;
+  a.byteOffset = 0;
+  a.sparse = decltype(a.sparse){};
+  a.sparse.isSparse = false;
+}
+
+void set_bounds(Accessor& a, const std::vector<double>& values, int comps) {
+  a.minValues.assign(size_t(comps), std::numeric_limits<double>::infinity());
+  a.maxValues.assign(size_t(comps), -std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < values.size(); ++i) {
+    const size_t c = i % size_t(comps);
+    a.minValues[c] = std::min(a.minValues[c], values[i]);
+    a.maxValues[c] = std::max(a.maxValues[c], values[i]);
+  }
+  if (values.empty()) a.minValues.clear(), a.maxValues.clear();
+}
+
+// Typed little-endian values of an accessor's component type, from float64.
+void append_typed(std::vector<uint8_t>& out, const std::vector<double>& values, int component_type) {
+  const size_t bytes = size_t(component_bytes(component_type));
+  const size_t at = out.size();
+  out.resize(at + values.size() * bytes);
+  uint8_t* p = out.data() + at;
+  for (double v : values) {
+    switch (component_type) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: *p = uint8_t(v); break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { const uint16_t x = uint16_t(v); std::memcpy(p, &x, 2); break; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { const uint32_t x = uint32_t(v); std::memcpy(p, &x, 4); break; }
+      default: { const float x = float(v); std::memcpy(p, &x, 4); break; }
+    }
+    p += bytes;
+  }
+}
+
+void add_extension_name(std::vector<std::string>& list, const std::string& name) {
+  if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
+}
+
+void remove_extension_name(std::vector<std::string>& list, const std::string& name) {
+  list.erase(std::remove(list.begin(), list.end(), name), list.end());
+}
+
+// Rebuilds the buffers: one buffer (index 0) holding every buffer view still referenced by an
+// accessor, a sparse accessor, an image or a primitive extension, each 4-byte aligned; `extra`
+// views are appended to it. Buffer views nobody references are dropped and the rest renumbered.
+void rebuild_buffers(Model& model, std::vector<std::vector<uint8_t>> extra, std::vector<int>& extra_views,
+                     int fallback_buffer_views_from = -1) {
+  std::vector<int> remap(model.bufferViews.size(), -1);
+  auto mark = [&](int v) {
+    if (v >= 0 && size_t(v) < remap.size()) remap[size_t(v)] = 0;
+  };
+  for (const Accessor& a : model.accessors) {
+    mark(a.bufferView);
+    if (a.sparse.isSparse) mark(a.sparse.indices.bufferView), mark(a.sparse.values.bufferView);
+  }
+  for (const tinygltf::Image& im : model.images) mark(im.bufferView);
+  for (const tinygltf::Mesh& m : model.meshes)
+    for (const Primitive& p : m.primitives) {
+      auto it = p.extensions.find(kExtensionName);
+      if (it != p.extensions.end() && it->second.Get("bufferView").IsInt()) mark(it->second.Get("bufferView").Get<int>());
+    }
+  (void)fallback_buffer_views_from;
+  tinygltf::Buffer merged;
+  std::vector<tinygltf::BufferView> views;
+  auto append = [&](const uint8_t* bytes, size_t n, tinygltf::BufferView view) {
+    while (merged.data.size() % 4) merged.data.push_back(0);
+    view.buffer = 0;
+    view.byteOffset = merged.data.size();
+    view.byteLength = n;
+    merged.data.insert(merged.data.end(), bytes, bytes + n);
+    views.push_back(view);
+    return int(views.size() - 1);
+  };
+  for (size_t v = 0; v < model.bufferViews.size(); ++v) {
+    if (remap[v] < 0) continue;
+    const tinygltf::BufferView& old = model.bufferViews[v];
+    const std::vector<uint8_t>& data = model.buffers[size_t(old.buffer)].data;
+    remap[v] = append(data.data() + old.byteOffset, old.byteLength, old);
+  }
+  extra_views.clear();
+  for (const std::vector<uint8_t>& bytes : extra) extra_views.push_back(append(bytes.data(), bytes.size(), {}));
+  auto fix = [&](int& v) {
+    if (v >= 0 && size_t(v) < remap.size()) v = remap[size_t(v)];
+  };
+  for (Accessor& a : model.accessors) {
+    fix(a.bufferView);
+    if (a.sparse.isSparse) fix(a.sparse.indices.bufferView), fix(a.sparse.values.bufferView);
+  }
+  for (tinygltf::Image& im : model.images) fix(im.bufferView);
+  for (tinygltf::Mesh& m : model.meshes)
+    for (Primitive& p : m.primitives) {
+      auto it = p.extensions.find(kExtensionName);
+      if (it == p.extensions.end()) continue;
+      Value::Object o = it->second.Get<Value::Object>();
+      int v = o["bufferView"].Get<int>();
+      fix(v);
+      o["bufferView"] = Value(v);
+      it->second = Value(o);
+    }
+  if (!merged.data.empty() || !views.empty()) {
+    model.buffers.assign(1, std::move(merged));
+  } else {
+    model.buffers.clear();
+  }
+  model.bufferViews = std::move(views);
+}
+
+// Images that a data URI carried are moved into buffer views, so that no image is re-encoded.
+void images_into_buffer(Model& model, std::vector<std::vector<uint8_t>>& extra, std::vector<int>& image_of_extra) {
+  for (size_t i = 0; i < model.images.size(); ++i) {
+    tinygltf::Image& im = model.images[i];
+    if (im.bufferView < 0 && im.uri.empty() && !im.image.empty()) {
+      extra.push_back(im.image);
+      image_of_extra.push_back(int(i));
+    }
+  }
+}
+
+std::string mode_name(int mode) {
+  if (mode == TINYGLTF_MODE_POINTS) return "points";
+  if (mode <= TINYGLTF_MODE_LINE_STRIP) return "lines";
+  return "triangles";
+}
+
+size_t accessor_raw_bytes(const Model& model, int index) {
+  if (index < 0 || size_t(index) >= model.accessors.size()) return 0;
+  const Accessor& a = model.accessors[size_t(index)];
+  return a.count * size_t(component_count(a.type)) * size_t(component_bytes(a.componentType));
+}
+
+struct CodedAttribute {
+  std::string semantic;
+  int target = -1;      // morph target index, -1 for the base attributes
+  int accessor = -1;    // the accessor the decoder fills
+  uint32_t id = 0;
+};
+
+// Decodes one stream and returns each accessor's data (in accessor order of `coded`, then the
+// indices), checking it against the accessors' descriptions.
+bool decode_primitive(const Model& model, const uint8_t* data, size_t size, const std::vector<CodedAttribute>& coded,
+                      int position_accessor, int indices_accessor, std::vector<std::vector<uint8_t>>& outputs,
+                      std::vector<uint8_t>& index_bytes, std::vector<double>& positions, std::string& error) {
+  gencode::DecodedPoints decoded;
+  gencode::Status st = gencode::decode(data, size, decoded);
+  if (!st) return error = st.message, false;
+  const Accessor& pa = model.accessors[size_t(position_accessor)];
+  if (decoded.info.grid.dimension != 3 || decoded.info.vertex_count != pa.count)
+    return error = "the stream holds " + std::to_string(decoded.info.vertex_count) + " vertices of dimension " +
+                   std::to_string(decoded.info.grid.dimension) + ", POSITION says " + std::to_string(pa.count),
+           false;
+  positions.assign(decoded.positions.begin(), decoded.positions.end());
+  outputs.clear();
+  for (const CodedAttribute& c : coded) {
+    size_t k = 0;
+    while (k < decoded.info.attributes.size() && decoded.info.attributes[k].id != c.id) ++k;
+    if (k == decoded.info.attributes.size())
+      return error = "the stream has no attribute " + std::to_string(c.id) + " (" + c.semantic + ")", false;
+    const Accessor& a = model.accessors[size_t(c.accessor)];
+    if (decoded.attributes[k].size() != accessor_raw_bytes(model, c.accessor))
+      return error = "attribute " + c.semantic + " decodes to " + std::to_string(decoded.attributes[k].size()) +
+                     " bytes, its accessor describes " + std::to_string(accessor_raw_bytes(model, c.accessor)),
+             false;
+    (void)a;
+    outputs.push_back(std::move(decoded.attributes[k]));
+  }
+  index_bytes.clear();
+  if (indices_accessor >= 0) {
+    const Accessor& ia = model.accessors[size_t(indices_accessor)];
+    if (decoded.cells.size() != ia.count)
+      return error = "the stream holds " + std::to_string(decoded.cells.size()) + " corner indices, the accessor " +
+                     std::to_string(ia.count),
+             false;
+    std::vector<double> as_double(decoded.cells.begin(), decoded.cells.end());
+    append_typed(index_bytes, as_double, ia.componentType);
+  }
+  return true;
+}
+
+}  // namespace
+
+bool compress_model(Model& model, const CompressOptions& options, Report& report, std::string& error,
+                    const Progress& progress) {
+  for (const std::string& e : model.extensionsRequired)
+    if (e == kExtensionName) return error = "the asset is already compressed with " + std::string(kExtensionName), false;
+  // Draco input was decoded by the loader; its extension goes.
+  bool had_draco = false;
+  for (tinygltf::Mesh& m : model.meshes)
+    for (Primitive& p : m.primitives)
+      if (p.extensions.erase("KHR_draco_mesh_compression")) had_draco = true;
+  if (had_draco) {
+    remove_extension_name(model.extensionsUsed, "KHR_draco_mesh_compression");
+    remove_extension_name(model.extensionsRequired, "KHR_draco_mesh_compression");
+  }
+
+  // The scene grid: the bounding box of every POSITION accessor.
+  std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
+  size_t total_primitives = 0;
+  for (const tinygltf::Mesh& m : model.meshes)
+    for (const Primitive& p : m.primitives) {
+      ++total_primitives;
+      auto it = p.attributes.find("POSITION");
+      if (it == p.attributes.end()) continue;
+      std::vector<double> v;
+      if (!read_accessor(model, it->second, false, v, error)) return false;
+      for (size_t i = 0; i < v.size(); ++i) lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
+    }
+  double side = 0;
+  for (int a = 0; a < 3; ++a) side = std::max(side, hi[size_t(a)] - lo[size_t(a)]);
+  const double max_q = double((uint64_t(1) << options.position_bits) - 1);
+  const double scene_step = side > 0 && std::isfinite(side) ? side / max_q : 1.0;
+
+  std::vector<int> uses = accessor_uses(model);
+  std::vector<std::vector<uint8_t>> streams, fallback_data;
+  struct Pending {
+    size_t mesh, primitive;
+    std::vector<std::pair<std::string, int>> fallback_accessors;  // accessor index -> fallback data slot
+  };
+  std::vector<std::pair<size_t, size_t>> coded_primitives;
+  std::vector<std::vector<std::pair<int, size_t>>> fallback_slots;  // per coded primitive: accessor, data slot
+  size_t done = 0;
+  for (size_t mi = 0; mi < model.meshes.size(); ++mi) {
+    for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+      if (progress) progress(done, total_primitives);
+      ++done;
+      Primitive& p = model.meshes[mi].primitives[pi];
+      PrimitiveReport r;
+      r.mesh = int(mi), r.primitive = int(pi), r.mode = mode_name(p.mode);
+      auto skip = [&](const std::string& why) {
+        r.skipped = why;
+        report.warnings.push_back("mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) +
+                                  " left uncompressed: " + why);
+        report.primitives.push_back(r);
+      };
+      auto pos_it = p.attributes.find("POSITION");
+      if (pos_it == p.attributes.end()) { skip("no POSITION"); continue; }
+      const Accessor& pos_acc = model.accessors[size_t(pos_it->second)];
+      if (pos_acc.type != TINYGLTF_TYPE_VEC3 || pos_acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) {
+        skip("POSITION is not float VEC3");
+        continue;
+      }
+      const size_t n = pos_acc.count;
+      std::vector<double> positions;
+      if (!read_accessor(model, pos_it->second, false, positions, error)) return false;
+      uint32_t cell_size = 0;
+      std::vector<uint32_t> cells;
+      std::string why;
+      if (!primitive_cells(model, p, n, cell_size, cells, r.mode, why)) { skip(why); continue; }
+
+      // Attributes: ids from 1 (0 names the positions, the geometry section).
+      std::vector<std::vector<double>> values;
+      std::vector<CodedAttribute> coded;
+      gencode::MeshInput input;
+      bool ok = true;
+      auto add = [&](const std::string& semantic, int target, int accessor) {
+        const Accessor& a = model.accessors[size_t(accessor)];
+        if (a.count != n) {
+          why = semantic + " has " + std::to_string(a.count) + " values for " + std::to_string(n) + " vertices";
+          return ok = false;
+        }
+        const AttributePlan plan = plan_attribute(semantic, a, target >= 0, options);
+        values.emplace_back();
+        if (!read_accessor(model, accessor, plan.as_stored, values.back(), error)) return ok = false;
+        gencode::AttributeInput in;
+        in.id = uint32_t(coded.size() + 1);
+        in.kind = plan.kind;
+        in.components = uint32_t(component_count(a.type));
+        if (!to_codec_type(a.componentType, in.type)) return ok = false;
+        in.normalized = a.normalized;
+        in.bits = plan.bits;
+        input.attributes.push_back(in);
+        coded.push_back({semantic, target, accessor, in.id});
+        return true;
+      };
+      for (const auto& kv : p.attributes)
+        if (kv.first != "POSITION" && !add(kv.first, -1, kv.second)) break;
+      for (size_t t = 0; ok && t < p.targets.size(); ++t)
+        for (const auto& kv : p.targets[t])
+          if (!add(kv.first, int(t), kv.second)) break;
+      if (!ok) {
+        if (!error.empty()) return false;
+        skip(why);
+        continue;
+      }
+      for (size_t k = 0; k < values.size(); ++k) input.attributes[k].values = values[k].data();
+      input.coords = positions.data();
+      input.vertex_count = n;
+      input.dimension = 3;
+      input.cell_size = cell_size;
+      input.cells = cells.data();
+      input.cell_count = cell_size ? cells.size() / cell_size : 0;
+      gencode::EncodeOptions eo;
+      eo.bits = options.position_bits;
+      eo.range_precision = options.range_precision;
+      eo.prior = options.prior;
+      if (!options.per_primitive_grid) eo.grid_origin = lo, eo.grid_step = scene_step;
+      gencode::EncodeResult result;
+      gencode::Status st = gencode::encode(input, eo, result);
+      if (!st) return error = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) + ": " + st.message, false;
+
+      r.vertices = n;
+      r.cells = input.cell_count;
+      r.raw_bytes = accessor_raw_bytes(model, pos_it->second) + accessor_raw_bytes(model, p.indices);
+      for (const CodedAttribute& c : coded) r.raw_bytes += accessor_raw_bytes(model, c.accessor);
+      r.stream_bytes = result.stream.size();
+      r.sections.push_back({"geometry", result.geometry_bytes});
+      if (cell_size) r.sections.push_back({"connectivity", result.connectivity_bytes});
+      for (size_t k = 0; k < coded.size(); ++k)
+        r.sections.push_back({(coded[k].target >= 0 ? "target" + std::to_string(coded[k].target) + "." : std::string()) +
+                                  coded[k].semantic,
+                              k < result.attribute_bytes.size() ? result.attribute_bytes[k] : 0});
+
+      // The accessors the decoder fills.
+      const int position_accessor = claim_accessor(model, uses, pos_it->second);
+      p.attributes["POSITION"] = position_accessor;
+      for (CodedAttribute& c : coded) {
+        c.accessor = claim_accessor(model, uses, c.accessor);
+        if (c.target < 0) p.attributes[c.semantic] = c.accessor;
+        else p.targets[size_t(c.target)][c.semantic] = c.accessor;
+      }
+      int indices_accessor = -1;
+      if (cell_size) {
+        if (p.indices >= 0) {
+          indices_accessor = claim_accessor(model, uses, p.indices);
+        } else {
+          model.accessors.emplace_back();
+          uses.push_back(1);
+          indices_accessor = int(model.accessors.size() - 1);
+        }
+        Accessor& ia = model.accessors[size_t(indices_accessor)];
+        ia.type = TINYGLTF_TYPE_SCALAR;
+        ia.normalized = false;
+        if (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT &&
+            ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
+          ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+        if (n > 65535) ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+        else if (n > 255 && ia.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
+          ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+        ia.count = cells.size();
+        ia.minValues.clear(), ia.maxValues.clear();
+        p.indices = indices_accessor;
+        p.mode = cell_size == 2 ? TINYGLTF_MODE_LINE : TINYGLTF_MODE_TRIANGLES;
+      }
+      strip_accessor_data(model.accessors[size_t(position_accessor)]);
+      for (const CodedAttribute& c : coded) strip_accessor_data(model.accessors[size_t(c.accessor)]);
+      if (indices_accessor >= 0) strip_accessor_data(model.accessors[size_t(indices_accessor)]);
+
+      // Decode what was written: the bounds come from the decoded data, and a stream that does
+      // not decode to its accessors is caught here rather than by a user.
+      std::vector<std::vector<uint8_t>> outputs;
+      std::vector<uint8_t> index_bytes;
+      std::vector<double> decoded_positions;
+      if (!decode_primitive(model, result.stream.data(), result.stream.size(), coded, position_accessor, indices_accessor,
+                            outputs, index_bytes, decoded_positions, error))
+        return error = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) + ": self-check: " + error, false;
+      set_bounds(model.accessors[size_t(position_accessor)], decoded_positions, 3);
+      for (size_t k = 0; k < coded.size(); ++k) {
+        Accessor& a = model.accessors[size_t(coded[k].accessor)];
+        if (a.minValues.empty() && a.maxValues.empty() && coded[k].target < 0) continue;
+        // Bounds of the decoded values, in the accessor's stored units.
+        std::vector<double> v;
+        const int comps = component_count(a.type), bytes = component_bytes(a.componentType);
+        for (size_t off = 0; off + size_t(bytes) <= outputs[k].size(); off += size_t(bytes))
+          v.push_back(read_component(outputs[k].data() + off, a.componentType));
+        set_bounds(a, v, comps);
+      }
+
+      Value::Object attr_ids, ext;
+      Value::Array targets(p.targets.size(), Value(Value::Object{}));
+      std::vector<Value::Object> target_ids(p.targets.size());
+      attr_ids["POSITION"] = Value(0);
+      for (const CodedAttribute& c : coded) {
+        if (c.target < 0) attr_ids[c.semantic] = Value(int(c.id));
+        else target_ids[size_t(c.target)][c.semantic] = Value(int(c.id));
+      }
+      ext["bufferView"] = Value(int(-1 - int(streams.size())));  // placeholder, set after the rebuild
+      ext["attributes"] = Value(attr_ids);
+      if (!p.targets.empty()) {
+        for (size_t t = 0; t < p.targets.size(); ++t) targets[t] = Value(target_ids[t]);
+        ext["targets"] = Value(targets);
+      }
+      p.extensions[kExtensionName] = Value(ext);
+      streams.push_back(std::move(result.stream));
+      coded_primitives.emplace_back(mi, pi);
+      if (options.fallback) {
+        std::vector<std::pair<int, size_t>> slots;
+        std::vector<uint8_t> pos_bytes;
+        append_typed(pos_bytes, decoded_positions, TINYGLTF_COMPONENT_TYPE_FLOAT);
+        slots.emplace_back(position_accessor, fallback_data.size());
+        fallback_data.push_back(std::move(pos_bytes));
+        for (size_t k = 0; k < coded.size(); ++k) {
+          slots.emplace_back(coded[k].accessor, fallback_data.size());
+          fallback_data.push_back(std::move(outputs[k]));
+        }
+        if (indices_accessor >= 0) {
+          slots.emplace_back(indices_accessor, fallback_data.size());
+          fallback_data.push_back(std::move(index_bytes));
+        }
+        fallback_slots.push_back(std::move(slots));
+      }
+      report.primitives.push_back(r);
+    }
+  }
+  if (progress) progress(total_primitives, total_primitives);
+
+  // Rebuild: the kept views, then the images that were data URIs, then the streams.
+  std::vector<std::vector<uint8_t>> extra;
+  std::vector<int> image_of_extra;
+  images_into_buffer(model, extra, image_of_extra);
+  const size_t first_stream = extra.size();
+  for (std::vector<uint8_t>& s : streams) extra.push_back(std::move(s));
+  // Placeholders (negative) are not buffer views yet: keep them out of the rebuild's marking.
+  std::vector<int> views;
+  rebuild_buffers(model, std::move(extra), views);
+  for (size_t k = 0; k < image_of_extra.size(); ++k) {
+    tinygltf::Image& im = model.images[size_t(image_of_extra[k])];
+    im.bufferView = views[k];
+    im.image.clear();
+  }
+  for (size_t k = 0; k < coded_primitives.size(); ++k) {
+    Primitive& p = model.meshes[coded_primitives[k].first].primitives[coded_primitives[k].second];
+    Value::Object o = p.extensions[kExtensionName].Get<Value::Object>();
+    o["bufferView"] = Value(views[first_stream + k]);
+    p.extensions[kExtensionName] = Value(o);
+  }
+  if (!coded_primitives.empty()) {
+    add_extension_name(model.extensionsUsed, kExtensionName);
+    if (!options.fallback) add_extension_name(model.extensionsRequired, kExtensionName);
+  }
+  if (options.fallback && !fallback_data.empty()) {
+    // The uncompressed copy: a second buffer, so a loader with the extension never fetches it.
+    tinygltf::Buffer fb;
+    for (size_t k = 0; k < fallback_slots.size(); ++k)
+      for (const auto& slot : fallback_slots[k]) {
+        while (fb.data.size() % 4) fb.data.push_back(0);
+        tinygltf::BufferView view;
+        view.buffer = int(model.buffers.size());
+        view.byteOffset = fb.data.size();
+        view.byteLength = fallback_data[slot.second].size();
+        fb.data.insert(fb.data.end(), fallback_data[slot.second].begin(), fallback_data[slot.second].end());
+        model.bufferViews.push_back(view);
+        model.accessors[size_t(slot.first)].bufferView = int(model.bufferViews.size() - 1);
+      }
+    fb.name = "EXT_gencode_compression fallback";
+    model.buffers.push_back(std::move(fb));
+  }
+  return true;
+}
+
+namespace {
+bool primitive_extension(const Primitive& p, int& view, std::vector<CodedAttribute>& coded, std::string& error) {
+  auto it = p.extensions.find(kExtensionName);
+  if (it == p.extensions.end()) return false;
+  const Value& ext = it->second;
+  coded.clear();
+  if (!ext.Get("bufferView").IsInt()) return error = std::string(kExtensionName) + " has no integer bufferView", false;
+  view = ext.Get("bufferView").Get<int>();
+  const Value& attrs = ext.Get("attributes");
+  if (!attrs.IsObject()) return error = std::string(kExtensionName) + " has no attributes object", false;
+  for (const std::string& key : attrs.Keys()) {
+    if (!attrs.Get(key).IsInt()) return error = "attribute id of " + key + " is not an integer", false;
+    const int id = attrs.Get(key).Get<int>();
+    if (key == "POSITION") {
+      if (id != 0) return error = "POSITION must have id 0", false;
+      continue;
+    }
+    auto a = p.attributes.find(key);
+    if (a == p.attributes.end()) return error = "the extension names " + key + ", the primitive has no such attribute", false;
+    coded.push_back({key, -1, a->second, uint32_t(id)});
+  }
+  const Value& targets = ext.Get("targets");
+  if (targets.IsArray()) {
+    if (targets.ArrayLen() != p.targets.size()) return error = "the extension's targets do not match the primitive's", false;
+    for (size_t t = 0; t < targets.ArrayLen(); ++t)
+      for (const std::string& key : targets.Get(int(t)).Keys()) {
+        auto a = p.targets[t].find(key);
+        if (a == p.targets[t].end() || !targets.Get(int(t)).Get(key).IsInt())
+          return error = "morph target " + std::to_string(t) + ": bad entry " + key, false;
+        coded.push_back({key, int(t), a->second, uint32_t(targets.Get(int(t)).Get(key).Get<int>())});
+      }
+  }
+  return true;
+}
+}  // namespace
+
+bool decompress_model(Model& model, Report& report, std::string& error) {
+  std::vector<std::vector<uint8_t>> extra;
+  std::vector<int> accessor_of_extra;
+  for (size_t mi = 0; mi < model.meshes.size(); ++mi)
+    for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+      Primitive& p = model.meshes[mi].primitives[pi];
+      int view = -1;
+      std::vector<CodedAttribute> coded;
+      error.clear();
+      if (!primitive_extension(p, view, coded, error)) {
+        if (!error.empty()) return false;
+        continue;
+      }
+      const std::string where = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) + ": ";
+      auto pos = p.attributes.find("POSITION");
+      if (pos == p.attributes.end()) return error = where + "no POSITION accessor", false;
+      const uint8_t* bytes;
+      size_t stride;
+      if (view < 0 || size_t(view) >= model.bufferViews.size()) return error = where + "bad bufferView", false;
+      if (!view_bytes(model, view, 0, model.bufferViews[size_t(view)].byteLength, bytes, stride, error))
+        return error = where + error, false;
+      std::vector<std::vector<uint8_t>> outputs;
+      std::vector<uint8_t> index_bytes;
+      std::vector<double> positions;
+      if (!decode_primitive(model, bytes, model.bufferViews[size_t(view)].byteLength, coded, pos->second, p.indices,
+                            outputs, index_bytes, positions, error))
+        return error = where + error, false;
+      std::vector<uint8_t> pos_bytes;
+      append_typed(pos_bytes, positions, TINYGLTF_COMPONENT_TYPE_FLOAT);
+      extra.push_back(std::move(pos_bytes));
+      accessor_of_extra.push_back(pos->second);
+      for (size_t k = 0; k < coded.size(); ++k) {
+        extra.push_back(std::move(outputs[k]));
+        accessor_of_extra.push_back(coded[k].accessor);
+      }
+      if (p.indices >= 0) {
+        extra.push_back(std::move(index_bytes));
+        accessor_of_extra.push_back(p.indices);
+      }
+      PrimitiveReport r;
+      r.mesh = int(mi), r.primitive = int(pi), r.mode = mode_name(p.mode);
+      r.vertices = model.accessors[size_t(pos->second)].count;
+      r.stream_bytes = model.bufferViews[size_t(view)].byteLength;
+      report.primitives.push_back(r);
+      p.extensions.erase(kExtensionName);
+    }
+  // A fallback copy, when there is one, is replaced by the freshly decoded data.
+  for (int a : accessor_of_extra) strip_accessor_data(model.accessors[size_t(a)]);
+  std::vector<int> image_of_extra;
+  const size_t first_image = extra.size();
+  images_into_buffer(model, extra, image_of_extra);
+  std::vector<int> views;
+  rebuild_buffers(model, std::move(extra), views);
+  for (size_t k = 0; k < accessor_of_extra.size(); ++k) {
+    model.accessors[size_t(accessor_of_extra[k])].bufferView = views[k];
+    const bool is_index = false;
+    (void)is_index;
+  }
+  for (size_t k = 0; k < image_of_extra.size(); ++k) {
+    model.images[size_t(image_of_extra[k])].bufferView = views[first_image + k];
+    model.images[size_t(image_of_extra[k])].image.clear();
+  }
+  remove_extension_name(model.extensionsUsed, kExtensionName);
+  remove_extension_name(model.extensionsRequired, kExtensionName);
+  return true;
+}
+
+bool inspect_model(const Model& model, Report& report, std::string& error) {
+  for (size_t mi = 0; mi < model.meshes.size(); ++mi)
+    for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+      const Primitive& p = model.meshes[mi].primitives[pi];
+      PrimitiveReport r;
+      r.mesh = int(mi), r.primitive = int(pi), r.mode = mode_name(p.mode);
+      int view = -1;
+      std::vector<CodedAttribute> coded;
+      error.clear();
+      if (!primitive_extension(p, view, coded, error)) {
+        if (!error.empty()) return false;
+        r.skipped = "not compressed";
+        auto pos = p.attributes.find("POSITION");
+        if (pos != p.attributes.end()) r.vertices = model.accessors[size_t(pos->second)].count;
+        report.primitives.push_back(r);
+        continue;
+      }
+      const uint8_t* bytes;
+      size_t stride;
+      if (view < 0 || size_t(view) >= model.bufferViews.size()) return error = "bad bufferView", false;
+      const size_t size = model.bufferViews[size_t(view)].byteLength;
+      if (!view_bytes(model, view, 0, size, bytes, stride, error)) return false;
+      gencode::StreamInfo info;
+      gencode::Status st = gencode::read_stream_info(bytes, size, info);
+      if (!st) return error = st.message, false;
+      r.vertices = info.vertex_count;
+      r.cells = info.cell_count;
+      r.stream_bytes = size;
+      for (const auto& kv : p.attributes) r.raw_bytes += accessor_raw_bytes(model, kv.second);
+      r.raw_bytes += accessor_raw_bytes(model, p.indices);
+      for (const auto& t : p.targets)
+        for (const auto& kv : t) r.raw_bytes += accessor_raw_bytes(model, kv.second);
+      for (const gencode::SectionInfo& s : info.sections) {
+        std::string name = s.type == uint32_t(gencode::SectionType::Geometry) ? "geometry"
+                           : s.type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
+                                                                                     : "section " + std::to_string(s.type);
+        for (const gencode::AttributeInfo& a : info.attributes)
+          if (&info.sections[a.section] == &s)
+            for (const CodedAttribute& c : coded)
+              if (c.id == a.id) name = (c.target >= 0 ? "target" + std::to_string(c.target) + "." : std::string()) + c.semantic;
+        r.sections.push_back({name, size_t(s.size)});
+      }
+      report.primitives.push_back(r);
+    }
+  return true;
+}
+
+namespace {
+// Images are kept as the bytes they were (no decoding, no re-encoding).
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                      int size, void*) {
+  image->image.assign(bytes, bytes + size);
+  image->as_is = true;
+  return true;
+}
+bool leave_image_files(const std::string*, const std::string*, const tinygltf::Image*, bool, std::string*, void*) {
+  return false;  // the image keeps its uri
+}
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+                                                  [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+}
+}  // namespace
+
+namespace {
+// tinygltf 2.7 refuses an indices accessor without a bufferView, which is exactly what a
+// compressed primitive has (the glTF schema allows it). Such accessors are given a placeholder
+// buffer view (appended last) in the JSON before parsing, and lose it again afterwards.
+std::vector<int> patch_dataless_indices(nlohmann::json& doc) {
+  std::vector<int> patched;
+  if (!doc.contains("accessors") || !doc["accessors"].is_array() || !doc.contains("meshes")) return patched;
+  nlohmann::json& accessors = doc["accessors"];
+  std::set<int> wanted;
+  for (const auto& m : doc["meshes"])
+    if (m.contains("primitives") && m["primitives"].is_array())
+      for (const auto& p : m["primitives"])
+        if (p.contains("indices") && p["indices"].is_number_integer()) {
+          const int i = p["indices"].get<int>();
+          if (i >= 0 && size_t(i) < accessors.size() && accessors[size_t(i)].is_object() &&
+              !accessors[size_t(i)].contains("bufferView"))
+            wanted.insert(i);
+        }
+  if (wanted.empty()) return patched;
+  if (!doc.contains("bufferViews") || !doc["bufferViews"].is_array()) doc["bufferViews"] = nlohmann::json::array();
+  if (!doc.contains("buffers") || !doc["buffers"].is_array() || doc["buffers"].empty()) return patched;
+  const int view = int(doc["bufferViews"].size());
+  doc["bufferViews"].push_back({{"buffer", 0}, {"byteLength", 1}});
+  for (int i : wanted) accessors[size_t(i)]["bufferView"] = view, patched.push_back(i);
+  return patched;
+}
+
+bool read_bytes(const std::string& path, std::vector<uint8_t>& bytes) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  return !f.bad();
+}
+
+uint32_t le32(const uint8_t* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
+void put32(std::vector<uint8_t>& v, uint32_t x) {
+  for (int i = 0; i < 4; ++i) v.push_back(uint8_t(x >> (8 * i)));
+}
+}  // namespace
+
+bool load_model(const std::string& path, Model& model, std::string& error, std::vector<std::string>& warnings) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(keep_image_bytes, nullptr);
+  std::vector<uint8_t> bytes;
+  if (!read_bytes(path, bytes)) return error = "cannot read " + path, false;
+  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  // The JSON, and for GLB the BIN chunk after it.
+  std::string json_text;
+  size_t bin_at = 0;
+  if (binary) {
+    if (bytes.size() < 20 || le32(bytes.data() + 16) != 0x4E4F534Au)
+      return error = path + ": not a GLB file (no JSON chunk)", false;
+    const uint32_t json_length = le32(bytes.data() + 12);
+    if (json_length > bytes.size() - 20) return error = path + ": truncated GLB JSON chunk", false;
+    json_text.assign(reinterpret_cast<const char*>(bytes.data() + 20), json_length);
+    bin_at = 20 + size_t(json_length);
+  } else {
+    json_text.assign(bytes.begin(), bytes.end());
+  }
+  nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
+  if (doc.is_discarded()) return error = path + ": the JSON does not parse", false;
+  const std::vector<int> patched = patch_dataless_indices(doc);
+  std::string err, warn;
+  const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  bool ok;
+  if (binary) {
+    std::string text = doc.dump();
+    while (text.size() % 4) text.push_back(' ');
+    std::vector<uint8_t> glb;
+    glb.insert(glb.end(), {'g', 'l', 'T', 'F'});
+    put32(glb, 2);
+    put32(glb, uint32_t(12 + 8 + text.size() + (bytes.size() - bin_at)));
+    put32(glb, uint32_t(text.size()));
+    put32(glb, 0x4E4F534Au);
+    glb.insert(glb.end(), text.begin(), text.end());
+    glb.insert(glb.end(), bytes.begin() + std::ptrdiff_t(bin_at), bytes.end());
+    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, glb.data(), unsigned(glb.size()), base_dir);
+  } else {
+    const std::string text = patched.empty() ? json_text : doc.dump();
+    ok = loader.LoadASCIIFromString(&model, &err, &warn, text.c_str(), unsigned(text.size()), base_dir);
+  }
+  if (!warn.empty()) warnings.push_back(warn);
+  if (!ok) return error = "cannot load " + path + (err.empty() ? "" : ": " + err), false;
+  if (!patched.empty()) {
+    for (int i : patched) model.accessors[size_t(i)].bufferView = -1;
+    model.bufferViews.pop_back();
+  }
+  return true;
+}
+
+bool save_model(const Model& model, const std::string& path, const std::string& input_path, std::string& error) {
+  namespace fs = std::filesystem;
+  tinygltf::TinyGLTF writer;
+  writer.SetImageWriter(leave_image_files, nullptr);
+  const bool binary = ends_with(path, ".glb");
+  Model out = model;
+  if (!binary && !out.buffers.empty()) {
+    // Buffer files beside the .gltf, named after it.
+    const std::string stem = fs::path(path).stem().string();
+    for (size_t b = 0; b < out.buffers.size(); ++b)
+      out.buffers[b].uri = stem + (b == 0 ? std::string() : "_" + std::to_string(b)) + ".bin";
+  }
+  if (binary)
+    for (size_t b = 1; b < out.buffers.size(); ++b)
+      out.buffers[b].uri = fs::path(path).stem().string() + "_" + std::to_string(b) + ".bin";
+  // External images move with the asset when it is written elsewhere.
+  std::error_code ec;
+  const fs::path in_dir = fs::absolute(fs::path(input_path)).parent_path(), out_dir = fs::absolute(fs::path(path)).parent_path();
+  if (fs::weakly_canonical(in_dir, ec) != fs::weakly_canonical(out_dir, ec))
+    for (const tinygltf::Image& im : out.images) {
+      if (im.uri.empty() || im.uri.rfind("data:", 0) == 0) continue;
+      const fs::path from = in_dir / im.uri, to = out_dir / im.uri;
+      if (fs::exists(from, ec) && !fs::exists(to, ec)) {
+        fs::create_directories(to.parent_path(), ec);
+        fs::copy_file(from, to, ec);
+      }
+    }
+  if (!writer.WriteGltfSceneToFile(&out, path, false, false, !binary, binary))
+    return error = "cannot write " + path, false;
+  return true;
+}
+
+size_t asset_bytes(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  size_t total = size_t(fs::file_size(path, ec));
+  if (ec) return 0;
+  if (ends_with(path, ".gltf")) {
+    // Its external buffers too (images are the same before and after, and not counted).
+    Model m;
+    std::string err, warn;
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(keep_image_bytes, nullptr);
+    if (loader.LoadASCIIFromFile(&m, &err, &warn, path))
+      for (const tinygltf::Buffer& b : m.buffers)
+        if (!b.uri.empty() && b.uri.rfind("data:", 0) != 0) total += b.data.size();
+  }
+  return total;
+}
+
+}  // namespace gltf_transcoder

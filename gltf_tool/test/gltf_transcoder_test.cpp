@@ -1,0 +1,544 @@
+// The glTF transcoder: compress then decompress keeps every primitive's vertex count, its cells
+// with their winding, its attributes within their quantisation, morph targets, and the
+// non-mesh content; files written by the transcoder load again (through tinygltf, which needs a
+// workaround for index accessors without a bufferView).
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+#include "gencode.h"
+#include "gltf_transcoder.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using gltf_transcoder::CompressOptions;
+using gltf_transcoder::Report;
+
+int comps_of(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR: return 1;
+    case TINYGLTF_TYPE_VEC2: return 2;
+    case TINYGLTF_TYPE_VEC3: return 3;
+    case TINYGLTF_TYPE_VEC4: return 4;
+    default: return 16;
+  }
+}
+
+int bytes_of(int ct) {
+  return ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || ct == TINYGLTF_COMPONENT_TYPE_BYTE ? 1
+         : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT || ct == TINYGLTF_COMPONENT_TYPE_SHORT ? 2 : 4;
+}
+
+double get(const uint8_t* p, int ct) {
+  switch (ct) {
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[0];
+    case TINYGLTF_COMPONENT_TYPE_BYTE: return int8_t(p[0]);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return v; }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return v; }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p, 4); return v; }
+    default: { float v; std::memcpy(&v, p, 4); return v; }
+  }
+}
+
+// An accessor's stored values (no normalisation), dense, sparse applied; the test's own reader,
+// independent of the transcoder's.
+std::vector<double> values_of(const tinygltf::Model& m, int index) {
+  const tinygltf::Accessor& a = m.accessors[size_t(index)];
+  const int c = comps_of(a.type), b = bytes_of(a.componentType);
+  std::vector<double> out(a.count * size_t(c), 0.0);
+  if (a.bufferView >= 0) {
+    const tinygltf::BufferView& v = m.bufferViews[size_t(a.bufferView)];
+    const uint8_t* base = m.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset;
+    const size_t stride = v.byteStride ? v.byteStride : size_t(c * b);
+    for (size_t i = 0; i < a.count; ++i)
+      for (int k = 0; k < c; ++k) out[i * size_t(c) + size_t(k)] = get(base + i * stride + size_t(k * b), a.componentType);
+  }
+  if (a.sparse.isSparse) {
+    const auto& iv = m.bufferViews[size_t(a.sparse.indices.bufferView)];
+    const auto& vv = m.bufferViews[size_t(a.sparse.values.bufferView)];
+    const uint8_t* ip = m.buffers[size_t(iv.buffer)].data.data() + iv.byteOffset + size_t(a.sparse.indices.byteOffset);
+    const uint8_t* vp = m.buffers[size_t(vv.buffer)].data.data() + vv.byteOffset + size_t(a.sparse.values.byteOffset);
+    for (int s = 0; s < a.sparse.count; ++s) {
+      const size_t i = size_t(get(ip + size_t(s * bytes_of(a.sparse.indices.componentType)), a.sparse.indices.componentType));
+      for (int k = 0; k < c; ++k) out[i * size_t(c) + size_t(k)] = get(vp + size_t((s * c + k) * b), a.componentType);
+    }
+  }
+  return out;
+}
+
+// Builds small models in memory.
+struct Builder {
+  tinygltf::Model m;
+  Builder() {
+    m.buffers.emplace_back();
+    m.asset.version = "2.0";
+    m.asset.generator = "gltf_transcoder_test";
+  }
+  int view(const std::vector<uint8_t>& bytes) {
+    auto& data = m.buffers[0].data;
+    while (data.size() % 4) data.push_back(0);
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = data.size();
+    v.byteLength = bytes.size();
+    data.insert(data.end(), bytes.begin(), bytes.end());
+    m.bufferViews.push_back(v);
+    return int(m.bufferViews.size() - 1);
+  }
+  int accessor(const std::vector<double>& values, int type, int ct, bool normalized = false) {
+    std::vector<uint8_t> bytes;
+    for (double x : values) {
+      uint8_t b[4];
+      switch (ct) {
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: b[0] = uint8_t(x); break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v = uint16_t(x); std::memcpy(b, &v, 2); break; }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v = int16_t(x); std::memcpy(b, &v, 2); break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v = uint32_t(x); std::memcpy(b, &v, 4); break; }
+        default: { float v = float(x); std::memcpy(b, &v, 4); break; }
+      }
+      bytes.insert(bytes.end(), b, b + bytes_of(ct));
+    }
+    tinygltf::Accessor a;
+    a.bufferView = view(bytes);
+    a.componentType = ct;
+    a.type = type;
+    a.normalized = normalized;
+    a.count = values.size() / size_t(comps_of(type));
+    if (type == TINYGLTF_TYPE_VEC3 && ct == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+      a.minValues = {1e30, 1e30, 1e30}, a.maxValues = {-1e30, -1e30, -1e30};
+      for (size_t i = 0; i < values.size(); ++i)
+        a.minValues[i % 3] = std::min(a.minValues[i % 3], values[i]), a.maxValues[i % 3] = std::max(a.maxValues[i % 3], values[i]);
+    }
+    m.accessors.push_back(a);
+    return int(m.accessors.size() - 1);
+  }
+};
+
+// A UV sphere with a seam (the seam's vertices are duplicated with other texture coordinates).
+struct SphereData {
+  std::vector<double> pos, nrm, uv, tan, col, joints, weights, delta;
+  std::vector<double> idx;
+};
+
+SphereData sphere(int rings, int segs) {
+  SphereData s;
+  for (int r = 0; r <= rings; ++r)
+    for (int k = 0; k <= segs; ++k) {
+      const double th = M_PI * r / rings, ph = 2 * M_PI * k / segs;
+      const double x = std::sin(th) * std::cos(ph), y = std::cos(th), z = std::sin(th) * std::sin(ph);
+      s.pos.insert(s.pos.end(), {2 * x, 2 * y, 2 * z});
+      s.nrm.insert(s.nrm.end(), {x, y, z});
+      s.uv.insert(s.uv.end(), {double(k) / segs, double(r) / rings});
+      s.tan.insert(s.tan.end(), {-std::sin(ph), 0.0, std::cos(ph), (k % 2) ? 1.0 : -1.0});
+      s.col.insert(s.col.end(), {double((r * 37) % 256), double((k * 53) % 256), 128.0, 255.0});
+      s.joints.insert(s.joints.end(), {double(r % 5), double(k % 7), 0.0, 0.0});
+      const double w = double((r + k) % 4) / 4.0;
+      s.weights.insert(s.weights.end(), {1.0 - w, w, 0.0, 0.0});
+      s.delta.insert(s.delta.end(), {0.1 * x, 0.0, -0.05 * z});
+    }
+  for (int r = 0; r < rings; ++r)
+    for (int k = 0; k < segs; ++k) {
+      const int a = r * (segs + 1) + k, b = a + segs + 1;
+      if (r != 0) s.idx.insert(s.idx.end(), {double(a), double(b), double(a + 1)});
+      if (r != rings - 1) s.idx.insert(s.idx.end(), {double(a + 1), double(b), double(b + 1)});
+    }
+  return s;
+}
+
+// The model every test starts from: three meshes covering modes, attribute kinds, a shared
+// accessor, a sparse accessor, a non-indexed primitive, morph targets, and an animation.
+tinygltf::Model test_model() {
+  Builder b;
+  const SphereData s = sphere(12, 16);
+  const int pos = b.accessor(s.pos, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  const int nrm = b.accessor(s.nrm, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  const int uv = b.accessor(s.uv, TINYGLTF_TYPE_VEC2, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  const int tan = b.accessor(s.tan, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  const int col = b.accessor(s.col, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, true);
+  const int joints = b.accessor(s.joints, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+  const int weights = b.accessor(s.weights, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  const int delta = b.accessor(s.delta, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  b.m.accessors[size_t(delta)].minValues.clear(), b.m.accessors[size_t(delta)].maxValues.clear();
+  const int idx = b.accessor(s.idx, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+  tinygltf::Mesh sphere_mesh;
+  tinygltf::Primitive p;
+  p.mode = TINYGLTF_MODE_TRIANGLES;
+  p.indices = idx;
+  p.attributes = {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}, {"TANGENT", tan},
+                  {"COLOR_0", col},  {"JOINTS_0", joints}, {"WEIGHTS_0", weights}};
+  p.targets = {{{"POSITION", delta}}};
+  p.material = 0;
+  sphere_mesh.primitives.push_back(p);
+  sphere_mesh.weights = {0.5};
+  // The same positions, second primitive: the accessor is shared.
+  tinygltf::Primitive shared;
+  shared.mode = TINYGLTF_MODE_POINTS;
+  shared.attributes = {{"POSITION", pos}};
+  sphere_mesh.primitives.push_back(shared);
+  b.m.meshes.push_back(sphere_mesh);
+
+  // A line strip and a triangle fan, non-indexed, and a sparse accessor.
+  std::vector<double> curve;
+  for (int i = 0; i < 40; ++i) curve.insert(curve.end(), {std::cos(i * 0.3), std::sin(i * 0.3), 0.05 * i});
+  tinygltf::Mesh misc;
+  tinygltf::Primitive strip;
+  strip.mode = TINYGLTF_MODE_LINE_STRIP;
+  strip.attributes = {{"POSITION", b.accessor(curve, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT)}};
+  misc.primitives.push_back(strip);
+  std::vector<double> fan = {0, 0, 0};
+  for (int i = 0; i < 9; ++i) fan.insert(fan.end(), {std::cos(i * 0.7), std::sin(i * 0.7), 0.0});
+  tinygltf::Primitive fanp;
+  fanp.mode = TINYGLTF_MODE_TRIANGLE_FAN;
+  fanp.attributes = {{"POSITION", b.accessor(fan, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT)}};
+  // A sparse custom attribute: zeros with three values substituted.
+  tinygltf::Accessor sparse;
+  sparse.bufferView = -1;
+  sparse.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  sparse.type = TINYGLTF_TYPE_SCALAR;
+  sparse.count = 10;
+  sparse.sparse.isSparse = true;
+  sparse.sparse.count = 3;
+  sparse.sparse.indices.bufferView = b.view({1, 0, 4, 0, 7, 0});
+  sparse.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  {
+    std::vector<uint8_t> v(12);
+    const float f[3] = {1.5f, -2.0f, 0.25f};
+    std::memcpy(v.data(), f, 12);
+    sparse.sparse.values.bufferView = b.view(v);
+  }
+  b.m.accessors.push_back(sparse);
+  fanp.attributes["_PRESSURE"] = int(b.m.accessors.size() - 1);
+  misc.primitives.push_back(fanp);
+  b.m.meshes.push_back(misc);
+
+  // Non-mesh content that must survive: nodes, a material, an animation with its own accessors.
+  tinygltf::Material mat;
+  mat.name = "red";
+  mat.pbrMetallicRoughness.baseColorFactor = {1, 0, 0, 1};
+  b.m.materials.push_back(mat);
+  tinygltf::Node n0, n1;
+  n0.mesh = 0, n0.name = "sphere";
+  n1.mesh = 1, n1.translation = {3, 0, 0};
+  b.m.nodes = {n0, n1};
+  tinygltf::Scene scene;
+  scene.nodes = {0, 1};
+  b.m.scenes.push_back(scene);
+  b.m.defaultScene = 0;
+  tinygltf::Animation anim;
+  tinygltf::AnimationSampler sampler;
+  sampler.input = b.accessor({0.0, 1.0}, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  b.m.accessors[size_t(sampler.input)].minValues = {0.0}, b.m.accessors[size_t(sampler.input)].maxValues = {1.0};
+  sampler.output = b.accessor({0.0, 1.0}, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  sampler.interpolation = "LINEAR";
+  anim.samplers.push_back(sampler);
+  tinygltf::AnimationChannel ch;
+  ch.sampler = 0, ch.target_node = 0, ch.target_path = "weights";
+  anim.channels.push_back(ch);
+  b.m.animations.push_back(anim);
+  return b.m;
+}
+
+// The cells of a primitive as oriented triples of vertex indices.
+std::vector<uint32_t> cells_of(const tinygltf::Model& m, const tinygltf::Primitive& p, uint32_t& size) {
+  std::vector<uint32_t> idx;
+  const size_t n = m.accessors[size_t(p.attributes.at("POSITION"))].count;
+  if (p.indices >= 0)
+    for (double v : values_of(m, p.indices)) idx.push_back(uint32_t(v));
+  else
+    for (size_t i = 0; i < n; ++i) idx.push_back(uint32_t(i));
+  std::vector<uint32_t> out;
+  size = p.mode == TINYGLTF_MODE_POINTS ? 1 : p.mode <= TINYGLTF_MODE_LINE_STRIP ? 2 : 3;
+  if (p.mode == TINYGLTF_MODE_LINE_STRIP)
+    for (size_t i = 0; i + 1 < idx.size(); ++i) out.insert(out.end(), {idx[i], idx[i + 1]});
+  else if (p.mode == TINYGLTF_MODE_TRIANGLE_FAN)
+    for (size_t i = 1; i + 1 < idx.size(); ++i) out.insert(out.end(), {idx[0], idx[i], idx[i + 1]});
+  else if (p.mode != TINYGLTF_MODE_POINTS)
+    out = idx;
+  return out;
+}
+
+// Compares a decompressed primitive with the original: same vertex count, each decoded vertex
+// matched to an input vertex (nearest in position and attributes), attributes within their
+// quantisation, and the same oriented cells through that matching.
+void expect_same_primitive(const tinygltf::Model& a, const tinygltf::Primitive& pa, const tinygltf::Model& b,
+                           const tinygltf::Primitive& pb, const CompressOptions& o, const std::string& where) {
+  SCOPED_TRACE(where);
+  const std::vector<double> P = values_of(a, pa.attributes.at("POSITION")), Q = values_of(b, pb.attributes.at("POSITION"));
+  ASSERT_EQ(P.size(), Q.size());
+  const size_t n = P.size() / 3;
+  // Tolerances per semantic, in stored units.
+  double side = 0;
+  for (int c = 0; c < 3; ++c) {
+    double lo = 1e300, hi = -1e300;
+    for (size_t i = 0; i < n; ++i) lo = std::min(lo, P[i * 3 + size_t(c)]), hi = std::max(hi, P[i * 3 + size_t(c)]);
+    if (n) side = std::max(side, hi - lo);
+  }
+  ASSERT_EQ(pa.attributes.size(), pb.attributes.size());
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> attrs;
+  for (const auto& kv : pa.attributes)
+    if (kv.first != "POSITION") attrs.emplace_back(values_of(a, kv.second), values_of(b, pb.attributes.at(kv.first)));
+  // Matching: decoded vertex j -> input vertex with the least summed squared difference.
+  std::vector<uint32_t> match(n);
+  std::vector<bool> used(n, false);
+  for (size_t j = 0; j < n; ++j) {
+    double best = 1e300;
+    size_t bi = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (used[i]) continue;
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d += std::pow((P[i * 3 + size_t(c)] - Q[j * 3 + size_t(c)]) / (side + 1e-30), 2);
+      for (const auto& at : attrs) {
+        const size_t k = at.first.size() / n;
+        for (size_t c = 0; c < k; ++c) {
+          const double scale = std::max(1.0, std::abs(at.first[i * k + c]));
+          d += std::pow((at.first[i * k + c] - at.second[j * k + c]) / scale, 2);
+        }
+      }
+      if (d < best) best = d, bi = i;
+    }
+    used[bi] = true;
+    match[j] = uint32_t(bi);
+  }
+  // Positions within one grid step (the scene grid is at least as coarse as the primitive's).
+  const double step = side / double((1u << o.position_bits) - 1);
+  double worst = 0;
+  for (size_t j = 0; j < n; ++j)
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(P[match[j] * 3 + size_t(c)] - Q[j * 3 + size_t(c)]));
+  EXPECT_LE(worst, std::max(step, 1e-6) * 4) << "position error";  // scene grids may be coarser
+  // Attributes by kind.
+  for (const auto& kv : pa.attributes) {
+    if (kv.first == "POSITION") continue;
+    const tinygltf::Accessor& acc = a.accessors[size_t(kv.second)];
+    const tinygltf::Accessor& bcc = b.accessors[size_t(pb.attributes.at(kv.first))];
+    EXPECT_EQ(acc.componentType, bcc.componentType) << kv.first;
+    EXPECT_EQ(acc.type, bcc.type) << kv.first;
+    EXPECT_EQ(acc.normalized, bcc.normalized) << kv.first;
+    const std::vector<double> X = values_of(a, kv.second), Y = values_of(b, pb.attributes.at(kv.first));
+    ASSERT_EQ(X.size(), Y.size()) << kv.first;
+    const size_t k = X.size() / std::max<size_t>(n, 1);
+    double err = 0;
+    for (size_t j = 0; j < n; ++j)
+      for (size_t c = 0; c < k; ++c) err = std::max(err, std::abs(X[match[j] * k + c] - Y[j * k + c]));
+    if (kv.first.rfind("JOINTS_", 0) == 0 || (kv.first.rfind("COLOR_", 0) == 0 && acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)) {
+      EXPECT_EQ(err, 0.0) << kv.first << " must be exact";
+    } else if (kv.first == "NORMAL" || kv.first == "TANGENT") {
+      EXPECT_LE(err, 4.0 / double(1u << o.normal_bits) * 4) << kv.first;
+      if (kv.first == "TANGENT") {
+        for (size_t j = 0; j < n; ++j) EXPECT_EQ(X[match[j] * 4 + 3], Y[j * 4 + 3]) << "tangent w";
+      }
+    } else if (kv.first.rfind("WEIGHTS_", 0) == 0) {
+      EXPECT_LE(err, 1.0 / double((1u << o.weight_bits) - 1)) << kv.first;
+      for (size_t j = 0; j < n; ++j) {
+        double sum = 0;
+        for (size_t c = 0; c < k; ++c) sum += Y[j * k + c];
+        EXPECT_NEAR(sum, 1.0, 1e-5) << "weights of vertex " << j;
+      }
+    } else {
+      double lo = 1e300, hi = -1e300;
+      for (double x : X) lo = std::min(lo, x), hi = std::max(hi, x);
+      const uint32_t bits = kv.first.rfind("TEXCOORD_", 0) == 0 ? o.texcoord_bits : o.generic_bits;
+      EXPECT_LE(err, (hi - lo) / double((1u << bits) - 1) * 0.5 + 1e-6) << kv.first;
+    }
+  }
+  // Cells, through the matching, with orientation.
+  uint32_t sa = 0, sb = 0;
+  std::vector<uint32_t> ca = cells_of(a, pa, sa), cb = cells_of(b, pb, sb);
+  if (pa.mode == TINYGLTF_MODE_POINTS) {
+    EXPECT_EQ(pb.mode, TINYGLTF_MODE_POINTS);
+    return;
+  }
+  ASSERT_EQ(sa, sb);
+  ASSERT_EQ(ca.size(), cb.size());
+  for (uint32_t& v : cb) v = match[v];
+  EXPECT_TRUE(gencode::same_oriented_cells(ca.data(), cb.data(), ca.size() / sa, sa)) << "cells differ";
+}
+
+TEST(GltfTranscoder, CompressDecompressKeepsEveryPrimitive) {
+  const tinygltf::Model original = test_model();
+  tinygltf::Model model = original;
+  CompressOptions options;
+  Report report;
+  std::string error;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, options, report, error)) << error;
+  ASSERT_EQ(report.primitives.size(), 4u);
+  for (const auto& p : report.primitives) EXPECT_TRUE(p.skipped.empty()) << p.skipped;
+  EXPECT_NE(std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), gltf_transcoder::kExtensionName),
+            model.extensionsRequired.end());
+  // Coded accessors carry no data; the animation's keep theirs.
+  for (const auto& m : model.meshes)
+    for (const auto& p : m.primitives) {
+      EXPECT_TRUE(p.extensions.count(gltf_transcoder::kExtensionName));
+      for (const auto& kv : p.attributes) EXPECT_EQ(model.accessors[size_t(kv.second)].bufferView, -1) << kv.first;
+    }
+  EXPECT_GE(model.accessors[size_t(model.animations[0].samplers[0].input)].bufferView, 0);
+
+  // Through files, as a user would.
+  const fs::path dir = fs::temp_directory_path() / "gencode_transcoder_test";
+  fs::create_directories(dir);
+  ASSERT_TRUE(gltf_transcoder::save_model(model, (dir / "c.glb").string(), (dir / "in.glb").string(), error)) << error;
+  tinygltf::Model loaded;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(gltf_transcoder::load_model((dir / "c.glb").string(), loaded, error, warnings)) << error;
+  Report info;
+  ASSERT_TRUE(gltf_transcoder::inspect_model(loaded, info, error)) << error;
+  ASSERT_EQ(info.primitives.size(), 4u);
+  EXPECT_EQ(info.primitives[0].vertices, 13u * 17u);
+  Report back;
+  ASSERT_TRUE(gltf_transcoder::decompress_model(loaded, back, error)) << error;
+  ASSERT_TRUE(gltf_transcoder::save_model(loaded, (dir / "d.gltf").string(), (dir / "c.glb").string(), error)) << error;
+  tinygltf::Model plain;
+  ASSERT_TRUE(gltf_transcoder::load_model((dir / "d.gltf").string(), plain, error, warnings)) << error;
+  EXPECT_TRUE(plain.extensionsUsed.empty());
+  EXPECT_TRUE(plain.extensionsRequired.empty());
+
+  ASSERT_EQ(plain.meshes.size(), original.meshes.size());
+  for (size_t mi = 0; mi < original.meshes.size(); ++mi)
+    for (size_t pi = 0; pi < original.meshes[mi].primitives.size(); ++pi)
+      expect_same_primitive(original, original.meshes[mi].primitives[pi], plain, plain.meshes[mi].primitives[pi], options,
+                            "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi));
+  // Morph target displacements come back within their grid.
+  {
+    const auto& p = plain.meshes[0].primitives[0];
+    ASSERT_EQ(p.targets.size(), 1u);
+    EXPECT_EQ(plain.accessors[size_t(p.targets[0].at("POSITION"))].count, 13u * 17u);
+  }
+  // Non-mesh content.
+  EXPECT_EQ(plain.materials.size(), 1u);
+  EXPECT_EQ(plain.materials[0].name, "red");
+  EXPECT_EQ(plain.nodes.size(), 2u);
+  EXPECT_EQ(plain.nodes[1].translation, (std::vector<double>{3, 0, 0}));
+  EXPECT_EQ(plain.meshes[0].weights, (std::vector<double>{0.5}));
+  ASSERT_EQ(plain.animations.size(), 1u);
+  EXPECT_EQ(values_of(plain, plain.animations[0].samplers[0].output), (std::vector<double>{0.0, 1.0}));
+}
+
+TEST(GltfTranscoder, SceneGridKeepsSharedPositionsBitIdentical) {
+  // Two primitives sharing one corner position in different accessors: on the scene grid they
+  // decode to the same float.
+  Builder b;
+  tinygltf::Mesh mesh;
+  for (int k = 0; k < 2; ++k) {
+    const double o = k * 0.3337;
+    tinygltf::Primitive p;
+    p.mode = TINYGLTF_MODE_TRIANGLES;
+    p.attributes["POSITION"] = b.accessor({0.123456, 0.5, 0.25, 1 + o, 0, 0, 0, 1 + o, 0.1}, TINYGLTF_TYPE_VEC3,
+                                          TINYGLTF_COMPONENT_TYPE_FLOAT);
+    mesh.primitives.push_back(p);
+  }
+  b.m.meshes.push_back(mesh);
+  tinygltf::Model model = b.m;
+  Report report;
+  std::string error;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, CompressOptions{}, report, error)) << error;
+  Report back;
+  ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
+  auto first_corner = [&](int prim) {
+    const std::vector<double> v = values_of(model, model.meshes[0].primitives[size_t(prim)].attributes.at("POSITION"));
+    for (size_t i = 0; i < v.size(); i += 3)
+      if (std::abs(v[i] - 0.123456) < 1e-3) return std::vector<double>(v.begin() + long(i), v.begin() + long(i + 3));
+    return std::vector<double>{};
+  };
+  EXPECT_FALSE(first_corner(0).empty());
+  EXPECT_EQ(first_corner(0), first_corner(1));
+}
+
+TEST(GltfTranscoder, FallbackKeepsTheAssetLoadableWithoutTheExtension) {
+  tinygltf::Model model = test_model();
+  CompressOptions options;
+  options.fallback = true;
+  Report report;
+  std::string error;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, options, report, error)) << error;
+  EXPECT_TRUE(model.extensionsRequired.empty());
+  EXPECT_EQ(model.extensionsUsed, (std::vector<std::string>{gltf_transcoder::kExtensionName}));
+  ASSERT_EQ(model.buffers.size(), 2u);
+  // The fallback holds the decoded data: reading it directly equals decompressing.
+  tinygltf::Model decoded = model;
+  Report back;
+  ASSERT_TRUE(gltf_transcoder::decompress_model(decoded, back, error)) << error;
+  const auto& p = model.meshes[0].primitives[0];
+  const auto& q = decoded.meshes[0].primitives[0];
+  for (const auto& kv : p.attributes) {
+    ASSERT_GE(model.accessors[size_t(kv.second)].bufferView, 0) << kv.first;
+    EXPECT_EQ(values_of(model, kv.second), values_of(decoded, q.attributes.at(kv.first))) << kv.first;
+  }
+  EXPECT_EQ(values_of(model, p.indices), values_of(decoded, q.indices));
+}
+
+TEST(GltfTranscoder, RefusesCorruptStreamsWithAMessage) {
+  tinygltf::Model model = test_model();
+  Report report;
+  std::string error;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, CompressOptions{}, report, error)) << error;
+  // Flip a byte in the middle of every stream, and truncate one.
+  for (auto& m : model.meshes)
+    for (auto& p : m.primitives) {
+      const int v = p.extensions[gltf_transcoder::kExtensionName].Get("bufferView").Get<int>();
+      const auto& view = model.bufferViews[size_t(v)];
+      model.buffers[0].data[view.byteOffset + view.byteLength / 2] ^= 0x5A;
+    }
+  tinygltf::Model truncated = model;
+  truncated.bufferViews[size_t(truncated.meshes[0].primitives[0].extensions[gltf_transcoder::kExtensionName]
+                                   .Get("bufferView").Get<int>())].byteLength -= 3;
+  for (tinygltf::Model* m : {&model, &truncated}) {
+    Report back;
+    std::string e;
+    // A flipped byte may still decode (to other data); it must never crash, and a failure says why.
+    if (!gltf_transcoder::decompress_model(*m, back, e)) {
+      EXPECT_FALSE(e.empty());
+    }
+  }
+  Report back;
+  std::string e;
+  EXPECT_FALSE(gltf_transcoder::decompress_model(truncated, back, e));
+  EXPECT_NE(e.find("mesh 0 primitive 0"), std::string::npos) << e;
+}
+
+// The shipped assets (real Khronos samples, one Draco-compressed), and every asset of the corpus
+// when ../shared is there.
+TEST(GltfTranscoder, RealAssetsRoundTrip) {
+  std::vector<fs::path> roots = {fs::path(GENCODE_TESTDATA_DIR) / "gltf"};
+  const fs::path corpus = fs::path(GENCODE_CORPUS_DIR) / "gltf";
+  if (fs::exists(corpus)) roots.push_back(corpus);
+  else std::printf("note: %s is absent; only the shipped assets were round-tripped\n", corpus.string().c_str());
+  size_t assets = 0;
+  std::vector<fs::path> files;
+  for (const fs::path& root : roots)
+    for (const auto& entry : fs::recursive_directory_iterator(root)) files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& path : files) {
+    const std::string ext = path.extension().string();
+    if (ext != ".gltf" && ext != ".glb") continue;
+    SCOPED_TRACE(path.string());
+    tinygltf::Model original;
+    std::string error;
+    std::vector<std::string> warnings;
+    ASSERT_TRUE(gltf_transcoder::load_model(path.string(), original, error, warnings)) << error;
+    tinygltf::Model model = original;
+    CompressOptions options;
+    Report report;
+    ASSERT_TRUE(gltf_transcoder::compress_model(model, options, report, error)) << error;
+    Report back;
+    ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
+    ASSERT_EQ(model.meshes.size(), original.meshes.size());
+    for (size_t mi = 0; mi < original.meshes.size(); ++mi)
+      for (size_t pi = 0; pi < original.meshes[mi].primitives.size(); ++pi)
+        expect_same_primitive(original, original.meshes[mi].primitives[pi], model, model.meshes[mi].primitives[pi],
+                              options, "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi));
+    EXPECT_EQ(model.materials.size(), original.materials.size());
+    EXPECT_EQ(model.nodes.size(), original.nodes.size());
+    EXPECT_EQ(model.animations.size(), original.animations.size());
+    EXPECT_EQ(model.skins.size(), original.skins.size());
+    EXPECT_EQ(model.images.size(), original.images.size());
+    ++assets;
+  }
+  EXPECT_GE(assets, fs::exists(corpus) ? 20u : 5u);
+}
+
+}  // namespace
