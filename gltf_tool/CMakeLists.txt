@@ -40,5 +40,13 @@ if(GENCODE_TESTS)
   # The bench as a smoke test: both coders' round trips are checked (its exit status); no timing
   # is asserted (times are for the bench's reader, not for tests).
   add_test(NAME bench_smoke COMMAND gencode_bench --repeats 1 ${GENCODE_TESTDATA_DIR}/samples)
+  # glTF-Validator (npm, installed into .tools/ by scripts/install_deps.sh) on the transcoder's
+  # outputs: the shipped assets, and the corpus when it is there.
+  add_test(NAME gltf_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/gltf_validator_test.sh $<TARGET_FILE:gencode>
+           ${CMAKE_SOURCE_DIR}/.tools ${GENCODE_TESTDATA_DIR}/gltf ${GENCODE_CORPUS_DIR}/gltf)
   add_test(NAME gencode_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.sh $<TARGET_FILE:gencode> ${GENCODE_TESTDATA_DIR})
 endif()
+
+# EXT_gencode_compression against KHR_draco_mesh_compression (draco_transcoder) on glTF assets.
+add_executable(gencode_gltf_bench gltf_bench.cpp)
+target_link_libraries(gencode_gltf_bench PRIVATE gencode_gltf)
