@@ -7,6 +7,8 @@ set(GENCODE_SOURCES
   src/connectivity_coder.cpp
   src/wide_int.cpp
   src/exact_geometry.cpp
+  src/attribute_traversal.cpp
+  src/attribute_coder.cpp
   src/gencode.cpp)
 
 add_library(gencode_objects OBJECT ${GENCODE_SOURCES})
@@ -30,7 +32,8 @@ if(GENCODE_TESTS)
     test/candidate_query_test.cpp
     test/connectivity_coder_test.cpp
     test/exact_geometry_test.cpp
-    test/circumsphere_prior_test.cpp)
+    test/circumsphere_prior_test.cpp
+    test/attribute_coder_test.cpp)
   target_include_directories(codec_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(codec_tests PRIVATE gencode_static GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60)

@@ -54,6 +54,8 @@ struct Limits {
   // predicts perfectly costs little more than nothing per cell.
   uint64_t max_cells = uint64_t(1) << 28;
   uint64_t max_cells_per_byte = uint64_t(1) << 12;
+  // The decoded attributes' total size (the sum of AttributeInfo::output_bytes).
+  uint64_t max_attribute_bytes = uint64_t(1) << 32;
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "attribute_coder.h"
+#include "attribute_traversal.h"
 #include "connectivity_coder.h"
 #include "dequantize.h"
 #include "kdtree_coder.h"
@@ -70,27 +72,66 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     st = quantize(coords, vertex_count, dimension, options.bits, grid, q);
   }
   if (!st) return st;
-  if (!mesh.attributes.empty()) return Status::failure("attribute coding is not built yet");
+  for (size_t i = 0; i < mesh.attributes.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (mesh.attributes[i].id == mesh.attributes[j].id)
+        return Status::failure("two attributes have the id " + std::to_string(mesh.attributes[i].id));
+  if (mesh.attributes.size() + 2 > kMaxSections) return Status::failure("too many attributes");
   std::vector<SectionPayload> sections(1);
   sections[0].type = uint32_t(SectionType::Geometry);
   sections[0].bytes.push_back(kGeometryKdTree);
   kdtree_encode(grid, q.data(), vertex_count, options.context_levels, result.order, sections[0].bytes);
   result.geometry_bytes = sections[0].bytes.size();
-  if (cell_count > 0) {
-    // The connectivity stage sees what the decoder sees: grid points in decoded order.
-    std::vector<uint32_t> decoded(vertex_count * dimension), decoded_index(vertex_count);
+  // Later stages see what the decoder sees: grid points in decoded order.
+  std::vector<uint32_t> decoded, decoded_index;
+  if (cell_count > 0 || !mesh.attributes.empty()) {
+    decoded.resize(vertex_count * dimension);
+    decoded_index.resize(vertex_count);
     for (size_t i = 0; i < vertex_count; ++i) {
       const uint32_t src = result.order[i];
       decoded_index[src] = uint32_t(i);
       std::copy(q.begin() + size_t(src) * dimension, q.begin() + size_t(src + 1) * dimension,
                 decoded.begin() + i * dimension);
     }
+  }
+  std::vector<uint32_t> decoded_cells;
+  if (cell_count > 0) {
     std::vector<uint32_t> renumbered(cell_count * cell_size);
     for (size_t i = 0; i < renumbered.size(); ++i) renumbered[i] = decoded_index[cells[i]];
     sections.push_back({uint32_t(SectionType::Connectivity), {}});
     connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count,
                         ConnectivityOptions{options.range_precision, options.prior}, sections[1].bytes);
     result.connectivity_bytes = sections[1].bytes.size();
+    if (!mesh.attributes.empty()) {
+      // The attributes are predicted in the traversal of the cells in DECODING order, which
+      // only the decoder knows: decode the section just written.
+      Limits unlimited;
+      unlimited.max_cells = unlimited.max_cells_per_byte = ~uint64_t(0);
+      uint32_t decoded_size = 0;
+      st = connectivity_decode(grid, decoded.data(), vertex_count, sections[1].bytes.data(), sections[1].bytes.size(),
+                               unlimited, decoded_size, decoded_cells);
+      if (!st) return Status::failure("internal error: the connectivity section does not decode: " + st.message);
+    }
+  }
+  if (!mesh.attributes.empty()) {
+    AttributeTopology topology;
+    topology.build(vertex_count, cell_size, decoded_cells.data(), cell_count);
+    const AttributeContext ctx{&grid, decoded.data(), &topology};
+    std::vector<double> permuted;
+    for (const AttributeInput& in : mesh.attributes) {
+      if (in.components < 1 || in.components > 16)
+        return Status::failure("attribute " + std::to_string(in.id) + ": components must be 1..16");
+      if (in.values == nullptr && vertex_count > 0)
+        return Status::failure("attribute " + std::to_string(in.id) + ": null values");
+      permuted.resize(vertex_count * in.components);
+      for (size_t i = 0; i < vertex_count; ++i)
+        std::copy(in.values + size_t(result.order[i]) * in.components,
+                  in.values + size_t(result.order[i] + 1) * in.components, permuted.begin() + i * in.components);
+      sections.push_back({uint32_t(SectionType::Attribute), {}});
+      st = encode_attribute(ctx, in, permuted.data(), sections.back().bytes);
+      if (!st) return st;
+      result.attribute_bytes.push_back(sections.back().bytes.size());
+    }
   }
   write_stream(grid, vertex_count, sections, result.stream);
   return Status::success();
@@ -100,11 +141,9 @@ Status read_stream_info(const uint8_t* data, size_t size, StreamInfo& info, cons
   return parse_stream(data, size, limits, info);
 }
 
-Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, float* positions,
-                     const Limits& limits) {
-  StreamInfo info;
-  Status st = parse_stream(data, size, limits, info);
-  if (!st) return st;
+namespace {
+
+Status decode_geometry(const StreamInfo& info, const uint8_t* data, uint32_t* q, float* positions) {
   const SectionInfo* geometry = nullptr;
   for (const SectionInfo& s : info.sections)
     if (s.type == uint32_t(SectionType::Geometry)) geometry = &s;
@@ -113,18 +152,76 @@ Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, fl
   if (payload[0] != kGeometryKdTree)
     return Status::failure("unknown geometry method " + std::to_string(payload[0]));
   const uint32_t d = info.grid.dimension;
-  std::vector<uint32_t> own;
-  uint32_t* q = grid_coords;
-  if (q == nullptr) {
-    own.resize(info.vertex_count * d);
-    q = own.data();
-  }
-  st = kdtree_decode(info.grid, info.vertex_count, payload + 1, size_t(geometry->size - 1), q);
+  Status st = kdtree_decode(info.grid, info.vertex_count, payload + 1, size_t(geometry->size - 1), q);
   if (!st) return st;
   if (positions != nullptr)
     for (size_t i = 0; i < info.vertex_count; ++i)
       for (uint32_t a = 0; a < d; ++a) positions[i * d + a] = float(dequantize_value(info.grid.origin[a], info.grid.step, q[i * d + a]));
   return Status::success();
+}
+
+// Every stage after the header: the outputs that are null are not wanted (the grid coordinates
+// and the cells are still decoded into working memory when a later stage needs them).
+Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits& limits, uint32_t* grid_coords,
+                       float* positions, std::vector<uint32_t>* cells_out, uint32_t* cells_target,
+                       const std::vector<void*>& attribute_outputs) {
+  bool attributes_wanted = false;
+  for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i)
+    attributes_wanted = attributes_wanted || attribute_outputs[i] != nullptr;
+  const bool cells_wanted = cells_out != nullptr || cells_target != nullptr || attributes_wanted;
+  std::vector<uint32_t> own;
+  uint32_t* q = grid_coords;
+  if (q == nullptr) {
+    own.resize(info.vertex_count * info.grid.dimension);
+    q = own.data();
+  }
+  Status st = decode_geometry(info, data, q, positions);
+  if (!st) return st;
+  std::vector<uint32_t> own_cells;
+  std::vector<uint32_t>& cells = cells_out != nullptr ? *cells_out : own_cells;
+  uint32_t cell_size = 0;
+  if (cells_wanted)
+    for (const SectionInfo& s : info.sections)
+      if (s.type == uint32_t(SectionType::Connectivity)) {
+        st = connectivity_decode(info.grid, q, info.vertex_count, data + s.offset, size_t(s.size), limits, cell_size,
+                                 cells);
+        if (!st) return st;
+        if (cells_target != nullptr) std::copy(cells.begin(), cells.end(), cells_target);
+      }
+  if (!attributes_wanted) return Status::success();
+  AttributeTopology topology;
+  topology.build(info.vertex_count, cell_size, cells.data(), cell_size ? cells.size() / cell_size : 0);
+  const AttributeContext ctx{&info.grid, q, &topology};
+  for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i) {
+    if (attribute_outputs[i] == nullptr) continue;
+    const SectionInfo& s = info.sections[info.attributes[i].section];
+    st = decode_attribute(ctx, data + s.offset, size_t(s.size), attribute_outputs[i]);
+    if (!st) return st;
+  }
+  return Status::success();
+}
+
+}  // namespace
+
+Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, float* positions,
+                     const Limits& limits) {
+  StreamInfo info;
+  Status st = parse_stream(data, size, limits, info);
+  if (!st) return st;
+  std::vector<uint32_t> own;
+  if (grid_coords == nullptr) {
+    own.resize(info.vertex_count * info.grid.dimension);
+    grid_coords = own.data();
+  }
+  return decode_geometry(info, data, grid_coords, positions);
+}
+
+Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& targets, const Limits& limits) {
+  StreamInfo info;
+  Status st = parse_stream(data, size, limits, info);
+  if (!st) return st;
+  return decode_sections(info, data, limits, targets.grid_coords, targets.positions, nullptr, targets.cells,
+                         targets.attribute_outputs);
 }
 
 Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits& limits) {
@@ -134,14 +231,18 @@ Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits
   const size_t values = out.info.vertex_count * out.info.grid.dimension;
   out.grid_coords.resize(values);
   out.positions.resize(values);
-  st = decode_points(data, size, out.grid_coords.data(), out.positions.data(), limits);
-  if (!st) return st;
+  std::vector<void*> outputs;
+  out.attributes.resize(out.info.attributes.size());
+  for (size_t i = 0; i < out.attributes.size(); ++i) {
+    out.attributes[i].resize(size_t(out.info.attributes[i].output_bytes));
+    outputs.push_back(out.attributes[i].data());
+  }
+  std::vector<uint32_t>* cells = nullptr;
   for (const SectionInfo& s : out.info.sections)
-    if (s.type == uint32_t(SectionType::Connectivity)) {
-      st = connectivity_decode(out.info.grid, out.grid_coords.data(), out.info.vertex_count, data + s.offset,
-                               size_t(s.size), limits, out.cell_size, out.cells);
-      if (!st) return st;
-    }
+    if (s.type == uint32_t(SectionType::Connectivity)) cells = &out.cells;
+  st = decode_sections(out.info, data, limits, out.grid_coords.data(), out.positions.data(), cells, nullptr, outputs);
+  if (!st) return st;
+  out.cell_size = out.info.cell_size;
   return Status::success();
 }
 

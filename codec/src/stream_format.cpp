@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "attribute_coder.h"
 #include "byte_io.h"
 
 namespace gencode {
@@ -102,6 +103,8 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
     } else if (s.type == uint32_t(SectionType::Connectivity)) {
       if (connectivity) return Status::failure("more than one connectivity section");
       connectivity = true;
+    } else if (s.type == uint32_t(SectionType::Attribute)) {
+      // Read below, once the connectivity header is known.
     } else if (s.type < kFirstAncillarySection) {
       return Status::failure("unknown critical section type " + std::to_string(s.type) +
                              " (the stream needs a newer decoder)");
@@ -138,6 +141,24 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
     if (info.cell_count > limits.max_cells || info.cell_count > limits.max_cells_per_byte * (s.size + 1))
       return Status::failure("connectivity section: " + std::to_string(info.cell_count) +
                              " cells exceed the decoder's limits");
+  }
+  uint64_t attribute_bytes = 0;
+  for (uint32_t i = 0; i < info.sections.size(); ++i) {
+    const SectionInfo& s = info.sections[i];
+    if (s.type != uint32_t(SectionType::Attribute)) continue;
+    AttributeHeader h;
+    Status st = parse_attribute_header(data + s.offset, size_t(s.size), info.cell_size, info.grid.dimension, h);
+    if (!st) return Status::failure("section " + std::to_string(i) + ": " + st.message);
+    for (const AttributeInfo& other : info.attributes)
+      if (other.id == h.info.id) return Status::failure("two attribute sections have the id " + std::to_string(h.info.id));
+    h.info.section = i;
+    // < 2^32 vertices x 16 components x 4 bytes: no overflow.
+    h.info.output_bytes = info.vertex_count * h.info.components * component_type_size(h.info.type);
+    attribute_bytes += h.info.output_bytes;
+    if (attribute_bytes > limits.max_attribute_bytes)
+      return Status::failure("the attributes decode to more than the decoder's limit of " +
+                             std::to_string(limits.max_attribute_bytes) + " bytes");
+    info.attributes.push_back(h.info);
   }
   info.total_bytes = size;
   return Status::success();

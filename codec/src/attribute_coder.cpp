@@ -1,0 +1,794 @@
+// Attribute sections: see attribute_coder.h; specified in extension_spec/README.md, "Attribute
+// sections". The encoder and the decoder run the same loop (AttributeLoop::run): the encoder
+// fills the working values with the quantised input first, and since a prediction only reads
+// vertices visited before the current one, it sees exactly what the decoder will have decoded.
+#include "attribute_coder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "byte_io.h"
+#include "octahedral.h"
+#include "range_coder.h"
+
+namespace gencode {
+
+namespace {
+
+// ---- Component types -------------------------------------------------------------------------
+
+struct TypeRange {
+  int64_t lo, hi;
+  uint32_t bits;  // bits of the integer type (0 for Float32)
+};
+
+TypeRange type_range(ComponentType t) {
+  switch (t) {
+    case ComponentType::Int8: return {-128, 127, 8};
+    case ComponentType::UInt8: return {0, 255, 8};
+    case ComponentType::Int16: return {-32768, 32767, 16};
+    case ComponentType::UInt16: return {0, 65535, 16};
+    case ComponentType::UInt32: return {0, 4294967295ll, 32};
+    case ComponentType::Float32: break;
+  }
+  return {-(int64_t(1) << 24), int64_t(1) << 24, 0};  // integers exact in binary32
+}
+
+void store_le(uint8_t* p, uint64_t bits, size_t bytes) {
+  for (size_t i = 0; i < bytes; ++i) p[i] = uint8_t(bits >> (8 * i));
+}
+
+void store_float(uint8_t* p, double x) {
+  const float f = float(x);
+  uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  store_le(p, bits, 4);
+}
+
+void store_integer(uint8_t* out, size_t index, ComponentType t, int64_t v) {
+  const size_t size = component_type_size(t);
+  if (t == ComponentType::Float32)
+    store_float(out + index * size, double(v));
+  else
+    store_le(out + index * size, uint64_t(v), size);
+}
+
+// A lossy value x (binary64) written as type t: Float32 rounds to nearest; a normalised
+// integer type writes floor(x * max + 0.5) clamped to [-max, max] (signed) or [0, max]; any
+// other integer type floor(x + 0.5) clamped to its range.
+void store_lossy(uint8_t* out, size_t index, ComponentType t, bool normalized, double x) {
+  if (t == ComponentType::Float32) return store_float(out + index * 4, x);
+  const TypeRange r = type_range(t);
+  const double lo = normalized ? (r.lo < 0 ? -double(r.hi) : 0.0) : double(r.lo);
+  double y = std::floor((normalized ? x * double(r.hi) : x) + 0.5);
+  if (!(y >= lo)) y = lo;  // NaN too
+  if (y > double(r.hi)) y = double(r.hi);
+  store_integer(out, index, t, int64_t(y));
+}
+
+// ---- Binarisation ------------------------------------------------------------------------------
+
+constexpr uint32_t kResidualContexts = 12;  // 4 component groups x 3 magnitude classes
+
+uint32_t magnitude_class(uint64_t m) { return m == 0 ? 0 : (m <= 2 ? 1 : 2); }
+uint32_t residual_context(uint32_t group, uint64_t previous_magnitude) {
+  return 3 * group + magnitude_class(previous_magnitude);
+}
+
+struct SignedModels {
+  BitModel nonzero[kResidualContexts];
+  BitModel negative[kResidualContexts];
+  BitModel magnitude[kResidualContexts][kExpGolombContexts];
+};
+
+int64_t floor_div64(int64_t n, int64_t d) {
+  const int64_t q = n / d;
+  return (q * d != n && n < 0) ? q - 1 : q;
+}
+
+int64_t clamp64(int64_t x, int64_t lo, int64_t hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+// One side of the coder: encoding writes the given values, decoding reads them.
+class Io {
+ public:
+  explicit Io(RangeEncoder* e) : enc_(e) {}
+  explicit Io(RangeDecoder* d) : dec_(d) {}
+
+  uint32_t bit(BitModel& m, uint32_t b) {
+    if (enc_ != nullptr) {
+      enc_->encode(m, b);
+      return b;
+    }
+    return dec_->decode(m);
+  }
+
+  // A signed value with |r| <= max_abs (< 2^62): a non-zero bit, a sign bit, then |r| - 1 as a
+  // 64-bit Exp-Golomb value. Returns false when a decoded value exceeds max_abs.
+  bool residual(SignedModels& s, uint32_t ctx, int64_t& r, uint64_t max_abs) {
+    const uint32_t nonzero = bit(s.nonzero[ctx], r != 0);
+    if (!nonzero) {
+      r = 0;
+      return true;
+    }
+    if (max_abs == 0) return false;
+    const uint32_t negative = bit(s.negative[ctx], r < 0);
+    uint64_t m = enc_ != nullptr ? uint64_t(r < 0 ? -r : r) - 1 : 0;
+    if (!exp_golomb(s.magnitude[ctx], m, max_abs - 1)) return false;
+    r = negative ? -int64_t(m + 1) : int64_t(m + 1);
+    return true;
+  }
+
+ private:
+  // Exp-Golomb of order 0 on 64 bits: like encode_exp_golomb, the suffix in bypass chunks of at
+  // most 32 bits, high chunk first.
+  bool exp_golomb(BitModel* models, uint64_t& v, uint64_t max_value) {
+    if (enc_ != nullptr) {
+      const uint64_t x = v + 1;
+      const uint32_t k = 63u - uint32_t(__builtin_clzll(x));
+      for (uint32_t i = 0; i <= k; ++i) enc_->encode(models[std::min(i, kExpGolombContexts - 1)], i < k);
+      const uint64_t suffix = x - (uint64_t(1) << k);
+      if (k > 32) enc_->encode_bypass(uint32_t(suffix >> 32), k - 32);
+      enc_->encode_bypass(uint32_t(suffix), std::min(k, 32u));
+      return true;
+    }
+    const uint64_t limit = max_value + 1;
+    uint32_t k = 0;
+    while (dec_->decode(models[std::min(k, kExpGolombContexts - 1)])) {
+      ++k;
+      if ((uint64_t(1) << k) > limit) return false;
+    }
+    uint64_t suffix = 0;
+    if (k > 32) suffix = uint64_t(dec_->decode_bypass(k - 32)) << 32;
+    suffix |= dec_->decode_bypass(std::min(k, 32u));
+    const uint64_t x = (uint64_t(1) << k) + suffix;
+    if (x > limit) return false;
+    v = x - 1;
+    return true;
+  }
+
+  RangeEncoder* enc_ = nullptr;
+  RangeDecoder* dec_ = nullptr;
+};
+
+// ---- The coding loop ---------------------------------------------------------------------------
+
+struct Params {
+  std::vector<double> origin;  // Generic
+  double step = 1.0;           // Generic
+  uint32_t flip = 0;           // Normal, geometric method
+};
+
+// Working values per vertex: Generic, Weights, Integer: the components (grid values, quanta,
+// integers); Normal: (s, t); Tangent: (s, t, w_negative).
+uint32_t stride_of(const AttributeInfo& a) {
+  if (a.kind == AttributeKind::Normal) return 2;
+  if (a.kind == AttributeKind::Tangent) return 3;
+  return a.components;
+}
+
+class AttributeLoop {
+ public:
+  AttributeLoop(const AttributeContext& ctx, const AttributeHeader& h, const Params& p, std::vector<int64_t>& vals)
+      : topo_(*ctx.topology), grid_(*ctx.grid), coords_(ctx.grid_coords), h_(h), a_(h.info), p_(p), vals_(vals),
+        stride_(stride_of(h.info)) {}
+
+  // Returns an empty string on success, else what is wrong.
+  std::string run(Io& io) {
+    switch (a_.kind) {
+      case AttributeKind::Generic: return run_generic(io);
+      case AttributeKind::Normal:
+      case AttributeKind::Tangent: return run_unit(io);
+      case AttributeKind::Weights: return run_weights(io);
+      case AttributeKind::Integer: return run_integer(io);
+    }
+    return "unknown kind";
+  }
+
+ private:
+  int64_t* at(uint32_t v) { return vals_.data() + size_t(v) * stride_; }
+  int64_t coord(uint32_t v, uint32_t axis) const { return coords_[size_t(v) * grid_.dimension + axis]; }
+
+  // Triangle (v, a, b) of incident cell k of v, a and b its cyclic successors; false unless a
+  // and b are distinct from v and each other and visited.
+  bool visited_edge(uint32_t v, uint32_t cell_index, uint32_t& a, uint32_t& b) const {
+    const uint32_t* c = topo_.cell(cell_index);
+    const uint32_t p = c[0] == v ? 0 : (c[1] == v ? 1 : 2);
+    a = c[(p + 1) % 3];
+    b = c[(p + 2) % 3];
+    return a != v && b != v && a != b && topo_.before(a, v) && topo_.before(b, v);
+  }
+
+  // Generic, method 0: the mean of the parallelograms across visited triangles; else the mean
+  // of the visited neighbours; else the previous value in the traversal; else 0.
+  void predict_neighbours(uint32_t v, int64_t max_q, int64_t* pred) {
+    const uint32_t m = stride_, K = topo_.cell_size();
+    int64_t sum[16] = {0};
+    int64_t count = 0;
+    const uint32_t* inc = topo_.incident_begin(v);
+    const uint32_t scan = topo_.scan_count(v);
+    if (K == 3) {
+      for (uint32_t k = 0; k < scan; ++k) {
+        uint32_t a, b;
+        if (!visited_edge(v, inc[k], a, b)) continue;
+        const uint32_t o = topo_.opposite(inc[k], v, a, b);
+        if (o == kNoVertex) continue;
+        for (uint32_t j = 0; j < m; ++j) sum[j] += at(a)[j] + at(b)[j] - at(o)[j];
+        ++count;
+      }
+      if (count > 0) {
+        for (uint32_t j = 0; j < m; ++j) pred[j] = clamp64(floor_div64(2 * sum[j] + count, 2 * count), 0, max_q);
+        return;
+      }
+    }
+    for (uint32_t k = 0; k < scan; ++k) {
+      const uint32_t* c = topo_.cell(inc[k]);
+      for (uint32_t i = 0; i < K; ++i)
+        if (c[i] != v && topo_.before(c[i], v)) {
+          for (uint32_t j = 0; j < m; ++j) sum[j] += at(c[i])[j];
+          ++count;
+        }
+    }
+    if (count > 0) {
+      for (uint32_t j = 0; j < m; ++j) pred[j] = floor_div64(2 * sum[j] + count, 2 * count);
+      return;
+    }
+    const uint32_t r = topo_.reference(v);
+    for (uint32_t j = 0; j < m; ++j) pred[j] = r == kNoVertex ? 0 : at(r)[j];
+  }
+
+  // Generic with 2 components, method 1: the triangle (a, b, v) mapped into the attribute plane
+  // with its shape kept (the foot of v on ab at the same ratio, the height scaled by
+  // |uv_b - uv_a| / |p_b - p_a|), on the side opposite to the triangle across ab, or else on the
+  // side of the last prediction; the mean over v's visited triangles. False if none applies.
+  bool predict_geometry(uint32_t v, int64_t max_q, int64_t* pred, uint32_t& first_a, uint32_t& first_b) {
+    const uint32_t d = grid_.dimension;
+    double sx = 0, sy = 0;
+    uint32_t count = 0;
+    const uint32_t* inc = topo_.incident_begin(v);
+    for (uint32_t k = 0, scan = topo_.scan_count(v); k < scan; ++k) {
+      uint32_t a, b;
+      if (!visited_edge(v, inc[k], a, b)) continue;
+      double ee = 0, ew = 0;
+      for (uint32_t x = 0; x < d; ++x) {
+        const double e = double(coord(b, x) - coord(a, x)), w = double(coord(v, x) - coord(a, x));
+        ee = ee + e * e;
+        ew = ew + e * w;
+      }
+      if (ee == 0) continue;
+      const double s = ew / ee;
+      double h2 = 0;
+      for (uint32_t x = 0; x < d; ++x) {
+        const double e = double(coord(b, x) - coord(a, x)), w = double(coord(v, x) - coord(a, x));
+        const double r = w - s * e;
+        h2 = h2 + r * r;
+      }
+      const int64_t tx = at(b)[0] - at(a)[0], ty = at(b)[1] - at(a)[1];
+      double side = side_memory_;
+      const uint32_t o = topo_.opposite(inc[k], v, a, b);
+      if (o != kNoVertex) {
+        const __int128 cross = __int128(tx) * (at(o)[1] - at(a)[1]) - __int128(ty) * (at(o)[0] - at(a)[0]);
+        if (cross > 0) side = -1.0;
+        if (cross < 0) side = 1.0;
+      }
+      const double ratio = std::sqrt(h2 / ee);
+      const double nx = -double(ty) * ratio, ny = double(tx) * ratio;
+      sx = sx + ((double(at(a)[0]) + s * double(tx)) + side * nx);
+      sy = sy + ((double(at(a)[1]) + s * double(ty)) + side * ny);
+      if (count++ == 0) first_a = a, first_b = b;
+    }
+    if (count == 0) return false;
+    const double mean[2] = {sx / double(count), sy / double(count)};
+    for (int j = 0; j < 2; ++j) {
+      double y = std::floor(mean[j] + 0.5);
+      if (!(y >= 0)) y = 0;
+      if (y > double(max_q)) y = double(max_q);
+      pred[j] = int64_t(y);
+    }
+    return true;
+  }
+
+  void remember_side(uint32_t v, uint32_t a, uint32_t b) {
+    const __int128 cross = __int128(at(b)[0] - at(a)[0]) * (at(v)[1] - at(a)[1]) -
+                           __int128(at(b)[1] - at(a)[1]) * (at(v)[0] - at(a)[0]);
+    if (cross > 0) side_memory_ = 1.0;
+    if (cross < 0) side_memory_ = -1.0;
+  }
+
+  std::string run_generic(Io& io) {
+    const uint32_t m = stride_;
+    const int64_t max_q = (int64_t(1) << a_.bits) - 1;
+    SignedModels models;
+    uint64_t previous0 = 0;
+    int64_t pred[16];
+    for (uint32_t v : topo_.order()) {
+      uint32_t fa = kNoVertex, fb = kNoVertex;
+      if (!(h_.method == kPredictGeometry && predict_geometry(v, max_q, pred, fa, fb))) predict_neighbours(v, max_q, pred);
+      uint64_t previous = previous0;
+      for (uint32_t j = 0; j < m; ++j) {
+        int64_t r = at(v)[j] - pred[j];
+        if (!io.residual(models, residual_context(std::min(j, 3u), previous), r, uint64_t(max_q)))
+          return "residual out of range";
+        const int64_t q = pred[j] + r;
+        if (q < 0 || q > max_q) return "value outside the grid";
+        at(v)[j] = q;
+        previous = uint64_t(r < 0 ? -r : r);
+        if (j == 0) previous0 = previous;
+      }
+      if (fa != kNoVertex) remember_side(v, fa, fb);
+    }
+    return {};
+  }
+
+  // Normal and Tangent xyz, method 0: the sum of the visited neighbours' decoded unit vectors
+  // (else the previous vertex's), to octahedral; (C, C) when there is none or it is zero.
+  void predict_unit_neighbours(uint32_t v, const OctGrid& g, int64_t& s, int64_t& t) {
+    double sum[3] = {0, 0, 0};
+    bool any = false;
+    const uint32_t K = topo_.cell_size();
+    const uint32_t* inc = topo_.incident_begin(v);
+    for (uint32_t k = 0, scan = topo_.scan_count(v); k < scan; ++k) {
+      const uint32_t* c = topo_.cell(inc[k]);
+      for (uint32_t i = 0; i < K; ++i)
+        if (c[i] != v && topo_.before(c[i], v)) {
+          for (int x = 0; x < 3; ++x) sum[x] = sum[x] + units_[size_t(c[i]) * 3 + x];
+          any = true;
+        }
+    }
+    if (!any) {
+      const uint32_t r = topo_.reference(v);
+      if (r != kNoVertex)
+        for (int x = 0; x < 3; ++x) sum[x] = units_[size_t(r) * 3 + x];
+    }
+    if (!oct_from_double(g, sum, s, t)) s = t = g.centre;
+  }
+
+  // Normal, method 1: the sum of the cross products (p1 - p0) x (p2 - p0) of all the cells
+  // incident to v (negated when flip is set), exact, to octahedral; method 0's when it is zero.
+  void predict_unit_geometry(uint32_t v, const OctGrid& g, int64_t& s, int64_t& t) {
+    __int128 n[3] = {0, 0, 0};
+    const uint32_t* inc = topo_.incident_begin(v);
+    for (uint32_t k = 0, count = topo_.incident_count(v); k < count; ++k) {
+      const uint32_t* c = topo_.cell(inc[k]);
+      int64_t e1[3], e2[3];
+      for (uint32_t x = 0; x < 3; ++x) {
+        e1[x] = coord(c[1], x) - coord(c[0], x);
+        e2[x] = coord(c[2], x) - coord(c[0], x);
+      }
+      n[0] += e1[1] * e2[2] - e1[2] * e2[1];
+      n[1] += e1[2] * e2[0] - e1[0] * e2[2];
+      n[2] += e1[0] * e2[1] - e1[1] * e2[0];
+    }
+    if (p_.flip)
+      for (__int128& x : n) x = -x;
+    if (!oct_from_int(g, n[0], n[1], n[2], s, t)) predict_unit_neighbours(v, g, s, t);
+  }
+
+  std::string run_unit(Io& io) {
+    const OctGrid g(a_.bits);
+    const int64_t modulus = g.max + 1;
+    units_.assign(topo_.vertex_count() * 3, 0.0);
+    SignedModels models;
+    BitModel w_models[3];
+    uint64_t previous0 = 0;
+    for (uint32_t v : topo_.order()) {
+      int64_t pred[2];
+      if (h_.method == kPredictGeometry)
+        predict_unit_geometry(v, g, pred[0], pred[1]);
+      else
+        predict_unit_neighbours(v, g, pred[0], pred[1]);
+      uint64_t previous = previous0;
+      for (uint32_t j = 0; j < 2; ++j) {
+        int64_t r = at(v)[j] - pred[j];  // wrapped into [-C, C]
+        if (r > g.centre) r -= modulus;
+        if (r < -g.centre) r += modulus;
+        if (!io.residual(models, residual_context(j, previous), r, uint64_t(g.centre)))
+          return "octahedral residual out of range";
+        int64_t q = pred[j] + r;
+        if (q < 0) q += modulus;
+        if (q > g.max) q -= modulus;
+        at(v)[j] = q;
+        previous = uint64_t(r < 0 ? -r : r);
+        if (j == 0) previous0 = previous;
+      }
+      oct_decode(g, at(v)[0], at(v)[1], units_.data() + size_t(v) * 3);
+      if (a_.kind == AttributeKind::Tangent) {
+        const uint32_t r = topo_.reference(v);
+        const uint32_t ctx = r == kNoVertex ? 2 : uint32_t(at(r)[2]);
+        at(v)[2] = io.bit(w_models[ctx], uint32_t(at(v)[2]));
+      }
+    }
+    return {};
+  }
+
+  // Weights: each component but the last predicted by the reference vertex's (the first: all
+  // quanta, when there is none), at most the quanta left; the last by the quanta left.
+  std::string run_weights(Io& io) {
+    const uint32_t m = stride_;
+    const int64_t total = (int64_t(1) << a_.bits) - 1;
+    SignedModels models;
+    uint64_t previous0 = 0;
+    for (uint32_t v : topo_.order()) {
+      const uint32_t ref = topo_.reference(v);
+      int64_t left = total;
+      uint64_t previous = previous0;
+      for (uint32_t j = 0; j < m; ++j) {
+        const bool last = j + 1 == m;
+        int64_t pred = last ? left : (ref != kNoVertex ? at(ref)[j] : (j == 0 ? total : 0));
+        if (pred > left) pred = left;
+        int64_t r = at(v)[j] - pred;
+        if (!io.residual(models, residual_context(last ? 3 : std::min(j, 2u), previous), r, uint64_t(total)))
+          return "weight residual out of range";
+        const int64_t q = pred + r;
+        if (q < 0 || q > left) return "weights exceed 2^bits - 1 quanta";
+        at(v)[j] = q;
+        left -= q;
+        previous = uint64_t(r < 0 ? -r : r);
+        if (j == 0) previous0 = previous;
+      }
+    }
+    return {};
+  }
+
+  // Integer: a flag "equal to the reference vertex" (context: the previous flag), else each
+  // component as a difference from the reference's (from 0 without one).
+  std::string run_integer(Io& io) {
+    const uint32_t m = stride_;
+    const TypeRange range = type_range(a_.type);
+    SignedModels models;
+    BitModel same_models[2];
+    uint32_t last_same = 0;
+    uint64_t previous0 = 0;
+    const uint64_t max_abs = uint64_t(range.hi - range.lo);
+    for (uint32_t v : topo_.order()) {
+      const uint32_t ref = topo_.reference(v);
+      if (ref != kNoVertex) {
+        bool same = true;
+        for (uint32_t j = 0; j < m; ++j) same = same && at(v)[j] == at(ref)[j];
+        last_same = io.bit(same_models[last_same], same);
+        if (last_same) {
+          std::copy(at(ref), at(ref) + m, at(v));
+          continue;
+        }
+      }
+      uint64_t previous = previous0;
+      for (uint32_t j = 0; j < m; ++j) {
+        const int64_t pred = ref != kNoVertex ? at(ref)[j] : 0;
+        int64_t r = at(v)[j] - pred;
+        if (!io.residual(models, residual_context(std::min(j, 3u), previous), r, max_abs))
+          return "integer residual out of range";
+        const int64_t x = pred + r;
+        if (x < range.lo || x > range.hi) return "integer outside its component type's range";
+        at(v)[j] = x;
+        previous = uint64_t(r < 0 ? -r : r);
+        if (j == 0) previous0 = previous;
+      }
+    }
+    return {};
+  }
+
+  const AttributeTopology& topo_;
+  const Quantization& grid_;
+  const uint32_t* coords_;
+  const AttributeHeader& h_;
+  const AttributeInfo& a_;
+  const Params& p_;
+  std::vector<int64_t>& vals_;
+  const uint32_t stride_;
+  std::vector<double> units_;
+  double side_memory_ = 1.0;
+};
+
+// ---- Section layout ----------------------------------------------------------------------------
+
+void write_header(const AttributeHeader& h, const Params& p, std::vector<uint8_t>& out) {
+  ByteWriter w(out);
+  const AttributeInfo& a = h.info;
+  w.u8(h.method);
+  w.varint(a.id);
+  w.u8(uint32_t(a.kind));
+  w.u8(a.components);
+  w.u8(uint32_t(a.type));
+  w.u8(a.normalized);
+  w.u8(a.bits);
+  if (a.kind == AttributeKind::Generic) {
+    for (double o : p.origin) w.f64(o);
+    w.f64(p.step);
+  } else if (a.kind == AttributeKind::Normal && h.method == kPredictGeometry) {
+    w.u8(p.flip);
+  }
+}
+
+bool geometry_method_applies(const AttributeInfo& a, uint32_t cell_size, uint32_t dimension) {
+  if (a.kind == AttributeKind::Generic) return a.components == 2 && cell_size == 3;
+  if (a.kind == AttributeKind::Normal) return cell_size == 3 && dimension == 3;
+  return false;
+}
+
+std::string vertex_message(const char* what, size_t vertex) {
+  return std::string(what) + " (decoded vertex " + std::to_string(vertex) + ")";
+}
+
+// Quantises the input into the working values; returns an error message or "".
+std::string quantize_input(const AttributeInfo& a, const double* values, size_t n, Params& p,
+                           std::vector<int64_t>& vals) {
+  const uint32_t m = a.components, stride = stride_of(a);
+  vals.assign(n * stride, 0);
+  for (size_t i = 0; i < n * m; ++i)
+    if (!std::isfinite(values[i])) return vertex_message("non-finite attribute value", i / m);
+  switch (a.kind) {
+    case AttributeKind::Generic: {
+      const int64_t max_q = (int64_t(1) << a.bits) - 1;
+      const TypeRange r = type_range(a.type);
+      p.origin.assign(m, 0.0);
+      if (a.normalized && a.bits >= r.bits) {
+        // Exact grid: every value of the integer type is a grid point, so 8-bit colours (16-bit
+        // data) at 8 (16) bits decode losslessly.
+        const int64_t lo = r.lo < 0 ? -r.hi : 0;
+        std::vector<int64_t> kmin(m, r.hi);
+        for (size_t i = 0; i < n * m; ++i)
+          kmin[i % m] = std::min(kmin[i % m], clamp64(int64_t(std::floor(values[i] * double(r.hi) + 0.5)), lo, r.hi));
+        p.step = 1.0 / double(r.hi);
+        for (uint32_t j = 0; j < m; ++j) p.origin[j] = double(kmin[j]) / double(r.hi);
+        for (size_t i = 0; i < n * m; ++i)
+          vals[i] = clamp64(int64_t(std::floor(values[i] * double(r.hi) + 0.5)), lo, r.hi) - kmin[i % m];
+        return {};
+      }
+      std::vector<double> hi(m, -INFINITY);
+      for (uint32_t j = 0; j < m; ++j) p.origin[j] = n > 0 ? INFINITY : 0.0;
+      for (size_t i = 0; i < n * m; ++i) {
+        p.origin[i % m] = std::min(p.origin[i % m], values[i]);
+        hi[i % m] = std::max(hi[i % m], values[i]);
+      }
+      double range = 0;
+      for (uint32_t j = 0; j < m && n > 0; ++j) range = std::max(range, hi[j] - p.origin[j]);
+      p.step = range / double(max_q);
+      if (!(p.step > 0) || !std::isfinite(p.step)) p.step = 1.0;
+      for (size_t i = 0; i < n * m; ++i) {
+        const double q = std::floor((values[i] - p.origin[i % m]) / p.step + 0.5);
+        vals[i] = q < 0 ? 0 : (q > double(max_q) ? max_q : int64_t(q));
+      }
+      return {};
+    }
+    case AttributeKind::Normal:
+    case AttributeKind::Tangent: {
+      const OctGrid g(a.bits);
+      for (size_t i = 0; i < n; ++i) {
+        int64_t* o = vals.data() + i * stride;
+        if (!oct_from_double(g, values + i * m, o[0], o[1])) o[0] = o[1] = g.centre;  // zero: +z
+        if (a.kind == AttributeKind::Tangent) o[2] = values[i * m + 3] < 0;
+      }
+      return {};
+    }
+    case AttributeKind::Weights: {
+      // Largest remainder: floor shares of 2^bits - 1 quanta, the rest to the largest fractions
+      // (ties to the lower component); zero weights stay zero.
+      const int64_t total = (int64_t(1) << a.bits) - 1;
+      for (size_t i = 0; i < n; ++i) {
+        const double* w = values + i * m;
+        double sum = 0;
+        for (uint32_t j = 0; j < m; ++j) {
+          if (w[j] < 0) return vertex_message("negative weight", i);
+          sum += w[j];
+        }
+        if (!(sum > 0)) continue;  // all zero: stays all zero
+        int64_t* q = vals.data() + i * m;
+        double frac[16];
+        int64_t left = total;
+        for (uint32_t j = 0; j < m; ++j) {
+          const double x = w[j] / sum * double(total);
+          q[j] = std::min(total, int64_t(std::floor(x)));
+          frac[j] = x - double(q[j]);
+          left -= q[j];
+        }
+        while (left > 0) {
+          uint32_t best = m;
+          for (uint32_t j = 0; j < m; ++j)
+            if (w[j] > 0 && (best == m || frac[j] > frac[best])) best = j;
+          if (best == m) break;
+          ++q[best];
+          frac[best] = -1.0;
+          --left;
+        }
+        for (uint32_t j = 0; left > 0 && j < m; ++j)
+          if (w[j] > 0) q[j] += left, left = 0;
+      }
+      return {};
+    }
+    case AttributeKind::Integer: {
+      const TypeRange r = type_range(a.type);
+      for (size_t i = 0; i < n * m; ++i) {
+        const double x = values[i];
+        if (x != std::floor(x)) return vertex_message("non-integer value in an Integer attribute", i / m);
+        if (x < double(r.lo) || x > double(r.hi))
+          return vertex_message("integer value outside its component type's range", i / m) + ": " +
+                 std::to_string(int64_t(x));
+        vals[i] = int64_t(x);
+      }
+      return {};
+    }
+  }
+  return "unknown attribute kind";
+}
+
+Status validate_input_description(const AttributeInfo& a) {
+  AttributeHeader h;
+  h.info = a;
+  std::vector<uint8_t> bytes;
+  write_header(h, Params{std::vector<double>(a.kind == AttributeKind::Generic && a.components <= 16 ? a.components : 0), 1.0, 0}, bytes);
+  AttributeHeader back;
+  return parse_attribute_header(bytes.data(), bytes.size(), 0, 3, back);
+}
+
+}  // namespace
+
+size_t component_type_size(ComponentType type) {
+  switch (type) {
+    case ComponentType::Int8:
+    case ComponentType::UInt8: return 1;
+    case ComponentType::Int16:
+    case ComponentType::UInt16: return 2;
+    case ComponentType::Float32:
+    case ComponentType::UInt32: return 4;
+  }
+  return 0;
+}
+
+Status parse_attribute_header(const uint8_t* data, size_t size, uint32_t cell_size, uint32_t dimension,
+                              AttributeHeader& header) {
+  header = AttributeHeader{};
+  ByteReader r(data, size);
+  header.method = r.u8();
+  const uint64_t id = r.varint();
+  const uint32_t kind = r.u8(), components = r.u8(), type = r.u8(), normalized = r.u8(), bits = r.u8();
+  if (r.failed()) return Status::failure("truncated attribute section header");
+  AttributeInfo& a = header.info;
+  const std::string where = "attribute " + std::to_string(id) + ": ";
+  if (id > 0xFFFFFFFFull) return Status::failure("attribute id " + std::to_string(id) + " exceeds 2^32 - 1");
+  a.id = uint32_t(id);
+  if (kind > uint32_t(AttributeKind::Integer)) return Status::failure(where + "unknown kind " + std::to_string(kind));
+  a.kind = AttributeKind(kind);
+  if (type > uint32_t(ComponentType::UInt32))
+    return Status::failure(where + "unknown component type " + std::to_string(type));
+  a.type = ComponentType(type);
+  if (normalized > 1) return Status::failure(where + "normalized must be 0 or 1");
+  a.normalized = normalized == 1;
+  a.components = components;
+  a.bits = bits;
+  if (components < 1 || components > 16) return Status::failure(where + "components must be 1..16");
+  if (a.kind == AttributeKind::Normal && components != 3) return Status::failure(where + "a Normal has 3 components");
+  if (a.kind == AttributeKind::Tangent && components != 4) return Status::failure(where + "a Tangent has 4 components");
+  if (a.normalized && (a.type == ComponentType::Float32 || a.type == ComponentType::UInt32))
+    return Status::failure(where + "only 8- and 16-bit integer types can be normalized");
+  if (a.kind == AttributeKind::Integer) {
+    if (a.normalized) return Status::failure(where + "an Integer attribute cannot be normalized");
+    if (bits != 0) return Status::failure(where + "an Integer attribute has bits 0");
+  } else {
+    const uint32_t min_bits = (a.kind == AttributeKind::Normal || a.kind == AttributeKind::Tangent) ? 2 : 1;
+    if (bits < min_bits || bits > 30)
+      return Status::failure(where + "bits " + std::to_string(bits) + " is outside " + std::to_string(min_bits) + "..30");
+    if (a.kind != AttributeKind::Generic && a.type != ComponentType::Float32 && !a.normalized)
+      return Status::failure(where + "Normal, Tangent and Weights are Float32 or normalized integers");
+  }
+  if (header.method > kPredictGeometry) return Status::failure(where + "unknown method " + std::to_string(header.method));
+  if (header.method == kPredictGeometry && !geometry_method_applies(a, cell_size, dimension))
+    return Status::failure(where + "geometric prediction does not apply to this attribute and mesh");
+  header.header_bytes = r.position();
+  return Status::success();
+}
+
+Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input, const double* values,
+                        std::vector<uint8_t>& section) {
+  const size_t n = ctx.topology->vertex_count();
+  AttributeInfo a;
+  a.id = input.id;
+  a.kind = input.kind;
+  a.components = input.components;
+  a.type = input.type;
+  a.normalized = input.normalized;
+  a.bits = input.kind == AttributeKind::Integer ? 0 : input.bits;
+  const std::string where = "attribute " + std::to_string(input.id) + ": ";
+  if (uint32_t(input.kind) > uint32_t(AttributeKind::Integer) || uint32_t(input.type) > uint32_t(ComponentType::UInt32) ||
+      input.components > 255 || input.bits > 255)
+    return Status::failure(where + "invalid description");
+  Status st = validate_input_description(a);
+  if (!st) return st;
+  if (values == nullptr && n > 0) return Status::failure(where + "null values");
+  Params params;
+  std::vector<int64_t> vals;
+  const std::string bad = quantize_input(a, values, n, params, vals);
+  if (!bad.empty()) return Status::failure(where + bad);
+
+  std::vector<uint32_t> methods{kPredictNeighbours};
+  if (geometry_method_applies(a, ctx.topology->cell_size(), ctx.grid->dimension)) methods.push_back(kPredictGeometry);
+  section.clear();
+  for (uint32_t method : methods)
+    for (uint32_t flip = 0; flip < (method == kPredictGeometry && a.kind == AttributeKind::Normal ? 2u : 1u); ++flip) {
+      AttributeHeader h;
+      h.info = a;
+      h.method = method;
+      params.flip = flip;
+      std::vector<uint8_t> out;
+      write_header(h, params, out);
+      std::vector<uint8_t> coded;
+      RangeEncoder enc(coded);
+      Io io(&enc);
+      std::vector<int64_t> work = vals;
+      AttributeLoop loop(ctx, h, params, work);
+      const std::string err = loop.run(io);
+      if (!err.empty()) return Status::failure(where + err);
+      enc.finish();
+      out.insert(out.end(), coded.begin(), coded.end());
+      if (section.empty() || out.size() < section.size()) section.swap(out);
+    }
+  return Status::success();
+}
+
+Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t size, void* output) {
+  AttributeHeader h;
+  Status st = parse_attribute_header(data, size, ctx.topology->cell_size(), ctx.grid->dimension, h);
+  if (!st) return st;
+  const AttributeInfo& a = h.info;
+  const std::string where = "attribute " + std::to_string(a.id) + ": ";
+  ByteReader r(data + h.header_bytes, size - h.header_bytes);
+  Params params;
+  if (a.kind == AttributeKind::Generic) {
+    if (r.remaining() < 8 * (size_t(a.components) + 1)) return Status::failure(where + "truncated grid parameters");
+    params.origin.resize(a.components);
+    for (double& o : params.origin) {
+      o = r.f64();
+      if (!std::isfinite(o)) return Status::failure(where + "grid origin must be finite");
+    }
+    params.step = r.f64();
+    if (!(params.step > 0) || !std::isfinite(params.step))
+      return Status::failure(where + "grid step must be positive and finite");
+  } else if (a.kind == AttributeKind::Normal && h.method == kPredictGeometry) {
+    params.flip = r.u8();
+    if (r.failed()) return Status::failure(where + "truncated normal parameters");
+    if (params.flip > 1) return Status::failure(where + "flip must be 0 or 1");
+  }
+  const size_t n = ctx.topology->vertex_count();
+  const size_t payload = h.header_bytes + r.position();
+  RangeDecoder dec(data + payload, size - payload);
+  Io io(&dec);
+  std::vector<int64_t> vals(n * stride_of(a), 0);
+  AttributeLoop loop(ctx, h, params, vals);
+  const std::string err = loop.run(io);
+  if (!err.empty()) return Status::failure(where + "corrupt section: " + err);
+  if (dec.overrun()) return Status::failure(where + "truncated or corrupt section (coded data overrun)");
+
+  uint8_t* out = static_cast<uint8_t*>(output);
+  const uint32_t m = a.components;
+  switch (a.kind) {
+    case AttributeKind::Generic:
+      for (size_t i = 0; i < n * m; ++i) {
+        const double scaled = double(vals[i]) * params.step;
+        store_lossy(out, i, a.type, a.normalized, params.origin[i % m] + scaled);
+      }
+      break;
+    case AttributeKind::Normal:
+    case AttributeKind::Tangent: {
+      const OctGrid g(a.bits);
+      const uint32_t stride = stride_of(a);
+      for (size_t i = 0; i < n; ++i) {
+        double xyz[3];
+        oct_decode(g, vals[i * stride], vals[i * stride + 1], xyz);
+        for (uint32_t x = 0; x < 3; ++x) store_lossy(out, i * m + x, a.type, a.normalized, xyz[x]);
+        if (a.kind == AttributeKind::Tangent) store_lossy(out, i * m + 3, a.type, a.normalized, vals[i * stride + 2] ? -1.0 : 1.0);
+      }
+      break;
+    }
+    case AttributeKind::Weights: {
+      const double total = double((int64_t(1) << a.bits) - 1);
+      for (size_t i = 0; i < n * m; ++i) store_lossy(out, i, a.type, a.normalized, double(vals[i]) / total);
+      break;
+    }
+    case AttributeKind::Integer:
+      for (size_t i = 0; i < n * m; ++i) store_integer(out, i, a.type, vals[i]);
+      break;
+  }
+  return Status::success();
+}
+
+}  // namespace gencode

@@ -1,0 +1,60 @@
+// The order in which attribute values are predicted, and the neighbours a prediction may use.
+//
+// Both sides know the decoded grid positions and the cells (in decoding order) before any
+// attribute. The traversal visits the vertices in order of first appearance in the cell list
+// (cell by cell, each cell's tuple in order), then the vertices no cell refers to, in index
+// order. A vertex's *visited neighbours* are the vertices that share one of its first
+// kScanCells incident cells and come before it in the traversal. The parallelogram rule
+// (Touma and Gotsman, "Triangle Mesh Compression", Graphics Interface 1998) predicts a vertex v
+// of triangle (v, a, b) from the triangle (a, b, o) across the edge ab: a + b - o.
+// Specified in extension_spec/README.md, "Attribute traversal".
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace gencode {
+
+constexpr uint32_t kNoVertex = 0xFFFFFFFFu;
+// Bounds on the incident cells examined per vertex: the work per vertex stays constant on fans
+// of any valence.
+constexpr uint32_t kScanCells = 32;
+
+class AttributeTopology {
+ public:
+  // cells: cell_count * cell_size indices < vertex_count (checked by the caller).
+  void build(size_t vertex_count, uint32_t cell_size, const uint32_t* cells, size_t cell_count);
+
+  size_t vertex_count() const { return rank_.size(); }
+  uint32_t cell_size() const { return cell_size_; }
+  const uint32_t* cell(uint32_t c) const { return cells_ + size_t(c) * cell_size_; }
+  // The traversal: order()[i] is the i-th vertex visited; rank(v) its position.
+  const std::vector<uint32_t>& order() const { return order_; }
+  uint32_t rank(uint32_t v) const { return rank_[v]; }
+  bool before(uint32_t u, uint32_t v) const { return rank_[u] < rank_[v]; }
+  // Incident cells of v, in cell order (a cell listing v twice appears twice).
+  const uint32_t* incident_begin(uint32_t v) const { return incident_.data() + offsets_[v]; }
+  uint32_t incident_count(uint32_t v) const { return offsets_[v + 1] - offsets_[v]; }
+  uint32_t scan_count(uint32_t v) const {
+    const uint32_t n = incident_count(v);
+    return n < kScanCells ? n : kScanCells;
+  }
+
+  // The reference vertex of v: its first visited neighbour (scanning its first kScanCells
+  // incident cells in order, each cell's vertices in tuple order), else the previous vertex in
+  // the traversal, else kNoVertex.
+  uint32_t reference(uint32_t v) const;
+
+  // For a triangle (v, a, b) with a and b visited: the third vertex o of the first of a's first
+  // kScanCells incident cells, other than `cell`, that holds b and a vertex o visited before v
+  // and distinct from a, b and v; kNoVertex when there is none.
+  uint32_t opposite(uint32_t cell, uint32_t v, uint32_t a, uint32_t b) const;
+
+ private:
+  uint32_t cell_size_ = 0;
+  const uint32_t* cells_ = nullptr;
+  std::vector<uint32_t> order_, rank_, offsets_, incident_;
+};
+
+}  // namespace gencode
