@@ -101,7 +101,7 @@ bool view_bytes(const Model& model, int view_index, size_t offset, size_t length
   const tinygltf::Buffer& buffer = model.buffers[size_t(view.buffer)];
   if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset ||
       offset > view.byteLength || length > view.byteLength - offset)
-    return error = "buffer view " + std::to_string(view_index) + " reaches past its buffer", false;
+    return error = "buffer view " + std::to_string(view_index) + " reaches past its buffer (" + std::to_string(offset) + "+" + std::to_string(length) + " of " + std::to_string(view.byteLength) + ")", false;
   out = buffer.data.data() + view.byteOffset + offset;
   stride = view.byteStride;
   return true;
@@ -237,8 +237,10 @@ AttributePlan plan_attribute(const std::string& semantic, const Accessor& a, boo
   if (starts_with(semantic, "JOINTS_") || (!is_float && !a.normalized)) return {gencode::AttributeKind::Integer, 0, true};
   const uint32_t bits = starts_with(semantic, "TEXCOORD_") ? o.texcoord_bits
                         : starts_with(semantic, "COLOR_") ? o.color_bits : o.generic_bits;
-  // Normalised integers asked for at least their own precision are kept exactly as stored.
-  if (!is_float && bits >= type_bits) return {gencode::AttributeKind::Integer, 0, true};
+  // Normalised integers asked for at least their own precision decode exactly as stored (the
+  // codec puts them on the type's own grid). Feature ids are integers whatever their type.
+  (void)type_bits;
+  if (starts_with(semantic, "_FEATURE_ID_")) return {gencode::AttributeKind::Integer, 0, true};
   return {gencode::AttributeKind::Generic, bits, false};
 }
 
@@ -431,6 +433,14 @@ bool decode_primitive(const Model& model, const uint8_t* data, size_t size, cons
     if (k == decoded.info.attributes.size())
       return error = "the stream has no attribute " + std::to_string(c.id) + " (" + c.semantic + ")", false;
     const Accessor& a = model.accessors[size_t(c.accessor)];
+    const gencode::AttributeInfo& ai = decoded.info.attributes[k];
+    gencode::ComponentType type;
+    if (!to_codec_type(a.componentType, type) || type != ai.type || int(ai.components) != component_count(a.type) ||
+        ai.normalized != a.normalized)
+      return error = "attribute " + c.semantic + ": the stream holds " + std::to_string(ai.components) +
+                     " components of type " + std::to_string(uint32_t(ai.type)) + (ai.normalized ? " normalized" : "") +
+                     ", the accessor describes something else",
+             false;
     if (decoded.attributes[k].size() != accessor_raw_bytes(model, c.accessor))
       return error = "attribute " + c.semantic + " decodes to " + std::to_string(decoded.attributes[k].size()) +
                      " bytes, its accessor describes " + std::to_string(accessor_raw_bytes(model, c.accessor)),
@@ -441,6 +451,12 @@ bool decode_primitive(const Model& model, const uint8_t* data, size_t size, cons
   index_bytes.clear();
   if (indices_accessor >= 0) {
     const Accessor& ia = model.accessors[size_t(indices_accessor)];
+    if (ia.type != TINYGLTF_TYPE_SCALAR ||
+        (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+         ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+      return error = "the indices accessor is not an unsigned integer SCALAR", false;
+    if (decoded.info.vertex_count > 0 && double(decoded.info.vertex_count - 1) > integer_max(ia.componentType))
+      return error = "the indices accessor's type cannot index " + std::to_string(decoded.info.vertex_count) + " vertices", false;
     if (decoded.cells.size() != ia.count)
       return error = "the stream holds " + std::to_string(decoded.cells.size()) + " corner indices, the accessor " +
                      std::to_string(ia.count),
@@ -731,6 +747,10 @@ bool primitive_extension(const Primitive& p, int& view, std::vector<CodedAttribu
   view = ext.Get("bufferView").Get<int>();
   const Value& attrs = ext.Get("attributes");
   if (!attrs.IsObject()) return error = std::string(kExtensionName) + " has no attributes object", false;
+  if (!attrs.Has("POSITION")) return error = std::string(kExtensionName) + ": attributes must name POSITION (id 0)", false;
+  for (const auto& kv : p.attributes)
+    if (!attrs.Has(kv.first))
+      return error = "the primitive's " + kv.first + " is not in " + kExtensionName + " (every attribute is coded)", false;
   for (const std::string& key : attrs.Keys()) {
     if (!attrs.Get(key).IsInt()) return error = "attribute id of " + key + " is not an integer", false;
     const int id = attrs.Get(key).Get<int>();
@@ -778,6 +798,24 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
       if (view < 0 || size_t(view) >= model.bufferViews.size()) return error = where + "bad bufferView", false;
       if (!view_bytes(model, view, 0, model.bufferViews[size_t(view)].byteLength, bytes, stride, error))
         return error = where + error, false;
+      {
+        gencode::StreamInfo info;
+        gencode::Status st = gencode::read_stream_info(bytes, model.bufferViews[size_t(view)].byteLength, info);
+        if (!st) return error = where + st.message, false;
+        const uint32_t want = p.mode == TINYGLTF_MODE_POINTS ? 0 : p.mode == TINYGLTF_MODE_LINE ? 2
+                              : p.mode == TINYGLTF_MODE_TRIANGLES ? 3 : 99;
+        if (info.cell_size != want)
+          return error = where + "mode " + std::to_string(p.mode) + " does not match the stream's cells of " +
+                         std::to_string(info.cell_size) + " vertices (POINTS 0, LINES 2, TRIANGLES 3)",
+                 false;
+        if ((want == 0) != (p.indices < 0))
+          return error = where + (want == 0 ? "POINTS must have no indices" : "LINES and TRIANGLES need an indices accessor"), false;
+        for (const gencode::AttributeInfo& a : info.attributes) {
+          size_t named = 0;
+          for (const CodedAttribute& c : coded) named += c.id == a.id;
+          if (named > 1) return error = where + "attribute id " + std::to_string(a.id) + " is named twice", false;
+        }
+      }
       std::vector<std::vector<uint8_t>> outputs;
       std::vector<uint8_t> index_bytes;
       std::vector<double> positions;
@@ -892,7 +930,7 @@ namespace {
 // tinygltf 2.7 refuses an indices accessor without a bufferView, which is exactly what a
 // compressed primitive has (the glTF schema allows it). Such accessors are given a placeholder
 // buffer view (appended last) in the JSON before parsing, and lose it again afterwards.
-std::vector<int> patch_dataless_indices(nlohmann::json& doc) {
+std::vector<int> patch_dataless_indices(nlohmann::json& doc, int& placeholder) {
   std::vector<int> patched;
   if (!doc.contains("accessors") || !doc["accessors"].is_array() || !doc.contains("meshes")) return patched;
   nlohmann::json& accessors = doc["accessors"];
@@ -900,7 +938,8 @@ std::vector<int> patch_dataless_indices(nlohmann::json& doc) {
   for (const auto& m : doc["meshes"])
     if (m.contains("primitives") && m["primitives"].is_array())
       for (const auto& p : m["primitives"])
-        if (p.contains("indices") && p["indices"].is_number_integer()) {
+        if (p.contains("indices") && p["indices"].is_number_integer() &&
+            !(p.contains("extensions") && p["extensions"].contains("KHR_draco_mesh_compression"))) {
           const int i = p["indices"].get<int>();
           if (i >= 0 && size_t(i) < accessors.size() && accessors[size_t(i)].is_object() &&
               !accessors[size_t(i)].contains("bufferView"))
@@ -909,7 +948,7 @@ std::vector<int> patch_dataless_indices(nlohmann::json& doc) {
   if (wanted.empty()) return patched;
   if (!doc.contains("bufferViews") || !doc["bufferViews"].is_array()) doc["bufferViews"] = nlohmann::json::array();
   if (!doc.contains("buffers") || !doc["buffers"].is_array() || doc["buffers"].empty()) return patched;
-  const int view = int(doc["bufferViews"].size());
+  const int view = placeholder = int(doc["bufferViews"].size());
   doc["bufferViews"].push_back({{"buffer", 0}, {"byteLength", 1}});
   for (int i : wanted) accessors[size_t(i)]["bufferView"] = view, patched.push_back(i);
   return patched;
@@ -949,7 +988,8 @@ bool load_model(const std::string& path, Model& model, std::string& error, std::
   }
   nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
   if (doc.is_discarded()) return error = path + ": the JSON does not parse", false;
-  const std::vector<int> patched = patch_dataless_indices(doc);
+  int placeholder = -1;
+  const std::vector<int> patched = patch_dataless_indices(doc, placeholder);
   std::string err, warn;
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   bool ok;
@@ -972,8 +1012,11 @@ bool load_model(const std::string& path, Model& model, std::string& error, std::
   if (!warn.empty()) warnings.push_back(warn);
   if (!ok) return error = "cannot load " + path + (err.empty() ? "" : ": " + err), false;
   if (!patched.empty()) {
-    for (int i : patched) model.accessors[size_t(i)].bufferView = -1;
-    model.bufferViews.pop_back();
+    for (int i : patched)
+      if (model.accessors[size_t(i)].bufferView == placeholder) model.accessors[size_t(i)].bufferView = -1;
+    // Views decoded from Draco come after it; otherwise it is the last one. An unreferenced
+    // placeholder left in the middle is dropped when the buffers are rebuilt.
+    if (size_t(placeholder) + 1 == model.bufferViews.size()) model.bufferViews.pop_back();
   }
   return true;
 }

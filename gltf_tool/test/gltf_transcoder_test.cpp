@@ -6,6 +6,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -205,6 +206,8 @@ tinygltf::Model test_model() {
   sparse.sparse.isSparse = true;
   sparse.sparse.count = 3;
   sparse.sparse.indices.bufferView = b.view({1, 0, 4, 0, 7, 0});
+  sparse.sparse.indices.byteOffset = 0;  // tinygltf leaves these uninitialised
+  sparse.sparse.values.byteOffset = 0;
   sparse.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
   {
     std::vector<uint8_t> v(12);
@@ -266,6 +269,17 @@ std::vector<uint32_t> cells_of(const tinygltf::Model& m, const tinygltf::Primiti
 // Compares a decompressed primitive with the original: same vertex count, each decoded vertex
 // matched to an input vertex (nearest in position and attributes), attributes within their
 // quantisation, and the same oriented cells through that matching.
+// The largest side of the box of every POSITION of a model: the scene grid's.
+double scene_side(const tinygltf::Model& m) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (const auto& mesh : m.meshes)
+    for (const auto& p : mesh.primitives) {
+      const std::vector<double> v = values_of(m, p.attributes.at("POSITION"));
+      for (size_t i = 0; i < v.size(); ++i) lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
+    }
+  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
+}
+
 void expect_same_primitive(const tinygltf::Model& a, const tinygltf::Primitive& pa, const tinygltf::Model& b,
                            const tinygltf::Primitive& pb, const CompressOptions& o, const std::string& where) {
   SCOPED_TRACE(where);
@@ -283,34 +297,61 @@ void expect_same_primitive(const tinygltf::Model& a, const tinygltf::Primitive& 
   std::vector<std::pair<std::vector<double>, std::vector<double>>> attrs;
   for (const auto& kv : pa.attributes)
     if (kv.first != "POSITION") attrs.emplace_back(values_of(a, kv.second), values_of(b, pb.attributes.at(kv.first)));
-  // Matching: decoded vertex j -> input vertex with the least summed squared difference.
+  // Matching: decoded vertex j -> the unused input vertex within a few grid steps whose
+  // attributes are closest (vertices that share a position differ in their attributes).
+  const double step = (o.per_primitive_grid ? side : scene_side(a)) / double((1u << o.position_bits) - 1);
+  const double cell = std::max(step, 1e-12) * 4;
+  std::map<std::array<long long, 3>, std::vector<uint32_t>> buckets;
+  auto key = [&](const double* x) {
+    return std::array<long long, 3>{(long long)std::floor(x[0] / cell), (long long)std::floor(x[1] / cell),
+                                    (long long)std::floor(x[2] / cell)};
+  };
+  for (size_t i = 0; i < n; ++i) buckets[key(&P[i * 3])].push_back(uint32_t(i));
+  std::vector<double> attr_unit;
+  for (const auto& at : attrs) {
+    double lo = 1e300, hi = -1e300;
+    for (double x : at.first) lo = std::min(lo, x), hi = std::max(hi, x);
+    attr_unit.push_back(std::max(hi - lo, 1e-9) / 1024.0);
+  }
   std::vector<uint32_t> match(n);
   std::vector<bool> used(n, false);
+  size_t unmatched = 0;
   for (size_t j = 0; j < n; ++j) {
     double best = 1e300;
-    size_t bi = 0;
-    for (size_t i = 0; i < n; ++i) {
-      if (used[i]) continue;
-      double d = 0;
-      for (int c = 0; c < 3; ++c) d += std::pow((P[i * 3 + size_t(c)] - Q[j * 3 + size_t(c)]) / (side + 1e-30), 2);
-      for (const auto& at : attrs) {
-        const size_t k = at.first.size() / n;
-        for (size_t c = 0; c < k; ++c) {
-          const double scale = std::max(1.0, std::abs(at.first[i * k + c]));
-          d += std::pow((at.first[i * k + c] - at.second[j * k + c]) / scale, 2);
+    size_t bi = n;
+    const auto k0 = key(&Q[j * 3]);
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (long long dz = -1; dz <= 1; ++dz) {
+          auto it = buckets.find({k0[0] + dx, k0[1] + dy, k0[2] + dz});
+          if (it == buckets.end()) continue;
+          for (uint32_t i : it->second) {
+            if (used[i]) continue;
+            double d = 0;
+            // In units of quantisation steps, roughly, for positions and attributes alike.
+            for (int c = 0; c < 3; ++c) d += std::pow((P[i * 3 + size_t(c)] - Q[j * 3 + size_t(c)]) / (step + 1e-30), 2);
+            for (size_t t = 0; t < attrs.size(); ++t) {
+              const auto& at = attrs[t];
+              const size_t k = at.first.size() / n;
+              for (size_t c = 0; c < k; ++c) d += std::pow((at.first[i * k + c] - at.second[j * k + c]) / attr_unit[t], 2);
+            }
+            if (d < best) best = d, bi = i;
+          }
         }
-      }
-      if (d < best) best = d, bi = i;
+    if (bi == n) {
+      ++unmatched;
+      match[j] = 0;
+      continue;
     }
     used[bi] = true;
     match[j] = uint32_t(bi);
   }
+  ASSERT_EQ(unmatched, 0u) << "decoded vertices with no input vertex within 4 grid steps";
   // Positions within one grid step (the scene grid is at least as coarse as the primitive's).
-  const double step = side / double((1u << o.position_bits) - 1);
   double worst = 0;
   for (size_t j = 0; j < n; ++j)
     for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(P[match[j] * 3 + size_t(c)] - Q[j * 3 + size_t(c)]));
-  EXPECT_LE(worst, std::max(step, 1e-6) * 4) << "position error";  // scene grids may be coarser
+  EXPECT_LE(worst, step * 0.5 + 1e-6 * side) << "position error";
   // Attributes by kind.
   for (const auto& kv : pa.attributes) {
     if (kv.first == "POSITION") continue;
@@ -319,7 +360,19 @@ void expect_same_primitive(const tinygltf::Model& a, const tinygltf::Primitive& 
     EXPECT_EQ(acc.componentType, bcc.componentType) << kv.first;
     EXPECT_EQ(acc.type, bcc.type) << kv.first;
     EXPECT_EQ(acc.normalized, bcc.normalized) << kv.first;
-    const std::vector<double> X = values_of(a, kv.second), Y = values_of(b, pb.attributes.at(kv.first));
+    std::vector<double> X = values_of(a, kv.second);
+    const std::vector<double> Y = values_of(b, pb.attributes.at(kv.first));
+    if (kv.first.rfind("WEIGHTS_", 0) == 0) {
+      // Weights come back normalised (some real assets' do not sum to 1: the validator's
+      // ACCESSOR_WEIGHTS_NON_NORMALIZED): compare with the input's normalised weights.
+      const size_t k = X.size() / std::max<size_t>(n, 1);
+      for (size_t i = 0; i < n; ++i) {
+        double sum = 0;
+        for (size_t c = 0; c < k; ++c) sum += X[i * k + c];
+        if (sum > 0)
+          for (size_t c = 0; c < k; ++c) X[i * k + c] /= sum;
+      }
+    }
     ASSERT_EQ(X.size(), Y.size()) << kv.first;
     const size_t k = X.size() / std::max<size_t>(n, 1);
     double err = 0;
@@ -355,7 +408,24 @@ void expect_same_primitive(const tinygltf::Model& a, const tinygltf::Primitive& 
   }
   ASSERT_EQ(sa, sb);
   ASSERT_EQ(ca.size(), cb.size());
-  for (uint32_t& v : cb) v = match[v];
+  // Compared in decoded vertex numbering; decoded vertices equal in every attribute are
+  // interchangeable (inputs that differ by less than the quantisation), so each is named by the
+  // first of its class.
+  std::vector<uint32_t> inverse(n), canon(n);
+  for (size_t j = 0; j < n; ++j) inverse[match[j]] = uint32_t(j);
+  {
+    std::map<std::vector<double>, uint32_t> first;
+    for (size_t j = 0; j < n; ++j) {
+      std::vector<double> row(Q.begin() + long(j * 3), Q.begin() + long(j * 3 + 3));
+      for (const auto& at : attrs) {
+        const size_t k = at.second.size() / n;
+        row.insert(row.end(), at.second.begin() + long(j * k), at.second.begin() + long(j * k + k));
+      }
+      canon[j] = first.emplace(row, uint32_t(j)).first->second;
+    }
+  }
+  for (uint32_t& v : ca) v = canon[inverse[v]];
+  for (uint32_t& v : cb) v = canon[v];
   EXPECT_TRUE(gencode::same_oriented_cells(ca.data(), cb.data(), ca.size() / sa, sa)) << "cells differ";
 }
 
@@ -366,7 +436,7 @@ TEST(GltfTranscoder, CompressDecompressKeepsEveryPrimitive) {
   Report report;
   std::string error;
   ASSERT_TRUE(gltf_transcoder::compress_model(model, options, report, error)) << error;
-  ASSERT_EQ(report.primitives.size(), 4u);
+  ASSERT_EQ(report.primitives.size(), 4u) << error;
   for (const auto& p : report.primitives) EXPECT_TRUE(p.skipped.empty()) << p.skipped;
   EXPECT_NE(std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), gltf_transcoder::kExtensionName),
             model.extensionsRequired.end());
