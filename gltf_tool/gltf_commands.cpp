@@ -112,11 +112,15 @@ nlohmann::ordered_json report_json(const Report& report) {
   return j;
 }
 
-void print_primitive(const gltf_transcoder::PrimitiveReport& p) {
+void print_primitive(const gltf_transcoder::PrimitiveReport& p, bool decoding) {
   std::fprintf(stderr, "mesh %d primitive %d: %s, %zu vertices, %zu cells", p.mesh, p.primitive, p.mode.c_str(),
                p.vertices, p.cells);
   if (!p.skipped.empty()) {
     std::fprintf(stderr, ": %s\n", p.skipped.c_str());
+    return;
+  }
+  if (decoding) {
+    std::fprintf(stderr, ": stream %zu -> %zu bytes\n", p.stream_bytes, p.raw_bytes);
     return;
   }
   std::fprintf(stderr, ": %zu -> %zu bytes (%.2f bits/vertex;", p.raw_bytes, p.stream_bytes,
@@ -259,7 +263,7 @@ int run(int argc, char** argv) {
     }
   } else if (!args.quiet) {
     for (const std::string& w : report.warnings) std::fprintf(stderr, "gencode: warning: %s\n", w.c_str());
-    for (const auto& p : report.primitives) print_primitive(p);
+    for (const auto& p : report.primitives) print_primitive(p, command == "decompress");
     std::fprintf(stderr, "%s: %zu bytes -> %s: %zu bytes (%.3fx)\n", in.c_str(), report.input_bytes,
                  args.positional[1].c_str(), report.output_bytes,
                  report.input_bytes ? double(report.output_bytes) / double(report.input_bytes) : 0.0);

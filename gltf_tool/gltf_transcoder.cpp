@@ -824,6 +824,7 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
         return error = where + error, false;
       std::vector<uint8_t> pos_bytes;
       append_typed(pos_bytes, positions, TINYGLTF_COMPONENT_TYPE_FLOAT);
+      const size_t first_output = extra.size();
       extra.push_back(std::move(pos_bytes));
       accessor_of_extra.push_back(pos->second);
       for (size_t k = 0; k < coded.size(); ++k) {
@@ -838,6 +839,9 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
       r.mesh = int(mi), r.primitive = int(pi), r.mode = mode_name(p.mode);
       r.vertices = model.accessors[size_t(pos->second)].count;
       r.stream_bytes = model.bufferViews[size_t(view)].byteLength;
+      const size_t corners = p.indices >= 0 ? model.accessors[size_t(p.indices)].count : 0;
+      r.cells = p.mode == TINYGLTF_MODE_LINE ? corners / 2 : corners / 3;
+      for (size_t k = first_output; k < extra.size(); ++k) r.raw_bytes += extra[k].size();
       report.primitives.push_back(r);
       p.extensions.erase(kExtensionName);
     }

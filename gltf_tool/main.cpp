@@ -242,6 +242,7 @@ int cmd_decode(const Args& args) {
 const char* section_name(uint32_t type) {
   return type == uint32_t(gencode::SectionType::Geometry)       ? "geometry"
          : type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
+         : type == uint32_t(gencode::SectionType::Attribute)    ? "attribute"
                                                                  : "unknown";
 }
 
@@ -269,6 +270,29 @@ int cmd_dump(const Args& args) {
     for (size_t c = 0; c < decoded.cell_count(); ++c) {
       std::printf("c");
       for (uint32_t j = 0; j < decoded.cell_size; ++j) std::printf(" %u", decoded.cells[c * decoded.cell_size + j]);
+      std::printf("\n");
+    }
+  }
+  // Attributes (format 0.3): a header line each, then one line per vertex in decoded order,
+  // integers in decimal and float32 values as exact hex floats.
+  for (size_t k = 0; k < decoded.info.attributes.size(); ++k) {
+    const gencode::AttributeInfo& a = decoded.info.attributes[k];
+    std::printf("attribute %u kind %u components %u type %u normalized %d bits %u\n", a.id, uint32_t(a.kind), a.components,
+                uint32_t(a.type), a.normalized ? 1 : 0, a.bits);
+    const uint8_t* p = decoded.attributes[k].data();
+    const size_t size = gencode::component_type_size(a.type);
+    for (size_t i = 0; i < decoded.info.vertex_count; ++i) {
+      std::printf("a");
+      for (uint32_t c = 0; c < a.components; ++c, p += size) {
+        switch (a.type) {
+          case gencode::ComponentType::Int8: std::printf(" %d", int(int8_t(*p))); break;
+          case gencode::ComponentType::UInt8: std::printf(" %u", unsigned(*p)); break;
+          case gencode::ComponentType::Int16: { int16_t v; std::memcpy(&v, p, 2); std::printf(" %d", int(v)); break; }
+          case gencode::ComponentType::UInt16: { uint16_t v; std::memcpy(&v, p, 2); std::printf(" %u", unsigned(v)); break; }
+          case gencode::ComponentType::UInt32: { uint32_t v; std::memcpy(&v, p, 4); std::printf(" %u", v); break; }
+          default: { float v; std::memcpy(&v, p, 4); std::printf(" %a", double(v)); break; }
+        }
+      }
       std::printf("\n");
     }
   }
@@ -312,6 +336,11 @@ int cmd_info(const Args& args) {
     for (const auto& sec : info.sections)
       j["sections"].push_back({{"type", sec.type}, {"name", section_name(sec.type)}, {"offset", sec.offset},
                                {"bytes", sec.size}});
+    j["attributes"] = nlohmann::ordered_json::array();
+    for (const auto& a : info.attributes)
+      j["attributes"].push_back({{"id", a.id}, {"kind", uint32_t(a.kind)}, {"components", a.components},
+                                 {"type", uint32_t(a.type)}, {"normalized", a.normalized}, {"bits", a.bits},
+                                 {"bytes", info.sections[a.section].size}});
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
