@@ -152,7 +152,10 @@ void dump_accessor(const tinygltf::Model& m, const std::string& label, int index
   const tinygltf::Accessor& a = m.accessors[size_t(index)];
   const int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
   const int bytes = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
-  std::printf("accessor %s componentType %d type %d normalized %d count %zu\n", label.c_str(), a.componentType, a.type,
+  const char* type = a.type == TINYGLTF_TYPE_SCALAR ? "SCALAR" : a.type == TINYGLTF_TYPE_VEC2 ? "VEC2"
+                     : a.type == TINYGLTF_TYPE_VEC3 ? "VEC3" : a.type == TINYGLTF_TYPE_VEC4 ? "VEC4"
+                     : a.type == TINYGLTF_TYPE_MAT2 ? "MAT2" : a.type == TINYGLTF_TYPE_MAT3 ? "MAT3" : "MAT4";
+  std::printf("accessor %s componentType %d type %s normalized %d count %zu\n", label.c_str(), a.componentType, type,
               a.normalized ? 1 : 0, a.count);
   if (label == "POSITION") {
     std::printf("min");

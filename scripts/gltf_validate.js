@@ -9,7 +9,7 @@ const path = require('path');
 let validator;
 try {
   const dir = process.env.GLTF_VALIDATOR_DIR;
-  validator = require(dir ? path.join(dir, 'node_modules', 'gltf-validator') : 'gltf-validator');
+  validator = require(dir ? path.resolve(dir, 'node_modules', 'gltf-validator') : 'gltf-validator');
 } catch (e) {
   console.error('gltf_validate: the npm package gltf-validator is not installed (scripts/install_deps.sh installs it)');
   process.exit(1);
