@@ -320,8 +320,8 @@ void remove_extension_name(std::vector<std::string>& list, const std::string& na
 // Rebuilds the buffers: one buffer (index 0) holding every buffer view still referenced by an
 // accessor, a sparse accessor, an image or a primitive extension, each 4-byte aligned; `extra`
 // views are appended to it. Buffer views nobody references are dropped and the rest renumbered.
-void rebuild_buffers(Model& model, std::vector<std::vector<uint8_t>> extra, std::vector<int>& extra_views,
-                     int fallback_buffer_views_from = -1) {
+bool rebuild_buffers(Model& model, std::vector<std::vector<uint8_t>> extra, std::vector<int>& extra_views,
+                     std::string& error) {
   std::vector<int> remap(model.bufferViews.size(), -1);
   auto mark = [&](int v) {
     if (v >= 0 && size_t(v) < remap.size()) remap[size_t(v)] = 0;
@@ -336,7 +336,12 @@ void rebuild_buffers(Model& model, std::vector<std::vector<uint8_t>> extra, std:
       auto it = p.extensions.find(kExtensionName);
       if (it != p.extensions.end() && it->second.Get("bufferView").IsInt()) mark(it->second.Get("bufferView").Get<int>());
     }
-  (void)fallback_buffer_views_from;
+  for (size_t v = 0; v < model.bufferViews.size(); ++v) {
+    if (remap[v] < 0) continue;
+    const uint8_t* unused_bytes;
+    size_t unused_stride;
+    if (!view_bytes(model, int(v), 0, model.bufferViews[v].byteLength, unused_bytes, unused_stride, error)) return false;
+  }
   tinygltf::Buffer merged;
   std::vector<tinygltf::BufferView> views;
   auto append = [&](const uint8_t* bytes, size_t n, tinygltf::BufferView view) {
@@ -380,6 +385,7 @@ void rebuild_buffers(Model& model, std::vector<std::vector<uint8_t>> extra, std:
     model.buffers.clear();
   }
   model.bufferViews = std::move(views);
+  return true;
 }
 
 // Images that a data URI carried are moved into buffer views, so that no image is re-encoded.
@@ -467,12 +473,41 @@ bool decode_primitive(const Model& model, const uint8_t* data, size_t size, cons
   return true;
 }
 
+// Every index the transcoder follows, checked once, so that hostile files fail with a message.
+bool check_references(const Model& model, std::string& error) {
+  auto accessor_ok = [&](int i) { return i >= 0 && size_t(i) < model.accessors.size(); };
+  for (size_t mi = 0; mi < model.meshes.size(); ++mi)
+    for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+      const Primitive& p = model.meshes[mi].primitives[pi];
+      const std::string where = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) + ": ";
+      if (p.indices != -1 && !accessor_ok(p.indices)) return error = where + "indices name a missing accessor", false;
+      for (const auto& kv : p.attributes)
+        if (!accessor_ok(kv.second)) return error = where + kv.first + " names a missing accessor", false;
+      for (const auto& t : p.targets)
+        for (const auto& kv : t)
+          if (!accessor_ok(kv.second)) return error = where + "morph target " + kv.first + " names a missing accessor", false;
+    }
+  for (size_t i = 0; i < model.accessors.size(); ++i) {
+    const Accessor& a = model.accessors[i];
+    if (a.bufferView < -1 || a.bufferView >= int(model.bufferViews.size()))
+      return error = "accessor " + std::to_string(i) + " names a missing buffer view", false;
+    if (component_count(a.type) == 0 || component_bytes(a.componentType) == 0)
+      return error = "accessor " + std::to_string(i) + " has an unknown type or componentType", false;
+    if (a.count > (size_t(1) << 32)) return error = "accessor " + std::to_string(i) + " is too large", false;
+  }
+  for (size_t i = 0; i < model.bufferViews.size(); ++i)
+    if (model.bufferViews[i].buffer < 0 || size_t(model.bufferViews[i].buffer) >= model.buffers.size())
+      return error = "buffer view " + std::to_string(i) + " names a missing buffer", false;
+  return true;
+}
+
 }  // namespace
 
 bool compress_model(Model& model, const CompressOptions& options, Report& report, std::string& error,
                     const Progress& progress) {
   for (const std::string& e : model.extensionsRequired)
     if (e == kExtensionName) return error = "the asset is already compressed with " + std::string(kExtensionName), false;
+  if (!check_references(model, error)) return false;
   // Draco input was decoded by the loader; its extension goes.
   bool had_draco = false;
   for (tinygltf::Mesh& m : model.meshes)
@@ -701,7 +736,7 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
   for (std::vector<uint8_t>& s : streams) extra.push_back(std::move(s));
   // Placeholders (negative) are not buffer views yet: keep them out of the rebuild's marking.
   std::vector<int> views;
-  rebuild_buffers(model, std::move(extra), views);
+  if (!rebuild_buffers(model, std::move(extra), views, error)) return false;
   for (size_t k = 0; k < image_of_extra.size(); ++k) {
     tinygltf::Image& im = model.images[size_t(image_of_extra[k])];
     im.bufferView = views[k];
@@ -778,6 +813,7 @@ bool primitive_extension(const Primitive& p, int& view, std::vector<CodedAttribu
 }  // namespace
 
 bool decompress_model(Model& model, Report& report, std::string& error) {
+  if (!check_references(model, error)) return false;
   std::vector<std::vector<uint8_t>> extra;
   std::vector<int> accessor_of_extra;
   for (size_t mi = 0; mi < model.meshes.size(); ++mi)
@@ -851,11 +887,9 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
   const size_t first_image = extra.size();
   images_into_buffer(model, extra, image_of_extra);
   std::vector<int> views;
-  rebuild_buffers(model, std::move(extra), views);
+  if (!rebuild_buffers(model, std::move(extra), views, error)) return false;
   for (size_t k = 0; k < accessor_of_extra.size(); ++k) {
     model.accessors[size_t(accessor_of_extra[k])].bufferView = views[k];
-    const bool is_index = false;
-    (void)is_index;
   }
   for (size_t k = 0; k < image_of_extra.size(); ++k) {
     model.images[size_t(image_of_extra[k])].bufferView = views[first_image + k];
@@ -867,6 +901,7 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
 }
 
 bool inspect_model(const Model& model, Report& report, std::string& error) {
+  if (!check_references(model, error)) return false;
   for (size_t mi = 0; mi < model.meshes.size(); ++mi)
     for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
       const Primitive& p = model.meshes[mi].primitives[pi];
