@@ -29,8 +29,13 @@ echo "== libFuzzer (clang), ${fuzz_seconds}s per target"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DGENCODE_FUZZ=ON -DGENCODE_TOOLS=OFF -DGENCODE_TESTS=OFF >/dev/null
 cmake --build build-fuzz -j"$jobs"
 work=$(mktemp -d)
-mkdir -p "$work/decode" "$work/mesh_io"
-cp conformance/streams/valid/*.gnc conformance/streams/invalid/*.gnc "$work/decode/"
+mkdir -p "$work/decode" "$work/mesh_io" "$work/gltf_decompress"
+cp conformance/streams/valid/*.gnc conformance/streams/invalid/*.gnc conformance/attributes/*/*.gnc "$work/decode/"
+# glTF binding seeds: control bytes (triangles, u16 indices, the stream's vertex and triangle
+# counts where they fit, float attributes, ids 0 1 2), then a conformance stream.
+for f in conformance/attributes/valid/*.gnc; do
+  { printf '\000\000\030\000\000\000\014\020'; cat "$f"; } >"$work/gltf_decompress/$(basename "$f")"
+done
 # Mesh reader seeds: the format selector byte (obj off ply node mesh = 0..4), then the file.
 i=0
 for f in testdata/formats/*; do
@@ -38,7 +43,7 @@ for f in testdata/formats/*; do
   { printf "\\$(printf '%03o' "$s")"; cat "$f"; } >"$work/mesh_io/seed$i"
   i=$((i + 1))
 done
-for target in decode mesh_io; do
+for target in decode mesh_io gltf_decompress; do
   echo "-- fuzz_$target"
   build-fuzz/fuzz_"$target" -max_total_time="$fuzz_seconds" -rss_limit_mb=2048 -timeout=10 \
     -print_final_stats=1 "$work/$target" 2>&1 | tail -n 4
