@@ -88,4 +88,29 @@ check info-4d 0 "$bin" info "$tmp/p4.gnc" --json
 expect_text info-4d "$tmp/out" '"ambient_dimension": 4'
 printf 'v 0 nan 0\n' >"$tmp/nan.obj"
 check encode-nan 1 "$bin" encode "$tmp/nan.obj" "$tmp/nan.gnc"
+# glTF: compress, info, dump, decompress; options and their errors.
+check compress 0 "$bin" compress "$data/gltf/Box.glb" "$tmp/box.glb" --report "$tmp/report.json"
+expect_text compress "$tmp/err" "mesh 0 primitive 0: triangles, 24 vertices, 12 cells"
+expect_text compress-report "$tmp/report.json" '"NORMAL":'
+check compress-quiet 0 "$bin" compress "$data/gltf/Box.glb" "$tmp/box2.gltf" -qp 12 -qn 8 --quiet
+[ -s "$tmp/err" ] && { echo "FAIL compress-quiet: stderr not empty"; failures=$((failures + 1)); }
+[ -f "$tmp/box2.bin" ] || { echo "FAIL compress-gltf: no .bin beside the .gltf"; failures=$((failures + 1)); }
+check gltf-info 0 "$bin" info "$tmp/box.glb"
+expect_text gltf-info "$tmp/out" "connectivity"
+check gltf-info-json 0 "$bin" info "$tmp/box.glb" --json
+expect_text gltf-info-json "$tmp/out" '"stream_bytes":'
+check gltf-dump 0 "$bin" dump "$tmp/box.glb"
+expect_text gltf-dump "$tmp/out" "gencode-gltf-dump 1"
+check decompress 0 "$bin" decompress "$tmp/box.glb" "$tmp/plain.glb"
+check compress-again 0 "$bin" compress "$tmp/plain.glb" "$tmp/again.glb" --quiet
+check compress-compressed 1 "$bin" compress "$tmp/box.glb" "$tmp/twice.glb"
+expect_text compress-compressed "$tmp/err" "already compressed"
+check compress-draco 0 "$bin" compress "$data/gltf/Box_draco.glb" "$tmp/from_draco.glb" --quiet
+check compress-bad-bits 2 "$bin" compress "$data/gltf/Box.glb" "$tmp/x.glb" -qn 1
+expect_text compress-bad-bits "$tmp/err" "from 2 to 30"
+check compress-option-of-compress 2 "$bin" decompress "$tmp/box.glb" "$tmp/x.glb" -qp 12
+check compress-not-gltf 2 "$bin" compress "$data/samples/fandisk_points.ply" "$tmp/x.glb"
+check compress-missing 1 "$bin" compress "$tmp/nope.glb" "$tmp/x.glb"
+printf 'glTF\002\000\000\000' >"$tmp/broken.glb"
+check decompress-broken 1 "$bin" decompress "$tmp/broken.glb" "$tmp/x.glb"
 [ "$failures" -eq 0 ] && echo "all CLI tests passed" || { echo "$failures CLI test(s) failed"; exit 1; }
