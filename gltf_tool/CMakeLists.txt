@@ -37,3 +37,7 @@ if(GENCODE_TESTS)
   add_test(NAME bench_smoke COMMAND gencode_bench --repeats 1 ${GENCODE_TESTDATA_DIR}/samples)
   add_test(NAME gencode_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.sh $<TARGET_FILE:gencode> ${GENCODE_TESTDATA_DIR})
 endif()
+
+# Attribute bytes against Draco's on glTF triangle primitives (see the file's header).
+add_executable(gencode_attribute_bench attribute_bench.cpp)
+target_link_libraries(gencode_attribute_bench PRIVATE gencode_static gencode_tinygltf)

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "byte_io.h"
@@ -176,6 +178,7 @@ class AttributeLoop {
 
   // Returns an empty string on success, else what is wrong.
   std::string run(Io& io) {
+    last_in_run_.assign(topo_.vertex_count(), kNoVertex);
     switch (a_.kind) {
       case AttributeKind::Generic: return run_generic(io);
       case AttributeKind::Normal:
@@ -188,6 +191,18 @@ class AttributeLoop {
 
  private:
   int64_t* at(uint32_t v) { return vals_.data() + size_t(v) * stride_; }
+
+  // Every kind: when a vertex coincident with v was coded before it, a bit (context: the
+  // previous such bit) tells whether v's value is that vertex's (the last coded one of the run).
+  bool copy_coincident(Io& io, uint32_t v) {
+    uint32_t& last = last_in_run_[topo_.run_start(v)];
+    const uint32_t c = last;
+    last = v;
+    if (c == kNoVertex) return false;
+    copy_context_ = io.bit(copy_models_[copy_context_], std::equal(at(v), at(v) + stride_, at(c)));
+    if (copy_context_) std::copy(at(c), at(c) + stride_, at(v));
+    return copy_context_ != 0;
+  }
   int64_t coord(uint32_t v, uint32_t axis) const { return coords_[size_t(v) * grid_.dimension + axis]; }
 
   // Triangle (v, a, b) of incident cell k of v, a and b its cyclic successors; false unless a
@@ -303,6 +318,7 @@ class AttributeLoop {
     uint64_t previous0 = 0;
     int64_t pred[16];
     for (uint32_t v : topo_.order()) {
+      if (copy_coincident(io, v)) continue;
       uint32_t fa = kNoVertex, fb = kNoVertex;
       if (!(h_.method == kPredictGeometry && predict_geometry(v, max_q, pred, fa, fb))) predict_neighbours(v, max_q, pred);
       uint64_t previous = previous0;
@@ -346,19 +362,25 @@ class AttributeLoop {
 
   // Normal, method 1: the sum of the cross products (p1 - p0) x (p2 - p0) of all the cells
   // incident to v (negated when flip is set), exact, to octahedral; method 0's when it is zero.
-  void predict_unit_geometry(uint32_t v, const OctGrid& g, int64_t& s, int64_t& t) {
+  // Method 2 sums over the cells of the vertices coincident with v too (the first kScanCells of
+  // its run), as if the mesh were welded.
+  void predict_unit_geometry(uint32_t v, bool welded, const OctGrid& g, int64_t& s, int64_t& t) {
     __int128 n[3] = {0, 0, 0};
-    const uint32_t* inc = topo_.incident_begin(v);
-    for (uint32_t k = 0, count = topo_.incident_count(v); k < count; ++k) {
-      const uint32_t* c = topo_.cell(inc[k]);
-      int64_t e1[3], e2[3];
-      for (uint32_t x = 0; x < 3; ++x) {
-        e1[x] = coord(c[1], x) - coord(c[0], x);
-        e2[x] = coord(c[2], x) - coord(c[0], x);
+    const uint32_t run = topo_.run_start(v);
+    const uint32_t first = welded ? run : v;
+    for (uint32_t u = first; u < topo_.vertex_count() && u < first + kScanCells && (u == v || (welded && topo_.run_start(u) == run)); ++u) {
+      const uint32_t* inc = topo_.incident_begin(u);
+      for (uint32_t k = 0, count = topo_.incident_count(u); k < count; ++k) {
+        const uint32_t* c = topo_.cell(inc[k]);
+        int64_t e1[3], e2[3];
+        for (uint32_t x = 0; x < 3; ++x) {
+          e1[x] = coord(c[1], x) - coord(c[0], x);
+          e2[x] = coord(c[2], x) - coord(c[0], x);
+        }
+        n[0] += e1[1] * e2[2] - e1[2] * e2[1];
+        n[1] += e1[2] * e2[0] - e1[0] * e2[2];
+        n[2] += e1[0] * e2[1] - e1[1] * e2[0];
       }
-      n[0] += e1[1] * e2[2] - e1[2] * e2[1];
-      n[1] += e1[2] * e2[0] - e1[0] * e2[2];
-      n[2] += e1[0] * e2[1] - e1[1] * e2[0];
     }
     if (p_.flip)
       for (__int128& x : n) x = -x;
@@ -374,8 +396,12 @@ class AttributeLoop {
     uint64_t previous0 = 0;
     for (uint32_t v : topo_.order()) {
       int64_t pred[2];
-      if (h_.method == kPredictGeometry)
-        predict_unit_geometry(v, g, pred[0], pred[1]);
+      if (copy_coincident(io, v)) {
+        oct_decode(g, at(v)[0], at(v)[1], units_.data() + size_t(v) * 3);
+        continue;
+      }
+      if (h_.method != kPredictNeighbours)
+        predict_unit_geometry(v, h_.method == kPredictWelded, g, pred[0], pred[1]);
       else
         predict_unit_neighbours(v, g, pred[0], pred[1]);
       uint64_t previous = previous0;
@@ -410,6 +436,7 @@ class AttributeLoop {
     SignedModels models;
     uint64_t previous0 = 0;
     for (uint32_t v : topo_.order()) {
+      if (copy_coincident(io, v)) continue;
       const uint32_t ref = topo_.reference(v);
       int64_t left = total;
       uint64_t previous = previous0;
@@ -442,6 +469,7 @@ class AttributeLoop {
     uint64_t previous0 = 0;
     const uint64_t max_abs = uint64_t(range.hi - range.lo);
     for (uint32_t v : topo_.order()) {
+      if (copy_coincident(io, v)) continue;
       const uint32_t ref = topo_.reference(v);
       if (ref != kNoVertex) {
         bool same = true;
@@ -477,6 +505,9 @@ class AttributeLoop {
   std::vector<int64_t>& vals_;
   const uint32_t stride_;
   std::vector<double> units_;
+  std::vector<uint32_t> last_in_run_;
+  BitModel copy_models_[2];
+  uint32_t copy_context_ = 0;
   double side_memory_ = 1.0;
 };
 
@@ -495,7 +526,7 @@ void write_header(const AttributeHeader& h, const Params& p, std::vector<uint8_t
   if (a.kind == AttributeKind::Generic) {
     for (double o : p.origin) w.f64(o);
     w.f64(p.step);
-  } else if (a.kind == AttributeKind::Normal && h.method == kPredictGeometry) {
+  } else if (a.kind == AttributeKind::Normal && h.method != kPredictNeighbours) {
     w.u8(p.flip);
   }
 }
@@ -504,6 +535,12 @@ bool geometry_method_applies(const AttributeInfo& a, uint32_t cell_size, uint32_
   if (a.kind == AttributeKind::Generic) return a.components == 2 && cell_size == 3;
   if (a.kind == AttributeKind::Normal) return cell_size == 3 && dimension == 3;
   return false;
+}
+
+bool method_applies(uint32_t method, const AttributeInfo& a, uint32_t cell_size, uint32_t dimension) {
+  if (method == kPredictNeighbours) return true;
+  if (method == kPredictGeometry) return geometry_method_applies(a, cell_size, dimension);
+  return method == kPredictWelded && a.kind == AttributeKind::Normal && geometry_method_applies(a, cell_size, dimension);
 }
 
 std::string vertex_message(const char* what, size_t vertex) {
@@ -671,8 +708,8 @@ Status parse_attribute_header(const uint8_t* data, size_t size, uint32_t cell_si
     if (a.kind != AttributeKind::Generic && a.type != ComponentType::Float32 && !a.normalized)
       return Status::failure(where + "Normal, Tangent and Weights are Float32 or normalized integers");
   }
-  if (header.method > kPredictGeometry) return Status::failure(where + "unknown method " + std::to_string(header.method));
-  if (header.method == kPredictGeometry && !geometry_method_applies(a, cell_size, dimension))
+  if (header.method > kPredictWelded) return Status::failure(where + "unknown method " + std::to_string(header.method));
+  if (!method_applies(header.method, a, cell_size, dimension))
     return Status::failure(where + "geometric prediction does not apply to this attribute and mesh");
   header.header_bytes = r.position();
   return Status::success();
@@ -700,11 +737,10 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
   const std::string bad = quantize_input(a, values, n, params, vals);
   if (!bad.empty()) return Status::failure(where + bad);
 
-  std::vector<uint32_t> methods{kPredictNeighbours};
-  if (geometry_method_applies(a, ctx.topology->cell_size(), ctx.grid->dimension)) methods.push_back(kPredictGeometry);
   section.clear();
-  for (uint32_t method : methods)
-    for (uint32_t flip = 0; flip < (method == kPredictGeometry && a.kind == AttributeKind::Normal ? 2u : 1u); ++flip) {
+  for (uint32_t method = kPredictNeighbours; method <= kPredictWelded; ++method) {
+    if (!method_applies(method, a, ctx.topology->cell_size(), ctx.grid->dimension)) continue;
+    for (uint32_t flip = 0; flip < (method != kPredictNeighbours && a.kind == AttributeKind::Normal ? 2u : 1u); ++flip) {
       AttributeHeader h;
       h.info = a;
       h.method = method;
@@ -720,8 +756,10 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
       if (!err.empty()) return Status::failure(where + err);
       enc.finish();
       out.insert(out.end(), coded.begin(), coded.end());
+      if (getenv("GENCODE_ATTR_DEBUG")) fprintf(stderr, "attr %u kind %u method %u flip %u: %zu bytes\n", a.id, uint32_t(a.kind), method, flip, out.size());
       if (section.empty() || out.size() < section.size()) section.swap(out);
     }
+  }
   return Status::success();
 }
 
@@ -743,7 +781,7 @@ Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t
     params.step = r.f64();
     if (!(params.step > 0) || !std::isfinite(params.step))
       return Status::failure(where + "grid step must be positive and finite");
-  } else if (a.kind == AttributeKind::Normal && h.method == kPredictGeometry) {
+  } else if (a.kind == AttributeKind::Normal && h.method != kPredictNeighbours) {
     params.flip = r.u8();
     if (r.failed()) return Status::failure(where + "truncated normal parameters");
     if (params.flip > 1) return Status::failure(where + "flip must be 0 or 1");

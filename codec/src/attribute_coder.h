@@ -27,6 +27,7 @@ enum AttributeMethod : uint8_t {
   kPredictNeighbours = 0,  // parallelograms / visited neighbours / previous value
   kPredictGeometry = 1,    // Generic with 2 components on triangles: shape-preserving (texture
                            // coordinates); Normal on triangles in 3-D: the geometric normal
+  kPredictWelded = 2,      // Normal: the geometric normal over the coincident vertices' cells too
 };
 
 struct AttributeHeader {

@@ -1,8 +1,17 @@
 #include "attribute_traversal.h"
 
+#include <algorithm>
+
 namespace gencode {
 
-void AttributeTopology::build(size_t vertex_count, uint32_t cell_size, const uint32_t* cells, size_t cell_count) {
+void AttributeTopology::build(size_t vertex_count, uint32_t cell_size, const uint32_t* cells, size_t cell_count,
+                              const uint32_t* grid_coords, uint32_t dimension) {
+  run_start_.resize(vertex_count);
+  for (size_t v = 0; v < vertex_count; ++v) {
+    const bool same = v > 0 && std::equal(grid_coords + v * dimension, grid_coords + (v + 1) * dimension,
+                                          grid_coords + (v - 1) * dimension);
+    run_start_[v] = same ? run_start_[v - 1] : uint32_t(v);
+  }
   cell_size_ = cell_count > 0 ? cell_size : 0;
   cells_ = cells;
   const size_t corners = cell_count * cell_size_;

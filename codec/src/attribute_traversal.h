@@ -23,8 +23,10 @@ constexpr uint32_t kScanCells = 32;
 
 class AttributeTopology {
  public:
-  // cells: cell_count * cell_size indices < vertex_count (checked by the caller).
-  void build(size_t vertex_count, uint32_t cell_size, const uint32_t* cells, size_t cell_count);
+  // cells: cell_count * cell_size indices < vertex_count (checked by the caller); grid_coords:
+  // vertex_count * dimension, in decoded order (coincident vertices are adjacent in it).
+  void build(size_t vertex_count, uint32_t cell_size, const uint32_t* cells, size_t cell_count,
+             const uint32_t* grid_coords, uint32_t dimension);
 
   size_t vertex_count() const { return rank_.size(); }
   uint32_t cell_size() const { return cell_size_; }
@@ -41,6 +43,9 @@ class AttributeTopology {
     return n < kScanCells ? n : kScanCells;
   }
 
+  // Coincident vertices (same grid point) form a run of consecutive indices; its first index.
+  uint32_t run_start(uint32_t v) const { return run_start_[v]; }
+
   // The reference vertex of v: its first visited neighbour (scanning its first kScanCells
   // incident cells in order, each cell's vertices in tuple order), else the previous vertex in
   // the traversal, else kNoVertex.
@@ -54,7 +59,7 @@ class AttributeTopology {
  private:
   uint32_t cell_size_ = 0;
   const uint32_t* cells_ = nullptr;
-  std::vector<uint32_t> order_, rank_, offsets_, incident_;
+  std::vector<uint32_t> order_, rank_, offsets_, incident_, run_start_;
 };
 
 }  // namespace gencode

@@ -115,7 +115,7 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   }
   if (!mesh.attributes.empty()) {
     AttributeTopology topology;
-    topology.build(vertex_count, cell_size, decoded_cells.data(), cell_count);
+    topology.build(vertex_count, cell_size, decoded_cells.data(), cell_count, decoded.data(), dimension);
     const AttributeContext ctx{&grid, decoded.data(), &topology};
     std::vector<double> permuted;
     for (const AttributeInput& in : mesh.attributes) {
@@ -190,7 +190,8 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
       }
   if (!attributes_wanted) return Status::success();
   AttributeTopology topology;
-  topology.build(info.vertex_count, cell_size, cells.data(), cell_size ? cells.size() / cell_size : 0);
+  topology.build(info.vertex_count, cell_size, cells.data(), cell_size ? cells.size() / cell_size : 0, q,
+                 info.grid.dimension);
   const AttributeContext ctx{&info.grid, q, &topology};
   for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i) {
     if (attribute_outputs[i] == nullptr) continue;
