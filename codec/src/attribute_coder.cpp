@@ -157,6 +157,8 @@ class Io {
 // ---- The coding loop ---------------------------------------------------------------------------
 
 struct Params {
+  uint32_t lattice = 0;        // Generic: 1 = the normalised type's lattice (origin kmin / max, step 1 / max)
+  std::vector<int64_t> kmin;   // Generic lattice
   std::vector<double> origin;  // Generic
   double step = 1.0;           // Generic
   uint32_t flip = 0;           // Normal, geometric method
@@ -524,8 +526,13 @@ void write_header(const AttributeHeader& h, const Params& p, std::vector<uint8_t
   w.u8(a.normalized);
   w.u8(a.bits);
   if (a.kind == AttributeKind::Generic) {
-    for (double o : p.origin) w.f64(o);
-    w.f64(p.step);
+    w.u8(p.lattice);
+    if (p.lattice) {
+      for (int64_t k : p.kmin) w.varint(k < 0 ? (uint64_t(-k) << 1) - 1 : uint64_t(k) << 1);  // zigzag
+    } else {
+      for (double o : p.origin) w.f64(o);
+      w.f64(p.step);
+    }
   } else if (a.kind == AttributeKind::Normal && h.method != kPredictNeighbours) {
     w.u8(p.flip);
   }
@@ -566,6 +573,8 @@ std::string quantize_input(const AttributeInfo& a, const double* values, size_t 
         std::vector<int64_t> kmin(m, r.hi);
         for (size_t i = 0; i < n * m; ++i)
           kmin[i % m] = std::min(kmin[i % m], clamp64(int64_t(std::floor(values[i] * double(r.hi) + 0.5)), lo, r.hi));
+        p.lattice = 1;
+        p.kmin = kmin;
         p.step = 1.0 / double(r.hi);
         for (uint32_t j = 0; j < m; ++j) p.origin[j] = double(kmin[j]) / double(r.hi);
         for (size_t i = 0; i < n * m; ++i)
@@ -653,7 +662,9 @@ Status validate_input_description(const AttributeInfo& a) {
   AttributeHeader h;
   h.info = a;
   std::vector<uint8_t> bytes;
-  write_header(h, Params{std::vector<double>(a.kind == AttributeKind::Generic && a.components <= 16 ? a.components : 0), 1.0, 0}, bytes);
+  Params p;
+  p.origin.resize(a.kind == AttributeKind::Generic && a.components <= 16 ? a.components : 0);
+  write_header(h, p, bytes);
   AttributeHeader back;
   return parse_attribute_header(bytes.data(), bytes.size(), 0, 3, back);
 }
@@ -772,15 +783,32 @@ Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t
   ByteReader r(data + h.header_bytes, size - h.header_bytes);
   Params params;
   if (a.kind == AttributeKind::Generic) {
-    if (r.remaining() < 8 * (size_t(a.components) + 1)) return Status::failure(where + "truncated grid parameters");
+    params.lattice = r.u8();
     params.origin.resize(a.components);
-    for (double& o : params.origin) {
-      o = r.f64();
-      if (!std::isfinite(o)) return Status::failure(where + "grid origin must be finite");
+    if (params.lattice == 1) {
+      const TypeRange range = type_range(a.type);
+      if (!a.normalized) return Status::failure(where + "the lattice grid needs a normalized type");
+      for (double& o : params.origin) {
+        const uint64_t z = r.varint();
+        if (r.failed()) return Status::failure(where + "truncated grid parameters");
+        const int64_t k = (z & 1) ? -int64_t(z >> 1) - 1 : int64_t(z >> 1);
+        if (z > 0xFFFFFFFFull || k < (range.lo < 0 ? -range.hi : 0) || k > range.hi)
+          return Status::failure(where + "lattice origin outside the type's range");
+        o = double(k) / double(range.hi);
+      }
+      params.step = 1.0 / double(range.hi);
+    } else if (params.lattice == 0) {
+      if (r.remaining() < 8 * (size_t(a.components) + 1)) return Status::failure(where + "truncated grid parameters");
+      for (double& o : params.origin) {
+        o = r.f64();
+        if (!std::isfinite(o)) return Status::failure(where + "grid origin must be finite");
+      }
+      params.step = r.f64();
+      if (!(params.step > 0) || !std::isfinite(params.step))
+        return Status::failure(where + "grid step must be positive and finite");
+    } else {
+      return Status::failure(where + "unknown grid kind " + std::to_string(params.lattice));
     }
-    params.step = r.f64();
-    if (!(params.step > 0) || !std::isfinite(params.step))
-      return Status::failure(where + "grid step must be positive and finite");
   } else if (a.kind == AttributeKind::Normal && h.method != kPredictNeighbours) {
     params.flip = r.u8();
     if (r.failed()) return Status::failure(where + "truncated normal parameters");
