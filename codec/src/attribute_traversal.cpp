@@ -50,20 +50,4 @@ uint32_t AttributeTopology::reference(uint32_t v) const {
   return r > 0 ? order_[r - 1] : kNoVertex;
 }
 
-uint32_t AttributeTopology::opposite(uint32_t cell_index, uint32_t v, uint32_t a, uint32_t b) const {
-  const uint32_t* inc = incident_begin(a);
-  for (uint32_t k = 0, n = scan_count(a); k < n; ++k) {
-    if (inc[k] == cell_index) continue;
-    const uint32_t* c = cell(inc[k]);
-    bool has_b = false;
-    uint32_t o = kNoVertex;
-    for (uint32_t j = 0; j < 3; ++j) {
-      if (c[j] == b) has_b = true;
-      else if (c[j] != a) o = c[j];
-    }
-    if (has_b && o != kNoVertex && o != v && before(o, v)) return o;
-  }
-  return kNoVertex;
-}
-
 }  // namespace gencode

@@ -51,10 +51,27 @@ class AttributeTopology {
   // the traversal, else kNoVertex.
   uint32_t reference(uint32_t v) const;
 
+  size_t cell_count() const { return cell_size_ ? incident_.size() / cell_size_ : 0; }
+
   // For a triangle (v, a, b) with a and b visited: the third vertex o of the first of a's first
-  // kScanCells incident cells, other than `cell`, that holds b and a vertex o visited before v
-  // and distinct from a, b and v; kNoVertex when there is none.
-  uint32_t opposite(uint32_t cell, uint32_t v, uint32_t a, uint32_t b) const;
+  // kScanCells incident cells, other than `cell`, that holds b and a vertex o, distinct from a
+  // and b, for which visited(o) holds (visited(v) must be false); kNoVertex when there is none.
+  template <class Visited>
+  uint32_t opposite(uint32_t cell_index, uint32_t a, uint32_t b, Visited visited) const {
+    const uint32_t* inc = incident_begin(a);
+    for (uint32_t k = 0, n = scan_count(a); k < n; ++k) {
+      if (inc[k] == cell_index) continue;
+      const uint32_t* c = cell(inc[k]);
+      bool has_b = false;
+      uint32_t o = kNoVertex;
+      for (uint32_t j = 0; j < 3; ++j) {
+        if (c[j] == b) has_b = true;
+        else if (c[j] != a) o = c[j];
+      }
+      if (has_b && o != kNoVertex && visited(o)) return o;
+    }
+    return kNoVertex;
+  }
 
  private:
   uint32_t cell_size_ = 0;
