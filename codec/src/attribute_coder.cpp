@@ -176,11 +176,10 @@ class AttributeLoop {
  public:
   AttributeLoop(const AttributeContext& ctx, const AttributeHeader& h, const Params& p, std::vector<int64_t>& vals)
       : topo_(*ctx.topology), grid_(*ctx.grid), coords_(ctx.grid_coords), h_(h), a_(h.info), p_(p), vals_(vals),
-        stride_(stride_of(h.info)), cell_count_(ctx.topology->cell_count()) {}
+        stride_(stride_of(h.info)) {}
 
   // Returns an empty string on success, else what is wrong.
   std::string run(Io& io) {
-    last_in_run_.assign(topo_.vertex_count(), kNoVertex);
     switch (a_.kind) {
       case AttributeKind::Generic: return run_generic(io);
       case AttributeKind::Normal:
@@ -201,7 +200,6 @@ class AttributeLoop {
   // whether the previous vertex with candidates copied one).
   bool copy_coincident(Io& io, uint32_t v) {
     const uint32_t run = topo_.run_start(v), n = uint32_t(topo_.vertex_count());
-    last_in_run_[run] = v;
     uint32_t candidates[4], count = 0;
     for (uint32_t u = run; u < n && u - run < kScanCells && topo_.run_start(u) == run && count < 4; ++u) {
       if (!topo_.before(u, v)) continue;
@@ -221,110 +219,96 @@ class AttributeLoop {
     return false;
   }
 
-  // A neighbourhood: the plain cells around vertex v, or the welded cells (every vertex
-  // replaced by the first of its coincident run) around v's run, where a run counts as visited
-  // once one of its vertices is coded and stands for the last one coded.
-  struct View {
-    const AttributeTopology* t;
-    uint32_t self;
-    bool welded;
-  };
-  bool seen(const View& w, uint32_t u) const {
-    return w.welded ? (u != w.self && last_in_run_[u] != kNoVertex) : topo_.before(u, w.self);
-  }
-  uint32_t holder(const View& w, uint32_t u) const { return w.welded ? last_in_run_[u] : u; }
-  const int64_t* value(const View& w, uint32_t u) { return at(holder(w, u)); }
-  uint32_t opposite(const View& w, uint32_t cell, uint32_t a, uint32_t b) const {
-    return w.t->opposite(cell, a, b, [&](uint32_t o) { return seen(w, o); });
-  }
-
-  // Triangle (self, a, b) of a cell around self, a and b its cyclic successors; false unless a
-  // and b are distinct from self and each other and visited.
-  bool visited_edge(const View& w, uint32_t cell_index, uint32_t& a, uint32_t& b) const {
-    const uint32_t* c = w.t->cell(cell_index);
-    const uint32_t p = c[0] == w.self ? 0 : (c[1] == w.self ? 1 : 2);
+  // Triangle (u, a, b) of a cell around u, a and b its cyclic successors; false unless a and b
+  // are distinct from u and each other and coded before v.
+  bool visited_edge(uint32_t u, uint32_t v, uint32_t cell_index, uint32_t& a, uint32_t& b) const {
+    const uint32_t* c = topo_.cell(cell_index);
+    const uint32_t p = c[0] == u ? 0 : (c[1] == u ? 1 : 2);
     a = c[(p + 1) % 3];
     b = c[(p + 2) % 3];
-    return a != w.self && b != w.self && a != b && seen(w, a) && seen(w, b);
+    return a != u && b != u && a != b && topo_.before(a, v) && topo_.before(b, v);
+  }
+  uint32_t opposite(uint32_t v, uint32_t cell, uint32_t a, uint32_t b) const {
+    return topo_.opposite(cell, a, b, [&](uint32_t o) { return topo_.before(o, v); });
   }
 
   // Generic: the mean of the parallelograms across visited triangles; else the mean of the
   // visited neighbours. False when there is neither.
-  bool predict_neighbours(const View& w, int64_t max_q, int64_t* pred) {
-    const uint32_t m = stride_, K = w.t->cell_size();
-    int64_t sum[16] = {0};
-    int64_t count = 0;
-    const uint32_t* inc = w.t->incident_begin(w.self);
-    const uint32_t scan = w.t->scan_count(w.self);
-    if (K == 3) {
-      for (uint32_t k = 0; k < scan; ++k) {
+  bool predict_neighbours(uint32_t v, int64_t max_q, int64_t* pred) {
+    const uint32_t m = stride_, K = topo_.cell_size();
+    int64_t par[16] = {0}, avg[16] = {0};
+    int64_t par_count = 0, avg_count = 0;
+    {
+      const uint32_t u = v;
+      const uint32_t* inc = topo_.incident_begin(u);
+      for (uint32_t k = 0, scan = topo_.scan_count(u); k < scan; ++k) {
         uint32_t a, b;
-        if (!visited_edge(w, inc[k], a, b)) continue;
-        const uint32_t o = opposite(w, inc[k], a, b);
-        if (o == kNoVertex) continue;
-        for (uint32_t j = 0; j < m; ++j) sum[j] += value(w, a)[j] + value(w, b)[j] - value(w, o)[j];
-        ++count;
-      }
-      if (count > 0) {
-        for (uint32_t j = 0; j < m; ++j) pred[j] = clamp64(floor_div64(2 * sum[j] + count, 2 * count), 0, max_q);
-        return true;
-      }
-    }
-    for (uint32_t k = 0; k < scan; ++k) {
-      const uint32_t* c = w.t->cell(inc[k]);
-      for (uint32_t i = 0; i < K; ++i)
-        if (seen(w, c[i])) {
-          for (uint32_t j = 0; j < m; ++j) sum[j] += value(w, c[i])[j];
-          ++count;
+        if (K == 3 && visited_edge(u, v, inc[k], a, b)) {
+          const uint32_t o = opposite(v, inc[k], a, b);
+          if (o != kNoVertex) {
+            for (uint32_t j = 0; j < m; ++j) par[j] += at(a)[j] + at(b)[j] - at(o)[j];
+            ++par_count;
+          }
         }
+        const uint32_t* c = topo_.cell(inc[k]);
+        for (uint32_t x = 0; x < K; ++x)
+          if (c[x] != u && topo_.before(c[x], v)) {
+            for (uint32_t j = 0; j < m; ++j) avg[j] += at(c[x])[j];
+            ++avg_count;
+          }
+      }
     }
-    if (count == 0) return false;
-    for (uint32_t j = 0; j < m; ++j) pred[j] = floor_div64(2 * sum[j] + count, 2 * count);
+    if (par_count > 0) {
+      for (uint32_t j = 0; j < m; ++j) pred[j] = clamp64(floor_div64(2 * par[j] + par_count, 2 * par_count), 0, max_q);
+      return true;
+    }
+    if (avg_count == 0) return false;
+    for (uint32_t j = 0; j < m; ++j) pred[j] = floor_div64(2 * avg[j] + avg_count, 2 * avg_count);
     return true;
   }
 
-  // Generic with 2 components: the triangle (a, b, self) mapped into the attribute plane with
-  // its shape kept (the foot of self on ab at the same ratio, the height scaled by
+  // Generic with 2 components: the triangle (a, b, u) mapped into the attribute plane with its
+  // shape kept (the foot of u on ab at the same ratio, the height scaled by
   // |uv_b - uv_a| / |p_b - p_a|), on the side opposite to the triangle across ab, or else on the
   // side of the last prediction; the mean over the visited triangles. False if none applies.
-  bool predict_geometry(const View& w, int64_t max_q, int64_t* pred, uint32_t& first_a, uint32_t& first_b) {
-    const uint32_t d = grid_.dimension, v = w.self;
+  bool predict_geometry(uint32_t v, int64_t max_q, int64_t* pred, uint32_t& first_a, uint32_t& first_b) {
+    const uint32_t d = grid_.dimension;
     double sx = 0, sy = 0;
     uint32_t count = 0;
-    const uint32_t* inc = w.t->incident_begin(v);
-    for (uint32_t k = 0, scan = w.t->scan_count(v); k < scan; ++k) {
-      uint32_t a, b;
-      if (!visited_edge(w, inc[k], a, b)) continue;
-      double ee = 0, ew = 0;
-      for (uint32_t x = 0; x < d; ++x) {
-        const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
-        ee = ee + e * e;
-        ew = ew + e * f;
+    {
+      const uint32_t u = v;
+      const uint32_t* inc = topo_.incident_begin(u);
+      for (uint32_t k = 0, scan = topo_.scan_count(u); k < scan; ++k) {
+        uint32_t a, b;
+        if (!visited_edge(u, v, inc[k], a, b)) continue;
+        double ee = 0, ew = 0;
+        for (uint32_t x = 0; x < d; ++x) {
+          const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
+          ee = ee + e * e;
+          ew = ew + e * f;
+        }
+        if (ee == 0) continue;
+        const double s = ew / ee;
+        double h2 = 0;
+        for (uint32_t x = 0; x < d; ++x) {
+          const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
+          const double r = f - s * e;
+          h2 = h2 + r * r;
+        }
+        const int64_t tx = at(b)[0] - at(a)[0], ty = at(b)[1] - at(a)[1];
+        double side = side_memory_;
+        const uint32_t o = opposite(v, inc[k], a, b);
+        if (o != kNoVertex) {
+          const __int128 cross = __int128(tx) * (at(o)[1] - at(a)[1]) - __int128(ty) * (at(o)[0] - at(a)[0]);
+          if (cross > 0) side = -1.0;
+          if (cross < 0) side = 1.0;
+        }
+        const double ratio = std::sqrt(h2 / ee);
+        const double nx = -double(ty) * ratio, ny = double(tx) * ratio;
+        sx = sx + ((double(at(a)[0]) + s * double(tx)) + side * nx);
+        sy = sy + ((double(at(a)[1]) + s * double(ty)) + side * ny);
+        if (count++ == 0) first_a = a, first_b = b;
       }
-      if (ee == 0) continue;
-      const double s = ew / ee;
-      double h2 = 0;
-      for (uint32_t x = 0; x < d; ++x) {
-        const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
-        const double r = f - s * e;
-        h2 = h2 + r * r;
-      }
-      const int64_t* ua = value(w, a);
-      const int64_t* ub = value(w, b);
-      const int64_t tx = ub[0] - ua[0], ty = ub[1] - ua[1];
-      double side = side_memory_;
-      const uint32_t o = opposite(w, inc[k], a, b);
-      if (o != kNoVertex) {
-        const int64_t* uo = value(w, o);
-        const __int128 cross = __int128(tx) * (uo[1] - ua[1]) - __int128(ty) * (uo[0] - ua[0]);
-        if (cross > 0) side = -1.0;
-        if (cross < 0) side = 1.0;
-      }
-      const double ratio = std::sqrt(h2 / ee);
-      const double nx = -double(ty) * ratio, ny = double(tx) * ratio;
-      sx = sx + ((double(ua[0]) + s * double(tx)) + side * nx);
-      sy = sy + ((double(ua[1]) + s * double(ty)) + side * ny);
-      if (count++ == 0) first_a = holder(w, a), first_b = holder(w, b);
     }
     if (count == 0) return false;
     const double mean[2] = {sx / double(count), sy / double(count)};
@@ -346,15 +330,8 @@ class AttributeLoop {
 
   // The prediction chain of each method; the last resort is the reference vertex's value.
   void predict_generic(uint32_t v, int64_t max_q, int64_t* pred, uint32_t& fa, uint32_t& fb) {
-    const View plain{&topo_, v, false};
-    const View welded{&welded_, topo_.run_start(v), true};
-    bool done = false;
-    switch (h_.method) {
-      case kPredictNeighbours: done = predict_neighbours(plain, max_q, pred); break;
-      case kPredictGeometry: done = predict_geometry(plain, max_q, pred, fa, fb) || predict_neighbours(plain, max_q, pred); break;
-      case kPredictWelded: done = predict_geometry(welded, max_q, pred, fa, fb) || predict_neighbours(welded, max_q, pred); break;
-      case kPredictWeldedNeighbours: done = predict_neighbours(welded, max_q, pred); break;
-    }
+    bool done = h_.method == kPredictGeometry && predict_geometry(v, max_q, pred, fa, fb);
+    if (!done) done = predict_neighbours(v, max_q, pred);
     if (done) return;
     const uint32_t r = topo_.reference(v);
     for (uint32_t j = 0; j < stride_; ++j) pred[j] = r == kNoVertex ? 0 : at(r)[j];
@@ -366,13 +343,6 @@ class AttributeLoop {
     SignedModels models;
     uint64_t previous0 = 0;
     int64_t pred[16];
-    if (h_.method == kPredictWelded || h_.method == kPredictWeldedNeighbours) {
-      const uint32_t K = topo_.cell_size();
-      welded_cells_.resize(size_t(cell_count_) * K);
-      for (size_t c = 0; c < cell_count_; ++c)
-        for (uint32_t i = 0; i < K; ++i) welded_cells_[c * K + i] = topo_.run_start(topo_.cell(uint32_t(c))[i]);
-      welded_.build(topo_.vertex_count(), K, welded_cells_.data(), cell_count_, coords_, grid_.dimension);
-    }
     for (uint32_t v : topo_.order()) {
       if (copy_coincident(io, v)) continue;
       uint32_t fa = kNoVertex, fb = kNoVertex;
@@ -561,10 +531,7 @@ class AttributeLoop {
   std::vector<int64_t>& vals_;
   const uint32_t stride_;
   std::vector<double> units_;
-  std::vector<uint32_t> last_in_run_;
-  AttributeTopology welded_;
-  std::vector<uint32_t> welded_cells_;
-  const size_t cell_count_;
+
   BitModel copy_models_[2][4];
   uint32_t copy_context_ = 0;
   double side_memory_ = 1.0;
@@ -603,8 +570,8 @@ bool geometry_method_applies(const AttributeInfo& a, uint32_t cell_size, uint32_
 
 bool method_applies(uint32_t method, const AttributeInfo& a, uint32_t cell_size, uint32_t dimension) {
   if (method == kPredictNeighbours) return true;
-  if (method == kPredictGeometry || method == kPredictWelded) return geometry_method_applies(a, cell_size, dimension);
-  return method == kPredictWeldedNeighbours && a.kind == AttributeKind::Generic && cell_size >= 2;
+  if (method == kPredictGeometry) return geometry_method_applies(a, cell_size, dimension);
+  return method == kPredictWelded && a.kind == AttributeKind::Normal && geometry_method_applies(a, cell_size, dimension);
 }
 
 std::string vertex_message(const char* what, size_t vertex) {
@@ -776,7 +743,7 @@ Status parse_attribute_header(const uint8_t* data, size_t size, uint32_t cell_si
     if (a.kind != AttributeKind::Generic && a.type != ComponentType::Float32 && !a.normalized)
       return Status::failure(where + "Normal, Tangent and Weights are Float32 or normalized integers");
   }
-  if (header.method > kPredictWeldedNeighbours) return Status::failure(where + "unknown method " + std::to_string(header.method));
+  if (header.method > kPredictWelded) return Status::failure(where + "unknown method " + std::to_string(header.method));
   if (!method_applies(header.method, a, cell_size, dimension))
     return Status::failure(where + "geometric prediction does not apply to this attribute and mesh");
   header.header_bytes = r.position();
@@ -806,7 +773,7 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
   if (!bad.empty()) return Status::failure(where + bad);
 
   section.clear();
-  for (uint32_t method = kPredictNeighbours; method <= kPredictWeldedNeighbours; ++method) {
+  for (uint32_t method = kPredictNeighbours; method <= kPredictWelded; ++method) {
     if (!method_applies(method, a, ctx.topology->cell_size(), ctx.grid->dimension)) continue;
     for (uint32_t flip = 0; flip < (method != kPredictNeighbours && a.kind == AttributeKind::Normal ? 2u : 1u); ++flip) {
       AttributeHeader h;

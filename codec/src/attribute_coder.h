@@ -27,9 +27,8 @@ enum AttributeMethod : uint8_t {
   kPredictNeighbours = 0,  // parallelograms / visited neighbours / previous value
   kPredictGeometry = 1,    // Generic with 2 components on triangles: shape-preserving (texture
                            // coordinates); Normal on triangles in 3-D: the geometric normal
-  kPredictWelded = 2,      // as 1 over the welded mesh (coincident vertices as one): Normal, the
-                           // geometric normal of the whole welded vertex; Generic, shape-preserving
-  kPredictWeldedNeighbours = 3,  // Generic: as 0 over the welded mesh
+  kPredictWelded = 2,      // Normal: the geometric normal over the cells of the coincident
+                           // vertices too (the welded mesh's vertex normal)
 };
 
 struct AttributeHeader {
