@@ -45,3 +45,7 @@ if(GENCODE_FUZZ)
   set_target_properties(fuzz_decode PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   target_link_libraries(fuzz_decode PRIVATE gencode_static)
 endif()
+
+# The attribute conformance fixtures (conformance/streams: attributes_*, attribute_*).
+add_executable(gencode_attribute_fixture tools/attribute_fixture.cpp)
+target_link_libraries(gencode_attribute_fixture PRIVATE gencode_static)

@@ -27,7 +27,7 @@ target_link_libraries(gencode_bench PRIVATE gencode_static gencode_io gencode_dr
 
 if(GENCODE_TESTS)
   add_executable(gltf_tool_tests test/mesh_io_test.cpp test/draco_baseline_test.cpp test/corpus_roundtrip_test.cpp
-    test/tinygltf_test.cpp)
+    test/tinygltf_test.cpp test/attribute_corpus_test.cpp)
   target_link_libraries(gltf_tool_tests PRIVATE gencode_io gencode_draco_baseline gencode_tinygltf gencode_static GTest::gtest_main)
   target_compile_definitions(gltf_tool_tests PRIVATE
     GENCODE_TESTDATA_DIR="${GENCODE_TESTDATA_DIR}" GENCODE_CORPUS_DIR="${GENCODE_CORPUS_DIR}")

@@ -13,6 +13,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -191,6 +192,17 @@ void bench_primitive(const std::string& label, const tinygltf::Model& model, con
     printf("%-40s GEncode round trip failed: %s\n", label.c_str(), st.message.c_str());
     std::exit(1);
   }
+  // Decoding time of the attributes: a full decode against one without attribute outputs.
+  const auto t0 = std::chrono::steady_clock::now();
+  gencode::DecodeTargets bare;
+  std::vector<uint32_t> cells(out.cells.size());
+  bare.cells = cells.data();
+  if (!gencode::decode_into(enc.stream.data(), enc.stream.size(), bare)) std::exit(1);
+  const auto t1 = std::chrono::steady_clock::now();
+  if (!gencode::decode(enc.stream.data(), enc.stream.size(), out)) std::exit(1);
+  const auto t2 = std::chrono::steady_clock::now();
+  const double attribute_ms = std::chrono::duration<double, std::milli>((t2 - t1) - (t1 - t0)).count();
+  printf("%-40s %7zu %-10s decode %.2f ms for %zu attributes\n", label.c_str(), n, "(time)", attribute_ms, present.size());
   const size_t base = draco_bytes(xyz, tris, {}, position_bits, cl);
   std::vector<const Channel*> all;
   for (size_t k = 0; k < present.size(); ++k) {

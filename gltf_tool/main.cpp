@@ -230,6 +230,7 @@ int cmd_decode(const Args& args) {
 const char* section_name(uint32_t type) {
   return type == uint32_t(gencode::SectionType::Geometry)       ? "geometry"
          : type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
+         : type == uint32_t(gencode::SectionType::Attribute)    ? "attribute"
                                                                  : "unknown";
 }
 
@@ -257,6 +258,18 @@ int cmd_dump(const Args& args) {
     for (size_t c = 0; c < decoded.cell_count(); ++c) {
       std::printf("c");
       for (uint32_t j = 0; j < decoded.cell_size; ++j) std::printf(" %u", decoded.cells[c * decoded.cell_size + j]);
+      std::printf("\n");
+    }
+  }
+  // Attributes: the header fields, then each vertex's output bytes in hex.
+  for (size_t k = 0; k < decoded.attributes.size(); ++k) {
+    const gencode::AttributeInfo& a = decoded.info.attributes[k];
+    std::printf("attribute %u kind %u components %u type %u normalized %u bits %u\n", a.id, uint32_t(a.kind),
+                a.components, uint32_t(a.type), a.normalized ? 1u : 0u, a.bits);
+    const size_t per_vertex = a.components * gencode::component_type_size(a.type);
+    for (size_t i = 0; i < decoded.info.vertex_count; ++i) {
+      std::printf("a ");
+      for (size_t b = 0; b < per_vertex; ++b) std::printf("%02x", decoded.attributes[k][i * per_vertex + b]);
       std::printf("\n");
     }
   }

@@ -626,7 +626,25 @@ std::string quantize_input(const AttributeInfo& a, const double* values, size_t 
       const OctGrid g(a.bits);
       for (size_t i = 0; i < n; ++i) {
         int64_t* o = vals.data() + i * stride;
-        if (!oct_from_double(g, values + i * m, o[0], o[1])) o[0] = o[1] = g.centre;  // zero: +z
+        if (!oct_from_double(g, values + i * m, o[0], o[1])) {
+          o[0] = o[1] = g.centre;  // zero: +z
+        } else {
+          // The nearest grid point in angle among the 3 x 3 around the rounded one (Meyer et
+          // al.'s "precise" variant): rounding in the octahedral plane is not rounding on the sphere.
+          const double* x = values + i * m;
+          int64_t best[2] = {o[0], o[1]};
+          double best_dot = -2;
+          for (int64_t ds = -1; ds <= 1; ++ds)
+            for (int64_t dt = -1; dt <= 1; ++dt) {
+              const int64_t cs = clamp_oct(g, o[0] + ds), ct = clamp_oct(g, o[1] + dt);
+              double y[3];
+              oct_decode(g, cs, ct, y);
+              const double dot = x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+              if (dot > best_dot) best_dot = dot, best[0] = cs, best[1] = ct;
+            }
+          o[0] = best[0];
+          o[1] = best[1];
+        }
         if (a.kind == AttributeKind::Tangent) o[2] = values[i * m + 3] < 0;
       }
       return {};
@@ -791,7 +809,6 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
       if (!err.empty()) return Status::failure(where + err);
       enc.finish();
       out.insert(out.end(), coded.begin(), coded.end());
-      if (getenv("GENCODE_ATTR_DEBUG")) fprintf(stderr, "attr %u kind %u method %u flip %u: %zu bytes\n", a.id, uint32_t(a.kind), method, flip, out.size());
       if (section.empty() || out.size() < section.size()) section.swap(out);
     }
   }

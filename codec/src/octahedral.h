@@ -66,10 +66,19 @@ inline __int128 floor_div(__int128 n, __int128 d) {
   return (q * d != n && n < 0) ? q - 1 : q;
 }
 
-// An exact integer direction (|X| + |Y| + |Z| < 2^96) -> (s, t), rounding C * u to the nearest
-// integer, ties up: s = C + floor((2 C X' + L1) / (2 L1)). Returns false for the zero vector.
+// An exact integer direction (|X|, |Y|, |Z| < 2^120) -> (s, t), rounding C * u to the nearest
+// integer, ties up: s = C + floor((2 C X' + L1) / (2 L1)). While L1 >= 2^96 (never under the
+// default limits) the three are first halved, rounding down, so that 2 C X' fits. Returns false
+// for the zero vector.
 inline bool oct_from_int(const OctGrid& g, __int128 X, __int128 Y, __int128 Z, int64_t& s, int64_t& t) {
-  const __int128 ax = X < 0 ? -X : X, ay = Y < 0 ? -Y : Y, az = Z < 0 ? -Z : Z;
+  const __int128 limit = __int128(1) << 96;
+  auto abs128 = [](__int128 x) { return x < 0 ? -x : x; };
+  while (abs128(X) + abs128(Y) + abs128(Z) >= limit) {
+    X = floor_div(X, 2);
+    Y = floor_div(Y, 2);
+    Z = floor_div(Z, 2);
+  }
+  const __int128 ax = abs128(X), ay = abs128(Y), az = abs128(Z);
   const __int128 l1 = ax + ay + az;
   if (l1 == 0) return false;
   if (Z < 0) {

@@ -147,7 +147,7 @@ TEST(AttributeCoder, SphereEveryKindWithinItsBounds) {
   EXPECT_EQ(plain_out.cells, out.cells);
   EXPECT_EQ(plain.order, order);
 
-  const double normal_tolerance = 2.0 / 511;  // radians, 10 bits
+  const double normal_tolerance = 1.5 / 511;  // radians, 10 bits: 1.5 / C
   const double uv_step = 1.0 / 4095;
   double worst_normal = 0;
   for (size_t i = 0; i < m.n; ++i) {
@@ -277,7 +277,7 @@ TEST(AttributeCoder, PointSetAndCurve) {
       const size_t src = enc.order[i];
       float nrm[3];
       for (int x = 0; x < 3; ++x) nrm[x] = read_float(out.attributes[0], 3 * i + x);
-      EXPECT_LT(angle(&p[3 * src], nrm), 2.0 / 2047);
+      EXPECT_LT(angle(&p[3 * src], nrm), 1.5 / 2047);
       for (int j = 0; j < 3; ++j) EXPECT_NEAR(read_float(out.attributes[1], 3 * i + j), generic[3 * src + j], 0.5 * step + 1e-5);
       EXPECT_EQ(out.attributes[2][i], ids[src]);
     }
