@@ -98,6 +98,10 @@ class Io {
   explicit Io(RangeEncoder* e) : enc_(e) {}
   explicit Io(RangeDecoder* d) : dec_(d) {}
 
+  // Decoding only: the coded data has run out (a valid section never does), so the loops stop
+  // early on a truncated or hostile section instead of decoding every vertex from zeros.
+  bool overrun() const { return dec_ != nullptr && dec_->overrun(); }
+
   uint32_t bit(BitModel& m, uint32_t b) {
     if (enc_ != nullptr) {
       enc_->encode(m, b);
@@ -171,6 +175,8 @@ uint32_t stride_of(const AttributeInfo& a) {
   if (a.kind == AttributeKind::Tangent) return 3;
   return a.components;
 }
+
+const char* const kOverrun = "coded data overrun (truncated section)";
 
 class AttributeLoop {
  public:
@@ -344,6 +350,7 @@ class AttributeLoop {
     uint64_t previous0 = 0;
     int64_t pred[16];
     for (uint32_t v : topo_.order()) {
+      if (io.overrun()) return kOverrun;
       if (copy_coincident(io, v)) continue;
       uint32_t fa = kNoVertex, fb = kNoVertex;
       predict_generic(v, max_q, pred, fa, fb);
@@ -421,6 +428,7 @@ class AttributeLoop {
     BitModel w_models[3];
     uint64_t previous0 = 0;
     for (uint32_t v : topo_.order()) {
+      if (io.overrun()) return kOverrun;
       int64_t pred[2];
       if (copy_coincident(io, v)) {
         oct_decode(g, at(v)[0], at(v)[1], units_.data() + size_t(v) * 3);
@@ -462,6 +470,7 @@ class AttributeLoop {
     SignedModels models;
     uint64_t previous0 = 0;
     for (uint32_t v : topo_.order()) {
+      if (io.overrun()) return kOverrun;
       if (copy_coincident(io, v)) continue;
       const uint32_t ref = topo_.reference(v);
       int64_t left = total;
@@ -495,6 +504,7 @@ class AttributeLoop {
     uint64_t previous0 = 0;
     const uint64_t max_abs = uint64_t(range.hi - range.lo);
     for (uint32_t v : topo_.order()) {
+      if (io.overrun()) return kOverrun;
       if (copy_coincident(io, v)) continue;
       const uint32_t ref = topo_.reference(v);
       if (ref != kNoVertex) {
