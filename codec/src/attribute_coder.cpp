@@ -72,11 +72,11 @@ void store_lossy(uint8_t* out, size_t index, ComponentType t, bool normalized, d
 
 // ---- Binarisation ------------------------------------------------------------------------------
 
-constexpr uint32_t kResidualContexts = 12;  // 4 component groups x 3 magnitude classes
+constexpr uint32_t kResidualContexts = 20;  // 4 component groups x 5 magnitude classes
 
-uint32_t magnitude_class(uint64_t m) { return m == 0 ? 0 : (m <= 2 ? 1 : 2); }
+uint32_t magnitude_class(uint64_t m) { return m == 0 ? 0 : (m <= 1 ? 1 : (m <= 4 ? 2 : (m <= 16 ? 3 : 4))); }
 uint32_t residual_context(uint32_t group, uint64_t previous_magnitude) {
-  return 3 * group + magnitude_class(previous_magnitude);
+  return 5 * group + magnitude_class(previous_magnitude);
 }
 
 struct SignedModels {
