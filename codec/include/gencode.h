@@ -114,18 +114,26 @@ struct EncodeOptions {
 
 enum class AttributeKind : uint32_t {
   Generic = 0,  // float components, each quantised uniformly with `bits` bits over the
-                // attribute's bounding box (largest side, like positions): texture
-                // coordinates, colours, custom data, morph target deltas
-  Normal = 1,   // 3 components, unit vectors: octahedral coordinates of `bits` bits each
+                // attribute's bounding box (largest side, like positions; error at most half a
+                // step before the output conversion): texture coordinates, colours, custom data,
+                // morph target deltas. A normalised 8- (16-) bit type coded with at least 8 (16)
+                // bits uses the type's own lattice instead, and decodes losslessly.
+  Normal = 1,   // 3 components, unit vectors: octahedral coordinates of `bits` bits each (the
+                // angle error measures below 1.5 / (2^(bits-1) - 1) radians; a zero vector
+                // decodes as +z)
   Tangent = 2,  // 4 components: xyz a unit vector coded like Normal, w = +1 or -1 exactly
   Weights = 3,  // components >= 0 summing to 1 per vertex (glTF WEIGHTS_n), `bits` bits each;
-                // the decoded weights of a vertex sum to exactly 2^bits - 1 quanta
-  Integer = 4,  // integer components, lossless (JOINTS_n, _FEATURE_ID_n, integer custom data)
+                // the decoded weights of a vertex sum to exactly 2^bits - 1 quanta (q / (2^bits
+                // - 1) each), zero weights stay zero, an all-zero vertex stays all zero
+  Integer = 4,  // integer components, lossless (JOINTS_n, _FEATURE_ID_n, integer custom data),
+                // within the component type's range (Float32: -2^24 .. 2^24)
 };
 
 // The element type the decoder writes (the glTF accessor's componentType). For a normalised
-// integer type the decoded float value v becomes round(v * max) (signed: max = 2^(b-1) - 1,
-// clamped at -max); Integer attributes are written as they are.
+// integer type the decoded float value v becomes floor(v * max + 0.5) clamped to [0, max]
+// (signed: [-max, max], max = 2^(b-1) - 1); a lossy kind written to a non-normalised integer
+// type is rounded the same way and clamped to the type's range; Integer attributes are written
+// as they are. Normal, Tangent and Weights need Float32 or a normalised type.
 enum class ComponentType : uint32_t { Float32 = 0, Int8 = 1, UInt8 = 2, Int16 = 3, UInt16 = 4, UInt32 = 5 };
 
 size_t component_type_size(ComponentType type);

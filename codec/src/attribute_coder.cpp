@@ -225,14 +225,14 @@ class AttributeLoop {
     return false;
   }
 
-  // Triangle (u, a, b) of a cell around u, a and b its cyclic successors; false unless a and b
-  // are distinct from u and each other and coded before v.
-  bool visited_edge(uint32_t u, uint32_t v, uint32_t cell_index, uint32_t& a, uint32_t& b) const {
+  // Triangle (v, a, b) of a cell around v, a and b its cyclic successors; false unless a and b
+  // are distinct from v and each other and visited before v (the spec's "usable edge").
+  bool visited_edge(uint32_t v, uint32_t cell_index, uint32_t& a, uint32_t& b) const {
     const uint32_t* c = topo_.cell(cell_index);
-    const uint32_t p = c[0] == u ? 0 : (c[1] == u ? 1 : 2);
+    const uint32_t p = c[0] == v ? 0 : (c[1] == v ? 1 : 2);
     a = c[(p + 1) % 3];
     b = c[(p + 2) % 3];
-    return a != u && b != u && a != b && topo_.before(a, v) && topo_.before(b, v);
+    return a != v && b != v && a != b && topo_.before(a, v) && topo_.before(b, v);
   }
   uint32_t opposite(uint32_t v, uint32_t cell, uint32_t a, uint32_t b) const {
     return topo_.opposite(cell, a, b, [&](uint32_t o) { return topo_.before(o, v); });
@@ -244,25 +244,22 @@ class AttributeLoop {
     const uint32_t m = stride_, K = topo_.cell_size();
     int64_t par[16] = {0}, avg[16] = {0};
     int64_t par_count = 0, avg_count = 0;
-    {
-      const uint32_t u = v;
-      const uint32_t* inc = topo_.incident_begin(u);
-      for (uint32_t k = 0, scan = topo_.scan_count(u); k < scan; ++k) {
-        uint32_t a, b;
-        if (K == 3 && visited_edge(u, v, inc[k], a, b)) {
-          const uint32_t o = opposite(v, inc[k], a, b);
-          if (o != kNoVertex) {
-            for (uint32_t j = 0; j < m; ++j) par[j] += at(a)[j] + at(b)[j] - at(o)[j];
-            ++par_count;
-          }
+    const uint32_t* inc = topo_.incident_begin(v);
+    for (uint32_t k = 0, scan = topo_.scan_count(v); k < scan; ++k) {
+      uint32_t a, b;
+      if (K == 3 && visited_edge(v, inc[k], a, b)) {
+        const uint32_t o = opposite(v, inc[k], a, b);
+        if (o != kNoVertex) {
+          for (uint32_t j = 0; j < m; ++j) par[j] += at(a)[j] + at(b)[j] - at(o)[j];
+          ++par_count;
         }
-        const uint32_t* c = topo_.cell(inc[k]);
-        for (uint32_t x = 0; x < K; ++x)
-          if (c[x] != u && topo_.before(c[x], v)) {
-            for (uint32_t j = 0; j < m; ++j) avg[j] += at(c[x])[j];
-            ++avg_count;
-          }
       }
+      const uint32_t* c = topo_.cell(inc[k]);
+      for (uint32_t x = 0; x < K; ++x)
+        if (c[x] != v && topo_.before(c[x], v)) {
+          for (uint32_t j = 0; j < m; ++j) avg[j] += at(c[x])[j];
+          ++avg_count;
+        }
     }
     if (par_count > 0) {
       for (uint32_t j = 0; j < m; ++j) pred[j] = clamp64(floor_div64(2 * par[j] + par_count, 2 * par_count), 0, max_q);
@@ -273,48 +270,45 @@ class AttributeLoop {
     return true;
   }
 
-  // Generic with 2 components: the triangle (a, b, u) mapped into the attribute plane with its
-  // shape kept (the foot of u on ab at the same ratio, the height scaled by
+  // Generic with 2 components: the triangle (a, b, v) mapped into the attribute plane with its
+  // shape kept (the foot of v on ab at the same ratio, the height scaled by
   // |uv_b - uv_a| / |p_b - p_a|), on the side opposite to the triangle across ab, or else on the
   // side of the last prediction; the mean over the visited triangles. False if none applies.
   bool predict_geometry(uint32_t v, int64_t max_q, int64_t* pred, uint32_t& first_a, uint32_t& first_b) {
     const uint32_t d = grid_.dimension;
     double sx = 0, sy = 0;
     uint32_t count = 0;
-    {
-      const uint32_t u = v;
-      const uint32_t* inc = topo_.incident_begin(u);
-      for (uint32_t k = 0, scan = topo_.scan_count(u); k < scan; ++k) {
-        uint32_t a, b;
-        if (!visited_edge(u, v, inc[k], a, b)) continue;
-        double ee = 0, ew = 0;
-        for (uint32_t x = 0; x < d; ++x) {
-          const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
-          ee = ee + e * e;
-          ew = ew + e * f;
-        }
-        if (ee == 0) continue;
-        const double s = ew / ee;
-        double h2 = 0;
-        for (uint32_t x = 0; x < d; ++x) {
-          const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
-          const double r = f - s * e;
-          h2 = h2 + r * r;
-        }
-        const int64_t tx = at(b)[0] - at(a)[0], ty = at(b)[1] - at(a)[1];
-        double side = side_memory_;
-        const uint32_t o = opposite(v, inc[k], a, b);
-        if (o != kNoVertex) {
-          const __int128 cross = __int128(tx) * (at(o)[1] - at(a)[1]) - __int128(ty) * (at(o)[0] - at(a)[0]);
-          if (cross > 0) side = -1.0;
-          if (cross < 0) side = 1.0;
-        }
-        const double ratio = std::sqrt(h2 / ee);
-        const double nx = -double(ty) * ratio, ny = double(tx) * ratio;
-        sx = sx + ((double(at(a)[0]) + s * double(tx)) + side * nx);
-        sy = sy + ((double(at(a)[1]) + s * double(ty)) + side * ny);
-        if (count++ == 0) first_a = a, first_b = b;
+    const uint32_t* inc = topo_.incident_begin(v);
+    for (uint32_t k = 0, scan = topo_.scan_count(v); k < scan; ++k) {
+      uint32_t a, b;
+      if (!visited_edge(v, inc[k], a, b)) continue;
+      double ee = 0, ew = 0;
+      for (uint32_t x = 0; x < d; ++x) {
+        const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
+        ee = ee + e * e;
+        ew = ew + e * f;
       }
+      if (ee == 0) continue;
+      const double s = ew / ee;
+      double h2 = 0;
+      for (uint32_t x = 0; x < d; ++x) {
+        const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
+        const double r = f - s * e;
+        h2 = h2 + r * r;
+      }
+      const int64_t tx = at(b)[0] - at(a)[0], ty = at(b)[1] - at(a)[1];
+      double side = side_memory_;
+      const uint32_t o = opposite(v, inc[k], a, b);
+      if (o != kNoVertex) {
+        const __int128 cross = __int128(tx) * (at(o)[1] - at(a)[1]) - __int128(ty) * (at(o)[0] - at(a)[0]);
+        if (cross > 0) side = -1.0;
+        if (cross < 0) side = 1.0;
+      }
+      const double ratio = std::sqrt(h2 / ee);
+      const double nx = -double(ty) * ratio, ny = double(tx) * ratio;
+      sx = sx + ((double(at(a)[0]) + s * double(tx)) + side * nx);
+      sy = sy + ((double(at(a)[1]) + s * double(ty)) + side * ny);
+      if (count++ == 0) first_a = a, first_b = b;
     }
     if (count == 0) return false;
     const double mean[2] = {sx / double(count), sy / double(count)};
@@ -401,7 +395,8 @@ class AttributeLoop {
     __int128 n[3] = {0, 0, 0};
     const uint32_t run = topo_.run_start(v);
     const uint32_t first = welded ? run : v;
-    for (uint32_t u = first; u < topo_.vertex_count() && u < first + kScanCells && (u == v || (welded && topo_.run_start(u) == run)); ++u) {
+    const uint32_t last = welded ? uint32_t(std::min<size_t>(topo_.vertex_count(), size_t(run) + kScanCells)) : v + 1;
+    for (uint32_t u = first; u < last && topo_.run_start(u) == run; ++u) {
       const uint32_t* inc = topo_.incident_begin(u);
       for (uint32_t k = 0, count = topo_.incident_count(u); k < count; ++k) {
         const uint32_t* c = topo_.cell(inc[k]);
