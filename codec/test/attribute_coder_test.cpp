@@ -319,6 +319,30 @@ TEST(AttributeCoder, IntegerExtremesAndTetrahedra) {
   }
 }
 
+TEST(AttributeCoder, EmptyAndSingleVertex) {
+  for (size_t n : {0u, 1u}) {
+    std::vector<double> p(3 * n, 0.5), g(2 * n, 0.25), w(2 * n, 0.5), k(n, -7.0);
+    MeshInput in;
+    in.coords = p.data();
+    in.vertex_count = n;
+    in.attributes = {attribute(0, AttributeKind::Generic, 2, g, 12), attribute(1, AttributeKind::Normal, 3, p, 10),
+                     attribute(2, AttributeKind::Weights, 2, w, 8), attribute(3, AttributeKind::Integer, 1, k, 0, ComponentType::Int8)};
+    EncodeResult enc;
+    Status st = encode(in, EncodeOptions{10}, enc);
+    ASSERT_TRUE(st) << st.message;
+    DecodedPoints out;
+    st = decode(enc.stream.data(), enc.stream.size(), out);
+    ASSERT_TRUE(st) << st.message;
+    ASSERT_EQ(out.attributes.size(), 4u);
+    if (n == 1) {
+      EXPECT_EQ(read_float(out.attributes[0], 0), 0.25f);
+      EXPECT_NEAR(read_float(out.attributes[1], 0), std::sqrt(1.0 / 3), 2e-3);
+      EXPECT_NEAR(read_float(out.attributes[2], 0) + read_float(out.attributes[2], 1), 1.0, 1e-6);
+      EXPECT_EQ(read_as<int8_t>(out.attributes[3], 0), -7);
+    }
+  }
+}
+
 TEST(AttributeCoder, EncoderRefusesBadInput) {
   const auto p = testing::sphere_points(50, 1);
   std::vector<double> big(50, 256.0), frac(50, 0.5), nan(100, 0.0), neg(50, -0.5);
