@@ -423,6 +423,23 @@ TEST(AttributeCoder, TruncatedAndCorruptSectionsAreRefusedCleanly) {
   }
 }
 
+TEST(AttributeCoder, OutputLimitIsEnforcedBeforeDecoding) {
+  Coded c;
+  encode_sphere(c, 6, 8);
+  StreamInfo info;
+  ASSERT_TRUE(read_stream_info(c.enc.stream.data(), c.enc.stream.size(), info));
+  uint64_t total = 0;
+  for (const AttributeInfo& a : info.attributes) total += a.output_bytes;
+  Limits limits;
+  limits.max_attribute_bytes = total - 1;
+  DecodedPoints out;
+  Status st = decode(c.enc.stream.data(), c.enc.stream.size(), out, limits);
+  EXPECT_FALSE(st);
+  EXPECT_NE(st.message.find("limit"), std::string::npos) << st.message;
+  limits.max_attribute_bytes = total;
+  EXPECT_TRUE(decode(c.enc.stream.data(), c.enc.stream.size(), out, limits));
+}
+
 TEST(AttributeCoder, GeometricNormalsAndShapeTexcoordsPayOff) {
   Coded c;
   encode_sphere(c, 48, 64);
