@@ -618,6 +618,7 @@ std::string quantize_input(const AttributeInfo& a, const double* values, size_t 
       }
       double range = 0;
       for (uint32_t j = 0; j < m && n > 0; ++j) range = std::max(range, hi[j] - p.origin[j]);
+      if (!std::isfinite(range)) return "the values span more than the float64 range";
       p.step = range / double(max_q);
       if (!(p.step > 0) || !std::isfinite(p.step)) p.step = 1.0;
       for (size_t i = 0; i < n * m; ++i) {
