@@ -238,32 +238,30 @@ class AttributeLoop {
     return topo_.opposite(cell, a, b, [&](uint32_t o) { return topo_.before(o, v); });
   }
 
-  // Generic: the mean of the parallelograms across visited triangles; else the mean of the
-  // visited neighbours. False when there is neither.
+  // Generic: the parallelogram across the first visited triangle that has one (the one the
+  // front came through: averaging all of them measured worse); else the mean of the visited
+  // neighbours. False when there is neither.
   bool predict_neighbours(uint32_t v, int64_t max_q, int64_t* pred) {
     const uint32_t m = stride_, K = topo_.cell_size();
-    int64_t par[16] = {0}, avg[16] = {0};
-    int64_t par_count = 0, avg_count = 0;
+    int64_t avg[16] = {0};
+    int64_t avg_count = 0;
     const uint32_t* inc = topo_.incident_begin(v);
-    for (uint32_t k = 0, scan = topo_.scan_count(v); k < scan; ++k) {
+    const uint32_t scan = topo_.scan_count(v);
+    for (uint32_t k = 0; k < scan && K == 3; ++k) {
       uint32_t a, b;
-      if (K == 3 && visited_edge(v, inc[k], a, b)) {
-        const uint32_t o = opposite(v, inc[k], a, b);
-        if (o != kNoVertex) {
-          for (uint32_t j = 0; j < m; ++j) par[j] += at(a)[j] + at(b)[j] - at(o)[j];
-          ++par_count;
-        }
-      }
+      if (!visited_edge(v, inc[k], a, b)) continue;
+      const uint32_t o = opposite(v, inc[k], a, b);
+      if (o == kNoVertex) continue;
+      for (uint32_t j = 0; j < m; ++j) pred[j] = clamp64(at(a)[j] + at(b)[j] - at(o)[j], 0, max_q);
+      return true;
+    }
+    for (uint32_t k = 0; k < scan; ++k) {
       const uint32_t* c = topo_.cell(inc[k]);
       for (uint32_t x = 0; x < K; ++x)
         if (c[x] != v && topo_.before(c[x], v)) {
           for (uint32_t j = 0; j < m; ++j) avg[j] += at(c[x])[j];
           ++avg_count;
         }
-    }
-    if (par_count > 0) {
-      for (uint32_t j = 0; j < m; ++j) pred[j] = clamp64(floor_div64(2 * par[j] + par_count, 2 * par_count), 0, max_q);
-      return true;
     }
     if (avg_count == 0) return false;
     for (uint32_t j = 0; j < m; ++j) pred[j] = floor_div64(2 * avg[j] + avg_count, 2 * avg_count);
@@ -273,11 +271,10 @@ class AttributeLoop {
   // Generic with 2 components: the triangle (a, b, v) mapped into the attribute plane with its
   // shape kept (the foot of v on ab at the same ratio, the height scaled by
   // |uv_b - uv_a| / |p_b - p_a|), on the side opposite to the triangle across ab, or else on the
-  // side of the last prediction; the mean over the visited triangles. False if none applies.
+  // side of the last prediction; from the first visited triangle with a < b apart (the mean over
+  // all of them measured worse). False if none applies.
   bool predict_geometry(uint32_t v, int64_t max_q, int64_t* pred, uint32_t& first_a, uint32_t& first_b) {
     const uint32_t d = grid_.dimension;
-    double sx = 0, sy = 0;
-    uint32_t count = 0;
     const uint32_t* inc = topo_.incident_begin(v);
     for (uint32_t k = 0, scan = topo_.scan_count(v); k < scan; ++k) {
       uint32_t a, b;
@@ -306,19 +303,19 @@ class AttributeLoop {
       }
       const double ratio = std::sqrt(h2 / ee);
       const double nx = -double(ty) * ratio, ny = double(tx) * ratio;
-      sx = sx + ((double(at(a)[0]) + s * double(tx)) + side * nx);
-      sy = sy + ((double(at(a)[1]) + s * double(ty)) + side * ny);
-      if (count++ == 0) first_a = a, first_b = b;
+      const double point[2] = {(double(at(a)[0]) + s * double(tx)) + side * nx,
+                               (double(at(a)[1]) + s * double(ty)) + side * ny};
+      for (int j = 0; j < 2; ++j) {
+        double y = std::floor(point[j] + 0.5);
+        if (!(y >= 0)) y = 0;
+        if (y > double(max_q)) y = double(max_q);
+        pred[j] = int64_t(y);
+      }
+      first_a = a;
+      first_b = b;
+      return true;
     }
-    if (count == 0) return false;
-    const double mean[2] = {sx / double(count), sy / double(count)};
-    for (int j = 0; j < 2; ++j) {
-      double y = std::floor(mean[j] + 0.5);
-      if (!(y >= 0)) y = 0;
-      if (y > double(max_q)) y = double(max_q);
-      pred[j] = int64_t(y);
-    }
-    return true;
+    return false;
   }
 
   void remember_side(uint32_t v, uint32_t a, uint32_t b) {
