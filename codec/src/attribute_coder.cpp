@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "byte_io.h"
@@ -70,11 +72,11 @@ void store_lossy(uint8_t* out, size_t index, ComponentType t, bool normalized, d
 
 // ---- Binarisation ------------------------------------------------------------------------------
 
-constexpr uint32_t kResidualContexts = 12;  // 4 component groups x 3 magnitude classes
+constexpr uint32_t kResidualContexts = 20;  // 4 component groups x 5 magnitude classes
 
-uint32_t magnitude_class(uint64_t m) { return m == 0 ? 0 : (m <= 2 ? 1 : 2); }
+uint32_t magnitude_class(uint64_t m) { return m == 0 ? 0 : (m <= 1 ? 1 : (m <= 4 ? 2 : (m <= 16 ? 3 : 4))); }
 uint32_t residual_context(uint32_t group, uint64_t previous_magnitude) {
-  return 3 * group + magnitude_class(previous_magnitude);
+  return 5 * group + magnitude_class(previous_magnitude);
 }
 
 struct SignedModels {
@@ -95,6 +97,10 @@ class Io {
  public:
   explicit Io(RangeEncoder* e) : enc_(e) {}
   explicit Io(RangeDecoder* d) : dec_(d) {}
+
+  // Decoding only: the coded data has run out (a valid section never does), so the loops stop
+  // early on a truncated or hostile section instead of decoding every vertex from zeros.
+  bool overrun() const { return dec_ != nullptr && dec_->overrun(); }
 
   uint32_t bit(BitModel& m, uint32_t b) {
     if (enc_ != nullptr) {
@@ -155,6 +161,8 @@ class Io {
 // ---- The coding loop ---------------------------------------------------------------------------
 
 struct Params {
+  uint32_t lattice = 0;        // Generic: 1 = the normalised type's lattice (origin kmin / max, step 1 / max)
+  std::vector<int64_t> kmin;   // Generic lattice
   std::vector<double> origin;  // Generic
   double step = 1.0;           // Generic
   uint32_t flip = 0;           // Normal, geometric method
@@ -167,6 +175,8 @@ uint32_t stride_of(const AttributeInfo& a) {
   if (a.kind == AttributeKind::Tangent) return 3;
   return a.components;
 }
+
+const char* const kOverrun = "coded data overrun (truncated section)";
 
 class AttributeLoop {
  public:
@@ -190,8 +200,33 @@ class AttributeLoop {
   int64_t* at(uint32_t v) { return vals_.data() + size_t(v) * stride_; }
   int64_t coord(uint32_t v, uint32_t axis) const { return coords_[size_t(v) * grid_.dimension + axis]; }
 
-  // Triangle (v, a, b) of incident cell k of v, a and b its cyclic successors; false unless a
-  // and b are distinct from v and each other and visited.
+  // Every kind: the distinct values of the vertices coincident with v coded before it (among the
+  // first kScanCells of its run, in index order; at most 4) are candidates; one bit per
+  // candidate, in order, tells whether v's value is that one (context: the candidate's place and
+  // whether the previous vertex with candidates copied one).
+  bool copy_coincident(Io& io, uint32_t v) {
+    const uint32_t run = topo_.run_start(v), n = uint32_t(topo_.vertex_count());
+    uint32_t candidates[4], count = 0;
+    for (uint32_t u = run; u < n && u - run < kScanCells && topo_.run_start(u) == run && count < 4; ++u) {
+      if (!topo_.before(u, v)) continue;
+      bool fresh = true;
+      for (uint32_t i = 0; i < count && fresh; ++i) fresh = !std::equal(at(u), at(u) + stride_, at(candidates[i]));
+      if (fresh) candidates[count++] = u;
+    }
+    for (uint32_t i = 0; i < count; ++i) {
+      const uint32_t c = candidates[i];
+      if (io.bit(copy_models_[copy_context_][i], std::equal(at(v), at(v) + stride_, at(c)))) {
+        std::copy(at(c), at(c) + stride_, at(v));
+        copy_context_ = 1;
+        return true;
+      }
+    }
+    if (count > 0) copy_context_ = 0;
+    return false;
+  }
+
+  // Triangle (v, a, b) of a cell around v, a and b its cyclic successors; false unless a and b
+  // are distinct from v and each other and visited before v (the spec's "usable edge").
   bool visited_edge(uint32_t v, uint32_t cell_index, uint32_t& a, uint32_t& b) const {
     const uint32_t* c = topo_.cell(cell_index);
     const uint32_t p = c[0] == v ? 0 : (c[1] == v ? 1 : 2);
@@ -199,74 +234,68 @@ class AttributeLoop {
     b = c[(p + 2) % 3];
     return a != v && b != v && a != b && topo_.before(a, v) && topo_.before(b, v);
   }
+  uint32_t opposite(uint32_t v, uint32_t cell, uint32_t a, uint32_t b) const {
+    return topo_.opposite(cell, a, b, [&](uint32_t o) { return topo_.before(o, v); });
+  }
 
-  // Generic, method 0: the mean of the parallelograms across visited triangles; else the mean
-  // of the visited neighbours; else the previous value in the traversal; else 0.
-  void predict_neighbours(uint32_t v, int64_t max_q, int64_t* pred) {
+  // Generic: the parallelogram across the first visited triangle that has one (the one the
+  // front came through: averaging all of them measured worse); else the mean of the visited
+  // neighbours. False when there is neither.
+  bool predict_neighbours(uint32_t v, int64_t max_q, int64_t* pred) {
     const uint32_t m = stride_, K = topo_.cell_size();
-    int64_t sum[16] = {0};
-    int64_t count = 0;
+    int64_t avg[16] = {0};
+    int64_t avg_count = 0;
     const uint32_t* inc = topo_.incident_begin(v);
     const uint32_t scan = topo_.scan_count(v);
-    if (K == 3) {
-      for (uint32_t k = 0; k < scan; ++k) {
-        uint32_t a, b;
-        if (!visited_edge(v, inc[k], a, b)) continue;
-        const uint32_t o = topo_.opposite(inc[k], v, a, b);
-        if (o == kNoVertex) continue;
-        for (uint32_t j = 0; j < m; ++j) sum[j] += at(a)[j] + at(b)[j] - at(o)[j];
-        ++count;
-      }
-      if (count > 0) {
-        for (uint32_t j = 0; j < m; ++j) pred[j] = clamp64(floor_div64(2 * sum[j] + count, 2 * count), 0, max_q);
-        return;
-      }
+    for (uint32_t k = 0; k < scan && K == 3; ++k) {
+      uint32_t a, b;
+      if (!visited_edge(v, inc[k], a, b)) continue;
+      const uint32_t o = opposite(v, inc[k], a, b);
+      if (o == kNoVertex) continue;
+      for (uint32_t j = 0; j < m; ++j) pred[j] = clamp64(at(a)[j] + at(b)[j] - at(o)[j], 0, max_q);
+      return true;
     }
     for (uint32_t k = 0; k < scan; ++k) {
       const uint32_t* c = topo_.cell(inc[k]);
-      for (uint32_t i = 0; i < K; ++i)
-        if (c[i] != v && topo_.before(c[i], v)) {
-          for (uint32_t j = 0; j < m; ++j) sum[j] += at(c[i])[j];
-          ++count;
+      for (uint32_t x = 0; x < K; ++x)
+        if (c[x] != v && topo_.before(c[x], v)) {
+          for (uint32_t j = 0; j < m; ++j) avg[j] += at(c[x])[j];
+          ++avg_count;
         }
     }
-    if (count > 0) {
-      for (uint32_t j = 0; j < m; ++j) pred[j] = floor_div64(2 * sum[j] + count, 2 * count);
-      return;
-    }
-    const uint32_t r = topo_.reference(v);
-    for (uint32_t j = 0; j < m; ++j) pred[j] = r == kNoVertex ? 0 : at(r)[j];
+    if (avg_count == 0) return false;
+    for (uint32_t j = 0; j < m; ++j) pred[j] = floor_div64(2 * avg[j] + avg_count, 2 * avg_count);
+    return true;
   }
 
-  // Generic with 2 components, method 1: the triangle (a, b, v) mapped into the attribute plane
-  // with its shape kept (the foot of v on ab at the same ratio, the height scaled by
+  // Generic with 2 components: the triangle (a, b, v) mapped into the attribute plane with its
+  // shape kept (the foot of v on ab at the same ratio, the height scaled by
   // |uv_b - uv_a| / |p_b - p_a|), on the side opposite to the triangle across ab, or else on the
-  // side of the last prediction; the mean over v's visited triangles. False if none applies.
+  // side of the last prediction; from the first visited triangle with a < b apart (the mean over
+  // all of them measured worse). False if none applies.
   bool predict_geometry(uint32_t v, int64_t max_q, int64_t* pred, uint32_t& first_a, uint32_t& first_b) {
     const uint32_t d = grid_.dimension;
-    double sx = 0, sy = 0;
-    uint32_t count = 0;
     const uint32_t* inc = topo_.incident_begin(v);
     for (uint32_t k = 0, scan = topo_.scan_count(v); k < scan; ++k) {
       uint32_t a, b;
       if (!visited_edge(v, inc[k], a, b)) continue;
       double ee = 0, ew = 0;
       for (uint32_t x = 0; x < d; ++x) {
-        const double e = double(coord(b, x) - coord(a, x)), w = double(coord(v, x) - coord(a, x));
+        const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
         ee = ee + e * e;
-        ew = ew + e * w;
+        ew = ew + e * f;
       }
       if (ee == 0) continue;
       const double s = ew / ee;
       double h2 = 0;
       for (uint32_t x = 0; x < d; ++x) {
-        const double e = double(coord(b, x) - coord(a, x)), w = double(coord(v, x) - coord(a, x));
-        const double r = w - s * e;
+        const double e = double(coord(b, x) - coord(a, x)), f = double(coord(v, x) - coord(a, x));
+        const double r = f - s * e;
         h2 = h2 + r * r;
       }
       const int64_t tx = at(b)[0] - at(a)[0], ty = at(b)[1] - at(a)[1];
       double side = side_memory_;
-      const uint32_t o = topo_.opposite(inc[k], v, a, b);
+      const uint32_t o = opposite(v, inc[k], a, b);
       if (o != kNoVertex) {
         const __int128 cross = __int128(tx) * (at(o)[1] - at(a)[1]) - __int128(ty) * (at(o)[0] - at(a)[0]);
         if (cross > 0) side = -1.0;
@@ -274,19 +303,19 @@ class AttributeLoop {
       }
       const double ratio = std::sqrt(h2 / ee);
       const double nx = -double(ty) * ratio, ny = double(tx) * ratio;
-      sx = sx + ((double(at(a)[0]) + s * double(tx)) + side * nx);
-      sy = sy + ((double(at(a)[1]) + s * double(ty)) + side * ny);
-      if (count++ == 0) first_a = a, first_b = b;
+      const double point[2] = {(double(at(a)[0]) + s * double(tx)) + side * nx,
+                               (double(at(a)[1]) + s * double(ty)) + side * ny};
+      for (int j = 0; j < 2; ++j) {
+        double y = std::floor(point[j] + 0.5);
+        if (!(y >= 0)) y = 0;
+        if (y > double(max_q)) y = double(max_q);
+        pred[j] = int64_t(y);
+      }
+      first_a = a;
+      first_b = b;
+      return true;
     }
-    if (count == 0) return false;
-    const double mean[2] = {sx / double(count), sy / double(count)};
-    for (int j = 0; j < 2; ++j) {
-      double y = std::floor(mean[j] + 0.5);
-      if (!(y >= 0)) y = 0;
-      if (y > double(max_q)) y = double(max_q);
-      pred[j] = int64_t(y);
-    }
-    return true;
+    return false;
   }
 
   void remember_side(uint32_t v, uint32_t a, uint32_t b) {
@@ -296,6 +325,15 @@ class AttributeLoop {
     if (cross < 0) side_memory_ = -1.0;
   }
 
+  // The prediction chain of each method; the last resort is the reference vertex's value.
+  void predict_generic(uint32_t v, int64_t max_q, int64_t* pred, uint32_t& fa, uint32_t& fb) {
+    bool done = h_.method == kPredictGeometry && predict_geometry(v, max_q, pred, fa, fb);
+    if (!done) done = predict_neighbours(v, max_q, pred);
+    if (done) return;
+    const uint32_t r = topo_.reference(v);
+    for (uint32_t j = 0; j < stride_; ++j) pred[j] = r == kNoVertex ? 0 : at(r)[j];
+  }
+
   std::string run_generic(Io& io) {
     const uint32_t m = stride_;
     const int64_t max_q = (int64_t(1) << a_.bits) - 1;
@@ -303,8 +341,10 @@ class AttributeLoop {
     uint64_t previous0 = 0;
     int64_t pred[16];
     for (uint32_t v : topo_.order()) {
+      if (io.overrun()) return kOverrun;
+      if (copy_coincident(io, v)) continue;
       uint32_t fa = kNoVertex, fb = kNoVertex;
-      if (!(h_.method == kPredictGeometry && predict_geometry(v, max_q, pred, fa, fb))) predict_neighbours(v, max_q, pred);
+      predict_generic(v, max_q, pred, fa, fb);
       uint64_t previous = previous0;
       for (uint32_t j = 0; j < m; ++j) {
         int64_t r = at(v)[j] - pred[j];
@@ -346,19 +386,26 @@ class AttributeLoop {
 
   // Normal, method 1: the sum of the cross products (p1 - p0) x (p2 - p0) of all the cells
   // incident to v (negated when flip is set), exact, to octahedral; method 0's when it is zero.
-  void predict_unit_geometry(uint32_t v, const OctGrid& g, int64_t& s, int64_t& t) {
+  // Method 2 sums over the cells of the vertices coincident with v too (the first kScanCells of
+  // its run), as if the mesh were welded.
+  void predict_unit_geometry(uint32_t v, bool welded, const OctGrid& g, int64_t& s, int64_t& t) {
     __int128 n[3] = {0, 0, 0};
-    const uint32_t* inc = topo_.incident_begin(v);
-    for (uint32_t k = 0, count = topo_.incident_count(v); k < count; ++k) {
-      const uint32_t* c = topo_.cell(inc[k]);
-      int64_t e1[3], e2[3];
-      for (uint32_t x = 0; x < 3; ++x) {
-        e1[x] = coord(c[1], x) - coord(c[0], x);
-        e2[x] = coord(c[2], x) - coord(c[0], x);
+    const uint32_t run = topo_.run_start(v);
+    const uint32_t first = welded ? run : v;
+    const uint32_t last = welded ? uint32_t(std::min<size_t>(topo_.vertex_count(), size_t(run) + kScanCells)) : v + 1;
+    for (uint32_t u = first; u < last && topo_.run_start(u) == run; ++u) {
+      const uint32_t* inc = topo_.incident_begin(u);
+      for (uint32_t k = 0, count = topo_.incident_count(u); k < count; ++k) {
+        const uint32_t* c = topo_.cell(inc[k]);
+        int64_t e1[3], e2[3];
+        for (uint32_t x = 0; x < 3; ++x) {
+          e1[x] = coord(c[1], x) - coord(c[0], x);
+          e2[x] = coord(c[2], x) - coord(c[0], x);
+        }
+        n[0] += e1[1] * e2[2] - e1[2] * e2[1];
+        n[1] += e1[2] * e2[0] - e1[0] * e2[2];
+        n[2] += e1[0] * e2[1] - e1[1] * e2[0];
       }
-      n[0] += e1[1] * e2[2] - e1[2] * e2[1];
-      n[1] += e1[2] * e2[0] - e1[0] * e2[2];
-      n[2] += e1[0] * e2[1] - e1[1] * e2[0];
     }
     if (p_.flip)
       for (__int128& x : n) x = -x;
@@ -373,9 +420,14 @@ class AttributeLoop {
     BitModel w_models[3];
     uint64_t previous0 = 0;
     for (uint32_t v : topo_.order()) {
+      if (io.overrun()) return kOverrun;
       int64_t pred[2];
-      if (h_.method == kPredictGeometry)
-        predict_unit_geometry(v, g, pred[0], pred[1]);
+      if (copy_coincident(io, v)) {
+        oct_decode(g, at(v)[0], at(v)[1], units_.data() + size_t(v) * 3);
+        continue;
+      }
+      if (h_.method != kPredictNeighbours)
+        predict_unit_geometry(v, h_.method == kPredictWelded, g, pred[0], pred[1]);
       else
         predict_unit_neighbours(v, g, pred[0], pred[1]);
       uint64_t previous = previous0;
@@ -410,6 +462,8 @@ class AttributeLoop {
     SignedModels models;
     uint64_t previous0 = 0;
     for (uint32_t v : topo_.order()) {
+      if (io.overrun()) return kOverrun;
+      if (copy_coincident(io, v)) continue;
       const uint32_t ref = topo_.reference(v);
       int64_t left = total;
       uint64_t previous = previous0;
@@ -442,6 +496,8 @@ class AttributeLoop {
     uint64_t previous0 = 0;
     const uint64_t max_abs = uint64_t(range.hi - range.lo);
     for (uint32_t v : topo_.order()) {
+      if (io.overrun()) return kOverrun;
+      if (copy_coincident(io, v)) continue;
       const uint32_t ref = topo_.reference(v);
       if (ref != kNoVertex) {
         bool same = true;
@@ -477,6 +533,9 @@ class AttributeLoop {
   std::vector<int64_t>& vals_;
   const uint32_t stride_;
   std::vector<double> units_;
+
+  BitModel copy_models_[2][4];
+  uint32_t copy_context_ = 0;
   double side_memory_ = 1.0;
 };
 
@@ -493,9 +552,14 @@ void write_header(const AttributeHeader& h, const Params& p, std::vector<uint8_t
   w.u8(a.normalized);
   w.u8(a.bits);
   if (a.kind == AttributeKind::Generic) {
-    for (double o : p.origin) w.f64(o);
-    w.f64(p.step);
-  } else if (a.kind == AttributeKind::Normal && h.method == kPredictGeometry) {
+    w.u8(p.lattice);
+    if (p.lattice) {
+      for (int64_t k : p.kmin) w.varint(k < 0 ? (uint64_t(-k) << 1) - 1 : uint64_t(k) << 1);  // zigzag
+    } else {
+      for (double o : p.origin) w.f64(o);
+      w.f64(p.step);
+    }
+  } else if (a.kind == AttributeKind::Normal && h.method != kPredictNeighbours) {
     w.u8(p.flip);
   }
 }
@@ -504,6 +568,12 @@ bool geometry_method_applies(const AttributeInfo& a, uint32_t cell_size, uint32_
   if (a.kind == AttributeKind::Generic) return a.components == 2 && cell_size == 3;
   if (a.kind == AttributeKind::Normal) return cell_size == 3 && dimension == 3;
   return false;
+}
+
+bool method_applies(uint32_t method, const AttributeInfo& a, uint32_t cell_size, uint32_t dimension) {
+  if (method == kPredictNeighbours) return true;
+  if (method == kPredictGeometry) return geometry_method_applies(a, cell_size, dimension);
+  return method == kPredictWelded && a.kind == AttributeKind::Normal && geometry_method_applies(a, cell_size, dimension);
 }
 
 std::string vertex_message(const char* what, size_t vertex) {
@@ -529,6 +599,8 @@ std::string quantize_input(const AttributeInfo& a, const double* values, size_t 
         std::vector<int64_t> kmin(m, r.hi);
         for (size_t i = 0; i < n * m; ++i)
           kmin[i % m] = std::min(kmin[i % m], clamp64(int64_t(std::floor(values[i] * double(r.hi) + 0.5)), lo, r.hi));
+        p.lattice = 1;
+        p.kmin = kmin;
         p.step = 1.0 / double(r.hi);
         for (uint32_t j = 0; j < m; ++j) p.origin[j] = double(kmin[j]) / double(r.hi);
         for (size_t i = 0; i < n * m; ++i)
@@ -543,6 +615,7 @@ std::string quantize_input(const AttributeInfo& a, const double* values, size_t 
       }
       double range = 0;
       for (uint32_t j = 0; j < m && n > 0; ++j) range = std::max(range, hi[j] - p.origin[j]);
+      if (!std::isfinite(range)) return "the values span more than the float64 range";
       p.step = range / double(max_q);
       if (!(p.step > 0) || !std::isfinite(p.step)) p.step = 1.0;
       for (size_t i = 0; i < n * m; ++i) {
@@ -556,7 +629,25 @@ std::string quantize_input(const AttributeInfo& a, const double* values, size_t 
       const OctGrid g(a.bits);
       for (size_t i = 0; i < n; ++i) {
         int64_t* o = vals.data() + i * stride;
-        if (!oct_from_double(g, values + i * m, o[0], o[1])) o[0] = o[1] = g.centre;  // zero: +z
+        if (!oct_from_double(g, values + i * m, o[0], o[1])) {
+          o[0] = o[1] = g.centre;  // zero: +z
+        } else {
+          // The nearest grid point in angle among the 3 x 3 around the rounded one (Meyer et
+          // al.'s "precise" variant): rounding in the octahedral plane is not rounding on the sphere.
+          const double* x = values + i * m;
+          int64_t best[2] = {o[0], o[1]};
+          double best_dot = -2;
+          for (int64_t ds = -1; ds <= 1; ++ds)
+            for (int64_t dt = -1; dt <= 1; ++dt) {
+              const int64_t cs = clamp_oct(g, o[0] + ds), ct = clamp_oct(g, o[1] + dt);
+              double y[3];
+              oct_decode(g, cs, ct, y);
+              const double dot = x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+              if (dot > best_dot) best_dot = dot, best[0] = cs, best[1] = ct;
+            }
+          o[0] = best[0];
+          o[1] = best[1];
+        }
         if (a.kind == AttributeKind::Tangent) o[2] = values[i * m + 3] < 0;
       }
       return {};
@@ -616,7 +707,9 @@ Status validate_input_description(const AttributeInfo& a) {
   AttributeHeader h;
   h.info = a;
   std::vector<uint8_t> bytes;
-  write_header(h, Params{std::vector<double>(a.kind == AttributeKind::Generic && a.components <= 16 ? a.components : 0), 1.0, 0}, bytes);
+  Params p;
+  p.origin.resize(a.kind == AttributeKind::Generic && a.components <= 16 ? a.components : 0);
+  write_header(h, p, bytes);
   AttributeHeader back;
   return parse_attribute_header(bytes.data(), bytes.size(), 0, 3, back);
 }
@@ -671,8 +764,8 @@ Status parse_attribute_header(const uint8_t* data, size_t size, uint32_t cell_si
     if (a.kind != AttributeKind::Generic && a.type != ComponentType::Float32 && !a.normalized)
       return Status::failure(where + "Normal, Tangent and Weights are Float32 or normalized integers");
   }
-  if (header.method > kPredictGeometry) return Status::failure(where + "unknown method " + std::to_string(header.method));
-  if (header.method == kPredictGeometry && !geometry_method_applies(a, cell_size, dimension))
+  if (header.method > kPredictWelded) return Status::failure(where + "unknown method " + std::to_string(header.method));
+  if (!method_applies(header.method, a, cell_size, dimension))
     return Status::failure(where + "geometric prediction does not apply to this attribute and mesh");
   header.header_bytes = r.position();
   return Status::success();
@@ -700,11 +793,10 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
   const std::string bad = quantize_input(a, values, n, params, vals);
   if (!bad.empty()) return Status::failure(where + bad);
 
-  std::vector<uint32_t> methods{kPredictNeighbours};
-  if (geometry_method_applies(a, ctx.topology->cell_size(), ctx.grid->dimension)) methods.push_back(kPredictGeometry);
   section.clear();
-  for (uint32_t method : methods)
-    for (uint32_t flip = 0; flip < (method == kPredictGeometry && a.kind == AttributeKind::Normal ? 2u : 1u); ++flip) {
+  for (uint32_t method = kPredictNeighbours; method <= kPredictWelded; ++method) {
+    if (!method_applies(method, a, ctx.topology->cell_size(), ctx.grid->dimension)) continue;
+    for (uint32_t flip = 0; flip < (method != kPredictNeighbours && a.kind == AttributeKind::Normal ? 2u : 1u); ++flip) {
       AttributeHeader h;
       h.info = a;
       h.method = method;
@@ -722,6 +814,7 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
       out.insert(out.end(), coded.begin(), coded.end());
       if (section.empty() || out.size() < section.size()) section.swap(out);
     }
+  }
   return Status::success();
 }
 
@@ -734,16 +827,33 @@ Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t
   ByteReader r(data + h.header_bytes, size - h.header_bytes);
   Params params;
   if (a.kind == AttributeKind::Generic) {
-    if (r.remaining() < 8 * (size_t(a.components) + 1)) return Status::failure(where + "truncated grid parameters");
+    params.lattice = r.u8();
     params.origin.resize(a.components);
-    for (double& o : params.origin) {
-      o = r.f64();
-      if (!std::isfinite(o)) return Status::failure(where + "grid origin must be finite");
+    if (params.lattice == 1) {
+      const TypeRange range = type_range(a.type);
+      if (!a.normalized) return Status::failure(where + "the lattice grid needs a normalized type");
+      for (double& o : params.origin) {
+        const uint64_t z = r.varint();
+        if (r.failed()) return Status::failure(where + "truncated grid parameters");
+        const int64_t k = (z & 1) ? -int64_t(z >> 1) - 1 : int64_t(z >> 1);
+        if (z > 0xFFFFFFFFull || k < (range.lo < 0 ? -range.hi : 0) || k > range.hi)
+          return Status::failure(where + "lattice origin outside the type's range");
+        o = double(k) / double(range.hi);
+      }
+      params.step = 1.0 / double(range.hi);
+    } else if (params.lattice == 0) {
+      if (r.remaining() < 8 * (size_t(a.components) + 1)) return Status::failure(where + "truncated grid parameters");
+      for (double& o : params.origin) {
+        o = r.f64();
+        if (!std::isfinite(o)) return Status::failure(where + "grid origin must be finite");
+      }
+      params.step = r.f64();
+      if (!(params.step > 0) || !std::isfinite(params.step))
+        return Status::failure(where + "grid step must be positive and finite");
+    } else {
+      return Status::failure(where + "unknown grid kind " + std::to_string(params.lattice));
     }
-    params.step = r.f64();
-    if (!(params.step > 0) || !std::isfinite(params.step))
-      return Status::failure(where + "grid step must be positive and finite");
-  } else if (a.kind == AttributeKind::Normal && h.method == kPredictGeometry) {
+  } else if (a.kind == AttributeKind::Normal && h.method != kPredictNeighbours) {
     params.flip = r.u8();
     if (r.failed()) return Status::failure(where + "truncated normal parameters");
     if (params.flip > 1) return Status::failure(where + "flip must be 0 or 1");

@@ -1,8 +1,17 @@
 #include "attribute_traversal.h"
 
+#include <algorithm>
+
 namespace gencode {
 
-void AttributeTopology::build(size_t vertex_count, uint32_t cell_size, const uint32_t* cells, size_t cell_count) {
+void AttributeTopology::build(size_t vertex_count, uint32_t cell_size, const uint32_t* cells, size_t cell_count,
+                              const uint32_t* grid_coords, uint32_t dimension) {
+  run_start_.resize(vertex_count);
+  for (size_t v = 0; v < vertex_count; ++v) {
+    const bool same = v > 0 && std::equal(grid_coords + v * dimension, grid_coords + (v + 1) * dimension,
+                                          grid_coords + (v - 1) * dimension);
+    run_start_[v] = same ? run_start_[v - 1] : uint32_t(v);
+  }
   cell_size_ = cell_count > 0 ? cell_size : 0;
   cells_ = cells;
   const size_t corners = cell_count * cell_size_;
@@ -39,22 +48,6 @@ uint32_t AttributeTopology::reference(uint32_t v) const {
   }
   const uint32_t r = rank_[v];
   return r > 0 ? order_[r - 1] : kNoVertex;
-}
-
-uint32_t AttributeTopology::opposite(uint32_t cell_index, uint32_t v, uint32_t a, uint32_t b) const {
-  const uint32_t* inc = incident_begin(a);
-  for (uint32_t k = 0, n = scan_count(a); k < n; ++k) {
-    if (inc[k] == cell_index) continue;
-    const uint32_t* c = cell(inc[k]);
-    bool has_b = false;
-    uint32_t o = kNoVertex;
-    for (uint32_t j = 0; j < 3; ++j) {
-      if (c[j] == b) has_b = true;
-      else if (c[j] != a) o = c[j];
-    }
-    if (has_b && o != kNoVertex && o != v && before(o, v)) return o;
-  }
-  return kNoVertex;
 }
 
 }  // namespace gencode

@@ -147,7 +147,7 @@ TEST(AttributeCoder, SphereEveryKindWithinItsBounds) {
   EXPECT_EQ(plain_out.cells, out.cells);
   EXPECT_EQ(plain.order, order);
 
-  const double normal_tolerance = 2.0 / 511;  // radians, 10 bits
+  const double normal_tolerance = 1.5 / 511;  // radians, 10 bits: 1.5 / C
   const double uv_step = 1.0 / 4095;
   double worst_normal = 0;
   for (size_t i = 0; i < m.n; ++i) {
@@ -277,7 +277,7 @@ TEST(AttributeCoder, PointSetAndCurve) {
       const size_t src = enc.order[i];
       float nrm[3];
       for (int x = 0; x < 3; ++x) nrm[x] = read_float(out.attributes[0], 3 * i + x);
-      EXPECT_LT(angle(&p[3 * src], nrm), 2.0 / 2047);
+      EXPECT_LT(angle(&p[3 * src], nrm), 1.5 / 2047);
       for (int j = 0; j < 3; ++j) EXPECT_NEAR(read_float(out.attributes[1], 3 * i + j), generic[3 * src + j], 0.5 * step + 1e-5);
       EXPECT_EQ(out.attributes[2][i], ids[src]);
     }
@@ -316,6 +316,30 @@ TEST(AttributeCoder, IntegerExtremesAndTetrahedra) {
     EXPECT_EQ(read_as<int8_t>(out.attributes[2], i), i8[src]);
     EXPECT_EQ(read_float(out.attributes[3], i), float(f[src]));
     EXPECT_EQ(read_as<uint16_t>(out.attributes[4], i), 65535);  // one weight: all quanta
+  }
+}
+
+TEST(AttributeCoder, EmptyAndSingleVertex) {
+  for (size_t n : {0u, 1u}) {
+    std::vector<double> p(3 * n, 0.5), g(2 * n, 0.25), w(2 * n, 0.5), k(n, -7.0);
+    MeshInput in;
+    in.coords = p.data();
+    in.vertex_count = n;
+    in.attributes = {attribute(0, AttributeKind::Generic, 2, g, 12), attribute(1, AttributeKind::Normal, 3, p, 10),
+                     attribute(2, AttributeKind::Weights, 2, w, 8), attribute(3, AttributeKind::Integer, 1, k, 0, ComponentType::Int8)};
+    EncodeResult enc;
+    Status st = encode(in, EncodeOptions{10}, enc);
+    ASSERT_TRUE(st) << st.message;
+    DecodedPoints out;
+    st = decode(enc.stream.data(), enc.stream.size(), out);
+    ASSERT_TRUE(st) << st.message;
+    ASSERT_EQ(out.attributes.size(), 4u);
+    if (n == 1) {
+      EXPECT_EQ(read_float(out.attributes[0], 0), 0.25f);
+      EXPECT_NEAR(read_float(out.attributes[1], 0), std::sqrt(1.0 / 3), 2e-3);
+      EXPECT_NEAR(read_float(out.attributes[2], 0) + read_float(out.attributes[2], 1), 1.0, 1e-6);
+      EXPECT_EQ(read_as<int8_t>(out.attributes[3], 0), -7);
+    }
   }
 }
 
@@ -399,6 +423,23 @@ TEST(AttributeCoder, TruncatedAndCorruptSectionsAreRefusedCleanly) {
   }
 }
 
+TEST(AttributeCoder, OutputLimitIsEnforcedBeforeDecoding) {
+  Coded c;
+  encode_sphere(c, 6, 8);
+  StreamInfo info;
+  ASSERT_TRUE(read_stream_info(c.enc.stream.data(), c.enc.stream.size(), info));
+  uint64_t total = 0;
+  for (const AttributeInfo& a : info.attributes) total += a.output_bytes;
+  Limits limits;
+  limits.max_attribute_bytes = total - 1;
+  DecodedPoints out;
+  Status st = decode(c.enc.stream.data(), c.enc.stream.size(), out, limits);
+  EXPECT_FALSE(st);
+  EXPECT_NE(st.message.find("limit"), std::string::npos) << st.message;
+  limits.max_attribute_bytes = total;
+  EXPECT_TRUE(decode(c.enc.stream.data(), c.enc.stream.size(), out, limits));
+}
+
 TEST(AttributeCoder, GeometricNormalsAndShapeTexcoordsPayOff) {
   Coded c;
   encode_sphere(c, 48, 64);
@@ -411,7 +452,7 @@ TEST(AttributeCoder, GeometricNormalsAndShapeTexcoordsPayOff) {
            uint32_t(info.attributes[k].kind), c.enc.attribute_bytes[k], 8.0 * c.enc.attribute_bytes[k] / info.vertex_count,
            c.enc.stream[sec.offset]);
   }
-  EXPECT_EQ(c.enc.stream[info.sections[info.attributes[0].section].offset], kPredictGeometry);
+  EXPECT_NE(c.enc.stream[info.sections[info.attributes[0].section].offset], kPredictNeighbours);
   // Smooth analytic normals on a fine sphere: far below the 20 raw bits.
   EXPECT_LT(8.0 * c.enc.attribute_bytes[0] / info.vertex_count, 6.0);
 }
