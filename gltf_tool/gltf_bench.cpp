@@ -5,7 +5,8 @@
 // -qw 8 -qg 12) gives the bytes of each section; `draco_transcoder` at the same settings is run
 // on the asset and on copies without one attribute kind (and without any), and Draco's share of
 // an attribute kind is the difference ("encode with and without it"). Positions + connectivity
-// are Draco's stream without any attribute. Times are wall-clock for the two whole transcodes.
+// are Draco's stream without any attribute. Draco gets the mesh content only (no materials,
+// images or morph targets). Times: our in-process compress against the draco_transcoder run.
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -140,8 +141,22 @@ int main(int argc, char** argv) {
         for (const auto& kv : p.attributes)
           if (kv.first != "POSITION" && std::find(present.begin(), present.end(), kind_of(kv.first)) == present.end())
             present.push_back(kind_of(kv.first));
+    // Draco sees the mesh content only: no materials, textures or images (an asset whose image
+    // file is missing, or whose material extension it does not know, would fail to load), no
+    // morph targets (KHR_draco_mesh_compression has none; ours are not compared).
+    tinygltf::Model mesh_only = original;
+    mesh_only.images.clear(), mesh_only.textures.clear(), mesh_only.samplers.clear(), mesh_only.materials.clear();
+    mesh_only.extensionsUsed.clear(), mesh_only.extensionsRequired.clear();
+    for (auto& mesh : mesh_only.meshes) {
+      mesh.weights.clear();
+      for (auto& p : mesh.primitives) p.material = -1, p.targets.clear();
+    }
+    for (auto& an : mesh_only.animations)
+      an.channels.erase(std::remove_if(an.channels.begin(), an.channels.end(),
+                                       [](const tinygltf::AnimationChannel& c) { return c.target_path == "weights"; }),
+                        an.channels.end());
     auto without = [&](const std::vector<std::string>& kinds, const std::string& tag) {
-      tinygltf::Model m = original;
+      tinygltf::Model m = mesh_only;
       for (auto& mesh : m.meshes)
         for (auto& p : mesh.primitives)
           for (auto it = p.attributes.begin(); it != p.attributes.end();)
@@ -153,7 +168,13 @@ int main(int argc, char** argv) {
       if (!gltf_transcoder::save_model(m, in.string(), file.string(), e)) return -1L;
       return draco_bytes(transcoder, in.string(), (tmp / (tag + "_draco.glb")).string(), nullptr);
     };
-    const long full = draco_bytes(transcoder, file.string(), (tmp / "full_draco.glb").string(), &row.draco_ms);
+    long full = -1;
+    {
+      std::string e;
+      const fs::path in = tmp / "full.glb";
+      if (gltf_transcoder::save_model(mesh_only, in.string(), file.string(), e))
+        full = draco_bytes(transcoder, in.string(), (tmp / "full_draco.glb").string(), &row.draco_ms);
+    }
     const long base = without(kKinds, "base");
     row.draco_ok = full >= 0 && base >= 0;
     if (row.draco_ok) {
