@@ -1,4 +1,4 @@
-// The glTF transcoder for EXT_gencode_compression (extension_spec/README.md, "glTF binding").
+// The glTF transcoder for EXT_gencode_compression (extension_spec/README.md, "glTF Schema Updates" and "Conformance").
 // The model is edited in place: coded accessors lose their bufferView (kept ones are never
 // renumbered, so references from unknown extensions stay valid), an accessor shared with data
 // still needed elsewhere is duplicated instead, and the buffers are rebuilt at the end from the
