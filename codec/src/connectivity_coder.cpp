@@ -151,7 +151,12 @@ class Front {
   Front(const Quantization& grid, const uint32_t* coords, size_t n, uint32_t cell_size,
         const ConnectivityOptions& options, bool manifold, size_t expected_cells)
       : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(options.range_precision), manifold_(manifold) {
-    faces_.reset(k_, expected_cells * (k_ + 1) / 2 + 16);
+    const size_t expected_faces = expected_cells * (k_ + 1) / 2 + 16;
+    faces_.reset(k_, expected_faces);
+    oriented_.reserve(expected_faces * k_);
+    sign_.reserve(expected_faces);
+    first_apex_.reserve(expected_faces);
+    if (manifold_) cells_on_face_.reserve(expected_faces);
     query_.build(coords, n, d_, grid.bits);
     prior_ = options.prior;
     circumcentre_prior_ = options.prior == 1 && 2 * grid.bits + bit_length(d_ - 1) <= 62;
@@ -223,17 +228,21 @@ class Front {
   // (G, index), reordered by the prior (the signed circumradius for triangles, else G itself).
   const std::vector<uint32_t>& near_list(uint32_t face) {
     near_.clear();
-    ball_.clear();
     u128 lo, hi;
     log_interval(log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
     int64_t centre[kMaxDimension];
     face_centre(face, centre);
-    query_.annulus(centre, int64_t(k_), 0, hi, [&](uint32_t v) {
-      if (!excluded(face, v)) ball_.push_back({scaled_distance(v, centre), v});
+    // The kNearCount smallest (G, v) of the ball, kept sorted by insertion.
+    std::pair<u128, uint32_t> best[kNearCount];
+    uint32_t kept = 0;
+    query_.annulus(centre, int64_t(k_), 0, hi, [&](u128 g, uint32_t v) {
+      if (kept == kNearCount && !(std::make_pair(g, v) < best[kNearCount - 1])) return;
+      if (excluded(face, v)) return;
+      uint32_t i = kept < kNearCount ? kept++ : kNearCount - 1;
+      for (; i > 0 && std::make_pair(g, v) < best[i - 1]; --i) best[i] = best[i - 1];
+      best[i] = {g, v};
     });
-    const size_t keep = std::min<size_t>(ball_.size(), kNearCount);
-    std::partial_sort(ball_.begin(), ball_.begin() + keep, ball_.end());
-    for (size_t i = 0; i < keep; ++i) near_.push_back(ball_[i].second);
+    for (uint32_t i = 0; i < kept; ++i) near_.push_back(best[i].second);
     if (k_ >= 2 && prior_ == 1 && near_.size() > 1 && !(k_ == 2 && circumcentre_prior_)) {
       // Cells above triangles (and triangles on grids too fine for the 128-bit path): the
       // general exact circumsphere key.
@@ -357,7 +366,6 @@ class Front {
   FrontQueue queue_;
   CandidateQuery query_;
   std::vector<uint32_t> near_;
-  std::vector<std::pair<u128, uint32_t>> ball_;
   std::vector<CircumcentreKey> keys_;
   bool circumcentre_prior_ = false;  // the triangle fast path applies
   uint32_t prior_ = 1;

@@ -18,37 +18,37 @@ class FaceTable {
     vertices_.reserve(expected * k_);
     size_t cap = 16;
     while (cap < expected * 2) cap <<= 1;
-    slots_.assign(cap, kEmpty);
+    slots_.assign(cap, kEmptySlot);
   }
 
   // The id of the face with these vertices (any order; `sorted` receives them sorted), created
   // when new; `created` says which.
   uint32_t find_or_insert(const uint32_t* face, uint32_t* sorted, bool& created) {
     std::copy(face, face + k_, sorted);
-    std::sort(sorted, sorted + k_);
+    if (k_ == 2) {
+      if (sorted[1] < sorted[0]) std::swap(sorted[0], sorted[1]);
+    } else {
+      std::sort(sorted, sorted + k_);
+    }
     if ((count_ + 1) * 2 > slots_.size()) grow();
-    size_t i = hash(sorted) & (slots_.size() - 1);
-    while (slots_[i] != kEmpty) {
-      if (std::equal(sorted, sorted + k_, vertices_.data() + size_t(slots_[i]) * k_)) {
-        created = false;
-        return slots_[i];
-      }
-      i = (i + 1) & (slots_.size() - 1);
+    const uint64_t h = hash(sorted);
+    size_t i = h & (slots_.size() - 1);
+    const uint32_t id = probe(sorted, h, i);
+    if (id != kEmpty) {
+      created = false;
+      return id;
     }
     created = true;
-    slots_[i] = count_;
+    slots_[i] = slot(h, count_);
     vertices_.insert(vertices_.end(), sorted, sorted + k_);
     return count_++;
   }
 
   // The id of the face with these sorted vertices, or UINT32_MAX.
   uint32_t find_sorted(const uint32_t* sorted) const {
-    size_t i = hash(sorted) & (slots_.size() - 1);
-    while (slots_[i] != kEmpty) {
-      if (std::equal(sorted, sorted + k_, vertices_.data() + size_t(slots_[i]) * k_)) return slots_[i];
-      i = (i + 1) & (slots_.size() - 1);
-    }
-    return kEmpty;
+    const uint64_t h = hash(sorted);
+    size_t i = h & (slots_.size() - 1);
+    return probe(sorted, h, i);
   }
 
   uint32_t size() const { return count_; }
@@ -56,25 +56,44 @@ class FaceTable {
 
  private:
   static constexpr uint32_t kEmpty = 0xFFFFFFFFu;
-  size_t hash(const uint32_t* v) const {
+  static constexpr uint64_t kEmptySlot = ~uint64_t(0);
+  // A slot holds a face id (low 32 bits) and the high 32 bits of its hash, so that probing
+  // compares vertex lists only when the hashes agree.
+  static uint64_t slot(uint64_t h, uint32_t id) { return (h & 0xFFFFFFFF00000000ull) | id; }
+  uint64_t hash(const uint32_t* v) const {
     uint64_t h = 0x9E3779B97F4A7C15ull;
     for (uint32_t i = 0; i < k_; ++i) h = (h ^ v[i]) * 0xFF51AFD7ED558CCDull;
-    return size_t(h ^ (h >> 29));
+    return h ^ (h >> 29);
+  }
+  bool same(const uint32_t* sorted, uint32_t id) const {
+    const uint32_t* v = vertices_.data() + size_t(id) * k_;
+    for (uint32_t j = 0; j < k_; ++j)
+      if (v[j] != sorted[j]) return false;
+    return true;
+  }
+  // The id of the face, or kEmpty with i at the empty slot where it would go.
+  uint32_t probe(const uint32_t* sorted, uint64_t h, size_t& i) const {
+    const uint64_t tag = h & 0xFFFFFFFF00000000ull;
+    for (;; i = (i + 1) & (slots_.size() - 1)) {
+      const uint64_t s = slots_[i];
+      if (s == kEmptySlot) return kEmpty;
+      if ((s & 0xFFFFFFFF00000000ull) == tag && same(sorted, uint32_t(s))) return uint32_t(s);
+    }
   }
   void grow() {
-    std::vector<uint32_t> old;
+    std::vector<uint64_t> old;
     old.swap(slots_);
-    slots_.assign(old.size() * 2, kEmpty);
-    for (uint32_t id : old) {
-      if (id == kEmpty) continue;
-      size_t i = hash(vertices_.data() + size_t(id) * k_) & (slots_.size() - 1);
-      while (slots_[i] != kEmpty) i = (i + 1) & (slots_.size() - 1);
-      slots_[i] = id;
+    slots_.assign(old.size() * 2, kEmptySlot);
+    for (uint64_t s : old) {
+      if (s == kEmptySlot) continue;
+      size_t i = hash(vertices_.data() + size_t(uint32_t(s)) * k_) & (slots_.size() - 1);
+      while (slots_[i] != kEmptySlot) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = s;
     }
   }
   uint32_t k_ = 0, count_ = 0;
   std::vector<uint32_t> vertices_;
-  std::vector<uint32_t> slots_;
+  std::vector<uint64_t> slots_;
 };
 
 }  // namespace gencode

@@ -51,7 +51,10 @@ void check_against_brute_force(const DecodedPoints& pts, uint32_t seed, int quer
     if (q % 10 == 0) x = 0;
     if (q % 17 == 0) y = ~u128(0);
     std::vector<uint32_t> got, want;
-    query.annulus(centre.data(), k, x, y, [&](uint32_t i) { got.push_back(i); });
+    query.annulus(centre.data(), k, x, y, [&](u128 g, uint32_t i) {
+      EXPECT_EQ(g, scaled_distance(pts.grid_coords.data() + size_t(i) * d, centre.data(), k, d));
+      got.push_back(i);
+    });
     for (uint32_t i = 0; i < n; ++i) {
       const u128 s = scaled_distance(pts.grid_coords.data() + size_t(i) * d, centre.data(), k, d);
       if (s >= x && s < y) want.push_back(i);
@@ -67,6 +70,27 @@ TEST(CandidateQuery, MatchesBruteForce) {
   check_against_brute_force(decoded_points(testing::uniform_points(500, 5, 4), 5, 8), 4, 200);
   check_against_brute_force(decoded_points(testing::uniform_points(300, 16, 5), 16, 30), 5, 100);
   check_against_brute_force(decoded_points(testing::uniform_points(400, 1, 6), 1, 30), 6, 200);
+  // Three dimensions on a 30-bit grid: the 128-bit path of the d = 3 specialisation.
+  check_against_brute_force(decoded_points(testing::uniform_points(500, 3, 7), 3, 30), 7, 200);
+}
+
+TEST(CandidateQuery, NarrowArithmeticOnlyWhenEveryDistanceFits) {
+  const auto pts = decoded_points(testing::uniform_points(50, 3, 8), 3, 30);
+  CandidateQuery query;
+  query.build(pts.grid_coords.data(), pts.info.vertex_count, 3, 30);
+  const int64_t small[3] = {1, 2, 3};
+  EXPECT_TRUE(query.narrow_enough(small, 2));    // 3 * (2 * 2^30)^2 = 0.75 * 2^64
+  EXPECT_FALSE(query.narrow_enough(small, 3));   // 3 * (3 * 2^30)^2 > 2^64
+  EXPECT_FALSE(query.narrow_enough(small, 4));
+  const int64_t big[3] = {int64_t(1) << 32, 0, -(int64_t(1) << 32)};
+  EXPECT_FALSE(query.narrow_enough(big, 1));     // |centre| rules: 3 * 2^64
+  const int64_t negative[3] = {0, -(int64_t(1) << 31), 5};
+  EXPECT_FALSE(query.narrow_enough(negative, 1));  // x - centre reaches 2^30 + 2^31
+  const auto fine_pts = decoded_points(testing::uniform_points(50, 3, 9), 3, 12);
+  CandidateQuery fine;
+  fine.build(fine_pts.grid_coords.data(), fine_pts.info.vertex_count, 3, 12);
+  EXPECT_TRUE(fine.narrow_enough(small, 1024));  // 3 * 2^44
+  EXPECT_FALSE(fine.narrow_enough(big, 1));
 }
 
 TEST(CandidateQuery, CoincidentPointsAndEdgeCases) {
@@ -79,11 +103,11 @@ TEST(CandidateQuery, CoincidentPointsAndEdgeCases) {
   query.build(pts.grid_coords.data(), pts.info.vertex_count, 3, 12);
   const int64_t centre[3] = {0, 0, 0};
   size_t count = 0;
-  query.annulus(centre, 1, 5, 5, [&](uint32_t) { ++count; });  // empty annulus
+  query.annulus(centre, 1, 5, 5, [&](u128, uint32_t) { ++count; });  // empty annulus
   EXPECT_EQ(count, 0u);
   CandidateQuery empty;
   empty.build(nullptr, 0, 3, 12);
-  empty.annulus(centre, 1, 0, ~u128(0), [&](uint32_t) { ++count; });
+  empty.annulus(centre, 1, 0, ~u128(0), [&](u128, uint32_t) { ++count; });
   EXPECT_EQ(count, 0u);
 }
 
