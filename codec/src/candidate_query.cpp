@@ -33,6 +33,54 @@ void CandidateQuery::build(const uint32_t* grid_coords, size_t n, uint32_t d, ui
   nodes_.reserve(2 * (n / kLeafSize + 1));
   boxes_.reserve(nodes_.capacity() * 2 * d);
   build_node(0, uint32_t(n));
+  build_grid();
+}
+
+void CandidateQuery::build_grid() {
+  cells_.clear();
+  cell_hash_shift_ = 64;
+  const size_t n = nodes_[0].end;
+  if (d_ > 3 || n < 2) return;
+  // The cell side: the power of two at or above kGridSpacings times the typical nearest-neighbour
+  // distance (the median over a sample). A face's ball is about four edge lengths wide; with 3
+  // spacings about half of horse's balls fit in 2 x 2 x 2 cells and the rest go to the kd-tree,
+  // which measured fastest (6: nearly all fit, but 4x more points are tested). Only speed
+  // depends on it.
+  constexpr uint32_t kSamples = 255, kGridSpacings = 3;
+  std::vector<uint64_t> nn;
+  for (uint32_t s = 0; s < kSamples && s < n; ++s) {
+    const uint32_t i = uint32_t((uint64_t(s) * 2 + 1) * n / (2 * std::min<size_t>(kSamples, n)));
+    int64_t centre[3];
+    for (uint32_t a = 0; a < d_; ++a) centre[a] = coords_[size_t(i) * d_ + a];
+    nearest_first(centre, 1, 1, ~u128(0), [&](u128 g, uint32_t) {
+      nn.push_back(uint64_t(std::min<u128>(g, ~uint64_t(0))));
+      return false;
+    });
+  }
+  if (nn.empty()) return;
+  std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
+  const double side = kGridSpacings * std::sqrt(double(nn[nn.size() / 2]));
+  shift_ = 0;
+  while (shift_ < bits_ && double(uint64_t(1) << shift_) < side) ++shift_;
+  if (bits_ - shift_ > kCellBits) return;
+  // The occupied cells, in point order: a new cell wherever the key changes.
+  std::vector<Cell> list;
+  for (uint32_t i = 0; i < n; ++i) {
+    uint64_t key = 0;
+    for (uint32_t a = 0; a < d_; ++a) key |= uint64_t(coords_[size_t(i) * d_ + a] >> shift_) << (a * kCellBits);
+    if (list.empty() || list.back().key != key) list.push_back({key, i, i});
+    list.back().end = i + 1;
+  }
+  size_t cap = 16;
+  uint32_t log_cap = 4;
+  while (cap < 2 * list.size()) cap <<= 1, ++log_cap;
+  cells_.assign(cap, Cell{kNoCell, 0, 0});
+  cell_hash_shift_ = 64 - log_cap;
+  for (const Cell& c : list) {
+    uint64_t i = cell_slot(c.key);
+    while (cells_[i].key != kNoCell) i = (i + 1) & (cap - 1);
+    cells_[i] = c;
+  }
 }
 
 uint32_t CandidateQuery::build_node(uint32_t begin, uint32_t end) {

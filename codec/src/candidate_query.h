@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -49,6 +50,45 @@ class CandidateQuery {
       m = std::max(m, centre[a] >= 0 ? uint64_t(centre[a]) : reach + uint64_t(-centre[a]));
     return u128(m) * m * d_ < (u128(1) << 64);
   }
+
+  // The `count` (<= kMaxNearest) smallest (G, i), by G then i, among the points i with
+  // G = |scale * p_i - centre|^2 < hi and !reject(i): written to best[] in that order, their
+  // number returned. A depth-first kd search, nearer child first, whose bound shrinks to the
+  // current count-th best once it has count points: exactly the first count points of
+  // annulus(centre, scale, 0, hi) sorted by (G, i) without the rejected ones. (Balls that the
+  // uniform grid covers are answered from it instead: the same points.)
+  static constexpr uint32_t kMaxNearest = 32;
+  template <class Reject>
+  uint32_t nearest(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject&& reject,
+                   std::pair<u128, uint32_t>* best) const {
+    if (nodes_.empty() || hi == 0 || count == 0) return 0;
+    count = std::min(count, kMaxNearest);
+    Nearest<uint64_t> cell_top;
+    cell_top.count = count;
+    cell_top.full = hi > (u128(1) << 64) - 1;
+    cell_top.hi = cell_top.full ? 0 : uint64_t(hi);
+    auto keep = [&](u128 g, uint32_t i) {
+      if (cell_top.accepts(uint64_t(g), i) && !reject(i)) cell_top.insert(uint64_t(g), i);
+    };
+    if (ball_in_grid(centre, scale, hi, keep)) return cell_top.write(best);
+    const bool narrow = narrow_enough(centre, scale);
+    if (d_ == 3)
+      return narrow ? nearest_in<uint64_t, 3>(centre, scale, hi, count, reject, best)
+                    : nearest_in<u128, 3>(centre, scale, hi, count, reject, best);
+    return narrow ? nearest_in<uint64_t, 0>(centre, scale, hi, count, reject, best)
+                  : nearest_in<u128, 0>(centre, scale, hi, count, reject, best);
+  }
+
+  // Calls visit(G, i) once for every point i with G = |scale * p_i - centre|^2 < hi, in no
+  // particular order, from the uniform grid; false (and nothing visited) when the grid cannot
+  // answer: no grid (d > 3, or a grid too fine for its 21-bit cell keys), 128-bit distances, or
+  // a ball whose box spans more than two cells on some axis.
+  template <class Visit>
+  bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const;
+
+  // The grid's cell side is 2^grid_shift(); no grid when cells_ is empty.
+  uint32_t grid_shift() const { return shift_; }
+  bool has_grid() const { return !cells_.empty(); }
 
   // Calls visit(G, i) for the points i with lo <= G = |scale * p_i - centre|^2 < hi in
   // increasing (G, i) order, while visit returns true: a best-first search, so finding the
@@ -103,6 +143,37 @@ class CandidateQuery {
     }
     return dist;
   }
+  // The count smallest (G, i) met so far, sorted, by insertion.
+  template <class T>
+  struct Nearest {
+    T g[kMaxNearest];
+    uint32_t i[kMaxNearest], kept = 0, count;
+    bool full;  // no bound: every G is below hi
+    T hi;
+    // Whether (g, v) enters the list (a node whose nearest G is `near` can hold such a point
+    // unless accepts(near, 0) fails).
+    bool accepts(T gv, uint32_t v) const {
+      if (!full && gv >= hi) return false;
+      if (kept < count) return true;
+      return gv < g[count - 1] || (gv == g[count - 1] && v < i[count - 1]);
+    }
+    void insert(T gv, uint32_t v) {
+      uint32_t j = kept < count ? kept++ : count - 1;
+      for (; j > 0 && (gv < g[j - 1] || (gv == g[j - 1] && v < i[j - 1])); --j) {
+        g[j] = g[j - 1];
+        i[j] = i[j - 1];
+      }
+      g[j] = gv;
+      i[j] = v;
+    }
+    uint32_t write(std::pair<u128, uint32_t>* best) const {
+      for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(g[j]), i[j]};
+      return kept;
+    }
+  };
+  template <class T, uint32_t D, class Reject>
+  uint32_t nearest_in(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
+                      std::pair<u128, uint32_t>* best) const;
   template <class T, uint32_t D, class Visit>
   void annulus_in(const int64_t* centre, int64_t scale, u128 lo, u128 hi, Visit& visit) const;
 
@@ -113,6 +184,25 @@ class CandidateQuery {
   static constexpr uint32_t kLeafSize = 8;
 
   uint32_t build_node(uint32_t begin, uint32_t end);
+  void build_grid();
+
+  // The uniform grid (d <= 3): cells of side 2^shift_; in kd-tree order the points of one cell
+  // are consecutive, [begin, end). An open-addressing hash of the occupied cells.
+  struct Cell {
+    uint64_t key;  // cell coordinates, 21 bits per axis; kNoCell for an empty slot
+    uint32_t begin, end;
+  };
+  static constexpr uint64_t kNoCell = ~uint64_t(0);
+  static constexpr uint32_t kCellBits = 21;
+  uint64_t cell_slot(uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> cell_hash_shift_; }
+  const Cell* find_cell(uint64_t key) const {
+    for (uint64_t i = cell_slot(key);; i = (i + 1) & (cells_.size() - 1)) {
+      if (cells_[i].key == key) return &cells_[i];
+      if (cells_[i].key == kNoCell) return nullptr;
+    }
+  }
+  std::vector<Cell> cells_;
+  uint32_t shift_ = 0, cell_hash_shift_ = 64;
 
   const uint32_t* coords_ = nullptr;
   uint32_t d_ = 0, bits_ = 0;
@@ -154,6 +244,84 @@ void CandidateQuery::annulus_in(const int64_t* centre, int64_t scale, u128 lo, u
     stack[top++] = node.right;
     stack[top++] = id + 1;
   }
+}
+
+template <class T, uint32_t D, class Reject>
+uint32_t CandidateQuery::nearest_in(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
+                                    std::pair<u128, uint32_t>* best) const {
+  // In T: a bound beyond T's range (every distance is below it, narrow_enough) never binds.
+  Nearest<T> list;
+  list.count = count;
+  list.full = hi > u128(T(~T(0)));
+  list.hi = list.full ? T(0) : T(hi);
+  auto accepts = [&](T g, uint32_t i) { return list.accepts(g, i); };
+  struct Pending {
+    uint32_t id;
+    T near;
+  };
+  Pending stack[2 * (16 * 30 + 2)];
+  uint32_t top = 0;
+  T near, far;
+  box_bounds<T, D>(0, centre, scale, near, far, false);
+  stack[top++] = {0, near};
+  while (top > 0) {
+    const Pending p = stack[--top];
+    if (!accepts(p.near, 0)) continue;
+    const Node& node = nodes_[p.id];
+    if (node.right == 0) {
+      for (uint32_t i = node.begin; i < node.end; ++i) {
+        const T g = point_distance<T, D>(i, centre, scale);
+        if (accepts(g, i) && !reject(i)) list.insert(g, i);
+      }
+      continue;
+    }
+    // The nearer child on top of the stack, so that the bound shrinks early.
+    T near_left, near_right;
+    box_bounds<T, D>(p.id + 1, centre, scale, near_left, far, false);
+    box_bounds<T, D>(node.right, centre, scale, near_right, far, false);
+    if (near_left <= near_right) {
+      stack[top++] = {node.right, near_right};
+      stack[top++] = {p.id + 1, near_left};
+    } else {
+      stack[top++] = {p.id + 1, near_left};
+      stack[top++] = {node.right, near_right};
+    }
+  }
+  return list.write(best);
+}
+
+template <class Visit>
+bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const {
+  if (cells_.empty() || hi > (u128(1) << 62) || !narrow_enough(centre, scale)) return false;
+  if (hi == 0) return true;
+  // r >= sqrt(hi): a point of the ball has |scale * p[a] - centre[a]| < r on every axis. (The
+  // floating-point square root only seeds r; the loop makes the bound hold.)
+  const uint64_t h = uint64_t(hi);
+  uint64_t r = uint64_t(std::sqrt(double(h)));
+  while (r * r < h) ++r;
+  const int64_t top = (int64_t(1) << bits_) - 1;
+  uint64_t c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+  for (uint32_t a = 0; a < d_; ++a) {
+    const int64_t lo_a = centre[a] - int64_t(r), hi_a = centre[a] + int64_t(r);
+    const int64_t p_lo = lo_a <= 0 ? 0 : (lo_a + scale - 1) / scale;
+    const int64_t p_hi = hi_a < 0 ? -1 : std::min(top, hi_a / scale);
+    if (p_hi < p_lo) return true;  // the ball misses the grid
+    c0[a] = uint64_t(p_lo) >> shift_;
+    c1[a] = uint64_t(p_hi) >> shift_;
+    if (c1[a] - c0[a] > 1) return false;
+  }
+  for (uint64_t z = c0[2]; z <= c1[2]; ++z)
+    for (uint64_t y = c0[1]; y <= c1[1]; ++y)
+      for (uint64_t x = c0[0]; x <= c1[0]; ++x) {
+        const Cell* cell = find_cell(x | y << kCellBits | z << (2 * kCellBits));
+        if (!cell) continue;
+        for (uint32_t i = cell->begin; i < cell->end; ++i) {
+          const uint64_t g = d_ == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
+                                     : point_distance<uint64_t, 0>(i, centre, scale);
+          if (g < h) visit(u128(g), i);
+        }
+      }
+  return true;
 }
 
 template <class Visit>

@@ -232,16 +232,9 @@ class Front {
     log_interval(log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
     int64_t centre[kMaxDimension];
     face_centre(face, centre);
-    // The kNearCount smallest (G, v) of the ball, kept sorted by insertion.
     std::pair<u128, uint32_t> best[kNearCount];
-    uint32_t kept = 0;
-    query_.annulus(centre, int64_t(k_), 0, hi, [&](u128 g, uint32_t v) {
-      if (kept == kNearCount && !(std::make_pair(g, v) < best[kNearCount - 1])) return;
-      if (excluded(face, v)) return;
-      uint32_t i = kept < kNearCount ? kept++ : kNearCount - 1;
-      for (; i > 0 && std::make_pair(g, v) < best[i - 1]; --i) best[i] = best[i - 1];
-      best[i] = {g, v};
-    });
+    const uint32_t kept = query_.nearest(centre, int64_t(k_), hi, kNearCount,
+                                         [&](uint32_t v) { return excluded(face, v); }, best);
     for (uint32_t i = 0; i < kept; ++i) near_.push_back(best[i].second);
     if (k_ >= 2 && prior_ == 1 && near_.size() > 1 && !(k_ == 2 && circumcentre_prior_)) {
       // Cells above triangles (and triangles on grids too fine for the 128-bit path): the

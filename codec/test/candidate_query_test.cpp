@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "front_queue.h"
@@ -29,6 +30,17 @@ u128 scaled_distance(const uint32_t* p, const int64_t* centre, int64_t scale, ui
   return s;
 }
 
+// The sum of k random points: a face's barycentre scaled by k.
+std::vector<int64_t> random_centre(const DecodedPoints& pts, int64_t k, std::mt19937_64& rng) {
+  const uint32_t d = pts.info.grid.dimension;
+  std::vector<int64_t> centre(d, 0);
+  for (int64_t j = 0; j < k; ++j) {
+    const uint32_t* p = pts.grid_coords.data() + (rng() % pts.info.vertex_count) * d;
+    for (uint32_t a = 0; a < d; ++a) centre[a] += p[a];
+  }
+  return centre;
+}
+
 void check_against_brute_force(const DecodedPoints& pts, uint32_t seed, int queries) {
   const uint32_t d = pts.info.grid.dimension;
   const size_t n = pts.info.vertex_count;
@@ -37,13 +49,8 @@ void check_against_brute_force(const DecodedPoints& pts, uint32_t seed, int quer
   EXPECT_LE(query.node_count(), 2 * n + 1);
   std::mt19937_64 rng(seed);
   for (int q = 0; q < queries; ++q) {
-    // Centre: the sum of k random points, as a face's barycentre scaled by k.
     const int64_t k = 1 + int64_t(rng() % 4);
-    std::vector<int64_t> centre(d, 0);
-    for (int64_t j = 0; j < k; ++j) {
-      const uint32_t* p = pts.grid_coords.data() + (rng() % n) * d;
-      for (uint32_t a = 0; a < d; ++a) centre[a] += p[a];
-    }
+    const std::vector<int64_t> centre = random_centre(pts, k, rng);
     // Annulus bounds from the distances of two random points (plus empty and full cases).
     u128 x = scaled_distance(pts.grid_coords.data() + (rng() % n) * d, centre.data(), k, d);
     u128 y = scaled_distance(pts.grid_coords.data() + (rng() % n) * d, centre.data(), k, d);
@@ -93,12 +100,57 @@ TEST(CandidateQuery, NarrowArithmeticOnlyWhenEveryDistanceFits) {
   EXPECT_FALSE(fine.narrow_enough(big, 1));
 }
 
+// nearest() against a brute-force sort, with a rejection rule; also counts the balls the grid
+// answered, so that both paths are exercised.
+void check_nearest(const DecodedPoints& pts, uint32_t seed, int queries, size_t* grid_answers) {
+  const uint32_t d = pts.info.grid.dimension;
+  const size_t n = pts.info.vertex_count;
+  CandidateQuery query;
+  query.build(pts.grid_coords.data(), n, d, pts.info.grid.bits);
+  std::mt19937_64 rng(seed);
+  for (int q = 0; q < queries; ++q) {
+    const int64_t k = 1 + int64_t(rng() % 3);
+    const std::vector<int64_t> centre = random_centre(pts, k, rng);
+    // Small balls (the grid's) and large ones (the kd-tree's).
+    u128 hi = scaled_distance(pts.grid_coords.data() + (rng() % n) * d, centre.data(), k, d);
+    if (q % 2) hi /= 64 * (1 + rng() % 64);
+    if (q % 13 == 0) hi = ~u128(0);
+    const uint32_t count = 1 + uint32_t(rng() % 12), modulus = 2 + uint32_t(rng() % 5);
+    auto reject = [&](uint32_t i) { return i % modulus == 0; };
+    std::vector<std::pair<u128, uint32_t>> want;
+    for (uint32_t i = 0; i < n; ++i) {
+      const u128 g = scaled_distance(pts.grid_coords.data() + size_t(i) * d, centre.data(), k, d);
+      if (g < hi && !reject(i)) want.push_back({g, i});
+    }
+    std::sort(want.begin(), want.end());
+    want.resize(std::min<size_t>(want.size(), count));
+    std::pair<u128, uint32_t> got[CandidateQuery::kMaxNearest];
+    const uint32_t kept = query.nearest(centre.data(), k, hi, count, reject, got);
+    ASSERT_EQ(kept, want.size()) << "query " << q;
+    for (uint32_t j = 0; j < kept; ++j) ASSERT_TRUE(got[j] == want[j]) << "query " << q << " place " << j;
+    auto ignore = [](u128, uint32_t) {};
+    if (grid_answers) *grid_answers += query.ball_in_grid(centre.data(), k, hi, ignore);
+  }
+}
+
+TEST(CandidateQuery, NearestMatchesBruteForceOnBothPaths) {
+  size_t grid = 0;
+  check_nearest(decoded_points(testing::sphere_points(3000, 1), 3, 12), 11, 400, &grid);
+  check_nearest(decoded_points(testing::clustered_points(2000, 3, 2), 3, 16), 12, 300, &grid);
+  check_nearest(decoded_points(testing::uniform_points(800, 2, 3), 2, 10), 13, 300, &grid);
+  EXPECT_GT(grid, 100u);  // the grid answers small balls
+  check_nearest(decoded_points(testing::uniform_points(500, 5, 4), 5, 8), 14, 200, nullptr);
+  check_nearest(decoded_points(testing::uniform_points(500, 3, 7), 3, 30), 15, 200, nullptr);
+  check_nearest(decoded_points(testing::uniform_points(300, 16, 5), 16, 30), 16, 100, nullptr);
+}
+
 TEST(CandidateQuery, CoincidentPointsAndEdgeCases) {
   std::vector<double> p;
   for (int i = 0; i < 40; ++i) p.insert(p.end(), {1.0, 1.0, 1.0});
   for (int i = 0; i < 40; ++i) p.insert(p.end(), {double(i % 5), 0.0, 2.0});
   const auto pts = decoded_points(p, 3, 12);
   check_against_brute_force(pts, 7, 200);
+  check_nearest(pts, 8, 200, nullptr);
   CandidateQuery query;
   query.build(pts.grid_coords.data(), pts.info.vertex_count, 3, 12);
   const int64_t centre[3] = {0, 0, 0};
