@@ -35,18 +35,6 @@ inline int compare_u256(const U256& x, const U256& y) {
   return 0;
 }
 
-// sign(a * b - c * d) for |a|, |b|, |c|, |d| < 2^126.
-inline int sign_of(i128 x) { return (x > 0) - (x < 0); }
-
-inline int compare_products(i128 a, i128 b, i128 c, i128 d) {
-  const int s1 = sign_of(a) * sign_of(b), s2 = sign_of(c) * sign_of(d);
-  if (s1 != s2) return s1 < s2 ? -1 : 1;
-  if (s1 == 0) return 0;
-  auto mag = [](i128 x) { return x < 0 ? u128(0) - u128(x) : u128(x); };
-  const int m = compare_u256(mul_u128(mag(a), mag(b)), mul_u128(mag(c), mag(d)));
-  return s1 > 0 ? m : -m;
-}
-
 // The key of one candidate, compared by circumcentre_less.
 struct CircumcentreKey {
   uint32_t vertex;
@@ -54,7 +42,23 @@ struct CircumcentreKey {
   int8_t degenerate; // 1 when a, b, w are collinear: h is infinite
   int8_t h_sign;     // sign of h
   u128 num, den;     // h^2 = uu * num / (4 den): num = (vv - uv)^2, den = D
+  double approx;     // circumcentre_approx(num, den): a filter for the exact comparison
 };
+
+// num / den in binary64: each conversion and the division round to nearest, so the value is
+// within a factor (1 + 2^-53)^3 < 1 + 2^-51 of the exact ratio (no overflow or underflow: both
+// are integers below 2^126, den >= 1).
+inline double circumcentre_approx(u128 num, u128 den) { return den ? double(num) / double(den) : 0.0; }
+
+// num_x / den_x against num_y / den_y, exactly: -1, 0 or 1. The binary64 approximations decide
+// when they differ by more than their error can explain (a relative gap of 2^-40, far above
+// 2 * 2^-51 plus the rounding of the product); only near-ties take the 256-bit products.
+inline int compare_ratios(const CircumcentreKey& x, const CircumcentreKey& y) {
+  constexpr double kShrink = 1.0 - 1.0 / double(uint64_t(1) << 40);
+  if (x.approx < y.approx * kShrink) return -1;
+  if (y.approx < x.approx * kShrink) return 1;
+  return compare_u256(mul_u128(x.num, y.den), mul_u128(y.num, x.den));
+}
 
 // Smaller keys are more likely apexes: other side first, then increasing h (negative h, a
 // circumcentre behind the edge, first), degenerate triangles last; equal keys by vertex index.
@@ -65,39 +69,42 @@ inline bool circumcentre_less(const CircumcentreKey& x, const CircumcentreKey& y
     if (x.h_sign != y.h_sign) return x.h_sign < y.h_sign;
     if (x.h_sign != 0) {
       // |h_x| vs |h_y|: num_x * den_y vs num_y * den_x.
-      const int c = compare_u256(mul_u128(x.num, y.den), mul_u128(y.num, x.den));
+      const int c = compare_ratios(x, y);
       if (c != 0) return x.h_sign > 0 ? c < 0 : c > 0;
     }
   }
   return x.vertex < y.vertex;
 }
 
-// a, b, w, c: grid points of d coordinates; c is the existing apex across ab.
+// a, b, w, c: grid points of d coordinates; c is the existing apex across ab. Under the
+// validity bound every dot product is below 2^62 in magnitude (64-bit), and the side's products
+// below 2^124 (128-bit).
 inline CircumcentreKey circumcentre_key(const uint32_t* a, const uint32_t* b, const uint32_t* w,
                                         const uint32_t* c, uint32_t d, uint32_t vertex) {
-  i128 uu = 0, vv = 0, uv = 0, cv = 0, cu = 0;
+  int64_t uu = 0, vv = 0, uv = 0, cv = 0, cu = 0;
   for (uint32_t i = 0; i < d; ++i) {
     const int64_t u = int64_t(b[i]) - int64_t(a[i]), v = int64_t(w[i]) - int64_t(a[i]);
     const int64_t t = int64_t(c[i]) - int64_t(a[i]);
-    uu += i128(u) * u;
-    vv += i128(v) * v;
-    uv += i128(u) * v;
-    cv += i128(t) * v;
-    cu += i128(t) * u;
+    uu += u * u;
+    vv += v * v;
+    uv += u * v;
+    cv += t * v;
+    cu += t * u;
   }
   CircumcentreKey k;
   k.vertex = vertex;
   // Side: sign(v.t uu - v.u t.u) > 0 when w is on c's side; 0 (on the line ab) counts as c's side.
-  k.same_side = compare_products(cv, uu, uv, cu) >= 0 ? 1 : 0;
-  const i128 e = vv - uv;
+  k.same_side = i128(cv) * uu - i128(uv) * cu >= 0 ? 1 : 0;
+  const int64_t e = vv - uv;  // |e| < 2^63
   // D = uu vv - uv^2 >= 0 (Cauchy-Schwarz); every term < 2^124 under the validity bound.
   const u128 muv = u128(uv < 0 ? -uv : uv);
   const u128 D = u128(uu) * u128(vv) - muv * muv;
   k.degenerate = D == 0;
   k.h_sign = int8_t((e > 0) - (e < 0));
-  const u128 me = u128(e < 0 ? -e : e);
-  k.num = me * me;
+  const uint64_t me = e < 0 ? uint64_t(0) - uint64_t(e) : uint64_t(e);
+  k.num = u128(me) * me;
   k.den = D;
+  k.approx = circumcentre_approx(k.num, k.den);
   return k;
 }
 

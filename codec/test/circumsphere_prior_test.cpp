@@ -40,6 +40,32 @@ TEST(CircumspherePrior, AgreesWithTheTrianglePathExactly) {
   }
 }
 
+// The binary64 filter of the ratio comparison must never decide a near-tie: ratios that agree
+// to 100 bits are ordered by the exact products, and equal ratios fall to the vertex index.
+TEST(CircumcentrePrior, RatioFilterLeavesNearTiesToExactArithmetic) {
+  auto key = [](u128 num, u128 den, int8_t sign, uint32_t vertex) {
+    CircumcentreKey k{};
+    k.vertex = vertex;
+    k.h_sign = sign;
+    k.num = num;
+    k.den = den;
+    k.approx = circumcentre_approx(num, den);
+    return k;
+  };
+  const u128 big = (u128(1) << 120) + 12345, den = (u128(1) << 100) + 777;
+  EXPECT_EQ(key(big, den, 1, 0).approx, key(big + 1, den, 1, 1).approx);  // indistinguishable in binary64
+  EXPECT_TRUE(circumcentre_less(key(big, den, 1, 1), key(big + 1, den, 1, 0)));   // smaller h first
+  EXPECT_FALSE(circumcentre_less(key(big + 1, den, 1, 0), key(big, den, 1, 1)));
+  EXPECT_TRUE(circumcentre_less(key(big + 1, den, -1, 1), key(big, den, -1, 0)));  // negative: larger |h| first
+  EXPECT_TRUE(circumcentre_less(key(big, den + 1, 1, 1), key(big, den, 1, 0)));
+  // Equal ratios in different terms: by vertex.
+  EXPECT_TRUE(circumcentre_less(key(6, 4, 1, 0), key(3, 2, 1, 1)));
+  EXPECT_FALSE(circumcentre_less(key(6, 4, 1, 1), key(3, 2, 1, 0)));
+  // Clear gaps are decided by the filter, the same way.
+  EXPECT_TRUE(circumcentre_less(key(1, 3, 1, 1), key(1, 2, 1, 0)));
+  EXPECT_TRUE(circumcentre_less(key(big, 1, -1, 1), key(1, big, -1, 0)));
+}
+
 TEST(CircumspherePrior, TetrahedraKnownOrder) {
   // tau: the triangle (0,0,0), (4,0,0), (0,4,0); existing apex below it. Candidates above: the
   // Delaunay apex is the one whose circumsphere centre is lowest, i.e. which is nearest to
