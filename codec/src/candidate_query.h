@@ -120,6 +120,7 @@ class CandidateQuery {
     const uint32_t* box_hi = box_lo + d;
     near = 0;
     far = 0;
+#pragma GCC unroll 4
     for (uint32_t a = 0; a < d; ++a) {
       const int64_t t_lo = scale * int64_t(box_lo[a]) - centre[a];
       const int64_t t_hi = scale * int64_t(box_hi[a]) - centre[a];
@@ -136,6 +137,7 @@ class CandidateQuery {
     const uint32_t d = D ? D : d_;
     const uint32_t* p = coords_ + size_t(i) * d;
     T dist = 0;
+#pragma GCC unroll 4
     for (uint32_t a = 0; a < d; ++a) {
       const int64_t t = scale * int64_t(p[a]) - centre[a];
       const uint64_t m = uint64_t(t < 0 ? -t : t);

@@ -198,7 +198,8 @@ class Front {
   // filters out. (A raw apex must pass the same test.)
   bool excluded(uint32_t face, uint32_t w) const {
     const uint32_t* tau = faces_.sorted_vertices(face);
-    if (std::binary_search(tau, tau + k_, w)) return true;
+    for (uint32_t i = 0; i < k_; ++i)  // k is small: a scan beats a binary search
+      if (tau[i] == w) return true;
     return manifold_ && (w == first_apex_[face] || (used_[w] && open_faces_[w] == 0));
   }
 

@@ -2,7 +2,9 @@
 // "Traversal strategy": the front is a priority queue ordered by the volume of its cells, so
 // that the normalisation of the geometric range is the largest available). Faces are keyed by
 // a 64-bit monotone image of their exact squared volume; equal keys pop in push order, which
-// both the encoder and the decoder reproduce, so the traversal is deterministic.
+// both the encoder and the decoder reproduce, so the traversal is deterministic. Faces are
+// pushed in increasing id order (when they are created), so push order is id order: the heap
+// entries are just (key, face), 16 bytes, and sift with a hole instead of swaps.
 #pragma once
 
 #include <cstdint>
@@ -12,13 +14,14 @@ namespace gencode {
 
 class FrontQueue {
  public:
-  void clear() { heap_.clear(); sequence_ = 0; }
+  void clear() { heap_.clear(); }
   void reserve(size_t n) { heap_.reserve(n); }
   bool empty() const { return heap_.empty(); }
   size_t size() const { return heap_.size(); }
 
+  // face must exceed every face pushed before.
   void push(uint64_t key, uint32_t face) {
-    heap_.push_back({key, sequence_++, face});
+    heap_.push_back({key, face});
     sift_up(heap_.size() - 1);
   }
 
@@ -34,34 +37,35 @@ class FrontQueue {
  private:
   struct Entry {
     uint64_t key;
-    uint64_t sequence;
     uint32_t face;
   };
   static bool before(const Entry& a, const Entry& b) {
-    return a.key != b.key ? a.key > b.key : a.sequence < b.sequence;
+    return a.key != b.key ? a.key > b.key : a.face < b.face;
   }
   void sift_up(size_t i) {
+    const Entry e = heap_[i];
     while (i > 0) {
       const size_t parent = (i - 1) / 2;
-      if (!before(heap_[i], heap_[parent])) break;
-      std::swap(heap_[i], heap_[parent]);
+      if (!before(e, heap_[parent])) break;
+      heap_[i] = heap_[parent];
       i = parent;
     }
+    heap_[i] = e;
   }
   void sift_down(size_t i) {
     const size_t n = heap_.size();
+    const Entry e = heap_[i];
     for (;;) {
-      size_t best = i;
-      const size_t l = 2 * i + 1, r = l + 1;
-      if (l < n && before(heap_[l], heap_[best])) best = l;
-      if (r < n && before(heap_[r], heap_[best])) best = r;
-      if (best == i) return;
-      std::swap(heap_[i], heap_[best]);
-      i = best;
+      size_t child = 2 * i + 1;
+      if (child >= n) break;
+      if (child + 1 < n && before(heap_[child + 1], heap_[child])) ++child;
+      if (!before(heap_[child], e)) break;
+      heap_[i] = heap_[child];
+      i = child;
     }
+    heap_[i] = e;
   }
   std::vector<Entry> heap_;
-  uint64_t sequence_ = 0;
 };
 
 }  // namespace gencode
