@@ -169,19 +169,25 @@ class Front {
   // Adds a decoded cell: its faces not met before join the front, in tuple order. For the
   // manifold prior it also counts each face's cells and each vertex's one-sided faces.
   void attach(const uint32_t* cell) {
-    uint32_t face[kMaxCellSize], sorted[kMaxCellSize];
+    uint32_t faces[kMaxCellSize][kMaxCellSize], sorted_faces[kMaxCellSize][kMaxCellSize];
+    uint64_t hashes[kMaxCellSize];
     for (uint32_t i = 0; i <= k_; ++i) {
       for (uint32_t j = 0, o = 0; j <= k_; ++j)
-        if (j != i) face[o++] = cell[j];
+        if (j != i) faces[i][o++] = cell[j];
+      hashes[i] = faces_.prepare(faces[i], sorted_faces[i]);
+    }
+    for (uint32_t i = 0; i <= k_; ++i) {
+      const uint32_t* face = faces[i];
+      const uint32_t* sorted = sorted_faces[i];
       bool created = false;
-      const uint32_t id = faces_.find_or_insert(face, sorted, created);
+      const uint32_t id = faces_.find_or_insert_sorted(sorted, hashes[i], created);
       if (!created) {
         if (manifold_ && cells_on_face_[id] == 1)
           for (uint32_t j = 0; j < k_; ++j) --open_faces_[sorted[j]];
         if (manifold_ && cells_on_face_[id] < 3) ++cells_on_face_[id];  // 3: more than a manifold allows
         continue;
       }
-      oriented_.insert(oriented_.end(), face, face + k_);
+      append(oriented_, face, k_);
       sign_.push_back(uint8_t(i & 1));
       first_apex_.push_back(cell[i]);
       if (manifold_) {
@@ -606,7 +612,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
     for (uint32_t j = 0; j < cell_size; ++j)
       if (!read_index(tuple[j])) return Status::failure("connectivity section: bad or truncated seed cell");
     if (has_repeated_vertex(tuple, cell_size)) return Status::failure("connectivity section: seed cell repeats a vertex");
-    cells.insert(cells.end(), tuple, tuple + cell_size);
+    append(cells, tuple, cell_size);
     --remaining;
     front.attach(tuple);
     while (remaining > 0 && !front.empty()) {
@@ -637,7 +643,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
         front.base_tuple(f, apex, tuple);
         if (dec.decode(models.orientation)) std::swap(tuple[0], tuple[1]);
         if (dec.overrun()) return Status::failure("connectivity section is truncated");
-        cells.insert(cells.end(), tuple, tuple + cell_size);
+        append(cells, tuple, cell_size);
         front.attach(tuple);
         --remaining;
       }

@@ -8,6 +8,12 @@
 
 namespace gencode {
 
+// v += p[0, n): for the short runs of cells and faces, without insert()'s library call.
+template <class T>
+inline void append(std::vector<T>& v, const T* p, size_t n) {
+  for (size_t i = 0; i < n; ++i) v.push_back(p[i]);
+}
+
 class FaceTable {
  public:
   // Faces of `face_size` vertices; `expected` faces (a hint, the table grows as needed).
@@ -24,14 +30,26 @@ class FaceTable {
   // The id of the face with these vertices (any order; `sorted` receives them sorted), created
   // when new; `created` says which.
   uint32_t find_or_insert(const uint32_t* face, uint32_t* sorted, bool& created) {
+    return find_or_insert_sorted(sorted, prepare(face, sorted), created);
+  }
+
+  // The first half of find_or_insert: sorts face into `sorted`, returns its hash and prefetches
+  // its slot, so that a cell's faces can be looked up with their cache misses overlapped.
+  uint64_t prepare(const uint32_t* face, uint32_t* sorted) const {
     std::copy(face, face + k_, sorted);
     if (k_ == 2) {
       if (sorted[1] < sorted[0]) std::swap(sorted[0], sorted[1]);
     } else {
       std::sort(sorted, sorted + k_);
     }
-    if ((count_ + 1) * 2 > slots_.size()) grow();
     const uint64_t h = hash(sorted);
+    __builtin_prefetch(slots_.data() + (h & (slots_.size() - 1)));
+    return h;
+  }
+
+  // The second half: h = prepare(...) for these sorted vertices.
+  uint32_t find_or_insert_sorted(const uint32_t* sorted, uint64_t h, bool& created) {
+    if ((count_ + 1) * 2 > slots_.size()) grow();
     size_t i = h & (slots_.size() - 1);
     const uint32_t id = probe(sorted, h, i);
     if (id != kEmpty) {
@@ -40,7 +58,7 @@ class FaceTable {
     }
     created = true;
     slots_[i] = slot(h, count_);
-    vertices_.insert(vertices_.end(), sorted, sorted + k_);
+    append(vertices_, sorted, k_);
     return count_++;
   }
 
