@@ -218,12 +218,13 @@ int cmd_decode(const Args& args) {
   for (size_t i = 0; i < decoded.grid_coords.size(); ++i)
     mesh.positions[i] = gencode::dequantize(decoded.info.grid, uint32_t(i % mesh.dimension), decoded.grid_coords[i]);
   mesh.simplex_size = decoded.cell_size;
-  mesh.simplices = decoded.cells;
+  const size_t cell_count = decoded.cell_count();
+  mesh.simplices = std::move(decoded.cells);
   if (!gencode::io::write_mesh(args.positional[1], mesh, error, decoded.info.grid.bits > 24)) return fail(error);
   if (!args.quiet)
     std::printf("%s -> %s: %" PRIu64 " vertices, dimension %u, %zu cells, decoded in %.1f ms\n",
                 args.positional[0].c_str(), args.positional[1].c_str(), decoded.info.vertex_count,
-                mesh.dimension, decoded.cell_count(), decode_ms);
+                mesh.dimension, cell_count, decode_ms);
   return 0;
 }
 

@@ -177,10 +177,27 @@ std::vector<uint32_t> canonical_cells(const uint32_t* cells, size_t count, uint3
               sorted.begin() + c * stride);
   return sorted;
 }
+
+using u128 = unsigned __int128;
+
+// Up to three vertices, a canonical row packs into one 128-bit integer: sorting those is a
+// plain integer sort (the common case of triangle meshes, several times faster).
+std::vector<u128> packed_canonical_cells(const uint32_t* cells, size_t count, uint32_t size) {
+  std::vector<u128> rows(count);
+  uint32_t row[4] = {0, 0, 0, 0};
+  for (size_t c = 0; c < count; ++c) {
+    canonical_cell(cells + c * size, size, row);
+    rows[c] = u128(row[0]) << 96 | u128(row[1]) << 64 | u128(row[2]) << 32 | row[3];
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
 }  // namespace
 
 bool same_oriented_cells(const uint32_t* a, const uint32_t* b, size_t cell_count, uint32_t cell_size) {
   if (cell_count == 0) return true;
+  if (cell_size <= 3)
+    return packed_canonical_cells(a, cell_count, cell_size) == packed_canonical_cells(b, cell_count, cell_size);
   return canonical_cells(a, cell_count, cell_size) == canonical_cells(b, cell_count, cell_size);
 }
 

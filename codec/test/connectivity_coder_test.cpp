@@ -151,6 +151,9 @@ TEST(SameOrientedCells, EvenPermutationsOnlyAndMultisets) {
   const uint32_t tet[] = {0, 1, 2, 3}, tet_even[] = {1, 0, 3, 2}, tet_odd[] = {1, 0, 2, 3};
   EXPECT_TRUE(same_oriented_cells(tet, tet_even, 1, 4));
   EXPECT_FALSE(same_oriented_cells(tet, tet_odd, 1, 4));
+  const uint32_t edges[] = {0, 1, 2, 3}, edges_moved[] = {2, 3, 0, 1}, edge_reversed[] = {1, 0, 2, 3};
+  EXPECT_TRUE(same_oriented_cells(edges, edges_moved, 2, 2));
+  EXPECT_FALSE(same_oriented_cells(edges, edge_reversed, 2, 2));
   const uint32_t degenerate[] = {3, 3, 4}, degenerate_moved[] = {3, 4, 3};
   EXPECT_TRUE(same_oriented_cells(degenerate, degenerate, 1, 3));
   EXPECT_FALSE(same_oriented_cells(degenerate, degenerate_moved, 1, 3)) << "tuples, compared as they are";
