@@ -262,7 +262,9 @@ class Front {
       const uint32_t* c = coords_ + size_t(first_apex_[face]) * d_;
       keys_.clear();
       for (uint32_t v : near_) keys_.push_back(circumcentre_key(a, b, coords_ + size_t(v) * d_, c, d_, v));
-      std::sort(keys_.begin(), keys_.end(), circumcentre_less);
+      // (A lambda, not the function pointer, so that the comparison inlines.)
+      std::sort(keys_.begin(), keys_.end(),
+                [](const CircumcentreKey& x, const CircumcentreKey& y) { return circumcentre_less(x, y); });
       for (size_t i = 0; i < near_.size(); ++i) near_[i] = keys_[i].vertex;
     }
     return near_;
