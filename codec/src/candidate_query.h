@@ -3,8 +3,9 @@
 // of the candidates"). A static kd-tree over the decoded vertices, which the geometry stage
 // already delivers in kd-tree order: the tree is the geometry coder's own partition with
 // one-child chains collapsed, built in O(n) from the sorted points, with a tight integer box
-// per node. Queries are exact: squared distances are computed in 128-bit integers, so the
-// encoder and every decoder find exactly the same candidates.
+// per node, and (d <= 3) a uniform grid whose cells are runs of that order. Queries are exact:
+// squared distances are integers (64-bit when they provably fit, else 128-bit), so the encoder
+// and every decoder find exactly the same candidates, whichever structure answers.
 #pragma once
 
 #include <cstddef>
