@@ -3,12 +3,14 @@
 // of the candidates"). A static kd-tree over the decoded vertices, which the geometry stage
 // already delivers in kd-tree order: the tree is the geometry coder's own partition with
 // one-child chains collapsed, built in O(n) from the sorted points, with a tight integer box
-// per node. Queries are exact: squared distances are computed in 128-bit integers, so the
-// encoder and every decoder find exactly the same candidates.
+// per node, and (d <= 3) a uniform grid whose cells are runs of that order. Queries are exact:
+// squared distances are integers (64-bit when they provably fit, else 128-bit), so the encoder
+// and every decoder find exactly the same candidates, whichever structure answers.
 #pragma once
 
 #include <cstddef>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -23,12 +25,71 @@ class CandidateQuery {
   // key, as kdtree_decode outputs them). Referenced, not copied: they must outlive the query.
   void build(const uint32_t* grid_coords, size_t n, uint32_t d, uint32_t bits);
 
-  // Calls visit(i) for every point i with lo <= |scale * p_i - centre|^2 < hi, in increasing
-  // order of i, while visit returns true (a visitor that returns void visits them all). centre has d entries; with centre = the sum of a face's k vertices and
-  // scale = k the distance is k times the distance to the face's barycentre, exactly.
-  // |centre[a]| and scale * 2^30 must stay below 2^40 (true for k <= 1024).
+  // Calls visit(G, i) for every point i with lo <= G = |scale * p_i - centre|^2 < hi, in
+  // increasing order of i, while visit returns true (a visitor that returns void visits them
+  // all). centre has d entries; with centre = the sum of a face's k vertices and scale = k, G is
+  // k^2 times the squared distance to the face's barycentre, exactly.
+  // |centre[a]| and scale * 2^30 must stay below 2^40 (true for k <= 1024). When every G the
+  // query can meet is below 2^64 (narrow_enough), the arithmetic is 64-bit, else 128-bit: the
+  // same exact values either way.
   template <class Visit>
-  void annulus(const int64_t* centre, int64_t scale, u128 lo, u128 hi, Visit&& visit) const;
+  void annulus(const int64_t* centre, int64_t scale, u128 lo, u128 hi, Visit&& visit) const {
+    if (nodes_.empty() || lo >= hi) return;
+    const bool narrow = narrow_enough(centre, scale);
+    if (d_ == 3)
+      narrow ? annulus_in<uint64_t, 3>(centre, scale, lo, hi, visit) : annulus_in<u128, 3>(centre, scale, lo, hi, visit);
+    else
+      narrow ? annulus_in<uint64_t, 0>(centre, scale, lo, hi, visit) : annulus_in<u128, 0>(centre, scale, lo, hi, visit);
+  }
+
+  // Whether d * M^2 < 2^64 for M >= |scale * x - centre[a]| over every grid coordinate
+  // 0 <= x < 2^bits and axis a, so that every distance of a query fits in 64 bits.
+  bool narrow_enough(const int64_t* centre, int64_t scale) const {
+    const uint64_t reach = uint64_t(scale) << bits_;
+    uint64_t m = reach;
+    for (uint32_t a = 0; a < d_; ++a)
+      m = std::max(m, centre[a] >= 0 ? uint64_t(centre[a]) : reach + uint64_t(-centre[a]));
+    return u128(m) * m * d_ < (u128(1) << 64);
+  }
+
+  // The `count` (<= kMaxNearest) smallest (G, i), by G then i, among the points i with
+  // G = |scale * p_i - centre|^2 < hi and !reject(i): written to best[] in that order, their
+  // number returned. A depth-first kd search, nearer child first, whose bound shrinks to the
+  // current count-th best once it has count points: exactly the first count points of
+  // annulus(centre, scale, 0, hi) sorted by (G, i) without the rejected ones. (Balls that the
+  // uniform grid covers are answered from it instead: the same points.)
+  static constexpr uint32_t kMaxNearest = 32;
+  template <class Reject>
+  uint32_t nearest(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject&& reject,
+                   std::pair<u128, uint32_t>* best) const {
+    if (nodes_.empty() || hi == 0 || count == 0) return 0;
+    count = std::min(count, kMaxNearest);
+    Nearest<uint64_t> cell_top;
+    cell_top.count = count;
+    cell_top.full = hi > (u128(1) << 64) - 1;
+    cell_top.hi = cell_top.full ? 0 : uint64_t(hi);
+    auto keep = [&](u128 g, uint32_t i) {
+      if (cell_top.accepts(uint64_t(g), i) && !reject(i)) cell_top.insert(uint64_t(g), i);
+    };
+    if (ball_in_grid(centre, scale, hi, keep)) return cell_top.write(best);
+    const bool narrow = narrow_enough(centre, scale);
+    if (d_ == 3)
+      return narrow ? nearest_in<uint64_t, 3>(centre, scale, hi, count, reject, best)
+                    : nearest_in<u128, 3>(centre, scale, hi, count, reject, best);
+    return narrow ? nearest_in<uint64_t, 0>(centre, scale, hi, count, reject, best)
+                  : nearest_in<u128, 0>(centre, scale, hi, count, reject, best);
+  }
+
+  // Calls visit(G, i) once for every point i with G = |scale * p_i - centre|^2 < hi, in no
+  // particular order, from the uniform grid; false (and nothing visited) when the grid cannot
+  // answer: no grid (d > 3, or a grid too fine for its 21-bit cell keys), 128-bit distances, or
+  // a ball whose box spans more than two cells on some axis.
+  template <class Visit>
+  bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const;
+
+  // The grid's cell side is 2^grid_shift(); no grid when cells_ is empty.
+  uint32_t grid_shift() const { return shift_; }
+  bool has_grid() const { return !cells_.empty(); }
 
   // Calls visit(G, i) for the points i with lo <= G = |scale * p_i - centre|^2 < hi in
   // increasing (G, i) order, while visit returns true: a best-first search, so finding the
@@ -51,34 +112,73 @@ class CandidateQuery {
     return a.id > b.id;
   }
   std::vector<HeapEntry> heap_;
-  // The nearest and (when need_far) the farthest squared scaled distance from centre to the box.
-  void box_bounds(uint32_t id, const int64_t* centre, int64_t scale, u128& near, u128& far,
-                  bool need_far = true) const {
-    const uint32_t* box_lo = boxes_.data() + size_t(id) * 2 * d_;
-    const uint32_t* box_hi = box_lo + d_;
+  // The nearest and (when need_far) the farthest squared scaled distance from centre to the box,
+  // in T (uint64_t when narrow_enough, else u128), in D dimensions (0: d_).
+  template <class T = u128, uint32_t D = 0>
+  void box_bounds(uint32_t id, const int64_t* centre, int64_t scale, T& near, T& far, bool need_far = true) const {
+    const uint32_t d = D ? D : d_;
+    const uint32_t* box_lo = boxes_.data() + size_t(id) * 2 * d;
+    const uint32_t* box_hi = box_lo + d;
     near = 0;
     far = 0;
-    for (uint32_t a = 0; a < d_; ++a) {
+#pragma GCC unroll 4
+    for (uint32_t a = 0; a < d; ++a) {
       const int64_t t_lo = scale * int64_t(box_lo[a]) - centre[a];
       const int64_t t_hi = scale * int64_t(box_hi[a]) - centre[a];
       const int64_t n = t_lo > 0 ? t_lo : t_hi < 0 ? -t_hi : 0;
-      near += u128(uint64_t(n)) * uint64_t(n);
+      near += T(uint64_t(n)) * uint64_t(n);
       if (need_far) {
         const int64_t f = -t_lo > t_hi ? -t_lo : t_hi;
-        far += u128(uint64_t(f)) * uint64_t(f);
+        far += T(uint64_t(f)) * uint64_t(f);
       }
     }
   }
-  u128 point_distance(uint32_t i, const int64_t* centre, int64_t scale) const {
-    const uint32_t* p = coords_ + size_t(i) * d_;
-    u128 dist = 0;
-    for (uint32_t a = 0; a < d_; ++a) {
+  template <class T = u128, uint32_t D = 0>
+  T point_distance(uint32_t i, const int64_t* centre, int64_t scale) const {
+    const uint32_t d = D ? D : d_;
+    const uint32_t* p = coords_ + size_t(i) * d;
+    T dist = 0;
+#pragma GCC unroll 4
+    for (uint32_t a = 0; a < d; ++a) {
       const int64_t t = scale * int64_t(p[a]) - centre[a];
       const uint64_t m = uint64_t(t < 0 ? -t : t);
-      dist += u128(m) * m;
+      dist += T(m) * m;
     }
     return dist;
   }
+  // The count smallest (G, i) met so far, sorted, by insertion.
+  template <class T>
+  struct Nearest {
+    T g[kMaxNearest];
+    uint32_t i[kMaxNearest], kept = 0, count;
+    bool full;  // no bound: every G is below hi
+    T hi;
+    // Whether (g, v) enters the list (a node whose nearest G is `near` can hold such a point
+    // unless accepts(near, 0) fails).
+    bool accepts(T gv, uint32_t v) const {
+      if (!full && gv >= hi) return false;
+      if (kept < count) return true;
+      return gv < g[count - 1] || (gv == g[count - 1] && v < i[count - 1]);
+    }
+    void insert(T gv, uint32_t v) {
+      uint32_t j = kept < count ? kept++ : count - 1;
+      for (; j > 0 && (gv < g[j - 1] || (gv == g[j - 1] && v < i[j - 1])); --j) {
+        g[j] = g[j - 1];
+        i[j] = i[j - 1];
+      }
+      g[j] = gv;
+      i[j] = v;
+    }
+    uint32_t write(std::pair<u128, uint32_t>* best) const {
+      for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(g[j]), i[j]};
+      return kept;
+    }
+  };
+  template <class T, uint32_t D, class Reject>
+  uint32_t nearest_in(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
+                      std::pair<u128, uint32_t>* best) const;
+  template <class T, uint32_t D, class Visit>
+  void annulus_in(const int64_t* centre, int64_t scale, u128 lo, u128 hi, Visit& visit) const;
 
   struct Node {
     uint32_t begin, end;  // the points of the node
@@ -87,6 +187,25 @@ class CandidateQuery {
   static constexpr uint32_t kLeafSize = 8;
 
   uint32_t build_node(uint32_t begin, uint32_t end);
+  void build_grid();
+
+  // The uniform grid (d <= 3): cells of side 2^shift_; in kd-tree order the points of one cell
+  // are consecutive, [begin, end). An open-addressing hash of the occupied cells.
+  struct Cell {
+    uint64_t key;  // cell coordinates, 21 bits per axis; kNoCell for an empty slot
+    uint32_t begin, end;
+  };
+  static constexpr uint64_t kNoCell = ~uint64_t(0);
+  static constexpr uint32_t kCellBits = 21;
+  uint64_t cell_slot(uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> cell_hash_shift_; }
+  const Cell* find_cell(uint64_t key) const {
+    for (uint64_t i = cell_slot(key);; i = (i + 1) & (cells_.size() - 1)) {
+      if (cells_[i].key == key) return &cells_[i];
+      if (cells_[i].key == kNoCell) return nullptr;
+    }
+  }
+  std::vector<Cell> cells_;
+  uint32_t shift_ = 0, cell_hash_shift_ = 64;
 
   const uint32_t* coords_ = nullptr;
   uint32_t d_ = 0, bits_ = 0;
@@ -94,10 +213,13 @@ class CandidateQuery {
   std::vector<uint32_t> boxes_;  // per node: d minima then d maxima
 };
 
-template <class Visit>
-void CandidateQuery::annulus(const int64_t* centre, int64_t scale, u128 lo, u128 hi,
-                             Visit&& visit) const {
-  if (nodes_.empty() || lo >= hi) return;
+template <class T, uint32_t D, class Visit>
+void CandidateQuery::annulus_in(const int64_t* centre, int64_t scale, u128 lo, u128 hi, Visit& visit) const {
+  // Every distance fits in T (narrow_enough): a bound beyond T's range is never reached.
+  const u128 t_max = u128(T(~T(0)));
+  if (lo > t_max) return;
+  const bool full = hi > t_max;  // then dist < hi always holds
+  const T lo_t = T(lo), hi_t = full ? T(0) : T(hi);
   // A small fixed stack: the tree depth is bounded by the number of kd levels (d * bits).
   uint32_t stack[16 * 30 + 2];
   uint32_t top = 0;
@@ -105,17 +227,17 @@ void CandidateQuery::annulus(const int64_t* centre, int64_t scale, u128 lo, u128
   while (top > 0) {
     const uint32_t id = stack[--top];
     const Node& node = nodes_[id];
-    u128 near, far;
-    box_bounds(id, centre, scale, near, far, lo > 0);  // a ball (lo = 0) needs no far bound
-    if (near >= hi || (lo > 0 && far < lo)) continue;
+    T near, far;
+    box_bounds<T, D>(id, centre, scale, near, far, lo > 0);  // a ball (lo = 0) needs no far bound
+    if ((!full && near >= hi_t) || (lo > 0 && far < lo_t)) continue;
     if (node.right == 0) {
       for (uint32_t i = node.begin; i < node.end; ++i) {
-        const u128 dist = point_distance(i, centre, scale);
-        if (dist >= lo && dist < hi) {
-          if constexpr (std::is_same_v<decltype(visit(i)), bool>) {
-            if (!visit(i)) return;
+        const T dist = point_distance<T, D>(i, centre, scale);
+        if (dist >= lo_t && (full || dist < hi_t)) {
+          if constexpr (std::is_same_v<decltype(visit(u128(dist), i)), bool>) {
+            if (!visit(u128(dist), i)) return;
           } else {
-            visit(i);
+            visit(u128(dist), i);
           }
         }
       }
@@ -125,6 +247,84 @@ void CandidateQuery::annulus(const int64_t* centre, int64_t scale, u128 lo, u128
     stack[top++] = node.right;
     stack[top++] = id + 1;
   }
+}
+
+template <class T, uint32_t D, class Reject>
+uint32_t CandidateQuery::nearest_in(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
+                                    std::pair<u128, uint32_t>* best) const {
+  // In T: a bound beyond T's range (every distance is below it, narrow_enough) never binds.
+  Nearest<T> list;
+  list.count = count;
+  list.full = hi > u128(T(~T(0)));
+  list.hi = list.full ? T(0) : T(hi);
+  auto accepts = [&](T g, uint32_t i) { return list.accepts(g, i); };
+  struct Pending {
+    uint32_t id;
+    T near;
+  };
+  Pending stack[2 * (16 * 30 + 2)];
+  uint32_t top = 0;
+  T near, far;
+  box_bounds<T, D>(0, centre, scale, near, far, false);
+  stack[top++] = {0, near};
+  while (top > 0) {
+    const Pending p = stack[--top];
+    if (!accepts(p.near, 0)) continue;
+    const Node& node = nodes_[p.id];
+    if (node.right == 0) {
+      for (uint32_t i = node.begin; i < node.end; ++i) {
+        const T g = point_distance<T, D>(i, centre, scale);
+        if (accepts(g, i) && !reject(i)) list.insert(g, i);
+      }
+      continue;
+    }
+    // The nearer child on top of the stack, so that the bound shrinks early.
+    T near_left, near_right;
+    box_bounds<T, D>(p.id + 1, centre, scale, near_left, far, false);
+    box_bounds<T, D>(node.right, centre, scale, near_right, far, false);
+    if (near_left <= near_right) {
+      stack[top++] = {node.right, near_right};
+      stack[top++] = {p.id + 1, near_left};
+    } else {
+      stack[top++] = {p.id + 1, near_left};
+      stack[top++] = {node.right, near_right};
+    }
+  }
+  return list.write(best);
+}
+
+template <class Visit>
+bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const {
+  if (cells_.empty() || hi > (u128(1) << 62) || !narrow_enough(centre, scale)) return false;
+  if (hi == 0) return true;
+  // r >= sqrt(hi): a point of the ball has |scale * p[a] - centre[a]| < r on every axis. (The
+  // floating-point square root only seeds r; the loop makes the bound hold.)
+  const uint64_t h = uint64_t(hi);
+  uint64_t r = uint64_t(std::sqrt(double(h)));
+  while (r * r < h) ++r;
+  const int64_t top = (int64_t(1) << bits_) - 1;
+  uint64_t c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+  for (uint32_t a = 0; a < d_; ++a) {
+    const int64_t lo_a = centre[a] - int64_t(r), hi_a = centre[a] + int64_t(r);
+    const int64_t p_lo = lo_a <= 0 ? 0 : (lo_a + scale - 1) / scale;
+    const int64_t p_hi = hi_a < 0 ? -1 : std::min(top, hi_a / scale);
+    if (p_hi < p_lo) return true;  // the ball misses the grid
+    c0[a] = uint64_t(p_lo) >> shift_;
+    c1[a] = uint64_t(p_hi) >> shift_;
+    if (c1[a] - c0[a] > 1) return false;
+  }
+  for (uint64_t z = c0[2]; z <= c1[2]; ++z)
+    for (uint64_t y = c0[1]; y <= c1[1]; ++y)
+      for (uint64_t x = c0[0]; x <= c1[0]; ++x) {
+        const Cell* cell = find_cell(x | y << kCellBits | z << (2 * kCellBits));
+        if (!cell) continue;
+        for (uint32_t i = cell->begin; i < cell->end; ++i) {
+          const uint64_t g = d_ == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
+                                     : point_distance<uint64_t, 0>(i, centre, scale);
+          if (g < h) visit(u128(g), i);
+        }
+      }
+  return true;
 }
 
 template <class Visit>

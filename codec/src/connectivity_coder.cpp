@@ -151,7 +151,12 @@ class Front {
   Front(const Quantization& grid, const uint32_t* coords, size_t n, uint32_t cell_size,
         const ConnectivityOptions& options, bool manifold, size_t expected_cells)
       : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(options.range_precision), manifold_(manifold) {
-    faces_.reset(k_, expected_cells * (k_ + 1) / 2 + 16);
+    const size_t expected_faces = expected_cells * (k_ + 1) / 2 + 16;
+    faces_.reset(k_, expected_faces);
+    oriented_.reserve(expected_faces * k_);
+    sign_.reserve(expected_faces);
+    first_apex_.reserve(expected_faces);
+    if (manifold_) cells_on_face_.reserve(expected_faces);
     query_.build(coords, n, d_, grid.bits);
     prior_ = options.prior;
     circumcentre_prior_ = options.prior == 1 && 2 * grid.bits + bit_length(d_ - 1) <= 62;
@@ -164,19 +169,25 @@ class Front {
   // Adds a decoded cell: its faces not met before join the front, in tuple order. For the
   // manifold prior it also counts each face's cells and each vertex's one-sided faces.
   void attach(const uint32_t* cell) {
-    uint32_t face[kMaxCellSize], sorted[kMaxCellSize];
+    uint32_t faces[kMaxCellSize][kMaxCellSize], sorted_faces[kMaxCellSize][kMaxCellSize];
+    uint64_t hashes[kMaxCellSize];
     for (uint32_t i = 0; i <= k_; ++i) {
       for (uint32_t j = 0, o = 0; j <= k_; ++j)
-        if (j != i) face[o++] = cell[j];
+        if (j != i) faces[i][o++] = cell[j];
+      hashes[i] = faces_.prepare(faces[i], sorted_faces[i]);
+    }
+    for (uint32_t i = 0; i <= k_; ++i) {
+      const uint32_t* face = faces[i];
+      const uint32_t* sorted = sorted_faces[i];
       bool created = false;
-      const uint32_t id = faces_.find_or_insert(face, sorted, created);
+      const uint32_t id = faces_.find_or_insert_sorted(sorted, hashes[i], created);
       if (!created) {
         if (manifold_ && cells_on_face_[id] == 1)
           for (uint32_t j = 0; j < k_; ++j) --open_faces_[sorted[j]];
         if (manifold_ && cells_on_face_[id] < 3) ++cells_on_face_[id];  // 3: more than a manifold allows
         continue;
       }
-      oriented_.insert(oriented_.end(), face, face + k_);
+      append(oriented_, face, k_);
       sign_.push_back(uint8_t(i & 1));
       first_apex_.push_back(cell[i]);
       if (manifold_) {
@@ -193,7 +204,8 @@ class Front {
   // filters out. (A raw apex must pass the same test.)
   bool excluded(uint32_t face, uint32_t w) const {
     const uint32_t* tau = faces_.sorted_vertices(face);
-    if (std::binary_search(tau, tau + k_, w)) return true;
+    for (uint32_t i = 0; i < k_; ++i)  // k is small: a scan beats a binary search
+      if (tau[i] == w) return true;
     return manifold_ && (w == first_apex_[face] || (used_[w] && open_faces_[w] == 0));
   }
 
@@ -223,17 +235,14 @@ class Front {
   // (G, index), reordered by the prior (the signed circumradius for triangles, else G itself).
   const std::vector<uint32_t>& near_list(uint32_t face) {
     near_.clear();
-    ball_.clear();
     u128 lo, hi;
     log_interval(log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
     int64_t centre[kMaxDimension];
     face_centre(face, centre);
-    query_.annulus(centre, int64_t(k_), 0, hi, [&](uint32_t v) {
-      if (!excluded(face, v)) ball_.push_back({scaled_distance(v, centre), v});
-    });
-    const size_t keep = std::min<size_t>(ball_.size(), kNearCount);
-    std::partial_sort(ball_.begin(), ball_.begin() + keep, ball_.end());
-    for (size_t i = 0; i < keep; ++i) near_.push_back(ball_[i].second);
+    std::pair<u128, uint32_t> best[kNearCount];
+    const uint32_t kept = query_.nearest(centre, int64_t(k_), hi, kNearCount,
+                                         [&](uint32_t v) { return excluded(face, v); }, best);
+    for (uint32_t i = 0; i < kept; ++i) near_.push_back(best[i].second);
     if (k_ >= 2 && prior_ == 1 && near_.size() > 1 && !(k_ == 2 && circumcentre_prior_)) {
       // Cells above triangles (and triangles on grids too fine for the 128-bit path): the
       // general exact circumsphere key.
@@ -253,7 +262,9 @@ class Front {
       const uint32_t* c = coords_ + size_t(first_apex_[face]) * d_;
       keys_.clear();
       for (uint32_t v : near_) keys_.push_back(circumcentre_key(a, b, coords_ + size_t(v) * d_, c, d_, v));
-      std::sort(keys_.begin(), keys_.end(), circumcentre_less);
+      // (A lambda, not the function pointer, so that the comparison inlines.)
+      std::sort(keys_.begin(), keys_.end(),
+                [](const CircumcentreKey& x, const CircumcentreKey& y) { return circumcentre_less(x, y); });
       for (size_t i = 0; i < near_.size(); ++i) near_[i] = keys_[i].vertex;
     }
     return near_;
@@ -357,7 +368,6 @@ class Front {
   FrontQueue queue_;
   CandidateQuery query_;
   std::vector<uint32_t> near_;
-  std::vector<std::pair<u128, uint32_t>> ball_;
   std::vector<CircumcentreKey> keys_;
   bool circumcentre_prior_ = false;  // the triangle fast path applies
   uint32_t prior_ = 1;
@@ -604,7 +614,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
     for (uint32_t j = 0; j < cell_size; ++j)
       if (!read_index(tuple[j])) return Status::failure("connectivity section: bad or truncated seed cell");
     if (has_repeated_vertex(tuple, cell_size)) return Status::failure("connectivity section: seed cell repeats a vertex");
-    cells.insert(cells.end(), tuple, tuple + cell_size);
+    append(cells, tuple, cell_size);
     --remaining;
     front.attach(tuple);
     while (remaining > 0 && !front.empty()) {
@@ -635,7 +645,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
         front.base_tuple(f, apex, tuple);
         if (dec.decode(models.orientation)) std::swap(tuple[0], tuple[1]);
         if (dec.overrun()) return Status::failure("connectivity section is truncated");
-        cells.insert(cells.end(), tuple, tuple + cell_size);
+        append(cells, tuple, cell_size);
         front.attach(tuple);
         --remaining;
       }
