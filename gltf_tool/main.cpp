@@ -33,7 +33,7 @@ const char* kUsage =
     "  gencode decompress IN OUT [--report out.json] [--quiet]   back to plain glTF 2.0\n"
     "  gencode info FILE.glb|FILE.gltf [--json]   per primitive: vertices, cells, section bytes\n"
     "  gencode dump FILE.glb|FILE.gltf   the canonical text dump of the decoded asset (conformance/)\n"
-    "  gencode encode IN OUT.gnc [--bits N] [--prior P] [--range-precision R] [--context-levels K] [--quiet]\n"
+    "  gencode encode IN OUT.gnc [--bits N] [--prior P] [--range-precision R] [--context-levels K] [--verify] [--quiet]\n"
     "      IN: .obj .off (also nOFF) .ply (ascii, binary) .node/.ele .mesh\n"
     "      --bits N   quantisation bits per coordinate, 1..30 (default 12); the same meaning as\n"
     "                 Draco's -qp N: step = largest side of the bounding box / (2^N - 1)\n"
@@ -43,6 +43,8 @@ const char* kUsage =
     "                 quantisation (also 0, 1, 2)\n"
     "      --context-levels K   0..255 (default 0): code K levels below each isolated vertex\n"
     "                 with adaptive contexts: slightly smaller streams, slower decoding\n"
+    "      --verify   decode the stream at once and check it against the input (positions\n"
+    "                 within half a step, the same oriented cells); reports the round trip\n"
     "  gencode decode IN.gnc OUT [--quiet]\n"
     "      OUT by extension: .ply .obj .off .node\n"
     "  gencode info IN.gnc [--json]\n"
@@ -84,7 +86,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 struct Args {
   std::vector<std::string> positional;
   uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 1;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, verify = false;
 };
 
 // Parses options after the command; returns an empty string or the error.
@@ -127,6 +129,9 @@ std::string parse_args(int argc, char** argv, const std::string& command, Args& 
     } else if (a == "--json") {
       if (command != "info") return "--json is an option of info";
       args.json = true;
+    } else if (a == "--verify") {
+      if (command != "encode") return "--verify is an option of encode";
+      args.verify = true;
     } else if (a == "--quiet" || a == "-q") {
       args.quiet = true;
     } else if (a.size() > 1 && a[0] == '-') {
@@ -164,25 +169,32 @@ int cmd_encode(const Args& args) {
   if (!st) return fail(in + ": " + st.message);
   if (!write_file(out, result.stream, error)) return fail(error);
 
-  // Decode the stream back at once: the report states what a reader of OUT will get.
-  gencode::DecodedPoints decoded;
-  t0 = std::chrono::steady_clock::now();
-  st = gencode::decode(result.stream.data(), result.stream.size(), decoded);
-  const double decode_ms = ms_since(t0);
-  if (!st) return fail("internal error: the stream just written does not decode: " + st.message);
-  double max_error = 0;
+  // With --verify, decode the stream back at once and check it against the input: the report
+  // then states what a reader of OUT will get. Off by default: it costs a whole decode.
+  gencode::StreamInfo info;
+  st = gencode::read_stream_info(result.stream.data(), result.stream.size(), info);
+  if (!st) return fail("internal error: the stream just written does not parse: " + st.message);
+  double max_error = 0, decode_ms = 0;
   const uint32_t d = mesh.dimension;
-  for (size_t i = 0; i < mesh.vertex_count(); ++i)
-    for (uint32_t a = 0; a < d; ++a) {
-      const double e = std::abs(gencode::dequantize(decoded.info.grid, a, decoded.grid_coords[i * d + a]) -
-                                mesh.positions[size_t(result.order[i]) * d + a]);
-      if (e > max_error) max_error = e;
-    }
-  // The decoded cells, renumbered to input vertices, must be the input's oriented cells.
-  std::vector<uint32_t> back(decoded.cells.size());
-  for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
-  if (decoded.cell_size != (cell_count ? cell_size : 0) || back.size() != cells.size() || !gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size))
-    return fail("internal error: the decoded cells differ from the input's");
+  if (args.verify) {
+    gencode::DecodedPoints decoded;
+    t0 = std::chrono::steady_clock::now();
+    st = gencode::decode(result.stream.data(), result.stream.size(), decoded);
+    decode_ms = ms_since(t0);
+    if (!st) return fail("internal error: the stream just written does not decode: " + st.message);
+    for (size_t i = 0; i < mesh.vertex_count(); ++i)
+      for (uint32_t a = 0; a < d; ++a) {
+        const double e = std::abs(gencode::dequantize(decoded.info.grid, a, decoded.grid_coords[i * d + a]) -
+                                  mesh.positions[size_t(result.order[i]) * d + a]);
+        if (e > max_error) max_error = e;
+      }
+    // The decoded cells, renumbered to input vertices, must be the input's oriented cells.
+    std::vector<uint32_t> back(decoded.cells.size());
+    for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
+    if (decoded.cell_size != (cell_count ? cell_size : 0) || back.size() != cells.size() ||
+        !gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size))
+      return fail("internal error: the decoded cells differ from the input's");
+  }
   if (!args.quiet) {
     const size_t n = mesh.vertex_count();
     const double raw = double(n) * d * 4;
@@ -190,17 +202,20 @@ int cmd_encode(const Args& args) {
     std::printf("  vertices          %zu (dimension %u)\n", n, d);
     if (cell_count)
       std::printf("  cells             %zu of dimension %u\n", cell_count, cell_size - 1);
-    std::printf("  quantisation      %u bits, step %.9g\n", args.bits, decoded.info.grid.step);
+    std::printf("  quantisation      %u bits, step %.9g\n", args.bits, info.grid.step);
     std::printf("  stream            %zu bytes (geometry %zu, connectivity %zu)\n", result.stream.size(),
                 result.geometry_bytes, result.connectivity_bytes);
     const double per = n ? 8.0 / n : 0.0;
     std::printf("  bits per vertex   %.3f (geometry %.3f, connectivity %.3f)\n", result.stream.size() * per,
                 result.geometry_bytes * per, result.connectivity_bytes * per);
     std::printf("  vs float32        %.2fx smaller\n", result.stream.size() ? raw / result.stream.size() : 0.0);
-    std::printf("  round trip        ok, max error %.3g (%.3f steps)%s\n", max_error,
-                max_error / decoded.info.grid.step, cell_count ? ", cells and orientations identical" : "");
-    std::printf("  time              read %.1f ms, encode %.1f ms, decode %.1f ms\n", read_ms, encode_ms,
-                decode_ms);
+    if (args.verify) {
+      std::printf("  round trip        ok, max error %.3g (%.3f steps)%s\n", max_error, max_error / info.grid.step,
+                  cell_count ? ", cells and orientations identical" : "");
+      std::printf("  time              read %.1f ms, encode %.1f ms, decode %.1f ms\n", read_ms, encode_ms, decode_ms);
+    } else {
+      std::printf("  time              read %.1f ms, encode %.1f ms\n", read_ms, encode_ms);
+    }
   }
   return 0;
 }

@@ -57,7 +57,7 @@ check info-not-a-stream 1 "$bin" info "$data/samples/fandisk_points.ply"
 expect_text info-not-a-stream "$tmp/err" "not a GEncode stream"
 # Meshes: cells are coded, decoded with their orientation, and written back.
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nf 1 2 3\nf 2 4 3\nf 1 5 2\n' >"$tmp/tri.obj"
-check encode-mesh 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri.gnc"
+check encode-mesh 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri.gnc" --verify
 expect_text encode-mesh "$tmp/out" "cells             3 of dimension 2"
 expect_text encode-mesh "$tmp/out" "cells and orientations identical"
 check info-mesh 0 "$bin" info "$tmp/tri.gnc" --json
@@ -69,7 +69,7 @@ check decode-mesh-node 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.node"
 check reencode-mesh 0 "$bin" encode "$tmp/tri_back.obj" "$tmp/tri2.gnc" --quiet
 for opts in "--prior distance" "--prior circumradius --range-precision regular" "--range-precision detailed"; do
   # shellcheck disable=SC2086
-  check "encode-options ($opts)" 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri_o.gnc" $opts
+  check "encode-options ($opts)" 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri_o.gnc" $opts --verify
   expect_text "encode-options ($opts)" "$tmp/out" "cells and orientations identical"
 done
 check bad-prior 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --prior sideways
