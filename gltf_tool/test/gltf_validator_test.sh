@@ -15,7 +15,10 @@ while IFS= read -r f; do
   name=$(basename "${f%.*}")
   before=$(errors "$f")
   for out in "$tmp/$name.glb" "$tmp/${name}_sep.gltf"; do
-    "$gencode" compress "$f" "$out" --quiet
+    # The .gltf output also carries the uncompressed fallback (a second buffer).
+    opts=()
+    [ "${out##*.}" = gltf ] && opts=(--fallback)
+    "$gencode" compress "$f" "$out" --quiet "${opts[@]}"
     back="${out%.*}_plain.${out##*.}"
     "$gencode" decompress "$out" "$back" --quiet
     for g in "$out" "$back"; do
