@@ -73,6 +73,15 @@ std::vector<double> values_of(const tinygltf::Model& m, int index) {
   return out;
 }
 
+// An image's encoded bytes, wherever they live (a buffer view, or loaded from a URI).
+std::vector<uint8_t> image_bytes(const tinygltf::Model& m, size_t i) {
+  const tinygltf::Image& im = m.images[i];
+  if (im.bufferView < 0) return im.image;
+  const tinygltf::BufferView& v = m.bufferViews[size_t(im.bufferView)];
+  const auto& data = m.buffers[size_t(v.buffer)].data;
+  return std::vector<uint8_t>(data.begin() + long(v.byteOffset), data.begin() + long(v.byteOffset + v.byteLength));
+}
+
 // Builds small models in memory.
 struct Builder {
   tinygltf::Model m;
@@ -601,11 +610,31 @@ TEST(GltfTranscoder, RealAssetsRoundTrip) {
       for (size_t pi = 0; pi < original.meshes[mi].primitives.size(); ++pi)
         expect_same_primitive(original, original.meshes[mi].primitives[pi], model, model.meshes[mi].primitives[pi],
                               options, "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi));
-    EXPECT_EQ(model.materials.size(), original.materials.size());
-    EXPECT_EQ(model.nodes.size(), original.nodes.size());
-    EXPECT_EQ(model.animations.size(), original.animations.size());
-    EXPECT_EQ(model.skins.size(), original.skins.size());
-    EXPECT_EQ(model.images.size(), original.images.size());
+    EXPECT_EQ(model.materials, original.materials);
+    EXPECT_EQ(model.nodes, original.nodes);
+    EXPECT_EQ(model.textures, original.textures);
+    EXPECT_EQ(model.cameras, original.cameras);
+    {
+      std::vector<std::string> used = original.extensionsUsed;  // Draco input loses its extension
+      used.erase(std::remove(used.begin(), used.end(), "KHR_draco_mesh_compression"), used.end());
+      EXPECT_EQ(model.extensionsUsed, used);
+    }
+    // Images keep their bytes; animations and skins their data.
+    ASSERT_EQ(model.images.size(), original.images.size());
+    for (size_t i = 0; i < model.images.size(); ++i) EXPECT_EQ(image_bytes(model, i), image_bytes(original, i)) << "image " << i;
+    ASSERT_EQ(model.animations.size(), original.animations.size());
+    for (size_t a = 0; a < model.animations.size(); ++a)
+      for (size_t k = 0; k < model.animations[a].samplers.size(); ++k) {
+        EXPECT_EQ(values_of(model, model.animations[a].samplers[k].input), values_of(original, original.animations[a].samplers[k].input));
+        EXPECT_EQ(values_of(model, model.animations[a].samplers[k].output), values_of(original, original.animations[a].samplers[k].output));
+      }
+    ASSERT_EQ(model.skins.size(), original.skins.size());
+    for (size_t k = 0; k < model.skins.size(); ++k) {
+      EXPECT_EQ(model.skins[k].joints, original.skins[k].joints);
+      if (original.skins[k].inverseBindMatrices >= 0) {
+        EXPECT_EQ(values_of(model, model.skins[k].inverseBindMatrices), values_of(original, original.skins[k].inverseBindMatrices));
+      }
+    }
     ++assets;
   }
   EXPECT_GE(assets, fs::exists(corpus) ? 20u : 5u);
