@@ -63,7 +63,9 @@ bool parse(int argc, char** argv, const std::string& command, GltfArgs& args, st
       const std::string v = argv[++i];
       if (v == "distance") o.prior = 0;
       else if (v == "circumradius" || v == "delaunay") o.prior = 1;
-      else return error = "--prior wants circumradius or distance, not '" + v + "'", false;
+      else if (v == "aspect") o.prior = 2;
+      else if (v == "volume") o.prior = 3;
+      else return error = "--prior wants circumradius, distance, aspect or volume, not '" + v + "'", false;
     } else if (a == "--range-precision") {
       const std::string v = argv[++i];
       if (v == "rough" || v == "0") o.range_precision = 0;

@@ -37,7 +37,8 @@ const char* kUsage =
     "      IN: .obj .off (also nOFF) .ply (ascii, binary) .node/.ele .mesh\n"
     "      --bits N   quantisation bits per coordinate, 1..30 (default 12); the same meaning as\n"
     "                 Draco's -qp N: step = largest side of the bounding box / (2^N - 1)\n"
-    "      --prior P  circumradius (default; the Delaunay criterion, for triangles) or distance:\n"
+    "      --prior P  circumradius (default; the Delaunay criterion), distance, aspect (best-shaped\n"
+    "                 cell first) or volume (largest cell first):\n"
     "                 how each front face's nearest candidate apexes are ordered\n"
     "      --range-precision R  rough (default), regular or detailed: the geometric range's\n"
     "                 quantisation (also 0, 1, 2)\n"
@@ -119,7 +120,9 @@ std::string parse_args(int argc, char** argv, const std::string& command, Args& 
       if (a == "--prior") {
         if (v == "distance") args.prior = 0;
         else if (v == "circumradius" || v == "delaunay") args.prior = 1;
-        else return "--prior wants circumradius or distance, not '" + v + "'";
+        else if (v == "aspect") args.prior = 2;
+        else if (v == "volume") args.prior = 3;
+        else return "--prior wants circumradius, distance, aspect or volume, not '" + v + "'";
       } else {
         if (v == "rough" || v == "0") args.range_precision = 0;
         else if (v == "regular" || v == "1") args.range_precision = 1;

@@ -96,8 +96,9 @@ struct EncodeOptions {
   uint32_t context_levels = 0;
   // Connectivity: the precision of the quantised geometric range (fraction bits of its log2:
   // 0 rough, 1 regular, 2 detailed), and the prior that orders each front face's nearest
-  // candidates (0 distance to the face's barycentre, 1 signed circumradius: the Delaunay
-  // criterion, for triangles; other cells use the distance). Both are recorded in the stream.
+  // candidates (0 distance to the face's barycentre; 1 signed circumradius, the Delaunay
+  // criterion, for cells of any dimension; 2 aspect ratio, best-shaped cell first; 3 volume,
+  // largest cell first: the paper's section 5). Both are recorded in the stream.
   uint32_t range_precision = 0;
   uint32_t prior = 1;
   // When grid_step > 0 the positions are quantised on this grid (grid_origin has dimension

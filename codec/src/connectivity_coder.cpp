@@ -20,6 +20,7 @@
 #include "candidate_query.h"
 #include "circumcentre_prior.h"
 #include "circumsphere_prior.h"
+#include "exact_geometry.h"
 #include "face_table.h"
 #include "front_queue.h"
 #include "range_coder.h"
@@ -255,6 +256,7 @@ class Front {
       std::sort(sphere_keys_.begin(), sphere_keys_.end(), circumsphere_less);
       for (size_t i = 0; i < near_.size(); ++i) near_[i] = sphere_keys_[i].vertex;
     }
+    if (prior_ >= 2 && near_.size() > 1) reorder_by_shape(face);
     if (k_ == 2 && circumcentre_prior_ && near_.size() > 1) {
       const uint32_t* tau = faces_.sorted_vertices(face);
       const uint32_t* a = coords_ + size_t(tau[0]) * d_;
@@ -268,6 +270,35 @@ class Front {
       for (size_t i = 0; i < near_.size(); ++i) near_[i] = keys_[i].vertex;
     }
     return near_;
+  }
+
+  // The mesh-quality priors of the paper's section 5, for cells of any dimension: prior 2 puts
+  // the candidates w whose cell tau * w has the smallest aspect ratio first (S^k / ((k!)^2
+  // vol^2), the paper's triangle ratio generalised), prior 3 those whose cell has the largest
+  // volume first ("the cell volume, for faster computation"). Exact; ties keep the (G, index)
+  // order (an insertion sort, stable, over at most kNearCount entries: no allocation).
+  void reorder_by_shape(uint32_t face) {
+    const uint32_t* tau = faces_.sorted_vertices(face);
+    const uint32_t* points[kMaxCellSize];
+    for (uint32_t i = 0; i < k_; ++i) points[i] = coords_ + size_t(tau[i]) * d_;
+    const size_t n = near_.size();
+    for (size_t i = 0; i < n; ++i) {
+      points[k_] = coords_ + size_t(near_[i]) * d_;
+      if (prior_ == 2) shape_keys_[i] = aspect_ratio(points, k_, d_);
+      else {
+        const WideInt v2 = squared_volume_scaled(points, k_, d_);  // vol^2 ascending, 0 (degenerate) last
+        shape_keys_[i] = v2.is_zero() ? infinite_rational() : ExactRational{v2, WideInt(1)};
+      }
+    }
+    // 1 / vol^2 ascending is vol descending; a degenerate cell (den 0) counts as infinite: last.
+    uint32_t order[kNearCount];
+    for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
+    for (size_t i = 1; i < n; ++i)
+      for (size_t j = i; j > 0 && compare(shape_keys_[order[j]], shape_keys_[order[j - 1]]) < 0; --j)
+        std::swap(order[j], order[j - 1]);
+    uint32_t sorted[kNearCount];
+    for (size_t i = 0; i < n; ++i) sorted[i] = near_[order[i]];
+    std::copy(sorted, sorted + n, near_.begin());
   }
 
   // The candidate of range r and rank `rank` (valid vertices in the range by (G, index)), or
@@ -371,6 +402,7 @@ class Front {
   std::vector<CircumcentreKey> keys_;
   bool circumcentre_prior_ = false;  // the triangle fast path applies
   uint32_t prior_ = 1;
+  ExactRational shape_keys_[kNearCount];  // reorder_by_shape's keys
   CircumsphereFace sphere_face_;
   std::vector<CircumsphereKey> sphere_keys_;
 };
@@ -581,7 +613,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   if (precision > 2) return Status::failure("connectivity section: range precision " + std::to_string(precision));
   if (topology > 1) return Status::failure("connectivity section: unknown topology " + std::to_string(topology));
   const bool manifold = topology == 1;
-  if (prior > 1) return Status::failure("connectivity section: unknown prior " + std::to_string(prior));
+  if (prior > 3) return Status::failure("connectivity section: unknown prior " + std::to_string(prior));
   if (cell_count > limits.max_cells || cell_count > limits.max_cells_per_byte * (uint64_t(size) + 1))
     return Status::failure("connectivity section: " + std::to_string(cell_count) +
                            " cells exceed the decoder's limits");

@@ -23,7 +23,7 @@ struct Complex {
 
 // Quantises and kd-orders the points like the geometry stage, renumbers the cells to the decoded
 // order, codes them, decodes them, and checks the multiset of oriented cells. Returns the bytes.
-size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision = 1) {
+size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision = 1, uint32_t prior = 1) {
   const uint32_t d = x.dimension;
   const size_t n = x.vertex_count();
   Quantization grid;
@@ -41,7 +41,7 @@ size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision
   for (size_t i = 0; i < cells.size(); ++i) cells[i] = rank_of[x.cells[i]];
   std::vector<uint8_t> stream;
   connectivity_encode(grid, decoded.data(), n, x.cell_size, cells.data(), cells.size() / x.cell_size,
-                      ConnectivityOptions{precision}, stream);
+                      ConnectivityOptions{precision, prior}, stream);
   uint32_t cell_size = 0;
   std::vector<uint32_t> back;
   Status st = connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size(), Limits{}, cell_size, back);
@@ -168,6 +168,21 @@ TEST(ConnectivityCoder, TriangleSurfaces) {
   for (uint32_t precision : {0u, 2u}) check_round_trip(sphere, 12, precision);
   check_round_trip(sphere, 6);
   check_round_trip(sphere, 20);
+}
+
+// Every prior orders the near list its own way; every one must round-trip every kind of complex,
+// and the mesh-quality ones must actually reorder (otherwise they would equal the distance).
+TEST(ConnectivityCoder, EveryPriorRoundTrips) {
+  Complex sphere = grid_surface(16, 12);
+  std::vector<size_t> sizes;
+  for (uint32_t prior : {0u, 1u, 2u, 3u}) {
+    SCOPED_TRACE(prior);
+    sizes.push_back(check_round_trip(sphere, 12, 0, prior));
+    check_round_trip(kuhn_grid(3, 3), 12, 0, prior);
+    check_round_trip(kuhn_grid(4, 2), 10, 0, prior);
+  }
+  EXPECT_NE(sizes[2], sizes[0]);
+  EXPECT_NE(sizes[3], sizes[0]);
 }
 
 TEST(ConnectivityCoder, VolumesAndHigherDimensions) {
