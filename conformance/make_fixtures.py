@@ -103,6 +103,32 @@ b = bytearray(mesh_base); b[c_off + 4] = 4; invalid("unknown_topology", bytes(b)
 b = bytearray(mesh_base); b[c_off + 5] = 9; invalid("unknown_prior", bytes(b), "unknown prior 9")
 valid("grid_surface_distance_prior", encode("gridd", grid, 3, 12, ("--prior", "distance"), cells=grid_cells))
 valid("grid_surface_detailed_ranges", encode("gridr", grid, 3, 12, ("--range-precision", "detailed"), cells=grid_cells))
+valid("grid_surface_aspect_prior", encode("grida", grid, 3, 12, ("--prior", "aspect"), cells=grid_cells))
+valid("grid_surface_volume_prior", encode("gridv", grid, 3, 12, ("--prior", "volume"), cells=grid_cells))
+# A Kuhn triangulation of a 3 x 3 x 3 block of cubes (6 tetrahedra per cube, positively oriented),
+# jittered so that the priors see distinct shapes: the general signed-circumsphere key, and the
+# aspect and volume priors, on tetrahedra.
+import itertools
+kuhn_pts = [[x + 0.013 * ((7 * x + 3 * y + 5 * z) % 5), y + 0.011 * ((x + 4 * y) % 3), z] for z in range(4) for y in range(4) for x in range(4)]
+kuhn_cells = []
+for x, y, z in itertools.product(range(3), repeat=3):
+    for perm in itertools.permutations(range(3)):
+        p = [x, y, z]
+        chain = [p[:]]
+        for axis in perm:
+            p[axis] += 1
+            chain.append(p[:])
+        tet = [c[0] + 4 * c[1] + 16 * c[2] for c in chain]
+        sign = 1
+        for i in range(3):
+            for j in range(i + 1, 3):
+                if perm[i] > perm[j]:
+                    sign = -sign
+        if sign < 0:
+            tet[0], tet[1] = tet[1], tet[0]
+        kuhn_cells.append(tet)
+for prior in ("circumradius", "aspect", "volume"):
+    valid(f"kuhn_tetrahedra_{prior}_prior", encode(f"kuhn_{prior}", kuhn_pts, 3, 10, ("--prior", prior), cells=kuhn_cells))
 invalid("connectivity_truncated", mesh_base[:-3], "")
 b = bytearray(mesh_base); b[c_off + 2] = 0x7F; invalid("cell_count_too_large", bytes(b), "")
 
