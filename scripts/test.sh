@@ -30,7 +30,8 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz -DGENCODE_FUZZ=ON -DGENCODE_TOOLS=
 cmake --build build-fuzz -j"$jobs"
 work=$(mktemp -d)
 mkdir -p "$work/decode" "$work/mesh_io" "$work/gltf_decompress"
-cp conformance/streams/valid/*.gnc conformance/streams/invalid/*.gnc conformance/attributes/*/*.gnc "$work/decode/"
+# Seeds named by their path: fixture names repeat across the fixture directories.
+for f in conformance/streams/*/*.gnc conformance/attributes/*/*.gnc; do cp "$f" "$work/decode/$(echo "$f" | tr / _)"; done
 # glTF binding seeds: control bytes (triangles, u16 indices, the stream's vertex and triangle
 # counts where they fit, float attributes, ids 0 1 2), then a conformance stream.
 for f in conformance/attributes/valid/*.gnc; do
