@@ -83,7 +83,7 @@ class CandidateQuery {
   // Calls visit(G, i) once for every point i with G = |scale * p_i - centre|^2 < hi, in no
   // particular order, from the uniform grid; false (and nothing visited) when the grid cannot
   // answer: no grid (d > 3, or a grid too fine for its 21-bit cell keys), 128-bit distances, or
-  // a ball whose box spans more than two cells on some axis.
+  // a ball whose box spans more than kMaxSpan cells on some axis.
   template <class Visit>
   bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const;
 
@@ -141,8 +141,13 @@ class CandidateQuery {
 #pragma GCC unroll 4
     for (uint32_t a = 0; a < d; ++a) {
       const int64_t t = scale * int64_t(p[a]) - centre[a];
-      const uint64_t m = uint64_t(t < 0 ? -t : t);
-      dist += T(m) * m;
+      if constexpr (std::is_same_v<T, uint64_t>) {
+        // t^2 < 2^64 (narrow_enough): the wrapped product uint64(t)^2 is t^2 exactly, no |t|.
+        dist += uint64_t(t) * uint64_t(t);
+      } else {
+        const uint64_t m = uint64_t(t < 0 ? -t : t);
+        dist += T(m) * m;
+      }
     }
     return dist;
   }
@@ -196,6 +201,7 @@ class CandidateQuery {
     uint32_t begin, end;
   };
   static constexpr uint64_t kNoCell = ~uint64_t(0);
+  static constexpr uint64_t kMaxSpan = 3;  // cells per axis that a ball's box may meet
   static constexpr uint32_t kCellBits = 21;
   uint64_t cell_slot(uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> cell_hash_shift_; }
   const Cell* find_cell(uint64_t key) const {
@@ -303,20 +309,33 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
   uint64_t r = uint64_t(std::sqrt(double(h)));
   while (r * r < h) ++r;
   const int64_t top = (int64_t(1) << bits_) - 1;
-  uint64_t c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+  // Per axis the (at most kMaxSpan) cells the ball's box meets, and for each the nearest
+  // squared scaled distance from the centre to the cell's slab: a cell whose three slab
+  // distances sum to h or more holds no point of the ball, and is not looked up.
+  uint64_t c0[3] = {0, 0, 0}, span[3] = {1, 1, 1};
+  uint64_t slab[3][kMaxSpan] = {{0}, {0}, {0}};
   for (uint32_t a = 0; a < d_; ++a) {
     const int64_t lo_a = centre[a] - int64_t(r), hi_a = centre[a] + int64_t(r);
     const int64_t p_lo = lo_a <= 0 ? 0 : (lo_a + scale - 1) / scale;
     const int64_t p_hi = hi_a < 0 ? -1 : std::min(top, hi_a / scale);
     if (p_hi < p_lo) return true;  // the ball misses the grid
     c0[a] = uint64_t(p_lo) >> shift_;
-    c1[a] = uint64_t(p_hi) >> shift_;
-    if (c1[a] - c0[a] > 1) return false;
+    span[a] = (uint64_t(p_hi) >> shift_) - c0[a] + 1;
+    if (span[a] > kMaxSpan) return false;
+    for (uint64_t c = 0; c < span[a]; ++c) {
+      const int64_t t_lo = scale * int64_t((c0[a] + c) << shift_) - centre[a];
+      const int64_t t_hi = scale * int64_t(((c0[a] + c + 1) << shift_) - 1) - centre[a];
+      const int64_t n = t_lo > 0 ? t_lo : t_hi < 0 ? -t_hi : 0;
+      slab[a][c] = uint64_t(n) * uint64_t(n);  // below h < 2^62 wherever it matters (n < r)
+    }
   }
-  for (uint64_t z = c0[2]; z <= c1[2]; ++z)
-    for (uint64_t y = c0[1]; y <= c1[1]; ++y)
-      for (uint64_t x = c0[0]; x <= c1[0]; ++x) {
-        const Cell* cell = find_cell(x | y << kCellBits | z << (2 * kCellBits));
+  for (uint64_t z = 0; z < span[2]; ++z)
+    for (uint64_t y = 0; y < span[1]; ++y) {
+      const uint64_t yz = slab[1][y] + slab[2][z];
+      if (yz >= h) continue;
+      for (uint64_t x = 0; x < span[0]; ++x) {
+        if (yz + slab[0][x] >= h) continue;
+        const Cell* cell = find_cell((c0[0] + x) | (c0[1] + y) << kCellBits | (c0[2] + z) << (2 * kCellBits));
         if (!cell) continue;
         for (uint32_t i = cell->begin; i < cell->end; ++i) {
           const uint64_t g = d_ == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
@@ -324,6 +343,7 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
           if (g < h) visit(u128(g), i);
         }
       }
+    }
   return true;
 }
 

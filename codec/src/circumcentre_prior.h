@@ -45,14 +45,21 @@ struct CircumcentreKey {
   double approx;     // circumcentre_approx(num, den): a filter for the exact comparison
 };
 
-// num / den in binary64: each conversion and the division round to nearest, so the value is
-// within a factor (1 + 2^-53)^3 < 1 + 2^-51 of the exact ratio (no overflow or underflow: both
-// are integers below 2^126, den >= 1).
-inline double circumcentre_approx(u128 num, u128 den) { return den ? double(num) / double(den) : 0.0; }
+// x in binary64 without the library's 128-bit conversion: its two 64-bit halves convert with
+// one rounding each (the high one then scales exactly by 2^64), and their sum rounds once;
+// both terms are non-negative, so the result is within a factor (1 + 2^-53)^2 of x.
+inline double u128_to_double(u128 x) {
+  return double(uint64_t(x >> 64)) * 18446744073709551616.0 + double(uint64_t(x));
+}
+
+// num / den in binary64: the two conversions (u128_to_double) and the division round, so the
+// value is within a factor (1 + 2^-53)^5 < 1 + 2^-50 of the exact ratio (no overflow or
+// underflow: both are integers below 2^126, den >= 1).
+inline double circumcentre_approx(u128 num, u128 den) { return den ? u128_to_double(num) / u128_to_double(den) : 0.0; }
 
 // num_x / den_x against num_y / den_y, exactly: -1, 0 or 1. The binary64 approximations decide
 // when they differ by more than their error can explain (a relative gap of 2^-40, far above
-// 2 * 2^-51 plus the rounding of the product); only near-ties take the 256-bit products.
+// 2 * 2^-50 plus the rounding of the product); only near-ties take the 256-bit products.
 inline int compare_ratios(const CircumcentreKey& x, const CircumcentreKey& y) {
   constexpr double kShrink = 1.0 - 1.0 / double(uint64_t(1) << 40);
   if (x.approx < y.approx * kShrink) return -1;

@@ -260,12 +260,19 @@ class Front {
       const uint32_t* a = coords_ + size_t(tau[0]) * d_;
       const uint32_t* b = coords_ + size_t(tau[1]) * d_;
       const uint32_t* c = coords_ + size_t(first_apex_[face]) * d_;
-      keys_.clear();
-      for (uint32_t v : near_) keys_.push_back(circumcentre_key(a, b, coords_ + size_t(v) * d_, c, d_, v));
-      // (A lambda, not the function pointer, so that the comparison inlines.)
-      std::sort(keys_.begin(), keys_.end(),
-                [](const CircumcentreKey& x, const CircumcentreKey& y) { return circumcentre_less(x, y); });
-      for (size_t i = 0; i < near_.size(); ++i) near_[i] = keys_[i].vertex;
+      // At most kNearCount keys: an insertion sort of their places, so that the 64-byte keys
+      // stay where they were computed. (circumcentre_less is a strict total order: vertex
+      // indices break every tie, so any correct sort gives this order.)
+      CircumcentreKey keys[kNearCount];
+      uint8_t order[kNearCount];
+      const uint32_t count = uint32_t(near_.size());
+      for (uint32_t i = 0; i < count; ++i) {
+        keys[i] = circumcentre_key(a, b, coords_ + size_t(near_[i]) * d_, c, d_, near_[i]);
+        uint32_t j = i;
+        for (; j > 0 && circumcentre_less(keys[i], keys[order[j - 1]]); --j) order[j] = order[j - 1];
+        order[j] = uint8_t(i);
+      }
+      for (uint32_t i = 0; i < count; ++i) near_[i] = keys[order[i]].vertex;
     }
     return near_;
   }
@@ -368,7 +375,6 @@ class Front {
   FrontQueue queue_;
   CandidateQuery query_;
   std::vector<uint32_t> near_;
-  std::vector<CircumcentreKey> keys_;
   bool circumcentre_prior_ = false;  // the triangle fast path applies
   uint32_t prior_ = 1;
   CircumsphereFace sphere_face_;
