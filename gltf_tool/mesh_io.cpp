@@ -1157,12 +1157,12 @@ bool write_off(const Mesh& m, std::string& out, std::string& why) {
 }
 
 template <typename T>
-void put_le(std::string& out, T v) {
-  unsigned char bytes[sizeof(T)];
-  std::memcpy(bytes, &v, sizeof(T));
-  if (host_is_big_endian()) std::reverse(bytes, bytes + sizeof(T));
-  out.append(reinterpret_cast<const char*>(bytes), sizeof(T));
+char* put_le_at(char* p, T v) {
+  std::memcpy(p, &v, sizeof(T));
+  if (host_is_big_endian()) std::reverse(p, p + sizeof(T));
+  return p + sizeof(T);
 }
+
 
 bool write_ply(const Mesh& m, std::string& out, std::string& why, bool double_precision) {
   if (m.dimension != 3) return refuse(why, "PLY holds 3-D positions only");
@@ -1196,22 +1196,19 @@ bool write_ply(const Mesh& m, std::string& out, std::string& why, bool double_pr
     out += std::string("\nproperty ") + index_type + " vertex1\nproperty " + index_type + " vertex2";
   }
   out += "\nend_header\n";
-  out.reserve(out.size() + m.positions.size() * (double_precision ? 8 : 4) + faces * 4 +
-              m.polygon_vertices.size() * 4 + pairs.size() * 4);
-  for (double x : m.positions) {
-    if (double_precision)
-      put_le(out, x);
-    else
-      put_le(out, float(x));
-  }
+  // The body is sized at once and written through a pointer: one append call per value
+  // measured 8% of a whole `gencode decode` of horse.
+  size_t body = m.positions.size() * (double_precision ? 8 : 4) + pairs.size() * 4;
+  for_each_face(m, [&](const uint32_t*, size_t n) { body += (largest > 255 ? 4 : 1) + 4 * n; });
+  const size_t header = out.size();
+  out.resize(header + body);
+  char* p = &out[header];
+  for (double x : m.positions) p = double_precision ? put_le_at(p, x) : put_le_at(p, float(x));
   for_each_face(m, [&](const uint32_t* v, size_t n) {
-    if (largest > 255)
-      put_le(out, uint32_t(n));
-    else
-      put_le(out, uint8_t(n));
-    for (size_t k = 0; k < n; ++k) put_le(out, v[k]);
+    p = largest > 255 ? put_le_at(p, uint32_t(n)) : put_le_at(p, uint8_t(n));
+    for (size_t k = 0; k < n; ++k) p = put_le_at(p, v[k]);
   });
-  for (uint32_t v : pairs) put_le(out, v);
+  for (uint32_t v : pairs) p = put_le_at(p, v);
   return true;
 }
 

@@ -66,12 +66,14 @@ class CandidateQuery {
     count = std::min(count, kMaxNearest);
     Nearest<uint64_t> cell_top;
     cell_top.count = count;
-    cell_top.full = hi > (u128(1) << 64) - 1;
-    cell_top.hi = cell_top.full ? 0 : uint64_t(hi);
+    cell_top.full = true;  // ball_in_grid visits only G < hi
+    cell_top.hi = 0;
     auto keep = [&](u128 g, uint32_t i) {
       if (cell_top.accepts(uint64_t(g), i) && !reject(i)) cell_top.insert(uint64_t(g), i);
     };
-    if (ball_in_grid(centre, scale, hi, keep)) return cell_top.write(best);
+    // Once count points are kept, a cell whose nearest G exceeds the count-th holds no better one.
+    auto bound = [&]() { return cell_top.kept < count ? ~uint64_t(0) : cell_top.g[count - 1]; };
+    if (ball_in_grid(centre, scale, hi, keep, bound)) return cell_top.write(best);
     const bool narrow = narrow_enough(centre, scale);
     if (d_ == 3)
       return narrow ? nearest_in<uint64_t, 3>(centre, scale, hi, count, reject, best)
@@ -84,8 +86,14 @@ class CandidateQuery {
   // particular order, from the uniform grid; false (and nothing visited) when the grid cannot
   // answer: no grid (d > 3, or a grid too fine for its 21-bit cell keys), 128-bit distances, or
   // a ball whose box spans more than kMaxSpan cells on some axis.
+  // With `bound` (a functor), the cells are visited nearest first and a cell whose nearest G
+  // exceeds bound() is skipped: for callers that can no longer use such points.
   template <class Visit>
-  bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const;
+  bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const {
+    return ball_in_grid(centre, scale, hi, visit, [] { return ~uint64_t(0); });
+  }
+  template <class Visit, class Bound>
+  bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound) const;
 
   // The grid's cell side is 2^grid_shift(); no grid when cells_ is empty.
   uint32_t grid_shift() const { return shift_; }
@@ -299,8 +307,8 @@ uint32_t CandidateQuery::nearest_in(const int64_t* centre, int64_t scale, u128 h
   return list.write(best);
 }
 
-template <class Visit>
-bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const {
+template <class Visit, class Bound>
+bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound) const {
   if (cells_.empty() || hi > (u128(1) << 62) || !narrow_enough(centre, scale)) return false;
   if (hi == 0) return true;
   // r >= sqrt(hi): a point of the ball has |scale * p[a] - centre[a]| < r on every axis. (The
@@ -329,21 +337,35 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
       slab[a][c] = uint64_t(n) * uint64_t(n);  // below h < 2^62 wherever it matters (n < r)
     }
   }
+  // The cells that meet the ball, by increasing nearest G (an insertion sort: at most 27).
+  struct Near {
+    uint64_t g, key;
+  };
+  Near list[kMaxSpan * kMaxSpan * kMaxSpan];
+  uint32_t listed = 0;
   for (uint64_t z = 0; z < span[2]; ++z)
     for (uint64_t y = 0; y < span[1]; ++y) {
       const uint64_t yz = slab[1][y] + slab[2][z];
       if (yz >= h) continue;
       for (uint64_t x = 0; x < span[0]; ++x) {
-        if (yz + slab[0][x] >= h) continue;
-        const Cell* cell = find_cell((c0[0] + x) | (c0[1] + y) << kCellBits | (c0[2] + z) << (2 * kCellBits));
-        if (!cell) continue;
-        for (uint32_t i = cell->begin; i < cell->end; ++i) {
-          const uint64_t g = d_ == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
-                                     : point_distance<uint64_t, 0>(i, centre, scale);
-          if (g < h) visit(u128(g), i);
-        }
+        const uint64_t g = yz + slab[0][x];
+        if (g >= h) continue;
+        const uint64_t key = (c0[0] + x) | (c0[1] + y) << kCellBits | (c0[2] + z) << (2 * kCellBits);
+        uint32_t j = listed++;
+        for (; j > 0 && list[j - 1].g > g; --j) list[j] = list[j - 1];
+        list[j] = {g, key};
       }
     }
+  for (uint32_t c = 0; c < listed; ++c) {
+    if (list[c].g > bound()) break;  // and so are the rest
+    const Cell* cell = find_cell(list[c].key);
+    if (!cell) continue;
+    for (uint32_t i = cell->begin; i < cell->end; ++i) {
+      const uint64_t g = d_ == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
+                                 : point_distance<uint64_t, 0>(i, centre, scale);
+      if (g < h) visit(u128(g), i);
+    }
+  }
   return true;
 }
 
