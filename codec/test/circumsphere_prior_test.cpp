@@ -98,5 +98,23 @@ TEST(CircumspherePrior, ExactDeterminant) {
   EXPECT_EQ(exact_determinant(big, 2).to_string(), (mul_wide(WideInt::from_i128(__int128(1) << 100), WideInt::from_i128(__int128(1) << 100)) - BasicWideInt<38>(15)).to_string());
 }
 
+// u128_to_double (the ratio filter's conversion) is within a factor (1 + 2^-53)^2 of x: checked
+// against long double (64-bit mantissa) on values of every length, including 2^64 - 1 halves.
+TEST(CircumcentrePrior, InlineConversionIsWithinItsBound) {
+  std::mt19937_64 rng(5);
+  for (int t = 0; t < 20000; ++t) {
+    const uint32_t bits = 1 + uint32_t(rng() % 127);
+    u128 x = (u128(rng()) << 64) | rng();
+    x >>= 128 - bits;
+    if (t % 7 == 0) x = (u128(rng() % 4) << 64) | ~uint64_t(0);
+    if (x == 0) continue;
+    const long double exact = (long double)(uint64_t(x >> 64)) * 18446744073709551616.0L + (long double)(uint64_t(x));
+    const long double got = u128_to_double(x);
+    const long double rel = (got > exact ? got - exact : exact - got) / exact;
+    ASSERT_LE(rel, 2.3e-16L) << "length " << bits;  // 2 * 2^-53 plus long double's own rounding
+  }
+  EXPECT_EQ(u128_to_double(u128(1) << 100), 1267650600228229401496703205376.0);
+}
+
 }  // namespace
 }  // namespace gencode
