@@ -451,7 +451,6 @@ bool decode_primitive(const Model& model, const uint8_t* data, size_t size, cons
       return error = "attribute " + c.semantic + " decodes to " + std::to_string(decoded.attributes[k].size()) +
                      " bytes, its accessor describes " + std::to_string(accessor_raw_bytes(model, c.accessor)),
              false;
-    (void)a;
     outputs.push_back(std::move(decoded.attributes[k]));
   }
   index_bytes.clear();
@@ -537,10 +536,6 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
 
   std::vector<int> uses = accessor_uses(model);
   std::vector<std::vector<uint8_t>> streams, fallback_data;
-  struct Pending {
-    size_t mesh, primitive;
-    std::vector<std::pair<std::string, int>> fallback_accessors;  // accessor index -> fallback data slot
-  };
   std::vector<std::pair<size_t, size_t>> coded_primitives;
   std::vector<std::vector<std::pair<int, size_t>>> fallback_slots;  // per coded primitive: accessor, data slot
   size_t done = 0;
