@@ -1,8 +1,9 @@
-// Attributes on real meshes: every triangle surface of the shared corpus (when ../shared/corpus
-// is there) with its area-weighted vertex normals, a planar texture mapping and 8-bit colours,
-// coded and checked against their error bounds.
+// Attributes on real meshes: the shipped surface (testdata/surfaces) and every triangle surface of
+// the shared corpus (when ../shared/corpus is there), with their area-weighted vertex normals, a
+// planar texture mapping and 8-bit colours, coded and checked against their error bounds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -15,21 +16,24 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(AttributeCorpus, SurfacesWithNormalsTexcoordsColours) {
-  const fs::path root = fs::path(GENCODE_CORPUS_DIR) / "surfaces";
+  std::vector<fs::path> paths;
   std::error_code ec;
-  if (!fs::is_directory(root, ec)) GTEST_SKIP() << "no shared corpus";
+  for (const fs::path& root : {fs::path(GENCODE_TESTDATA_DIR) / "surfaces", fs::path(GENCODE_CORPUS_DIR) / "surfaces"})
+    if (fs::is_directory(root, ec))
+      for (const auto& entry : fs::directory_iterator(root)) paths.push_back(entry.path());
+  std::sort(paths.begin(), paths.end());
   size_t files = 0, vertices = 0, normal_bytes = 0;
   double worst_angle = 0;
-  for (const auto& entry : fs::directory_iterator(root)) {
+  for (const fs::path& path : paths) {
     gencode::io::Mesh mesh;
     std::string error;
-    if (!gencode::io::read_mesh(entry.path().string(), mesh, error) || mesh.dimension != 3) continue;
+    if (!gencode::io::read_mesh(path.string(), mesh, error) || mesh.dimension != 3) continue;
     uint32_t cell_size = 0;
     std::vector<uint32_t> cells;
     std::vector<std::string> notes;
     gencode::io::simplicial_cells(mesh, cell_size, cells, notes);
     if (cell_size != 3) continue;
-    SCOPED_TRACE(entry.path().string());
+    SCOPED_TRACE(path.string());
     const size_t n = mesh.vertex_count();
     const double* p = mesh.positions.data();
     std::vector<double> normals(3 * n, 0.0), uvs(2 * n), colours(3 * n);
