@@ -471,14 +471,23 @@ void build_incidence(const uint32_t* cells, size_t cell_count, uint32_t cell_siz
 // not to satisfy it (a face with a third cell, or an apex that the prior filters out).
 bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
                  uint32_t cell_size, const uint32_t* cells, const Incidence& in, const ConnectivityOptions& options,
-                 bool manifold, std::vector<uint8_t>& coded_bytes, std::vector<uint8_t>& raw_bytes) {
+                 bool manifold, std::vector<uint8_t>& coded_bytes, std::vector<uint8_t>& raw_bytes,
+                 std::vector<uint32_t>* decoded_cells) {
   const uint32_t k = cell_size - 1;
   const uint32_t index_bits = bit_length(vertex_count > 0 ? vertex_count - 1 : 0);
   RangeEncoder enc(coded_bytes);
   RawBitWriter raw;
   Models models;
-  for (uint32_t c : in.irregular)
+  // decoded_cells gets what the decoder will output, in its order: the irregular cells, then
+  // each seed and each attached tuple.
+  if (decoded_cells) decoded_cells->clear();
+  auto emit = [&](const uint32_t* cell) {
+    if (decoded_cells) decoded_cells->insert(decoded_cells->end(), cell, cell + cell_size);
+  };
+  for (uint32_t c : in.irregular) {
     for (uint32_t j = 0; j < cell_size; ++j) raw.put_bits(cells[size_t(c) * cell_size + j], index_bits);
+    emit(cells + size_t(c) * cell_size);
+  }
 
   Front front(grid, grid_coords, vertex_count, cell_size, options, manifold, in.regular.size());
   std::vector<uint8_t> coded(in.regular.size(), 0);
@@ -497,6 +506,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
     for (uint32_t j = 0; j < cell_size; ++j) raw.put_bits(seed_cell[j], index_bits);
     coded[seed] = 1;
     --remaining;
+    emit(seed_cell);
     front.attach(seed_cell);
     while (remaining > 0 && !front.empty()) {
       const uint32_t f = front.pop();
@@ -552,6 +562,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
         const uint32_t flip = permutation_parity(cells + size_t(in.regular[p.cell]) * cell_size, tuple, cell_size);
         enc.encode(models.orientation, flip);
         if (flip) std::swap(tuple[0], tuple[1]);
+        emit(tuple);
         front.attach(tuple);
         coded[p.cell] = 1;
         --remaining;
@@ -572,18 +583,20 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
 
 void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
                          uint32_t cell_size, const uint32_t* cells, size_t cell_count,
-                         const ConnectivityOptions& options, std::vector<uint8_t>& out) {
+                         const ConnectivityOptions& options, std::vector<uint8_t>& out,
+                         std::vector<uint32_t>* decoded_cells) {
   Incidence in;
   build_incidence(cells, cell_count, cell_size, in);
   std::vector<uint8_t> coded_bytes, raw_bytes;
   bool manifold = in.at_most_two;
   if (manifold && !encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, true, coded_bytes,
-                               raw_bytes)) {
+                               raw_bytes, decoded_cells)) {
     manifold = false;
     coded_bytes.clear();
   }
   if (!manifold)
-    encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, false, coded_bytes, raw_bytes);
+    encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, false, coded_bytes, raw_bytes,
+                decoded_cells);
   ByteWriter w(out);
   w.u8(kMethodAdvancingFront);
   w.u8(cell_size);

@@ -27,10 +27,13 @@ struct ConnectivityOptions {
 };
 
 // cells: cell_count * cell_size vertex indices into grid_coords (the decoded, kd-tree order).
-// cell_size = cell dimension + 1, 2..17.
+// cell_size = cell dimension + 1, 2..17. decoded_cells, when given, receives exactly what
+// connectivity_decode will return for this section (the cells in decoding order, each tuple as
+// the decoder writes it), without decoding it.
 void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
                          uint32_t cell_size, const uint32_t* cells, size_t cell_count,
-                         const ConnectivityOptions& options, std::vector<uint8_t>& out);
+                         const ConnectivityOptions& options, std::vector<uint8_t>& out,
+                         std::vector<uint32_t>* decoded_cells = nullptr);
 
 // Decodes a connectivity section: cells receives cell_count * cell_size vertex indices; each
 // decoded cell is an input cell with the same orientation (an even permutation of its tuple);

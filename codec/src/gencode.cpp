@@ -99,19 +99,12 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     std::vector<uint32_t> renumbered(cell_count * cell_size);
     for (size_t i = 0; i < renumbered.size(); ++i) renumbered[i] = decoded_index[cells[i]];
     sections.push_back({uint32_t(SectionType::Connectivity), {}});
+    // The attributes are predicted in the traversal of the cells in DECODING order: the
+    // connectivity encoder reports it (what the decoder will output), when there are attributes.
     connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count,
-                        ConnectivityOptions{options.range_precision, options.prior}, sections[1].bytes);
+                        ConnectivityOptions{options.range_precision, options.prior}, sections[1].bytes,
+                        mesh.attributes.empty() ? nullptr : &decoded_cells);
     result.connectivity_bytes = sections[1].bytes.size();
-    if (!mesh.attributes.empty()) {
-      // The attributes are predicted in the traversal of the cells in DECODING order, which
-      // only the decoder knows: decode the section just written.
-      Limits unlimited;
-      unlimited.max_cells = unlimited.max_cells_per_byte = ~uint64_t(0);
-      uint32_t decoded_size = 0;
-      st = connectivity_decode(grid, decoded.data(), vertex_count, sections[1].bytes.data(), sections[1].bytes.size(),
-                               unlimited, decoded_size, decoded_cells);
-      if (!st) return Status::failure("internal error: the connectivity section does not decode: " + st.message);
-    }
   }
   if (!mesh.attributes.empty()) {
     AttributeTopology topology;

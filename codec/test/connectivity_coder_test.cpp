@@ -40,8 +40,9 @@ size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision
   std::vector<uint32_t> cells(x.cells.size());
   for (size_t i = 0; i < cells.size(); ++i) cells[i] = rank_of[x.cells[i]];
   std::vector<uint8_t> stream;
+  std::vector<uint32_t> reported;  // what the encoder says the decoder will output
   connectivity_encode(grid, decoded.data(), n, x.cell_size, cells.data(), cells.size() / x.cell_size,
-                      ConnectivityOptions{precision, prior}, stream);
+                      ConnectivityOptions{precision, prior}, stream, &reported);
   uint32_t cell_size = 0;
   std::vector<uint32_t> back;
   Status st = connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size(), Limits{}, cell_size, back);
@@ -51,6 +52,7 @@ size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision
   EXPECT_TRUE(back.size() == cells.size() &&
               same_oriented_cells(back.data(), cells.data(), cells.size() / x.cell_size, x.cell_size))
       << "cells differ";
+  EXPECT_EQ(reported, back) << "the encoder's decoded order differs from the decoder's";
   // Every prefix of the section is refused cleanly (bounded work, no crash).
   for (size_t len = 0; len < stream.size(); len += 1 + stream.size() / 40) {
     std::vector<uint32_t> junk;
