@@ -47,8 +47,7 @@ long draco_bytes(const std::string& transcoder, const std::string& in, const std
   if (std::system(cmd.c_str()) != 0) return -1;
   if (ms) *ms = ms_since(t0);
   tinygltf::Model m;
-  std::string err, warn;
-  tinygltf::TinyGLTF loader;
+  std::string err;
   std::vector<std::string> warnings;
   if (!gltf_transcoder::load_model(out, m, err, warnings)) return -1;
   long total = 0;

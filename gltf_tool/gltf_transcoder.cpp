@@ -224,7 +224,6 @@ bool starts_with(const std::string& s, const char* prefix) { return s.rfind(pref
 
 AttributePlan plan_attribute(const std::string& semantic, const Accessor& a, bool morph, const CompressOptions& o) {
   const bool is_float = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
-  const uint32_t type_bits = uint32_t(component_bytes(a.componentType)) * 8;
   if (morph) {
     // Morph targets hold displacements, not unit vectors: a uniform grid for all of them.
     const uint32_t bits = semantic == "POSITION" ? o.position_bits : semantic == "NORMAL" ? o.normal_bits
@@ -239,7 +238,6 @@ AttributePlan plan_attribute(const std::string& semantic, const Accessor& a, boo
                         : starts_with(semantic, "COLOR_") ? o.color_bits : o.generic_bits;
   // Normalised integers asked for at least their own precision decode exactly as stored (the
   // codec puts them on the type's own grid). Feature ids are integers whatever their type.
-  (void)type_bits;
   if (starts_with(semantic, "_FEATURE_ID_")) return {gencode::AttributeKind::Integer, 0, true};
   return {gencode::AttributeKind::Generic, bits, false};
 }
@@ -1093,14 +1091,20 @@ size_t asset_bytes(const std::string& path) {
   size_t total = size_t(fs::file_size(path, ec));
   if (ec) return 0;
   if (ends_with(path, ".gltf")) {
-    // Its external buffers too (images are the same before and after, and not counted).
-    Model m;
-    std::string err, warn;
-    tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(keep_image_bytes, nullptr);
-    if (loader.LoadASCIIFromFile(&m, &err, &warn, path))
-      for (const tinygltf::Buffer& b : m.buffers)
-        if (!b.uri.empty() && b.uri.rfind("data:", 0) != 0) total += b.data.size();
+    // Its external buffers too, from the JSON alone (images are the same before and after, and
+    // not counted): loading the whole asset again would decode every buffer a second time.
+    std::vector<uint8_t> bytes;
+    if (!read_bytes(path, bytes)) return total;
+    const nlohmann::json doc = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+    if (doc.is_discarded() || !doc.contains("buffers") || !doc["buffers"].is_array()) return total;
+    const fs::path dir = fs::path(path).parent_path();
+    for (const auto& b : doc["buffers"])
+      if (b.is_object() && b.contains("uri") && b["uri"].is_string()) {
+        const std::string uri = b["uri"].get<std::string>();
+        if (uri.rfind("data:", 0) == 0) continue;
+        const auto size = fs::file_size(dir / uri, ec);
+        if (!ec) total += size_t(size);
+      }
   }
   return total;
 }
