@@ -129,6 +129,59 @@ for x, y, z in itertools.product(range(3), repeat=3):
         kuhn_cells.append(tet)
 for prior in ("circumradius", "aspect", "volume"):
     valid(f"kuhn_tetrahedra_{prior}_prior", encode(f"kuhn_{prior}", kuhn_pts, 3, 10, ("--prior", prior), cells=kuhn_cells))
+
+
+# Format 0.4: prior 4 (delaunay, the default), the Delaunay apex searched beyond the near list.
+def kuhn(dim, side, jitter):
+    points = []
+    for idx in itertools.product(range(side + 1), repeat=dim):
+        c = list(reversed(idx))
+        points.append([c[a] + jitter * ((3 * a + sum((a + 2) * x for x in c)) % 5) for a in range(dim)])
+    cells = []
+    for base in itertools.product(range(side), repeat=dim):
+        for perm in itertools.permutations(range(dim)):
+            p = list(base)
+            chain = [p[:]]
+            for axis in perm:
+                p[axis] += 1
+                chain.append(p[:])
+            cell = [sum(c[a] * (side + 1) ** a for a in range(dim)) for c in chain]
+            inversions = sum(1 for i in range(dim) for j in range(i + 1, dim) if perm[i] > perm[j])
+            if inversions % 2:
+                cell[0], cell[1] = cell[1], cell[0]
+            cells.append(cell)
+    return points, cells
+
+
+def delaunay_2d(points):
+    """Bowyer-Watson, O(n^2): the Delaunay triangulation of points in general position, CCW."""
+    big = [[-1e5, -1e5], [1e5, -1e5], [0.0, 1e5]]
+    pts = points + big
+    n = len(points)
+    tris = [(n, n + 1, n + 2)]
+    def in_circle(t, p):
+        (ax, ay), (bx, by), (cx, cy) = (pts[i] for i in t)
+        ax, ay, bx, by, cx, cy = ax - p[0], ay - p[1], bx - p[0], by - p[1], cx - p[0], cy - p[1]
+        return (ax * ax + ay * ay) * (bx * cy - cx * by) - (bx * bx + by * by) * (ax * cy - cx * ay) + (cx * cx + cy * cy) * (ax * by - bx * ay) > 0
+    for i, p in enumerate(points):
+        bad = [t for t in tris if in_circle(t, p)]
+        edges = {}
+        for t in bad:
+            for e in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
+                key = tuple(sorted(e))
+                edges[key] = None if key in edges else e
+        tris = [t for t in tris if t not in bad] + [(e[0], e[1], i) for e in edges.values() if e is not None]
+    return [list(t) for t in tris if max(t) < n]
+
+
+plane = [[rng.uniform(0, 100), rng.uniform(0, 100)] for _ in range(250)]
+plane_cells = delaunay_2d(plane)
+valid("delaunay_plane_250", encode("dplane", [p + [0.0] for p in plane], 3, 12, cells=plane_cells))
+valid("delaunay_plane_250_circumradius_prior", encode("dplanec", [p + [0.0] for p in plane], 3, 12, ("--prior", "circumradius"), cells=plane_cells))
+valid("kuhn_tetrahedra_delaunay_prior", encode("kuhn_delaunay", kuhn_pts, 3, 10, cells=kuhn_cells))
+valid("kuhn_tetrahedra_30_bits_delaunay_prior", encode("kuhn_delaunay30", kuhn_pts, 3, 30, cells=kuhn_cells))
+k4_pts, k4_cells = kuhn(4, 2, 0.017)
+valid("kuhn_4d_delaunay_prior", encode("kuhn4", k4_pts, 4, 10, cells=k4_cells))
 invalid("connectivity_truncated", mesh_base[:-3], "")
 b = bytearray(mesh_base); b[c_off + 2] = 0x7F; invalid("cell_count_too_large", bytes(b), "")
 

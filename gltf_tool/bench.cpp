@@ -234,7 +234,7 @@ gencode::io::Mesh grid_mesh(size_t triangles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 1;
+  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 4;
   int repeats = 5, cl = 10;
   bool json = false, mesh_mode = false;
   std::vector<fs::path> inputs;
@@ -253,7 +253,7 @@ int main(int argc, char** argv) {
     else if (a == "--repeats") repeats = value(1, 1000);
     else if (a == "--context-levels") context_levels = uint32_t(value(0, 255));
     else if (a == "--range-precision") range_precision = uint32_t(value(0, 2));
-    else if (a == "--prior") prior = uint32_t(value(0, 3));
+    else if (a == "--prior") prior = uint32_t(value(0, 4));
     else if (a == "--cl") cl = value(0, 10);
     else if (a == "--json") json = true;
     else if (a == "--mesh") mesh_mode = true;
@@ -264,7 +264,7 @@ int main(int argc, char** argv) {
                   "                     [--synthetic-mesh N]... FILE_OR_DIR...\n"
                   "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n"
                   "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n"
-                  "  --prior 0..3 (distance, circumradius, aspect, volume), --range-precision 0|1|2: connectivity options\n");
+                  "  --prior 0..4 (distance, circumradius, aspect, volume, delaunay), --range-precision 0|1|2: connectivity options\n");
       return 0;
     } else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "gencode_bench: unknown option %s\n", a.c_str()); return 2; }
     else inputs.push_back(a);

@@ -60,18 +60,9 @@ bool parse(int argc, char** argv, const std::string& command, GltfArgs& args, st
     } else if (a == "--report") {
       args.report_path = argv[++i];
     } else if (a == "--prior") {
-      const std::string v = argv[++i];
-      if (v == "distance") o.prior = 0;
-      else if (v == "circumradius" || v == "delaunay") o.prior = 1;
-      else if (v == "aspect") o.prior = 2;
-      else if (v == "volume") o.prior = 3;
-      else return error = "--prior wants circumradius, distance, aspect or volume, not '" + v + "'", false;
+      if (!parse_prior(argv[++i], o.prior, error)) return false;
     } else if (a == "--range-precision") {
-      const std::string v = argv[++i];
-      if (v == "rough" || v == "0") o.range_precision = 0;
-      else if (v == "regular" || v == "1") o.range_precision = 1;
-      else if (v == "detailed" || v == "2") o.range_precision = 2;
-      else return error = "--range-precision wants rough, regular or detailed, not '" + v + "'", false;
+      if (!parse_range_precision(argv[++i], o.range_precision, error)) return false;
     } else if (a == "--fallback" && command == "compress") {
       o.fallback = true;
     } else if (a == "--per-primitive-grid" && command == "compress") {
@@ -200,6 +191,24 @@ void dump_model(const tinygltf::Model& m) {
 }
 
 }  // namespace
+
+bool parse_prior(const std::string& v, uint32_t& prior, std::string& error) {
+  if (v == "delaunay") prior = 4;
+  else if (v == "circumradius") prior = 1;
+  else if (v == "distance") prior = 0;
+  else if (v == "aspect") prior = 2;
+  else if (v == "volume") prior = 3;
+  else return error = "--prior wants delaunay, circumradius, distance, aspect or volume, not '" + v + "'", false;
+  return true;
+}
+
+bool parse_range_precision(const std::string& v, uint32_t& precision, std::string& error) {
+  if (v == "rough" || v == "0") precision = 0;
+  else if (v == "regular" || v == "1") precision = 1;
+  else if (v == "detailed" || v == "2") precision = 2;
+  else return error = "--range-precision wants rough, regular or detailed, not '" + v + "'", false;
+  return true;
+}
 
 bool is_gltf_path(const std::string& path) {
   auto ends = [&](const char* s) {

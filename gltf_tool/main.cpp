@@ -37,9 +37,10 @@ const char* kUsage =
     "      IN: .obj .off (also nOFF) .ply (ascii, binary) .node/.ele .mesh\n"
     "      --bits N   quantisation bits per coordinate, 1..30 (default 12); the same meaning as\n"
     "                 Draco's -qp N: step = largest side of the bounding box / (2^N - 1)\n"
-    "      --prior P  circumradius (default; the Delaunay criterion), distance, aspect (best-shaped\n"
-    "                 cell first) or volume (largest cell first):\n"
-    "                 how each front face's nearest candidate apexes are ordered\n"
+    "      --prior P  delaunay (default: the Delaunay criterion, with an exact search for the\n"
+    "                 empty-sphere apex), circumradius (the same order over the 8 nearest only),\n"
+    "                 distance, aspect (best-shaped cell first) or volume (largest cell first):\n"
+    "                 how each front face's candidate apexes are ordered\n"
     "      --range-precision R  rough (default), regular or detailed: the geometric range's\n"
     "                 quantisation (also 0, 1, 2)\n"
     "      --context-levels K   0..255 (default 0): code K levels below each isolated vertex\n"
@@ -86,7 +87,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 struct Args {
   std::vector<std::string> positional;
-  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 1;
+  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 4;
   bool json = false, quiet = false, verify = false;
 };
 
@@ -117,18 +118,10 @@ std::string parse_args(int argc, char** argv, const std::string& command, Args& 
       if (command != "encode") return a + " is an option of encode";
       if (i + 1 >= argc) return a + " needs a value";
       const std::string v = argv[++i];
-      if (a == "--prior") {
-        if (v == "distance") args.prior = 0;
-        else if (v == "circumradius" || v == "delaunay") args.prior = 1;
-        else if (v == "aspect") args.prior = 2;
-        else if (v == "volume") args.prior = 3;
-        else return "--prior wants circumradius, distance, aspect or volume, not '" + v + "'";
-      } else {
-        if (v == "rough" || v == "0") args.range_precision = 0;
-        else if (v == "regular" || v == "1") args.range_precision = 1;
-        else if (v == "detailed" || v == "2") args.range_precision = 2;
-        else return "--range-precision wants rough, regular or detailed, not '" + v + "'";
-      }
+      std::string error;
+      if (!(a == "--prior" ? gltf_commands::parse_prior(v, args.prior, error)
+                           : gltf_commands::parse_range_precision(v, args.range_precision, error)))
+        return error;
     } else if (a == "--json") {
       if (command != "info") return "--json is an option of info";
       args.json = true;

@@ -11,7 +11,7 @@
 // ... of any dimension up to the ambient one) are coded from the geometry by an advancing front
 // (sections 4 and 5). Stage 3 (format 0.3): per-vertex attributes (normals, tangents, texture
 // coordinates, colours, joints, weights, generic data) in decoded vertex order, predicted from
-// the decoded positions and cells.
+// the decoded positions and cells. Format 0.4 adds the connectivity prior 4 (the Delaunay apex).
 //
 // Thread safety: every function is reentrant; the library has no global mutable state.
 // Errors: functions return a Status; they never throw for bad input, never abort.
@@ -27,7 +27,7 @@ namespace gencode {
 // Format version written by this library. A decoder reads every stream with the same major
 // version and a minor version up to its own; see the spec's "Versioning" section.
 constexpr uint32_t kVersionMajor = 0;
-constexpr uint32_t kVersionMinor = 3;
+constexpr uint32_t kVersionMinor = 4;
 
 constexpr uint32_t kMaxDimension = 16;  // ambient dimensions 1..16
 constexpr uint32_t kMinBits = 1;        // quantisation bits per coordinate
@@ -97,10 +97,13 @@ struct EncodeOptions {
   // Connectivity: the precision of the quantised geometric range (fraction bits of its log2:
   // 0 rough, 1 regular, 2 detailed), and the prior that orders each front face's nearest
   // candidates (0 distance to the face's barycentre; 1 signed circumradius, the Delaunay
-  // criterion, for cells of any dimension; 2 aspect ratio, best-shaped cell first; 3 volume,
-  // largest cell first: the paper's section 5). Both are recorded in the stream.
+  // criterion, for cells of any dimension, over the 8 nearest; 2 aspect ratio, best-shaped cell
+  // first; 3 volume, largest cell first: the paper's section 5; 4, the default: as 1, with the
+  // Delaunay apex, the exact empty-sphere vertex beyond the face, searched for farther out and
+  // put first, and the end marker told whether there is one: reconstructable meshes and
+  // volumes cost far less). Both are recorded in the stream.
   uint32_t range_precision = 0;
-  uint32_t prior = 1;
+  uint32_t prior = 4;
   // When grid_step > 0 the positions are quantised on this grid (grid_origin has dimension
   // entries, bits as above) instead of their own bounding box; see quantize_on_grid.
   std::vector<double> grid_origin;

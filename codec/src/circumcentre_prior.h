@@ -83,6 +83,14 @@ inline bool circumcentre_less(const CircumcentreKey& x, const CircumcentreKey& y
   return x.vertex < y.vertex;
 }
 
+// The squared circumradius of the triangle (a, b, w) of key k (not degenerate), uu = |b - a|^2,
+// for prior 4's search bound: R^2 = uu (D + e^2) / (4 D), in binary64 within a factor 1 + 2^-48
+// (four conversions of two roundings at most, one sum, one product, one division).
+inline double circumcentre_radius2(const CircumcentreKey& k, u128 uu) {
+  const double den = u128_to_double(k.den);
+  return 0.25 * u128_to_double(uu) * ((den + u128_to_double(k.num)) / den);
+}
+
 // a, b, w, c: grid points of d coordinates; c is the existing apex across ab. Under the
 // validity bound every dot product is below 2^62 in magnitude (64-bit), and the side's products
 // below 2^124 (128-bit).

@@ -14,6 +14,7 @@
 #include "connectivity_coder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "byte_io.h"
@@ -39,6 +40,8 @@ constexpr uint32_t kMaxRank = 4096;
 // the prior. Most apexes are in it (first, for a good prior), and then cost neither range nor
 // rank: only their place in the list.
 constexpr uint32_t kNearCount = 8;
+// Prior 4's Delaunay search visits at most this many vertices beyond the near list (normative).
+constexpr uint32_t kDelaunayVisits = 512;
 
 uint32_t bit_length(uint64_t v) { return v ? 64u - uint32_t(__builtin_clzll(v)) : 0u; }
 uint32_t bit_length128(u128 v) {
@@ -108,7 +111,9 @@ constexpr uint32_t kRangeSymbols = 1u << kRangeTreeBits;
 constexpr int64_t kRangeOffset = kRangeSymbols / 2;
 
 struct Models {
-  BitModel another[3];  // [cells already coded on this face: 0, 1, 2+]
+  // [the face has a Delaunay apex (prior 4; always 0 for the others)][cells already coded on
+  // this face: 0, 1, 2+]. A face without one has no vertex beyond it nearby: a boundary.
+  BitModel another[2][3];
   BitModel near[kNearCount];  // unary place in the near list, kNearCount = not in it
   BitModel range_tree[kRangeSymbols];
   BitModel range_escape[kExpGolombContexts];
@@ -151,7 +156,8 @@ class Front {
  public:
   Front(const Quantization& grid, const uint32_t* coords, size_t n, uint32_t cell_size,
         const ConnectivityOptions& options, bool manifold, size_t expected_cells)
-      : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(options.range_precision), manifold_(manifold) {
+      : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(options.range_precision), bits_(grid.bits),
+        manifold_(manifold) {
     const size_t expected_faces = expected_cells * (k_ + 1) / 2 + 16;
     faces_.reset(k_, expected_faces);
     oriented_.reserve(expected_faces * k_);
@@ -160,7 +166,8 @@ class Front {
     if (manifold_) cells_on_face_.reserve(expected_faces);
     query_.build(coords, n, d_, grid.bits);
     prior_ = options.prior;
-    circumcentre_prior_ = options.prior == 1 && 2 * grid.bits + bit_length(d_ - 1) <= 62;
+    sphere_order_ = options.prior == 1 || options.prior == 4;
+    circumcentre_prior_ = sphere_order_ && 2 * grid.bits + bit_length(d_ - 1) <= 62;
     if (manifold_) {
       used_.assign(n, 0);
       open_faces_.assign(n, 0);
@@ -244,20 +251,29 @@ class Front {
     const uint32_t kept = query_.nearest(centre, int64_t(k_), hi, kNearCount,
                                          [&](uint32_t v) { return excluded(face, v); }, best);
     for (uint32_t i = 0; i < kept; ++i) near_.push_back(best[i].second);
-    if (k_ >= 2 && prior_ == 1 && near_.size() > 1 && !(k_ == 2 && circumcentre_prior_)) {
+    delaunay_found_ = false;
+    if (k_ >= 2 && sphere_order_ && (near_.size() > 1 || prior_ == 4) && !(k_ == 2 && circumcentre_prior_)) {
       // Cells above triangles (and triangles on grids too fine for the 128-bit path): the
       // general exact circumsphere key.
       const uint32_t* tau = faces_.sorted_vertices(face);
       const uint32_t* points[kMaxCellSize];
       for (uint32_t i = 0; i < k_; ++i) points[i] = coords_ + size_t(tau[i]) * d_;
-      sphere_face_.set(points, k_, coords_ + size_t(first_apex_[face]) * d_, d_);
+      sphere_face_.set(points, k_, coords_ + size_t(first_apex_[face]) * d_, d_, bits_);
       sphere_keys_.clear();
       for (uint32_t v : near_) sphere_keys_.push_back(sphere_face_.key(coords_ + size_t(v) * d_, v));
       std::sort(sphere_keys_.begin(), sphere_keys_.end(), circumsphere_less);
       for (size_t i = 0; i < near_.size(); ++i) near_[i] = sphere_keys_[i].vertex;
+      if (prior_ == 4) {
+        const CircumsphereKey* first = sphere_keys_.empty() ? nullptr : &sphere_keys_[0];
+        delaunay_search(face, centre, kept == kNearCount ? best[kept - 1].first : hi, first,
+                        [&](uint32_t v, CircumsphereKey& key) {
+                          sphere_face_.key_unless_same_side(coords_ + size_t(v) * d_, v, key, true);
+                        },
+                        [&](const CircumsphereKey& x) { return sphere_face_.radius2(x); });
+      }
     }
-    if (prior_ >= 2 && near_.size() > 1) reorder_by_shape(face);
-    if (k_ == 2 && circumcentre_prior_ && near_.size() > 1) {
+    if ((prior_ == 2 || prior_ == 3) && near_.size() > 1) reorder_by_shape(face);
+    if (k_ == 2 && circumcentre_prior_ && (near_.size() > 1 || prior_ == 4)) {
       const uint32_t* tau = faces_.sorted_vertices(face);
       const uint32_t* a = coords_ + size_t(tau[0]) * d_;
       const uint32_t* b = coords_ + size_t(tau[1]) * d_;
@@ -275,9 +291,85 @@ class Front {
         order[j] = uint8_t(i);
       }
       for (uint32_t i = 0; i < count; ++i) near_[i] = keys[order[i]].vertex;
+      if (prior_ == 4) {
+        const u128 uu = squared_length(tau[0], tau[1]);
+        delaunay_search(face, centre, kept == kNearCount ? best[kept - 1].first : hi,
+                        count ? &keys[order[0]] : nullptr,
+                        [&](uint32_t v, CircumcentreKey& key) {
+                          key = circumcentre_key(a, b, coords_ + size_t(v) * d_, c, d_, v);
+                        },
+                        [&](const CircumcentreKey& x) { return circumcentre_radius2(x, uu); });
+      }
     }
     return near_;
   }
+
+  // Prior 4 only: whether the last near list's face has a Delaunay apex.
+  bool delaunay_found() const { return delaunay_found_; }
+
+  // Prior 4: the Delaunay apex of face, the valid vertex beyond the face (same_side 0, not
+  // degenerate) of smallest circumsphere key, searched in the ball G < 8 N(tau) (where every
+  // reconstructable corpus mesh has it) and put first in the near list. The near list already
+  // holds the candidates with (G, v) below its last; the search goes on from there in (G, v)
+  // order, and stops at the reach of the best so far (no better vertex lies farther: see
+  // reach()) or after kDelaunayVisits vertices (a bound on the work per face that hostile
+  // streams cannot lift). Exact: keys compare exactly; the reach only ends the search early
+  // where no better key can lie.
+  template <class Key, class KeyOf, class Radius2>
+  void delaunay_search(uint32_t face, const int64_t* centre, u128 from, const Key* first, KeyOf&& key_of,
+                       Radius2&& radius2) {
+    const u128 cap = norm(face) * 8;
+    const double spread = face_spread(face, centre);
+    bool found = first && !first->same_side && !first->degenerate;
+    Key best_key, key;
+    u128 bound = cap;
+    if (found) best_key = *first, bound = reach(radius2(best_key), spread, cap);
+    uint32_t visits = 0;
+    bool improved = false;
+    if (from < bound)
+      query_.nearest_first(centre, int64_t(k_), from, cap, [&](u128 g, uint32_t v) {
+        if (g >= bound || visits++ == kDelaunayVisits) return false;
+        if (std::find(near_.begin(), near_.end(), v) != near_.end() || excluded(face, v)) return true;
+        key_of(v, key);
+        if (key.same_side || key.degenerate || (found && !less_key(key, best_key))) return true;
+        best_key = key;
+        found = improved = true;
+        bound = reach(radius2(best_key), spread, cap);
+        return true;
+      });
+    delaunay_found_ = found;
+    if (!improved) return;
+    if (near_.size() == kNearCount) near_.pop_back();
+    near_.insert(near_.begin(), best_key.vertex);
+  }
+  // sigma^2 = the mean squared distance of tau's vertices to their barycentre, exactly
+  // sum_i |k t_i - S|^2 / k^3, in binary64 (within a factor 1 + 2^-50).
+  double face_spread(uint32_t face, const int64_t* centre) const {
+    const uint32_t* tau = faces_.sorted_vertices(face);
+    u128 sum = 0;
+    for (uint32_t i = 0; i < k_; ++i) sum += scaled_distance(tau[i], centre);
+    return u128_to_double(sum) / (double(k_) * double(k_) * double(k_));
+  }
+  // An integer above every G(tau, w') = k^2 |w' - b|^2 of a far-side w' whose key precedes the
+  // best's (b: tau's barycentre, R: the best cell's circumradius). w' lies on its own sphere
+  // through tau, whose centre c' sits at height h' <= h over tau's circumcentre c_tau; with
+  // |c_tau - b|^2 = rho^2 - sigma^2 (tau's vertices lie on its circumsphere, radius rho <= R):
+  // for h' >= 0, |w' - b| <= R' + |c' - b| = R' + sqrt(R'^2 - sigma^2) <= R + sqrt(R^2 - sigma^2);
+  // for h' < 0, w' is on the cap beyond tau, within rho of c_tau, and |w' - b| < rho +
+  // sqrt(rho^2 - sigma^2), no more. So G < k^2 (R + sqrt(R^2 - sigma^2))^2. In binary64 R^2 and
+  // sigma^2 are within 2^-48 (relative) of their values: widened by 2^-44 each way before the
+  // subtraction and by 2^-40 after the last product, the result bounds the exact one.
+  u128 reach(double radius2, double spread, u128 cap) const {
+    const double r2 = radius2 * (1.0 + 0x1p-44), s2 = spread * (1.0 - 0x1p-44);
+    const double offset2 = r2 > s2 ? r2 - s2 : 0.0;
+    const double root = std::sqrt(r2) + std::sqrt(offset2 * (1.0 + 0x1p-44));
+    const double value = double(k_) * double(k_) * root * root * (1.0 + 0x1p-40);
+    if (!(value < 0x1p125)) return cap;  // also NaN
+    const u128 r = u128(value) + 2;
+    return r < cap ? r : cap;
+  }
+  static bool less_key(const CircumcentreKey& x, const CircumcentreKey& y) { return circumcentre_less(x, y); }
+  static bool less_key(const CircumsphereKey& x, const CircumsphereKey& y) { return circumsphere_less(x, y); }
 
   // The mesh-quality priors of the paper's section 5, for cells of any dimension: prior 2 puts
   // the candidates w whose cell tau * w has the smallest aspect ratio first (S^k / ((k!)^2
@@ -394,7 +486,7 @@ class Front {
   uint64_t face_key(const uint32_t* sorted) const { return k_ == 1 ? 0 : monotone_key(longest_edge(sorted)); }
 
   const uint32_t* coords_;
-  uint32_t d_, k_, m_;
+  uint32_t d_, k_, m_, bits_;
   bool manifold_;
   FaceTable faces_;
   std::vector<uint8_t> cells_on_face_;  // manifold prior only: 1 or 2
@@ -407,6 +499,8 @@ class Front {
   CandidateQuery query_;
   std::vector<uint32_t> near_;
   bool circumcentre_prior_ = false;  // the triangle fast path applies
+  bool sphere_order_ = false;        // prior 1 or 4: the near list in circumsphere order
+  bool delaunay_found_ = false;
   uint32_t prior_ = 1;
   ExactRational shape_keys_[kNearCount];  // reorder_by_shape's keys
   CircumsphereFace sphere_face_;
@@ -499,6 +593,13 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
   };
   std::vector<Pending> pending;
   uint32_t tuple[kMaxCellSize];
+  // The end marker's context row: prior 4 asks whether the face has a Delaunay apex.
+  const bool delaunay = options.prior == 4 && k >= 2;
+  auto another_row = [&](uint32_t f) -> uint32_t {
+    if (!delaunay) return 0;
+    front.near_list(f);
+    return front.delaunay_found() ? 1 : 0;
+  };
   while (remaining > 0) {
     while (coded[in.seed_order[next_seed].second]) ++next_seed;
     const uint32_t seed = in.seed_order[next_seed].second;
@@ -546,7 +647,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
       if (manifold && pending.size() > 1) return false;
       uint32_t count = 0;
       for (const Pending& p : pending) {
-        enc.encode(models.another[std::min(count, 2u)], 1);
+        enc.encode(models.another[another_row(f)][std::min(count, 2u)], 1);
         for (uint32_t i = 0; i < kNearCount; ++i) {
           enc.encode(models.near[i], i < p.near);
           if (i >= p.near) break;
@@ -571,7 +672,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
       }
       // The end marker; with the manifold prior a face takes one cell at most, and the marker
       // only follows an empty face: it is the paper's boundary flag.
-      if (remaining > 0 && !(manifold && count == 1)) enc.encode(models.another[std::min(count, 2u)], 0);
+      if (remaining > 0 && !(manifold && count == 1)) enc.encode(models.another[another_row(f)][std::min(count, 2u)], 0);
     }
   }
   enc.finish();
@@ -632,7 +733,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   if (precision > 2) return Status::failure("connectivity section: range precision " + std::to_string(precision));
   if (topology > 1) return Status::failure("connectivity section: unknown topology " + std::to_string(topology));
   const bool manifold = topology == 1;
-  if (prior > 3) return Status::failure("connectivity section: unknown prior " + std::to_string(prior));
+  if (prior > 4) return Status::failure("connectivity section: unknown prior " + std::to_string(prior));
   if (cell_count > limits.max_cells || cell_count > limits.max_cells_per_byte * (uint64_t(size) + 1))
     return Status::failure("connectivity section: " + std::to_string(cell_count) +
                            " cells exceed the decoder's limits");
@@ -659,6 +760,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   Front front(grid, grid_coords, vertex_count, cell_size, ConnectivityOptions{precision, prior}, manifold,
               size_t(cell_count - irregular));
   Models models;
+  const bool delaunay = prior == 4 && cell_size >= 3;
   uint64_t remaining = cell_count - irregular;
   uint32_t tuple[kMaxCellSize];
   while (remaining > 0) {
@@ -672,13 +774,17 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
       const uint32_t f = front.pop();
       if (front.complete(f)) continue;
       for (uint32_t count = 0; remaining > 0 && !(manifold && count == 1); ++count) {
-        if (!dec.decode(models.another[std::min(count, 2u)])) break;
+        // Prior 4 needs the near list first: whether it found a Delaunay apex is the end
+        // marker's context. The others build it only for an apex in it.
+        const std::vector<uint32_t>* near = delaunay ? &front.near_list(f) : nullptr;
+        const uint32_t row = near && front.delaunay_found() ? 1 : 0;
+        if (!dec.decode(models.another[row][std::min(count, 2u)])) break;
         uint32_t place = 0, apex = 0;
         while (place < kNearCount && dec.decode(models.near[place])) ++place;
         if (place < kNearCount) {
-          const auto& near = front.near_list(f);
-          if (place >= near.size()) return Status::failure("connectivity section: a place beyond the near list");
-          apex = near[place];
+          if (!near) near = &front.near_list(f);
+          if (place >= near->size()) return Status::failure("connectivity section: a place beyond the near list");
+          apex = (*near)[place];
         } else {
           int64_t range = 0;
           uint32_t rank = 0;

@@ -23,7 +23,8 @@ namespace gencode {
 
 struct ConnectivityOptions {
   uint32_t range_precision = 0;  // fraction bits of the log2 range index: 0 rough, 1 regular, 2 detailed
-  uint32_t prior = 1;            // the near list's order: 0 distance, 1 signed circumradius, 2 aspect ratio, 3 volume
+  uint32_t prior = 4;            // the near list's order: 0 distance, 1 signed circumradius, 2 aspect ratio, 3 volume,
+                                 // 4 signed circumradius with the Delaunay apex searched beyond the 8 nearest
 };
 
 // cells: cell_count * cell_size vertex indices into grid_coords (the decoded, kd-tree order).

@@ -56,7 +56,8 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
                                std::to_string(cells[i]) + " of " + std::to_string(vertex_count));
   }
   if (options.range_precision > 2) return Status::failure("range precision must be 0, 1 or 2");
-  if (options.prior > 3) return Status::failure("prior must be 0 (distance), 1 (circumradius), 2 (aspect ratio) or 3 (volume)");
+  if (options.prior > 4)
+    return Status::failure("prior must be 0 (distance), 1 (circumradius), 2 (aspect ratio), 3 (volume) or 4 (Delaunay)");
   if (options.context_levels > 255)
     return Status::failure("context_levels " + std::to_string(options.context_levels) + " exceeds 255");
   Quantization grid;

@@ -116,5 +116,80 @@ TEST(CircumcentrePrior, InlineConversionIsWithinItsBound) {
   EXPECT_EQ(u128_to_double(u128(1) << 100), 1267650600228229401496703205376.0);
 }
 
+// The keys' fast paths (the adjugate of G for small faces, its 128-bit form when every term
+// fits) against the definition: the bordered determinants by plain elimination, for faces of
+// every size the fast paths take, on narrow and on 30-bit coordinates.
+TEST(CircumspherePrior, FastPathsEqualTheBorderedDeterminants) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 400; ++trial) {
+    const uint32_t k = 2 + uint32_t(trial % 7);  // face size 2..8: m = 1..7 (7: elimination only)
+    const uint32_t d = k + uint32_t(trial % 3);
+    const uint32_t bits = trial % 4 == 0 ? 30 : trial % 4 == 1 ? 3 : 12;
+    std::vector<std::vector<uint32_t>> p(k + 2, std::vector<uint32_t>(d));
+    for (auto& x : p)
+      for (auto& c : x) c = uint32_t(rng() & ((1u << bits) - 1));
+    std::vector<const uint32_t*> tau;
+    for (uint32_t i = 0; i < k; ++i) tau.push_back(p[i].data());
+    const uint32_t* c = p[k].data();
+    const uint32_t* w = p[k + 1].data();
+    CircumsphereFace face;
+    face.set(tau.data(), k, c, d, bits);
+    const CircumsphereKey key = face.key(w, 7);
+    // The definition, from scratch.
+    const uint32_t m = k - 1;
+    auto diff = [&](const uint32_t* x, uint32_t a) { return int64_t(x[a]) - int64_t(tau[0][a]); };
+    auto dot = [&](const uint32_t* x, const uint32_t* y) {
+      __int128 s = 0;
+      for (uint32_t a = 0; a < d; ++a) s += __int128(diff(x, a)) * diff(y, a);
+      return WideInt::from_i128(s);
+    };
+    auto bordered = [&](auto column, const WideInt& corner) {
+      std::vector<WideInt> mat(size_t(m + 1) * (m + 1), WideInt(0));
+      for (uint32_t i = 0; i < m; ++i) {
+        for (uint32_t j = 0; j < m; ++j) mat[i * (m + 1) + j] = dot(tau[i + 1], tau[j + 1]);
+        mat[i * (m + 1) + m] = column(i);
+        mat[m * (m + 1) + i] = dot(tau[i + 1], w);
+      }
+      mat[m * (m + 1) + m] = corner;
+      return exact_determinant(mat.data(), m + 1);
+    };
+    const WideInt pn = bordered([&](uint32_t i) { return dot(tau[i + 1], tau[i + 1]); }, dot(w, w));
+    const WideInt qn = bordered([&](uint32_t i) { return dot(tau[i + 1], w); }, dot(w, w));
+    const WideInt side = bordered([&](uint32_t i) { return dot(tau[i + 1], c); }, dot(w, c));
+    ASSERT_EQ(key.pn.to_string(), pn.to_string()) << "trial " << trial;
+    ASSERT_EQ(key.qn.to_string(), qn.to_string()) << "trial " << trial;
+    ASSERT_EQ(key.same_side, side.sign() >= 0 ? 1 : 0) << "trial " << trial;
+    // The circumradius behind the Delaunay search's bound: R^2 = rho^2 + h^2 within 2^-48.
+    if (!key.degenerate) {
+      const double r2 = face.radius2(key);
+      EXPECT_GT(r2, 0.0);
+    }
+  }
+}
+
+// radius2 on cells whose circumradius is known: the corner simplex (0, a e_1, ..., a e_k) has its
+// circumcentre at (a/2, ..., a/2), R^2 = k a^2 / 4; the triangle path agrees.
+TEST(CircumspherePrior, CircumradiusOfKnownCells) {
+  for (uint32_t k = 2; k <= 6; ++k) {
+    const uint32_t d = k, a = 1000;
+    std::vector<std::vector<uint32_t>> p(k + 1, std::vector<uint32_t>(d, 5));
+    for (uint32_t i = 1; i <= k; ++i) p[i][i - 1] += a;
+    std::vector<const uint32_t*> tau;
+    for (uint32_t i = 0; i < k; ++i) tau.push_back(p[i].data());
+    std::vector<uint32_t> below(d, 5);
+    below[k - 1] = 0;  // c: beyond tau's span from w
+    CircumsphereFace face;
+    face.set(tau.data(), k, below.data(), d, 12);
+    const CircumsphereKey key = face.key(p[k].data(), 0);
+    ASSERT_FALSE(key.degenerate);
+    const double expect = k * double(a) * a / 4;
+    EXPECT_NEAR(face.radius2(key), expect, expect * 1e-12) << "k " << k;
+    if (k == 2) {
+      const CircumcentreKey t = circumcentre_key(p[0].data(), p[1].data(), p[2].data(), below.data(), d, 0);
+      EXPECT_NEAR(circumcentre_radius2(t, u128(a) * a), expect, expect * 1e-12);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gencode

@@ -177,11 +177,13 @@ TEST(ConnectivityCoder, TriangleSurfaces) {
 TEST(ConnectivityCoder, EveryPriorRoundTrips) {
   Complex sphere = grid_surface(16, 12);
   std::vector<size_t> sizes;
-  for (uint32_t prior : {0u, 1u, 2u, 3u}) {
+  for (uint32_t prior : {0u, 1u, 2u, 3u, 4u}) {
     SCOPED_TRACE(prior);
     sizes.push_back(check_round_trip(sphere, 12, 0, prior));
     check_round_trip(kuhn_grid(3, 3), 12, 0, prior);
     check_round_trip(kuhn_grid(4, 2), 10, 0, prior);
+    check_round_trip(kuhn_grid(3, 3), 30, 0, prior);  // the wide (WideInt) key paths
+    check_round_trip(kuhn_grid(5, 1), 8, 0, prior);   // 5-simplices: the adjugate's largest faces
   }
   EXPECT_NE(sizes[2], sizes[0]);
   EXPECT_NE(sizes[3], sizes[0]);

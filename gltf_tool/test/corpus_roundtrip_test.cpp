@@ -14,11 +14,13 @@ namespace fs = std::filesystem;
 
 // Decoded vertex i must be input vertex order[i] within half a step, order a permutation, and
 // the decoded cells the input's cells with their orientations.
-void check_file(const fs::path& path, uint32_t bits) {
+// Returns the connectivity section's bits per vertex.
+double check_file(const fs::path& path, uint32_t bits, uint32_t prior = gencode::EncodeOptions{}.prior) {
   SCOPED_TRACE(path.string() + " at " + std::to_string(bits) + " bits");
   gencode::io::Mesh mesh;
   std::string error;
-  ASSERT_TRUE(gencode::io::read_mesh(path.string(), mesh, error)) << error;
+  EXPECT_TRUE(gencode::io::read_mesh(path.string(), mesh, error)) << error;
+  if (!error.empty()) return 0;
   const size_t n = mesh.vertex_count();
   const uint32_t d = mesh.dimension;
   uint32_t cell_size = 0;
@@ -27,9 +29,13 @@ void check_file(const fs::path& path, uint32_t bits) {
   gencode::io::simplicial_cells(mesh, cell_size, cells, notes);
   const size_t cell_count = cell_size ? cells.size() / cell_size : 0;
   gencode::EncodeResult enc;
+  gencode::EncodeOptions options{bits};
+  options.prior = prior;
   gencode::Status st = gencode::encode_mesh(mesh.positions.data(), n, d, cell_size, cells.data(), cell_count,
-                                            gencode::EncodeOptions{bits}, enc);
-  ASSERT_TRUE(st) << st.message;
+                                            options, enc);
+  EXPECT_TRUE(st) << st.message;
+  if (!st) return 0;
+  [&] {
   gencode::DecodedPoints out;
   st = gencode::decode(enc.stream.data(), enc.stream.size(), out);
   ASSERT_TRUE(st) << st.message;
@@ -51,6 +57,8 @@ void check_file(const fs::path& path, uint32_t bits) {
   std::vector<uint32_t> back(out.cells.size());
   for (size_t i = 0; i < back.size(); ++i) back[i] = enc.order[out.cells[i]];
   EXPECT_TRUE(gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size)) << "cells differ";
+  }();
+  return 8.0 * double(enc.connectivity_bytes) / double(n);
 }
 
 std::vector<fs::path> corpus_files() {
@@ -70,6 +78,24 @@ std::vector<fs::path> corpus_files() {
 TEST(CorpusRoundTrip, ShippedSample) {
   check_file(fs::path(GENCODE_TESTDATA_DIR) / "samples" / "fandisk_points.ply", 12);
   check_file(fs::path(GENCODE_TESTDATA_DIR) / "samples" / "fandisk_points.ply", 20);
+}
+
+// Meshes whose connectivity is a function of the positions (qhull Delaunay triangulations, copied
+// from the corpus): the default prior's Delaunay search rebuilds nearly every cell, where the
+// circumradius order over the 8 nearest alone cannot (the apex is often not among them). At 12
+// bits quantisation breaks a few near-cocircular cells; those are what the streams still pay.
+TEST(CorpusRoundTrip, ReconstructableMeshesCostLittle) {
+  const fs::path dir = fs::path(GENCODE_TESTDATA_DIR) / "reconstructable";
+  const double plane = check_file(dir / "delaunay_plane2000.obj", 12);
+  const double plane_near_only = check_file(dir / "delaunay_plane2000.obj", 12, 1);
+  const double simplices = check_file(dir / "delaunay4d_300.node", 12);
+  const double simplices_near_only = check_file(dir / "delaunay4d_300.node", 12, 1);
+  EXPECT_LT(plane, 0.35);
+  EXPECT_GT(plane_near_only, 2 * plane);
+  EXPECT_LT(simplices, 1.5);
+  EXPECT_GT(simplices_near_only, 10 * simplices);
+  // At 20 bits the quantisation keeps almost every cell Delaunay.
+  EXPECT_LT(check_file(dir / "delaunay_plane2000.obj", 20), plane);
 }
 
 TEST(CorpusRoundTrip, SharedCorpus) {
