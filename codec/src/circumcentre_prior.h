@@ -11,6 +11,7 @@
 // (vv - uv)^2 below 2^126, and their cross products are compared in 256 bits.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace gencode {
@@ -42,6 +43,7 @@ struct CircumcentreKey {
   int8_t degenerate; // 1 when a, b, w are collinear: h is infinite
   int8_t h_sign;     // sign of h
   u128 num, den;     // h^2 = uu * num / (4 den): num = (vv - uv)^2, den = D
+  int64_t e;         // vv - uv
   double approx;     // circumcentre_approx(num, den): a filter for the exact comparison
 };
 
@@ -83,6 +85,23 @@ inline bool circumcentre_less(const CircumcentreKey& x, const CircumcentreKey& y
   return x.vertex < y.vertex;
 }
 
+// x in binary64 the way the spec's tie context defines it: rounded toward zero to its leading 64
+// bits, then to nearest (ties to even). (wide_to_double does the same for wider integers.)
+inline double binary64_of(u128 x) {
+  const uint32_t length = x >> 64 ? 128 - uint32_t(__builtin_clzll(uint64_t(x >> 64))) : 64;
+  if (length <= 64) return double(uint64_t(x));
+  return std::ldexp(double(uint64_t(x >> (length - 64))), int32_t(length - 64));
+}
+
+// The signed height of the circumcentre of (a, b, w) over ab's midpoint, in binary64, as the tie
+// context defines it for every cell size: h = 0.5 P / sqrt(Q det G) with, for a triangle,
+// P = uu e, Q = D, det G = uu (each converted by binary64_of; the operations in this order).
+inline double circumcentre_height(const CircumcentreKey& k, u128 uu) {
+  const u128 p = uu * u128(k.e < 0 ? uint64_t(0) - uint64_t(k.e) : uint64_t(k.e));  // < 2^125
+  const double pd = binary64_of(p);
+  return 0.5 * (k.e < 0 ? -pd : pd) / std::sqrt(binary64_of(k.den) * binary64_of(uu));
+}
+
 // The squared circumradius of the triangle (a, b, w) of key k (not degenerate), uu = |b - a|^2,
 // for prior 4's search bound: R^2 = uu (D + e^2) / (4 D), in binary64 within a factor 1 + 2^-48
 // (four conversions of two roundings at most, one sum, one product, one division).
@@ -118,6 +137,7 @@ inline CircumcentreKey circumcentre_key(const uint32_t* a, const uint32_t* b, co
   k.h_sign = int8_t((e > 0) - (e < 0));
   const uint64_t me = e < 0 ? uint64_t(0) - uint64_t(e) : uint64_t(e);
   k.num = u128(me) * me;
+  k.e = e;
   k.den = D;
   k.approx = circumcentre_approx(k.num, k.den);
   return k;

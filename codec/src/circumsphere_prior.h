@@ -129,6 +129,16 @@ class CircumsphereFace {
   // their leading 64 bits: within a factor 1 + 2^-50 (a truncation below 2^-63 and a rounding
   // per operand, one division). Infinity when it is beyond binary64's range.
   double radius2(const CircumsphereKey& key) {
+    radius2_prepare();
+    const WideInt2 num = mul_wide(tau_radius_, key.qn) + mul_wide(key.pn, key.pn);
+    const WideInt2 den = mul_wide(key.qn, det_gram_);
+    if (den.sign() <= 0 || num.sign() < 0) return HUGE_VAL;
+    const int32_t shift = int32_t(std::max(num.bit_length(), den.bit_length())) - 900;
+    return 0.25 * (wide_to_double(num, std::max(shift, 0)) / wide_to_double(den, std::max(shift, 0)));
+  }
+
+ private:
+  void radius2_prepare() {
     if (!radius_ready_) {
       radius_ready_ = true;
       if (adjugate_) {
@@ -141,11 +151,17 @@ class CircumsphereFace {
         tau_radius_ = -bordered(b_, WideInt(0));
       }
     }
-    const WideInt2 num = mul_wide(tau_radius_, key.qn) + mul_wide(key.pn, key.pn);
-    const WideInt2 den = mul_wide(key.qn, det_gram_);
-    if (den.sign() <= 0 || num.sign() < 0) return HUGE_VAL;
-    const int32_t shift = int32_t(std::max(num.bit_length(), den.bit_length())) - 900;
-    return 0.25 * (wide_to_double(num, std::max(shift, 0)) / wide_to_double(den, std::max(shift, 0)));
+  }
+
+ public:
+
+  // The signed height h = 0.5 Pn / sqrt(Qn det G) in binary64 (the tie context's definition:
+  // each integer by wide_to_double, the operations in this order), for a key that is beyond
+  // tau and not degenerate.
+  double height(const CircumsphereKey& key) {
+    radius2_prepare();
+    const double p = wide_to_double(key.pn);
+    return 0.5 * (key.pn.sign() < 0 ? -p : p) / std::sqrt(wide_to_double(key.qn) * wide_to_double(det_gram_));
   }
 
   CircumsphereKey key(const uint32_t* w, uint32_t vertex) {

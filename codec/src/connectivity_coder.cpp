@@ -42,6 +42,9 @@ constexpr uint32_t kMaxRank = 4096;
 constexpr uint32_t kNearCount = 8;
 // Prior 4's Delaunay search visits at most this many vertices beyond the near list (normative).
 constexpr uint32_t kDelaunayVisits = 512;
+// Prior 4's models of the near list's first place: five by the gap between the first two
+// entries' circumcentre heights, and one for lists without two entries beyond the face.
+constexpr uint32_t kTieRows = 6;
 
 uint32_t bit_length(uint64_t v) { return v ? 64u - uint32_t(__builtin_clzll(v)) : 0u; }
 uint32_t bit_length128(u128 v) {
@@ -115,6 +118,7 @@ struct Models {
   // this face: 0, 1, 2+]. A face without one has no vertex beyond it nearby: a boundary.
   BitModel another[2][3];
   BitModel near[kNearCount];  // unary place in the near list, kNearCount = not in it
+  BitModel near_first[kTieRows];  // prior 4: the first place's bit, by the tie row
   BitModel range_tree[kRangeSymbols];
   BitModel range_escape[kExpGolombContexts];
   BitModel rank[kExpGolombContexts];
@@ -252,6 +256,7 @@ class Front {
                                          [&](uint32_t v) { return excluded(face, v); }, best);
     for (uint32_t i = 0; i < kept; ++i) near_.push_back(best[i].second);
     delaunay_found_ = false;
+    tie_row_ = kTieRows - 1;
     if (k_ >= 2 && sphere_order_ && (near_.size() > 1 || prior_ == 4) && !(k_ == 2 && circumcentre_prior_)) {
       // Cells above triangles (and triangles on grids too fine for the 128-bit path): the
       // general exact circumsphere key.
@@ -270,6 +275,11 @@ class Front {
                           sphere_face_.key_unless_same_side(coords_ + size_t(v) * d_, v, key, true);
                         },
                         [&](const CircumsphereKey& x) { return sphere_face_.radius2(x); });
+        if (near_.size() >= 2) {
+          const CircumsphereKey x = sphere_face_.key(coords_ + size_t(near_[0]) * d_, near_[0]);
+          const CircumsphereKey y = sphere_face_.key(coords_ + size_t(near_[1]) * d_, near_[1]);
+          if (beyond(x) && beyond(y)) set_tie_row(face, sphere_face_.height(x), sphere_face_.height(y));
+        }
       }
     }
     if ((prior_ == 2 || prior_ == 3) && near_.size() > 1) reorder_by_shape(face);
@@ -299,9 +309,27 @@ class Front {
                           key = circumcentre_key(a, b, coords_ + size_t(v) * d_, c, d_, v);
                         },
                         [&](const CircumcentreKey& x) { return circumcentre_radius2(x, uu); });
+        if (near_.size() >= 2) {
+          const CircumcentreKey x = circumcentre_key(a, b, coords_ + size_t(near_[0]) * d_, c, d_, near_[0]);
+          const CircumcentreKey y = circumcentre_key(a, b, coords_ + size_t(near_[1]) * d_, c, d_, near_[1]);
+          if (beyond(x) && beyond(y)) set_tie_row(face, circumcentre_height(x, uu), circumcentre_height(y, uu));
+        }
       }
     }
     return near_;
+  }
+
+  // Prior 4: the model row of the near list's first place. Quantisation (and, on meshes that
+  // are not Delaunay, the mesher) moves near-cocircular apexes past each other, so the first
+  // entry is wrong mostly when the second's circumcentre height is close to it: rows 0 to 4 for
+  // a gap, relative to the face's longest edge, below 2^-8, 2^-6, 2^-4, 2^-2 or more; row 5
+  // when the list has no two entries beyond the face. Binary64, exactly as the spec defines it.
+  uint32_t tie_row() const { return tie_row_; }
+  template <class Key>
+  static bool beyond(const Key& key) { return !key.same_side && !key.degenerate; }
+  void set_tie_row(uint32_t face, double h0, double h1) {
+    const double gap = double(k_) * (h1 - h0) / std::sqrt(binary64_of(norm(face)));
+    tie_row_ = gap < 0x1p-8 ? 0 : gap < 0x1p-6 ? 1 : gap < 0x1p-4 ? 2 : gap < 0x1p-2 ? 3 : 4;  // NaN: 4
   }
 
   // Prior 4 only: whether the last near list's face has a Delaunay apex.
@@ -501,6 +529,7 @@ class Front {
   bool circumcentre_prior_ = false;  // the triangle fast path applies
   bool sphere_order_ = false;        // prior 1 or 4: the near list in circumsphere order
   bool delaunay_found_ = false;
+  uint32_t tie_row_ = kTieRows - 1;
   uint32_t prior_ = 1;
   ExactRational shape_keys_[kNearCount];  // reorder_by_shape's keys
   CircumsphereFace sphere_face_;
@@ -648,8 +677,9 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
       uint32_t count = 0;
       for (const Pending& p : pending) {
         enc.encode(models.another[another_row(f)][std::min(count, 2u)], 1);
+        const uint32_t tie = delaunay ? front.tie_row() : 0;  // another_row(f) built f's near list
         for (uint32_t i = 0; i < kNearCount; ++i) {
-          enc.encode(models.near[i], i < p.near);
+          enc.encode(i == 0 && delaunay ? models.near_first[tie] : models.near[i], i < p.near);
           if (i >= p.near) break;
         }
         if (p.near == kNearCount) {
@@ -780,7 +810,12 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
         const uint32_t row = near && front.delaunay_found() ? 1 : 0;
         if (!dec.decode(models.another[row][std::min(count, 2u)])) break;
         uint32_t place = 0, apex = 0;
-        while (place < kNearCount && dec.decode(models.near[place])) ++place;
+        if (near && dec.decode(models.near_first[front.tie_row()])) {
+          ++place;
+          while (place < kNearCount && dec.decode(models.near[place])) ++place;
+        } else if (!near) {
+          while (place < kNearCount && dec.decode(models.near[place])) ++place;
+        }
         if (place < kNearCount) {
           if (!near) near = &front.near_list(f);
           if (place >= near->size()) return Status::failure("connectivity section: a place beyond the near list");
