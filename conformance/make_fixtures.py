@@ -3,7 +3,9 @@
 build: python3 conformance/make_fixtures.py build/gltf_tool/gencode). Valid streams come with
 their canonical dump; invalid ones are valid streams damaged in one documented way, each with
 the reference decoder's error text. Only rerun it for a deliberate format change: the fixtures
-pin the format."""
+pin the format. Fixtures written by older encoders (format 0.1 to 0.3 streams, named in
+conformance/README.md) are kept as committed after a rerun (git checkout them): they check that
+older streams still decode."""
 import os, random, struct, subprocess, sys, tempfile
 
 gencode = sys.argv[1]
@@ -98,9 +100,19 @@ sections = json.loads(info)["sections"]
 c_off = [s for s in sections if s["name"] == "connectivity"][0]["offset"]
 b = bytearray(mesh_base); b[c_off] = 9; invalid("unknown_connectivity_method", bytes(b), "unknown method 9")
 b = bytearray(mesh_base); b[c_off + 1] = 5; invalid("cells_larger_than_dimension", bytes(b), "cells of 5 vertices")
-b = bytearray(mesh_base); b[c_off + 3] = 7; invalid("unknown_range_precision", bytes(b), "range precision 7")
-b = bytearray(mesh_base); b[c_off + 4] = 4; invalid("unknown_topology", bytes(b), "unknown topology 4")
-b = bytearray(mesh_base); b[c_off + 5] = 9; invalid("unknown_prior", bytes(b), "unknown prior 9")
+if mesh_base[c_off] == 0:
+    # Method 0's header (format 0.2 and 0.3 encoders): one byte per option. The fixtures written
+    # then are kept as they are; the current encoder writes method 1.
+    b = bytearray(mesh_base); b[c_off + 3] = 7; invalid("unknown_range_precision", bytes(b), "range precision 7")
+    b = bytearray(mesh_base); b[c_off + 4] = 4; invalid("unknown_topology", bytes(b), "unknown topology 4")
+    b = bytearray(mesh_base); b[c_off + 5] = 9; invalid("unknown_prior", bytes(b), "unknown prior 9")
+else:
+    # Method 1 (format 0.4): the flags byte after the cell count (bit 0 topology, bits 1-3 prior,
+    # bits 4-7 range precision).
+    flags_at = c_off + 3
+    b = bytearray(mesh_base); b[flags_at] = (b[flags_at] & 0x0F) | (7 << 4); invalid("packed_unknown_range_precision", bytes(b), "range precision 7")
+    b = bytearray(mesh_base); b[flags_at] = (b[flags_at] & 0xF1) | (7 << 1); invalid("packed_unknown_prior", bytes(b), "unknown prior 7")
+    b = bytearray(mesh_base); b[flags_at + 1] ^= 0xFF; invalid("packed_damaged_irregular_count", bytes(b), "")
 valid("grid_surface_distance_prior", encode("gridd", grid, 3, 12, ("--prior", "distance"), cells=grid_cells))
 valid("grid_surface_detailed_ranges", encode("gridr", grid, 3, 12, ("--range-precision", "detailed"), cells=grid_cells))
 valid("grid_surface_aspect_prior", encode("grida", grid, 3, 12, ("--prior", "aspect"), cells=grid_cells))

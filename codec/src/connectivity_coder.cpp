@@ -31,7 +31,10 @@ namespace gencode {
 namespace {
 
 constexpr uint32_t kMaxCellSize = 17;
-constexpr uint8_t kMethodAdvancingFront = 0;
+constexpr uint8_t kMethodAdvancingFront = 0;  // format 0.2: raw seeds and apexes after the coded part
+// Format 0.4: one flags byte for topology, prior and range precision, and everything after the
+// header range-coded (indices as bypass bits, seeds named by their rank, the short flush).
+constexpr uint8_t kMethodPacked = 1;
 constexpr int64_t kMaxRangeDelta = int64_t(1) << 20;  // |range index| beyond this is corrupt
 // Ranks in a range are below this (normative): it bounds the decoder's work per cell. The
 // encoder names an apex of a larger rank by its raw index instead.
@@ -123,6 +126,11 @@ struct Models {
   BitModel range_escape[kExpGolombContexts];
   BitModel rank[kExpGolombContexts];
   BitModel orientation;
+  // Method 1: the irregular count, the seeds' first vertices (as increments) and their other
+  // vertices (as ranks).
+  BitModel counts[kExpGolombContexts];
+  BitModel seed_first[kExpGolombContexts];
+  BitModel seed_rank[kExpGolombContexts];
 };
 
 // range == kRawApex: the escape symbol with zigzag value 0 (range 0 never needs the escape),
@@ -449,6 +457,27 @@ class Front {
     });
     return found ? rank : kMaxRank;
   }
+  // Method 1's seeds: the rank of v among the vertices not in prefix (count of them) ordered by
+  // (|count v - sum(prefix)|^2, index), or kMaxRank when it is kMaxRank or more; and the vertex
+  // of a rank (UINT32_MAX when there is none). At most kMaxRank + count vertices are visited.
+  uint32_t seed_rank(const uint32_t* prefix, uint32_t count, uint32_t v) {
+    uint32_t rank = 0;
+    bool found = false;
+    visit_by_distance(prefix, count, [&](uint32_t w) {
+      if (w == v) return !(found = true);
+      return ++rank < kMaxRank;
+    });
+    return found ? rank : kMaxRank;
+  }
+  uint32_t seed_vertex(const uint32_t* prefix, uint32_t count, uint32_t rank) {
+    uint32_t found = UINT32_MAX, seen = 0;
+    visit_by_distance(prefix, count, [&](uint32_t w) {
+      if (seen++ == rank) found = w;
+      return found == UINT32_MAX && seen < kMaxRank;
+    });
+    return found;
+  }
+
   // The cell tau * w whose orientation continues the creating cell's consistently: it induces on
   // tau the opposite of the orientation the creating cell induced. (tau, w) induces (-1)^k.
   void base_tuple(uint32_t face, uint32_t w, uint32_t* out) const {
@@ -471,6 +500,19 @@ class Front {
     face_centre(face, centre);
     query_.nearest_first(centre, int64_t(k_), lo, hi, [&](u128, uint32_t v) {
       return excluded(face, v) ? true : visit(v);
+    });
+  }
+
+  template <class Visit>
+  void visit_by_distance(const uint32_t* prefix, uint32_t count, Visit&& visit) {
+    int64_t centre[kMaxDimension];
+    for (uint32_t a = 0; a < d_; ++a) {
+      int64_t sum = 0;
+      for (uint32_t i = 0; i < count; ++i) sum += coords_[size_t(prefix[i]) * d_ + a];
+      centre[a] = sum;
+    }
+    query_.nearest_first(centre, int64_t(count), 0, ~u128(0), [&](u128, uint32_t w) {
+      return std::find(prefix, prefix + count, w) != prefix + count ? true : visit(w);
     });
   }
 
@@ -594,13 +636,19 @@ void build_incidence(const uint32_t* cells, size_t cell_count, uint32_t cell_siz
 // not to satisfy it (a face with a third cell, or an apex that the prior filters out).
 bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
                  uint32_t cell_size, const uint32_t* cells, const Incidence& in, const ConnectivityOptions& options,
-                 bool manifold, std::vector<uint8_t>& coded_bytes, std::vector<uint8_t>& raw_bytes,
+                 bool manifold, uint32_t method, std::vector<uint8_t>& coded_bytes, std::vector<uint8_t>& raw_bytes,
                  std::vector<uint32_t>* decoded_cells) {
   const uint32_t k = cell_size - 1;
   const uint32_t index_bits = bit_length(vertex_count > 0 ? vertex_count - 1 : 0);
   RangeEncoder enc(coded_bytes);
   RawBitWriter raw;
   Models models;
+  const bool packed = method == kMethodPacked;
+  auto put_index = [&](uint32_t v) {
+    if (!packed) raw.put_bits(v, index_bits);
+    else if (index_bits > 0) enc.encode_bypass(v, index_bits);
+  };
+  if (packed) encode_exp_golomb(enc, models.counts, uint32_t(in.irregular.size()));
   // decoded_cells gets what the decoder will output, in its order: the irregular cells, then
   // each seed and each attached tuple.
   if (decoded_cells) decoded_cells->clear();
@@ -608,7 +656,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
     if (decoded_cells) decoded_cells->insert(decoded_cells->end(), cell, cell + cell_size);
   };
   for (uint32_t c : in.irregular) {
-    for (uint32_t j = 0; j < cell_size; ++j) raw.put_bits(cells[size_t(c) * cell_size + j], index_bits);
+    for (uint32_t j = 0; j < cell_size; ++j) put_index(cells[size_t(c) * cell_size + j]);
     emit(cells + size_t(c) * cell_size);
   }
 
@@ -629,15 +677,42 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
     front.near_list(f);
     return front.delaunay_found() ? 1 : 0;
   };
+  uint32_t previous_first = 0;
   while (remaining > 0) {
     while (coded[in.seed_order[next_seed].second]) ++next_seed;
     const uint32_t seed = in.seed_order[next_seed].second;
     const uint32_t* seed_cell = cells + size_t(in.regular[seed]) * cell_size;
-    for (uint32_t j = 0; j < cell_size; ++j) raw.put_bits(seed_cell[j], index_bits);
+    std::copy(seed_cell, seed_cell + cell_size, tuple);
+    if (!packed) {
+      for (uint32_t j = 0; j < cell_size; ++j) raw.put_bits(seed_cell[j], index_bits);
+    } else {
+      // The smallest vertex first (seeds come in increasing order of it: an increment), then
+      // each next vertex the one of least rank by distance from the ones before.
+      std::iter_swap(tuple, std::min_element(tuple, tuple + cell_size));
+      encode_exp_golomb(enc, models.seed_first, tuple[0] - previous_first);
+      previous_first = tuple[0];
+      for (uint32_t i = 1; i < cell_size; ++i) {
+        uint32_t best = i, best_rank = kMaxRank;
+        for (uint32_t j = i; j < cell_size; ++j) {
+          const uint32_t rank = front.seed_rank(tuple, i, tuple[j]);
+          if (rank < best_rank) best = j, best_rank = rank;
+        }
+        std::swap(tuple[i], tuple[best]);
+        if (best_rank < kMaxRank - 1) {
+          encode_exp_golomb(enc, models.seed_rank, best_rank);
+        } else {
+          encode_exp_golomb(enc, models.seed_rank, kMaxRank - 1);  // the escape: a raw index
+          put_index(tuple[i]);
+        }
+      }
+      const uint32_t flip = permutation_parity(seed_cell, tuple, cell_size);
+      enc.encode_bypass(flip, 1);
+      if (flip) std::swap(tuple[0], tuple[1]);
+    }
     coded[seed] = 1;
     --remaining;
-    emit(seed_cell);
-    front.attach(seed_cell);
+    emit(tuple);
+    front.attach(tuple);
     while (remaining > 0 && !front.empty()) {
       const uint32_t f = front.pop();
       if (front.complete(f)) continue;
@@ -685,7 +760,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
         if (p.near == kNearCount) {
           encode_range(enc, models, p.range);
           if (p.range == kRawApex)
-            raw.put_bits(p.apex, index_bits);
+            put_index(p.apex);
           else
             encode_exp_golomb(enc, models.rank, p.rank);
         }
@@ -705,7 +780,8 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
       if (remaining > 0 && !(manifold && count == 1)) enc.encode(models.another[another_row(f)][std::min(count, 2u)], 0);
     }
   }
-  enc.finish();
+  if (packed) enc.finish_short();
+  else enc.finish();
   raw_bytes = raw.finish();
   return true;
 }
@@ -720,25 +796,22 @@ void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, 
   build_incidence(cells, cell_count, cell_size, in);
   std::vector<uint8_t> coded_bytes, raw_bytes;
   bool manifold = in.at_most_two;
-  if (manifold && !encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, true, coded_bytes,
-                               raw_bytes, decoded_cells)) {
+  const uint32_t method = kMethodPacked;
+  if (manifold && !encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, true, method,
+                               coded_bytes, raw_bytes, decoded_cells)) {
     manifold = false;
     coded_bytes.clear();
   }
   if (!manifold)
-    encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, false, coded_bytes, raw_bytes,
-                decoded_cells);
+    encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, false, method, coded_bytes,
+                raw_bytes, decoded_cells);
   ByteWriter w(out);
-  w.u8(kMethodAdvancingFront);
-  w.u8(cell_size);
+  w.u8(uint8_t(method));
+  w.u8(uint8_t(cell_size));
   w.varint(cell_count);
-  w.u8(options.range_precision);
-  w.u8(manifold ? 1 : 0);
-  w.u8(options.prior);
-  w.varint(in.irregular.size());
-  w.varint(coded_bytes.size());
+  // flags: bit 0 topology, bits 1-3 prior, bits 4-7 range precision.
+  w.u8(uint8_t((manifold ? 1 : 0) | (options.prior << 1) | (options.range_precision << 4)));
   w.bytes(coded_bytes.data(), coded_bytes.size());
-  w.bytes(raw_bytes.data(), raw_bytes.size());
 }
 
 Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
@@ -749,14 +822,25 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   const uint32_t method = r.u8();
   cell_size = r.u8();
   const uint64_t cell_count = r.varint();
-  const uint32_t precision = r.u8();
-  const uint32_t topology = r.u8();
-  const uint32_t prior = r.u8();
-  const uint64_t irregular = r.varint();
-  const uint64_t coded_size = r.varint();
-  if (r.failed()) return Status::failure("connectivity section: truncated header");
-  if (method != kMethodAdvancingFront)
+  if (method != kMethodAdvancingFront && method != kMethodPacked && !r.failed())
     return Status::failure("connectivity section: unknown method " + std::to_string(method));
+  const bool packed = method == kMethodPacked;
+  uint32_t precision = 0, topology = 0, prior = 0;
+  uint64_t irregular = 0, coded_size = 0;
+  if (packed) {
+    const uint32_t flags = r.u8();
+    topology = flags & 1;
+    prior = (flags >> 1) & 7;
+    precision = flags >> 4;
+    coded_size = r.remaining();
+  } else {
+    precision = r.u8();
+    topology = r.u8();
+    prior = r.u8();
+    irregular = r.varint();
+    coded_size = r.varint();
+  }
+  if (r.failed()) return Status::failure("connectivity section: truncated header");
   if (cell_size < 2 || cell_size > kMaxCellSize || cell_size - 1 > grid.dimension)
     return Status::failure("connectivity section: cells of " + std::to_string(cell_size) +
                            " vertices in dimension " + std::to_string(grid.dimension));
@@ -767,16 +851,27 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   if (cell_count > limits.max_cells || cell_count > limits.max_cells_per_byte * (uint64_t(size) + 1))
     return Status::failure("connectivity section: " + std::to_string(cell_count) +
                            " cells exceed the decoder's limits");
-  if (irregular > cell_count) return Status::failure("connectivity section: more irregular cells than cells");
   if (cell_count > 0 && vertex_count == 0) return Status::failure("connectivity section: cells without vertices");
   if (coded_size > r.remaining()) return Status::failure("connectivity section: the coded part is larger than the section");
   const uint8_t* coded = data + r.position();
-  RangeDecoder dec(coded, size_t(coded_size));
+  RangeDecoder dec(coded, size_t(coded_size), packed ? kVirtualZeros : 0);
   RawBitReader raw(coded + coded_size, r.remaining() - size_t(coded_size));
   const uint32_t index_bits = bit_length(vertex_count > 0 ? vertex_count - 1 : 0);
+  Models models;
+  if (packed) {
+    uint32_t count = 0;
+    if (!decode_exp_golomb(dec, models.counts, uint32_t(std::min<uint64_t>(cell_count, UINT32_MAX)), count))
+      return Status::failure("connectivity section: more irregular cells than cells");
+    irregular = count;
+  }
+  if (irregular > cell_count) return Status::failure("connectivity section: more irregular cells than cells");
   cells.reserve(size_t(cell_count) * cell_size);
 
   auto read_index = [&](uint32_t& v) {
+    if (packed) {
+      v = index_bits > 0 ? dec.decode_bypass(index_bits) : 0;
+      return v < vertex_count && !dec.overrun();
+    }
     v = raw.get_bits(index_bits);
     return v < vertex_count && !raw.overrun();
   };
@@ -789,13 +884,32 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
 
   Front front(grid, grid_coords, vertex_count, cell_size, ConnectivityOptions{precision, prior}, manifold,
               size_t(cell_count - irregular));
-  Models models;
   const bool delaunay = prior == 4 && cell_size >= 3;
   uint64_t remaining = cell_count - irregular;
   uint32_t tuple[kMaxCellSize];
+  uint32_t previous_first = 0;
   while (remaining > 0) {
-    for (uint32_t j = 0; j < cell_size; ++j)
-      if (!read_index(tuple[j])) return Status::failure("connectivity section: bad or truncated seed cell");
+    if (!packed) {
+      for (uint32_t j = 0; j < cell_size; ++j)
+        if (!read_index(tuple[j])) return Status::failure("connectivity section: bad or truncated seed cell");
+    } else {
+      uint32_t step = 0;
+      if (!decode_exp_golomb(dec, models.seed_first, uint32_t(vertex_count - 1 - previous_first), step))
+        return Status::failure("connectivity section: a seed vertex beyond the vertices");
+      tuple[0] = previous_first += step;
+      for (uint32_t i = 1; i < cell_size; ++i) {
+        uint32_t rank = 0;
+        if (!decode_exp_golomb(dec, models.seed_rank, kMaxRank - 1, rank))
+          return Status::failure("connectivity section: a seed rank out of bounds");
+        if (rank == kMaxRank - 1) {
+          if (!read_index(tuple[i])) return Status::failure("connectivity section: bad or truncated seed cell");
+        } else if ((tuple[i] = front.seed_vertex(tuple, i, rank)) == UINT32_MAX) {
+          return Status::failure("connectivity section: a seed rank beyond the vertices");
+        }
+      }
+      if (dec.decode_bypass(1)) std::swap(tuple[0], tuple[1]);
+      if (dec.overrun()) return Status::failure("connectivity section is truncated");
+    }
     if (has_repeated_vertex(tuple, cell_size)) return Status::failure("connectivity section: seed cell repeats a vertex");
     append(cells, tuple, cell_size);
     --remaining;
@@ -846,6 +960,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   if (dec.overrun() || raw.overrun()) return Status::failure("connectivity section is truncated");
   if (raw.bytes_used() != raw.size())
     return Status::failure("connectivity section: unused bytes after the raw bits");
+  if (packed && !dec.consumed_all()) return Status::failure("connectivity section: unused bytes after the coded part");
   return Status::success();
 }
 

@@ -55,7 +55,26 @@ void RangeEncoder::finish() {
   for (int i = 0; i < 5; ++i) shift_low();
 }
 
-RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size_(size) {
+void RangeEncoder::finish_short() {
+  // Any value in [low, low + range) decodes the same symbols: take the one with the most zero
+  // low bytes, flush it, and drop up to kVirtualZeros zero bytes from the end (the decoder reads
+  // them back as virtual zeros). range >= 2^24 here, so at least three bytes go.
+  const uint64_t top = low_ + range_;  // exclusive
+  for (uint32_t shift = 32; shift > 0; shift -= 8) {
+    const uint64_t mask = (uint64_t(1) << shift) - 1;
+    const uint64_t v = (low_ + mask) & ~mask;
+    if (v < top) {
+      low_ = v;
+      break;
+    }
+  }
+  const size_t before = out_.size();
+  finish();
+  for (uint32_t i = 0; i < kVirtualZeros && out_.size() > before && out_.back() == 0; ++i) out_.pop_back();
+}
+
+RangeDecoder::RangeDecoder(const uint8_t* data, size_t size, uint32_t virtual_zeros)
+    : data_(data), size_(size), virtual_zeros_(virtual_zeros) {
   for (int i = 0; i < 4; ++i) code_ = ((code_ << 8) | next_byte()) & 0xFFFFFFFFu;
 }
 

@@ -39,6 +39,10 @@ inline void adapt(BitModel& m, uint32_t bit) {
   m.count = uint16_t(m.count + (m.count < 255));
 }
 
+// Bytes past the end that a decoder built with virtual_zeros = kVirtualZeros reads as zeros
+// (the connectivity section's method 1): what finish_short() may leave out.
+constexpr uint32_t kVirtualZeros = 4;
+
 class RangeEncoder {
  public:
   explicit RangeEncoder(std::vector<uint8_t>& out) : out_(out) {}
@@ -47,6 +51,10 @@ class RangeEncoder {
   void encode_bypass(uint32_t value, uint32_t bit_count);
   // Writes the final bytes. Must be called once; the encoder is unusable afterwards.
   void finish();
+  // The same, for decoders that read up to kVirtualZeros zero bytes past the end: the final
+  // value is chosen with as many zero low bytes as the interval allows, and those are not
+  // written (usually 3 bytes fewer than finish()).
+  void finish_short();
 
  private:
   void shift_low();
@@ -63,7 +71,9 @@ class RangeEncoder {
 // every bit pattern is a valid code, bounds are the callers' job.
 class RangeDecoder {
  public:
-  RangeDecoder(const uint8_t* data, size_t size);
+  // virtual_zeros: how many bytes past the end read as zeros before overrun() is set (0 for
+  // every section but the connectivity section's method 1, kVirtualZeros there).
+  RangeDecoder(const uint8_t* data, size_t size, uint32_t virtual_zeros = 0);
   inline uint32_t decode(BitModel& m) {
     const uint64_t bound = (range_ >> kProbBits) * m.p0;
     const uint32_t bit = code_ >= bound;
@@ -78,11 +88,14 @@ class RangeDecoder {
   }
   uint32_t decode_bypass(uint32_t bit_count);
   bool overrun() const { return overrun_; }
+  // Whether every byte of the input has been read (streams must not carry unused bytes).
+  bool consumed_all() const { return pos_ >= size_; }
 
  private:
   uint8_t next_byte() {
     if (pos_ < size_) return data_[pos_++];
-    overrun_ = true;
+    if (virtual_zeros_ > 0) --virtual_zeros_;
+    else overrun_ = true;
     return 0;
   }
   const uint8_t* data_;
@@ -93,6 +106,7 @@ class RangeDecoder {
   uint64_t range_ = 0xFFFFFFFFu;
   uint64_t code_ = 0;
   bool overrun_ = false;
+  uint32_t virtual_zeros_ = 0;
 };
 
 // Binarisations shared by all stages. An Exp-Golomb code of order 0 whose prefix bits are

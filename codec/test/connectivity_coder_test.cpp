@@ -1,4 +1,5 @@
 #include "connectivity_coder.h"
+#include "range_coder.h"
 
 #include <gtest/gtest.h>
 
@@ -53,13 +54,70 @@ size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision
               same_oriented_cells(back.data(), cells.data(), cells.size() / x.cell_size, x.cell_size))
       << "cells differ";
   EXPECT_EQ(reported, back) << "the encoder's decoded order differs from the decoder's";
-  // Every prefix of the section is refused cleanly (bounded work, no crash).
+  // Every prefix of the section decodes in bounded work without a crash, to a clear error or to
+  // well-formed cells: a method 1 decoder reads up to kVirtualZeros zeros past the end, and a
+  // garbled tail may take a path that needs no more bytes (the stream container's section size
+  // is what catches a truncated file). Most prefixes are refused.
+  size_t tried = 0, refused = 0;
   for (size_t len = 0; len < stream.size(); len += 1 + stream.size() / 40) {
     std::vector<uint32_t> junk;
     uint32_t cs;
-    EXPECT_FALSE(connectivity_decode(grid, decoded.data(), n, stream.data(), len, Limits{}, cs, junk)) << len;
+    const Status cut = connectivity_decode(grid, decoded.data(), n, stream.data(), len, Limits{}, cs, junk);
+    ++tried;
+    if (!cut) {
+      ++refused;
+      continue;
+    }
+    EXPECT_EQ(junk.size(), cells.size()) << len;
+    EXPECT_TRUE(std::all_of(junk.begin(), junk.end(), [&](uint32_t v) { return v < n; })) << len;
+  }
+  EXPECT_GE(2 * refused, tried);
+  for (size_t cut = 1; cut <= kVirtualZeros && cut <= stream.size(); ++cut) {
+    std::vector<uint32_t> junk;
+    uint32_t cs;
+    const Status st = connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size() - cut, Limits{}, cs, junk);
+    if (st) {
+      EXPECT_EQ(junk.size(), cells.size()) << cut;
+    }
+  }
+  // Bytes after the coded part: refused, or (when the garbled path happens to read them all)
+  // well-formed.
+  {
+    std::vector<uint8_t> longer = stream;
+    longer.insert(longer.end(), kVirtualZeros + 1, 0x5A);
+    std::vector<uint32_t> junk;
+    uint32_t cs;
+    if (connectivity_decode(grid, decoded.data(), n, longer.data(), longer.size(), Limits{}, cs, junk)) {
+      EXPECT_EQ(junk.size(), cells.size());
+    }
   }
   return stream.size();
+}
+
+// A section whose decoding path reads a bounded number of bytes (one cell: the seed) refuses
+// bytes it does not read: "unused bytes after the coded part".
+TEST(ConnectivityCoder, RefusesUnusedBytes) {
+  const std::vector<double> points = {0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 5, 5};
+  Quantization grid;
+  std::vector<uint32_t> raw, order;
+  ASSERT_TRUE(quantize(points.data(), 4, 3, 12, grid, raw));
+  std::vector<uint8_t> geometry;
+  kdtree_encode(grid, raw.data(), 4, 0, order, geometry);
+  std::vector<uint32_t> q(12), rank_of(4);
+  for (uint32_t i = 0; i < 4; ++i) {
+    rank_of[order[i]] = i;
+    std::copy(raw.begin() + order[i] * 3, raw.begin() + (order[i] + 1) * 3, q.begin() + i * 3);
+  }
+  const std::vector<uint32_t> cell = {rank_of[0], rank_of[1], rank_of[2]};
+  std::vector<uint8_t> stream;
+  connectivity_encode(grid, q.data(), 4, 3, cell.data(), 1, ConnectivityOptions{}, stream);
+  std::vector<uint32_t> back;
+  uint32_t cs = 0;
+  ASSERT_TRUE(connectivity_decode(grid, q.data(), 4, stream.data(), stream.size(), Limits{}, cs, back));
+  stream.insert(stream.end(), 64, 0xA5);
+  const Status st = connectivity_decode(grid, q.data(), 4, stream.data(), stream.size(), Limits{}, cs, back);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.message.find("unused bytes"), std::string::npos) << st.message;
 }
 
 // A triangulated (nx+1) x (ny+1) grid on a smooth height field: a disc with boundary.
