@@ -439,43 +439,20 @@ class Front {
   // The candidate of range r and rank `rank` (valid vertices in the range by (G, index)), or
   // UINT32_MAX when the range holds fewer.
   uint32_t ranked_candidate(uint32_t face, int64_t r, uint32_t rank) {
-    uint32_t found = UINT32_MAX, seen = 0;
-    visit_range(face, r, [&](uint32_t v) {
-      if (seen++ == rank) found = v;
-      return found == UINT32_MAX;
-    });
-    return found;
+    return nth_of([&](auto&& visit) { visit_range(face, r, visit); }, rank);
   }
-
   // The rank of apex in its range r, or kMaxRank when it is kMaxRank or more.
   uint32_t rank_of(uint32_t face, int64_t r, uint32_t apex) {
-    uint32_t rank = 0;
-    bool found = false;
-    visit_range(face, r, [&](uint32_t v) {
-      if (v == apex) return !(found = true);
-      return ++rank < kMaxRank;
-    });
-    return found ? rank : kMaxRank;
+    return rank_in([&](auto&& visit) { visit_range(face, r, visit); }, apex);
   }
   // Method 1's seeds: the rank of v among the vertices not in prefix (count of them) ordered by
   // (|count v - sum(prefix)|^2, index), or kMaxRank when it is kMaxRank or more; and the vertex
   // of a rank (UINT32_MAX when there is none). At most kMaxRank + count vertices are visited.
   uint32_t seed_rank(const uint32_t* prefix, uint32_t count, uint32_t v) {
-    uint32_t rank = 0;
-    bool found = false;
-    visit_by_distance(prefix, count, [&](uint32_t w) {
-      if (w == v) return !(found = true);
-      return ++rank < kMaxRank;
-    });
-    return found ? rank : kMaxRank;
+    return rank_in([&](auto&& visit) { visit_by_distance(prefix, count, visit); }, v);
   }
   uint32_t seed_vertex(const uint32_t* prefix, uint32_t count, uint32_t rank) {
-    uint32_t found = UINT32_MAX, seen = 0;
-    visit_by_distance(prefix, count, [&](uint32_t w) {
-      if (seen++ == rank) found = w;
-      return found == UINT32_MAX && seen < kMaxRank;
-    });
-    return found;
+    return nth_of([&](auto&& visit) { visit_by_distance(prefix, count, visit); }, rank);
   }
 
   // The cell tau * w whose orientation continues the creating cell's consistently: it induces on
@@ -489,6 +466,29 @@ class Front {
   }
 
  private:
+  // Over an enumeration in a fixed order (enumerate(visit) calls visit(v) while it returns
+  // true): the position of target (kMaxRank when it is kMaxRank or more), and the vertex at a
+  // position below kMaxRank (UINT32_MAX when there is none). Both stop within kMaxRank visits.
+  template <class Enumerate>
+  static uint32_t rank_in(Enumerate&& enumerate, uint32_t target) {
+    uint32_t rank = 0;
+    bool found = false;
+    enumerate([&](uint32_t v) {
+      if (v == target) return !(found = true);
+      return ++rank < kMaxRank;
+    });
+    return found ? rank : kMaxRank;
+  }
+  template <class Enumerate>
+  static uint32_t nth_of(Enumerate&& enumerate, uint32_t rank) {
+    uint32_t found = UINT32_MAX, seen = 0;
+    enumerate([&](uint32_t v) {
+      if (seen++ == rank) found = v;
+      return found == UINT32_MAX && seen < kMaxRank;
+    });
+    return found;
+  }
+
   template <class Visit>
   void visit_range(uint32_t face, int64_t r, Visit&& visit) {
     u128 lo, hi;
