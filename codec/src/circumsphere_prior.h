@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "circumcentre_prior.h"
 #include "wide_int.h"
 
 namespace gencode {
@@ -173,36 +174,42 @@ class CircumsphereFace {
   // The key of w, or (stop_if_same_side) only its same_side = 1 when w is on c's side: the
   // Delaunay search needs no more of those.
   void key_unless_same_side(const uint32_t* w, uint32_t vertex, CircumsphereKey& key, bool stop_if_same_side) {
-    std::vector<int64_t>& v = v_;
-    v.resize(d_);
-    for (uint32_t a = 0; a < d_; ++a) v[a] = int64_t(w[a]) - int64_t(t0_[a]);
-    s_.resize(m_);
-    for (uint32_t i = 0; i < m_; ++i) s_[i] = WideInt::from_i128(dot(&u_[i * d_], v.data()));
-    const WideInt vv = WideInt::from_i128(dot(v.data(), v.data()));
-    const WideInt vt = WideInt::from_i128(dot(v.data(), t_.data()));
     key.vertex = vertex;
-    if (!narrow_) {
-      key.same_side = (adjugate_ ? bordered_by_adjugate(adj_r_, vt) : bordered(r_, vt)).sign() >= 0 ? 1 : 0;
-      if (key.same_side && stop_if_same_side) return;
-    }
+    int64_t v[kMaxKeyDimension];
+    for (uint32_t a = 0; a < d_; ++a) v[a] = int64_t(w[a]) - int64_t(t0_[a]);
     if (narrow_) {
       // The same values in 128 bits (narrow_: every term provably fits).
       i128 s[kMaxAdjugate];
-      for (uint32_t i = 0; i < m_; ++i) s[i] = dot(&u_[i * d_], v.data());
-      const i128 vv128 = dot(v.data(), v.data()), vt128 = dot(v.data(), t_.data());
-      i128 side = vt128 * det128_, pn = vv128 * det128_, qn = pn;
+      for (uint32_t i = 0; i < m_; ++i) s[i] = dot(&u_[i * d_], v);
+      const i128 vv = dot(v, v), vt = dot(v, t_.data());
+      i128 side = vt * det128_;
+      for (uint32_t i = 0; i < m_; ++i) side -= s[i] * adj_r128_[i];
+      key.same_side = side >= 0 ? 1 : 0;
+      if (key.same_side && stop_if_same_side) return;
+      i128 pn = vv * det128_, qn = pn;
       for (uint32_t i = 0; i < m_; ++i) {
-        side -= s[i] * adj_r128_[i];
         pn -= s[i] * adj_b128_[i];
         i128 row = 0;
         for (uint32_t j = 0; j < m_; ++j) row += adj128_[i * m_ + j] * s[j];
         qn -= s[i] * row;
       }
-      key.same_side = side >= 0 ? 1 : 0;
-      if (key.same_side && stop_if_same_side) return;
       key.pn = WideInt::from_i128(pn);
       key.qn = WideInt::from_i128(qn);
-    } else if (adjugate_) {
+      key.degenerate = qn == 0;
+      key.h_sign = int8_t((pn > 0) - (pn < 0));
+      // The filter's approximation (any within 2^-49 will do): two-halves conversions.
+      const double pd = u128_to_double(pn < 0 ? 0 - (unsigned __int128)pn : (unsigned __int128)pn);
+      const double r = qn > 0 ? pd * pd / u128_to_double((unsigned __int128)qn) : 0.0;
+      key.approx = r > 0x1p-1000 && r < 0x1p1000 ? r : NAN;
+      return;
+    }
+    s_.resize(m_);
+    for (uint32_t i = 0; i < m_; ++i) s_[i] = WideInt::from_i128(dot(&u_[i * d_], v));
+    const WideInt vv = WideInt::from_i128(dot(v, v));
+    const WideInt vt = WideInt::from_i128(dot(v, t_.data()));
+    key.same_side = (adjugate_ ? bordered_by_adjugate(adj_r_, vt) : bordered(r_, vt)).sign() >= 0 ? 1 : 0;
+    if (key.same_side && stop_if_same_side) return;
+    if (adjugate_) {
       key.pn = bordered_by_adjugate(adj_b_, vv);
       // s^T adj(G) s: the quadratic form, adj(G) symmetric.
       for (uint32_t i = 0; i < m_; ++i) {
@@ -221,6 +228,7 @@ class CircumsphereFace {
   }
 
  private:
+  static constexpr uint32_t kMaxKeyDimension = 16;  // the codec's largest ambient dimension
   static __int128 dot(const int64_t* x, const int64_t* y, uint32_t d) {
     __int128 s = 0;
     for (uint32_t a = 0; a < d; ++a) s += __int128(x[a]) * y[a];
@@ -261,17 +269,18 @@ class CircumsphereFace {
         adj_b_[i] += adj_[i * m_ + j] * b_[j];
         adj_r_[i] += adj_[i * m_ + j] * r_[j];
       }
-    // 128 bits suffice when every product and sum does: with |s_i|, |v.v|, |v.t| < 2^e (e from
-    // the coordinates' reach: |u_i|, |v|, |t| per axis below the face's extent plus the grid),
-    // the largest term is 2^(2e + a) with a = the bit length of adj(G)'s entries, summed m^2 + 1
-    // times. The caller's coordinates are < 2^30, so e <= 2 * 31 + 4 (d <= 16).
-    uint32_t a = det_gram_.bit_length();
+    // 128 bits suffice when every product and sum does: with |s_i|, |v.v|, |v.t| < 2^e (every
+    // coordinate difference is below 2^span), a the bit length of adj(G)'s entries and ab that
+    // of det G, adj(G) b and adj(G) r, every term is below 2^(2e + a) or 2^(e + ab), and each sum
+    // has at most m^2 + m + 1 <= 43 of them.
+    uint32_t a = 0;
     for (const WideInt& x : adj_) a = std::max(a, x.bit_length());
-    uint32_t ab = 0;
+    uint32_t ab = det_gram_.bit_length();
     for (uint32_t i = 0; i < m_; ++i) ab = std::max({ab, adj_b_[i].bit_length(), adj_r_[i].bit_length()});
     const uint32_t e = 2 * span_bits_ + 5;  // |s_i|, v.v, v.t < d * 2^(2 span) <= 2^(2 span + 4)
     const uint32_t terms = 6;               // log2 of m^2 + m + 1 <= 43 terms, rounded up
-    narrow_ = 2 * e + a + terms <= 126 && e + ab + terms <= 126 && e + a + terms <= 126;
+    // s^T adj s: 2e + a; v.v det G, v.t det G, s . adj b, s . adj r: e + ab.
+    narrow_ = 2 * e + a + terms <= 126 && e + ab + terms <= 126;
     if (!narrow_) return;
     for (uint32_t i = 0; i < m_ * m_; ++i) adj128_[i] = to_i128(adj_[i]);
     for (uint32_t i = 0; i < m_; ++i) adj_b128_[i] = to_i128(adj_b_[i]), adj_r128_[i] = to_i128(adj_r_[i]);
@@ -306,7 +315,7 @@ class CircumsphereFace {
   std::vector<WideInt> adj_, adj_b_, adj_r_, adj_s_;
   WideInt det_gram_, tau_radius_;
   const uint32_t* t0_ = nullptr;
-  std::vector<int64_t> u_, t_, v_;
+  std::vector<int64_t> u_, t_;
   std::vector<WideInt> gram_, b_, r_, s_, work_;
 };
 
