@@ -182,6 +182,27 @@ valid("kuhn_tetrahedra_delaunay_prior", encode("kuhn_delaunay", kuhn_pts, 3, 10,
 valid("kuhn_tetrahedra_30_bits_delaunay_prior", encode("kuhn_delaunay30", kuhn_pts, 3, 30, cells=kuhn_cells))
 k4_pts, k4_cells = kuhn(4, 2, 0.017)
 valid("kuhn_4d_delaunay_prior", encode("kuhn4", k4_pts, 4, 10, cells=k4_cells))
+# Format 0.4: range kinds and steps (the range byte's bit 7, and 0x40 + a varint step).
+valid("grid_surface_circumradius_ranges", encode("gridcr", grid, 3, 12, ("--range", "circumradius"), cells=grid_cells))
+valid("grid_surface_range_ratio_1_5", encode("gridr15", grid, 3, 12, ("--range-precision", "1.5"), cells=grid_cells))
+ratio_base = encode("gridcr15", grid, 3, 12, ("--range", "circumradius", "--range-precision", "1.5"), cells=grid_cells)
+valid("grid_surface_circumradius_ranges_ratio_1_5", ratio_base)
+valid("kuhn_tetrahedra_circumradius_ranges_detailed", encode("kuhn_cr", kuhn_pts, 3, 10, ("--range", "circumradius", "--range-precision", "detailed"), cells=kuhn_cells))
+# A fan of long thin triangles around a hub: most apexes are outside the near list, so they are
+# named by their range and rank (the shells of both kinds, with a fine and a coarse ratio).
+fan_pts = [[50.0, 50.0, 0.0]] + [[rng.uniform(0, 100), rng.uniform(0, 100), rng.uniform(0, 3)] for _ in range(120)]
+import math
+fan_order = sorted(range(1, len(fan_pts)), key=lambda i: math.atan2(fan_pts[i][1] - 50.0, fan_pts[i][0] - 50.0))
+fan_cells = [[0, fan_order[i], fan_order[(i + 1) % len(fan_order)]] for i in range(len(fan_order))]
+valid("fan_distance_ranges_ratio_1_25", encode("fan_d", fan_pts, 3, 12, ("--prior", "distance", "--range-precision", "1.25"), cells=fan_cells))
+valid("fan_circumradius_ranges", encode("fan_c", fan_pts, 3, 12, ("--range", "circumradius"), cells=fan_cells))
+valid("fan_circumradius_ranges_ratio_3", encode("fan_c3", fan_pts, 3, 12, ("--range", "circumradius", "--range-precision", "3"), cells=fan_cells))
+curve_pts = [[math.cos(i * 0.7) * (1 + i % 3), math.sin(i * 0.7) * (1 + i % 3), 0.1 * i] for i in range(40)]
+valid("curve_circumradius_ranges_ratio_1_1", encode("curve_c", curve_pts, 3, 12, ("--range", "circumradius", "--range-precision", "1.1"), cells=[[i, (i * 7 + 3) % 40] for i in range(40)]))
+b = bytearray(mesh_base); b[c_off + 3] = 0x83; invalid("unknown_range_precision_circumradius", bytes(b), "range precision 131")
+b = bytearray(mesh_base); b[c_off + 3] = 0x41; invalid("range_step_flag_with_low_bits", bytes(b), "range precision 65")
+assert ratio_base[c_off + 3] == 0xC0 and ratio_base[c_off + 4] & 0x80 and ratio_base[c_off + 5] & 0x80 and not ratio_base[c_off + 6] & 0x80
+b = bytearray(ratio_base); b[c_off + 4:c_off + 7] = bytes([0xFF, 0xFF, 0x7F]); invalid("range_step_too_large", bytes(b), "range step 2097151")
 invalid("connectivity_truncated", mesh_base[:-3], "")
 b = bytearray(mesh_base); b[c_off + 2] = 0x7F; invalid("cell_count_too_large", bytes(b), "")
 

@@ -28,7 +28,7 @@ add_executable(gencode main.cpp)
 target_link_libraries(gencode PRIVATE gencode_gltf gencode_static gencode_io nlohmann_json::nlohmann_json)
 
 add_executable(gencode_bench bench.cpp)
-target_link_libraries(gencode_bench PRIVATE gencode_static gencode_io gencode_draco_baseline nlohmann_json::nlohmann_json)
+target_link_libraries(gencode_bench PRIVATE gencode_gltf gencode_static gencode_io gencode_draco_baseline nlohmann_json::nlohmann_json)
 
 if(GENCODE_TESTS)
   add_executable(gltf_tool_tests test/mesh_io_test.cpp test/draco_baseline_test.cpp test/corpus_roundtrip_test.cpp

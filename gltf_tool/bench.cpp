@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "draco_baseline.h"
+#include "gltf_commands.h"
 #include "gencode.h"
 #include "mesh_io.h"
 
@@ -234,7 +235,7 @@ gencode::io::Mesh grid_mesh(size_t triangles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 4;
+  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 4, range_kind = 0, range_step = 0;
   int repeats = 5, cl = 10;
   bool json = false, mesh_mode = false;
   std::vector<fs::path> inputs;
@@ -252,7 +253,16 @@ int main(int argc, char** argv) {
     if (a == "--bits") bits = uint32_t(value(1, 30));
     else if (a == "--repeats") repeats = value(1, 1000);
     else if (a == "--context-levels") context_levels = uint32_t(value(0, 255));
-    else if (a == "--range-precision") range_precision = uint32_t(value(0, 2));
+    else if (a == "--range-precision" || a == "--range") {
+      if (i + 1 >= argc) { std::fprintf(stderr, "gencode_bench: %s needs a value\n", a.c_str()); return 2; }
+      std::string error, note;
+      if (!(a == "--range" ? gltf_commands::parse_range_kind(argv[++i], range_kind, error)
+                           : gltf_commands::parse_range_precision(argv[++i], range_precision, range_step, error, &note))) {
+        std::fprintf(stderr, "gencode_bench: %s\n", error.c_str());
+        return 2;
+      }
+      if (!note.empty()) std::fprintf(stderr, "gencode_bench: %s\n", note.c_str());
+    }
     else if (a == "--prior") prior = uint32_t(value(0, 4));
     else if (a == "--cl") cl = value(0, 10);
     else if (a == "--json") json = true;
@@ -264,7 +274,8 @@ int main(int argc, char** argv) {
                   "                     [--synthetic-mesh N]... FILE_OR_DIR...\n"
                   "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n"
                   "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n"
-                  "  --prior 0..4 (distance, circumradius, aspect, volume, delaunay), --range-precision 0|1|2: connectivity options\n");
+                  "  --prior 0..4 (distance, circumradius, aspect, volume, delaunay), --range distance|circumradius,\n"
+                  "  --range-precision rough|regular|detailed|0|1|2|RATIO (as gencode encode): connectivity options\n");
       return 0;
     } else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "gencode_bench: unknown option %s\n", a.c_str()); return 2; }
     else inputs.push_back(a);
@@ -286,9 +297,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gencode_bench: no input files\n");
     return 2;
   }
-  if (mesh_mode)
-    return run_mesh_bench(files, synthetic_meshes, gencode::EncodeOptions{bits, context_levels, range_precision, prior},
-                          repeats, json);
+  if (mesh_mode) {
+    gencode::EncodeOptions options{bits, context_levels, range_precision, prior};
+    options.range_kind = range_kind;
+    options.range_step = range_step;
+    return run_mesh_bench(files, synthetic_meshes, options, repeats, json);
+  }
 
   std::vector<Row> rows;
   int failures = 0;

@@ -4,6 +4,7 @@
 #include <tiny_gltf.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "gencode.h"
 #include "gltf_transcoder.h"
 
 namespace gltf_commands {
@@ -27,6 +29,7 @@ struct GltfArgs {
   CompressOptions options;
   bool quiet = false, json = false;
   std::string report_path;
+  std::string note;  // which range step a numeric --range-precision took
 };
 
 bool parse_bits(const std::string& option, const std::string& v, uint32_t lo, uint32_t& out, std::string& error) {
@@ -51,7 +54,8 @@ bool parse(int argc, char** argv, const std::string& command, GltfArgs& args, st
       {"--generic-bits", {&o.generic_bits, 1}},   {"-qg", {&o.generic_bits, 1}}};
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    const bool needs_value = bits.count(a) || a == "--report" || a == "--prior" || a == "--range-precision";
+    const bool needs_value =
+        bits.count(a) || a == "--report" || a == "--prior" || a == "--range-precision" || a == "--range";
     if (needs_value && i + 1 >= argc) return error = a + " needs a value", false;
     if (needs_value && command != "compress" && a != "--report")
       return error = a + " is an option of compress", false;
@@ -62,7 +66,9 @@ bool parse(int argc, char** argv, const std::string& command, GltfArgs& args, st
     } else if (a == "--prior") {
       if (!parse_prior(argv[++i], o.prior, error)) return false;
     } else if (a == "--range-precision") {
-      if (!parse_range_precision(argv[++i], o.range_precision, error)) return false;
+      if (!parse_range_precision(argv[++i], o.range_precision, o.range_step, error, &args.note)) return false;
+    } else if (a == "--range") {
+      if (!parse_range_kind(argv[++i], o.range_kind, error)) return false;
     } else if (a == "--fallback" && command == "compress") {
       o.fallback = true;
     } else if (a == "--per-primitive-grid" && command == "compress") {
@@ -202,11 +208,34 @@ bool parse_prior(const std::string& v, uint32_t& prior, std::string& error) {
   return true;
 }
 
-bool parse_range_precision(const std::string& v, uint32_t& precision, std::string& error) {
+bool parse_range_precision(const std::string& v, uint32_t& precision, uint32_t& step, std::string& error,
+                           std::string* note) {
+  step = 0;
   if (v == "rough" || v == "0") precision = 0;
   else if (v == "regular" || v == "1") precision = 1;
   else if (v == "detailed" || v == "2") precision = 2;
-  else return error = "--range-precision wants rough, regular or detailed, not '" + v + "'", false;
+  else {
+    char* end = nullptr;
+    const double base = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || (step = gencode::range_step_for_base(base)) == 0)
+      return error = "--range-precision wants rough, regular, detailed or a ratio above 1 (at most 256), not '" + v +
+                     "'", false;
+    precision = 0;
+    if (note) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "--range-precision %s: range step %u/65536 octaves of G (shells of ratio %.6f in distance)",
+                    v.c_str(), step, std::exp2(double(step) / 131072.0));
+      *note = text;
+    }
+  }
+  return true;
+}
+
+bool parse_range_kind(const std::string& v, uint32_t& kind, std::string& error) {
+  if (v == "distance") kind = 0;
+  else if (v == "circumradius") kind = 1;
+  else return error = "--range wants distance or circumradius, not '" + v + "'", false;
   return true;
 }
 
@@ -226,6 +255,7 @@ int run(int argc, char** argv) {
   GltfArgs args;
   std::string error;
   if (!parse(argc, argv, command, args, error)) return usage(error);
+  if (!args.note.empty() && !args.quiet) std::fprintf(stderr, "gencode: %s\n", args.note.c_str());
   const size_t want = command == "info" || command == "dump" ? 1 : 2;
   if (args.positional.size() != want)
     return usage(command + (want == 1 ? " takes one glTF file" : " takes IN and OUT (.gltf or .glb)"));

@@ -611,6 +611,8 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
       eo.bits = options.position_bits;
       eo.range_precision = options.range_precision;
       eo.prior = options.prior;
+      eo.range_kind = options.range_kind;
+      eo.range_step = options.range_step;
       if (!options.per_primitive_grid) eo.grid_origin = lo, eo.grid_step = scene_step;
       gencode::EncodeResult result;
       gencode::Status st = gencode::encode(input, eo, result);

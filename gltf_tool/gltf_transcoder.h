@@ -27,6 +27,7 @@ struct CompressOptions {
   uint32_t position_bits = 14, normal_bits = 10, texcoord_bits = 12, color_bits = 8, tangent_bits = 10,
            weight_bits = 8, generic_bits = 12;
   uint32_t range_precision = 0, prior = 4;  // connectivity options, as for `gencode encode`
+  uint32_t range_kind = 0, range_step = 0;   // as gencode::EncodeOptions
   // One position grid for the whole asset (the default: meshes that touch keep bit-identical
   // shared positions), or one per primitive (finer for small parts of a large scene).
   bool per_primitive_grid = false;

@@ -25,7 +25,7 @@ const char* kUsage =
     "  gencode compress IN OUT [options]   glTF (.gltf or .glb) to EXT_gencode_compression\n"
     "      --position-bits N (-qp, default 14)  --normal-bits N (-qn, 10)  --texcoord-bits N (-qt, 12)\n"
     "      --color-bits N (-qc, 8)  --tangent-bits N (-qtg, 10)  --weight-bits N (-qw, 8)\n"
-    "      --generic-bits N (-qg, 12)  --prior P  --range-precision R (as for encode)\n"
+    "      --generic-bits N (-qg, 12)  --prior P  --range K  --range-precision R (as for encode)\n"
     "      --per-primitive-grid  one position grid per primitive instead of one for the asset\n"
     "      --fallback   keep an uncompressed copy, so loaders without the extension still work\n"
     "      --report out.json  --quiet\n"
@@ -33,7 +33,7 @@ const char* kUsage =
     "  gencode decompress IN OUT [--report out.json] [--quiet]   back to plain glTF 2.0\n"
     "  gencode info FILE.glb|FILE.gltf [--json]   per primitive: vertices, cells, section bytes\n"
     "  gencode dump FILE.glb|FILE.gltf   the canonical text dump of the decoded asset (conformance/)\n"
-    "  gencode encode IN OUT.gnc [--bits N] [--prior P] [--range-precision R] [--context-levels K] [--verify] [--quiet]\n"
+    "  gencode encode IN OUT.gnc [--bits N] [--prior P] [--range K] [--range-precision R] [--context-levels K] [--verify] [--quiet]\n"
     "      IN: .obj .off (also nOFF) .ply (ascii, binary) .node/.ele .mesh\n"
     "      --bits N   quantisation bits per coordinate, 1..30 (default 12); the same meaning as\n"
     "                 Draco's -qp N: step = largest side of the bounding box / (2^N - 1)\n"
@@ -41,8 +41,11 @@ const char* kUsage =
     "                 empty-sphere apex), circumradius (the same order over the 8 nearest only),\n"
     "                 distance, aspect (best-shaped cell first) or volume (largest cell first):\n"
     "                 how each front face's candidate apexes are ordered\n"
-    "      --range-precision R  rough (default), regular or detailed: the geometric range's\n"
-    "                 quantisation (also 0, 1, 2)\n"
+    "      --range K  distance (default) or circumradius: what names an apex outside the near\n"
+    "                 list: the shell of its distance to the face, or of its cell's circumradius\n"
+    "      --range-precision R  rough (default), regular or detailed (also 0, 1, 2): shells of\n"
+    "                 ratio 1.414, 1.189, 1.091 in distance; or any ratio above 1 (e.g. 1.5, 2.0),\n"
+    "                 taken to the nearest step of 2^-17 octaves (the step used is printed)\n"
     "      --context-levels K   0..255 (default 0): code K levels below each isolated vertex\n"
     "                 with adaptive contexts: slightly smaller streams, slower decoding\n"
     "      --verify   decode the stream at once and check it against the input (positions\n"
@@ -87,8 +90,9 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 struct Args {
   std::vector<std::string> positional;
-  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 4;
+  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 4, range_kind = 0, range_step = 0;
   bool json = false, quiet = false, verify = false;
+  std::string note;  // which range step a numeric --range-precision took
 };
 
 // Parses options after the command; returns an empty string or the error.
@@ -114,13 +118,15 @@ std::string parse_args(int argc, char** argv, const std::string& command, Args& 
       if (v.empty() || *end != '\0' || n < 0 || n > 255)
         return "--context-levels wants a whole number from 0 to 255, not '" + v + "'";
       args.context_levels = uint32_t(n);
-    } else if (a == "--prior" || a == "--range-precision") {
+    } else if (a == "--prior" || a == "--range-precision" || a == "--range") {
       if (command != "encode") return a + " is an option of encode";
       if (i + 1 >= argc) return a + " needs a value";
       const std::string v = argv[++i];
       std::string error;
-      if (!(a == "--prior" ? gltf_commands::parse_prior(v, args.prior, error)
-                           : gltf_commands::parse_range_precision(v, args.range_precision, error)))
+      if (!(a == "--prior"   ? gltf_commands::parse_prior(v, args.prior, error)
+            : a == "--range" ? gltf_commands::parse_range_kind(v, args.range_kind, error)
+                             : gltf_commands::parse_range_precision(v, args.range_precision, args.range_step, error,
+                                                                    &args.note)))
         return error;
     } else if (a == "--json") {
       if (command != "info") return "--json is an option of info";
@@ -139,7 +145,15 @@ std::string parse_args(int argc, char** argv, const std::string& command, Args& 
   return {};
 }
 
+gencode::EncodeOptions encode_options(const Args& args) {
+  gencode::EncodeOptions o{args.bits, args.context_levels, args.range_precision, args.prior};
+  o.range_kind = args.range_kind;
+  o.range_step = args.range_step;
+  return o;
+}
+
 int cmd_encode(const Args& args) {
+  if (!args.note.empty() && !args.quiet) std::fprintf(stderr, "gencode: %s\n", args.note.c_str());
   if (args.positional.size() != 2) return usage_error("encode takes IN and OUT.gnc");
   const std::string& in = args.positional[0];
   const std::string& out = args.positional[1];
@@ -160,7 +174,7 @@ int cmd_encode(const Args& args) {
   t0 = std::chrono::steady_clock::now();
   gencode::Status st = gencode::encode_mesh(mesh.positions.data(), mesh.vertex_count(), mesh.dimension, cell_size,
                                             cells.data(), cell_count,
-                                            gencode::EncodeOptions{args.bits, args.context_levels, args.range_precision, args.prior}, result);
+                                            encode_options(args), result);
   const double encode_ms = ms_since(t0);
   if (!st) return fail(in + ": " + st.message);
   if (!write_file(out, result.stream, error)) return fail(error);

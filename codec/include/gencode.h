@@ -104,11 +104,26 @@ struct EncodeOptions {
   // volumes cost far less). Both are recorded in the stream.
   uint32_t range_precision = 0;
   uint32_t prior = 4;
+  // What the range of an apex outside the near list measures (format 0.4, recorded in the
+  // stream): 0, the default, the squared distance G = k^2 |w - barycentre(tau)|^2; 1 the squared
+  // circumradius of the cell tau * w (as X = 4 k^2 R^2, which bounds G), so that a range is a
+  // shell of cells of similar size, ranked by G; degenerate cells (no circumradius) are named
+  // by their raw vertex index.
+  uint32_t range_kind = 0;
+  // The ranges' width, finer than range_precision: 0 (the default) takes 2^(16 - range_precision);
+  // else 1 .. 2^20, the step s of the range index in 2^-16 octaves of G (or X): shells of ratio
+  // about 2^(s / 65536) in G, 2^(s / 131072) in distance (rough = 65536, regular = 32768,
+  // detailed = 16384). range_step_for_base() converts a ratio in distance.
+  uint32_t range_step = 0;
   // When grid_step > 0 the positions are quantised on this grid (grid_origin has dimension
   // entries, bits as above) instead of their own bounding box; see quantize_on_grid.
   std::vector<double> grid_origin;
   double grid_step = 0.0;
 };
+
+// The range step whose shells have the ratio `base` in distance (base^2 in G): round(2^17 log2
+// base), or 0 when that is outside 1 .. 2^20 (base from about 1.000005 to 256).
+uint32_t range_step_for_base(double base);
 
 // ---------------------------------------------------------------------------------------------
 // Attributes (format 0.3). Each attribute is one section of the stream, identified by an id the

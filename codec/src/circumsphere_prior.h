@@ -129,6 +129,16 @@ class CircumsphereFace {
   // their leading 64 bits: within a factor 1 + 2^-50 (a truncation below 2^-63 and a rounding
   // per operand, one division). Infinity when it is beyond binary64's range.
   double radius2(const CircumsphereKey& key) {
+    WideInt2 num, den;
+    if (!radius2_fraction(key, num, den)) return HUGE_VAL;
+    const int32_t shift = int32_t(std::max(num.bit_length(), den.bit_length())) - 900;
+    return 0.25 * (wide_to_double(num, std::max(shift, 0)) / wide_to_double(den, std::max(shift, 0)));
+  }
+
+  // The same R^2 exactly: R^2 = num / (4 den) with num = T Qn + Pn^2 >= 0 and den = Qn det G > 0;
+  // false (num, den unspecified) when the cell is degenerate (den <= 0). Every value is below
+  // 2^2277: it fits WideInt2.
+  bool radius2_fraction(const CircumsphereKey& key, WideInt2& num, WideInt2& den) {
     if (!radius_ready_) {
       radius_ready_ = true;
       if (adjugate_) {
@@ -141,11 +151,9 @@ class CircumsphereFace {
         tau_radius_ = -bordered(b_, WideInt(0));
       }
     }
-    const WideInt2 num = mul_wide(tau_radius_, key.qn) + mul_wide(key.pn, key.pn);
-    const WideInt2 den = mul_wide(key.qn, det_gram_);
-    if (den.sign() <= 0 || num.sign() < 0) return HUGE_VAL;
-    const int32_t shift = int32_t(std::max(num.bit_length(), den.bit_length())) - 900;
-    return 0.25 * (wide_to_double(num, std::max(shift, 0)) / wide_to_double(den, std::max(shift, 0)));
+    num = mul_wide(tau_radius_, key.qn) + mul_wide(key.pn, key.pn);
+    den = mul_wide(key.qn, det_gram_);
+    return den.sign() > 0 && num.sign() >= 0;
   }
 
   CircumsphereKey key(const uint32_t* w, uint32_t vertex) {

@@ -58,25 +58,38 @@ int64_t log_index(u128 x, uint32_t m) {
   return (int64_t(e) << m) + int64_t(t - (u128(1) << m));
 }
 
-// The values x with log_index(x, m) == j: [lo, hi), empty when lo == hi.
-void log_interval(int64_t j, uint32_t m, u128& lo, u128& hi) {
-  lo = hi = 0;
-  if (j < 0) {
-    if (j == -(int64_t(1) << m)) hi = 1;  // x = 0
-    return;
-  }
-  const int64_t e = j >> m, f = j & ((int64_t(1) << m) - 1);
-  if (e > 120) return;  // beyond any distance of the grid
-  const u128 v = (u128(1) << m) + u128(f);
-  if (e >= int64_t(m)) {
-    lo = v << (e - m);
-    hi = (v + 1) << (e - m);
-  } else {
-    const uint32_t s = m - uint32_t(e);
-    if (v & ((u128(1) << s) - 1)) return;
-    lo = v >> s;
-    hi = lo + 1;
-  }
+// Range quantisation (format 0.4 generalises the m fraction bits): the range index of a value x
+// is floor(L16(x) / s), s the step in 2^-16 octaves (s = 2^(16 - m) gives L_m(x) exactly).
+// L16 of an integer is log_index(x, 16); threshold(v) is the least real x with L16(x) >= v.
+constexpr int64_t kOctave = int64_t(1) << 16;
+constexpr uint32_t kMaxRangeStep = 1u << 20;
+// The connectivity header's range byte: bit 7 the range kind, bit 6 "a varint step follows",
+// else bits 0..5 the fraction bits m in {0, 1, 2}.
+constexpr uint32_t kRangeCircumradius = 0x80;
+constexpr uint32_t kRangeExplicitStep = 0x40;
+
+int64_t floor_div(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// ceil(threshold(v)) for v >= 0, saturated at 2^127 (beyond every G: G < 2^73).
+u128 threshold_ceil(int64_t v) {
+  const int64_t e = v >> 16;
+  const u128 a = u128(kOctave + (v & (kOctave - 1)));  // 2^16 + f, 17 bits
+  if (e >= 16) return e - 16 > 127 - 17 ? u128(1) << 127 : a << (e - 16);
+  const uint32_t s = uint32_t(16 - e);
+  return (a + ((u128(1) << s) - 1)) >> s;
+}
+
+// sign(num / den - threshold(v)), exactly, for num >= 0, den > 0, v >= 0. threshold(v) =
+// a 2^b with a = 2^16 + (v mod 2^16), b = (v >> 16) - 16: the bit lengths of num 2^max(0, -b)
+// and a den 2^max(0, b) decide unless equal, and then both shifted values fit.
+int compare_to_threshold(const WideInt2& num, const WideInt2& den, int64_t v) {
+  if (num.is_zero()) return -1;
+  const int64_t b = (v >> 16) - 16;
+  const WideInt2 rhs = den * WideInt2(uint64_t(kOctave + (v & (kOctave - 1))));
+  const int64_t shift_num = b < 0 ? -b : 0, shift_rhs = b > 0 ? b : 0;
+  const int64_t length_num = int64_t(num.bit_length()) + shift_num, length_rhs = int64_t(rhs.bit_length()) + shift_rhs;
+  if (length_num != length_rhs) return length_num < length_rhs ? -1 : 1;
+  return compare(num.shifted_left(uint32_t(shift_num)), rhs.shifted_left(uint32_t(shift_rhs)));
 }
 
 // A monotone 64-bit image of a 128-bit value: its bit length, then the 32 bits after its
@@ -156,8 +169,11 @@ class Front {
  public:
   Front(const Quantization& grid, const uint32_t* coords, size_t n, uint32_t cell_size,
         const ConnectivityOptions& options, bool manifold, size_t expected_cells)
-      : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(options.range_precision), bits_(grid.bits),
+      : coords_(coords), d_(grid.dimension), k_(cell_size - 1), bits_(grid.bits),
         manifold_(manifold) {
+    step_ = range_step_of(options);
+    range_zero_ = (kOctave + step_ - 1) / step_;
+    circumradius_ranges_ = options.range_kind == 1;
     const size_t expected_faces = expected_cells * (k_ + 1) / 2 + 16;
     faces_.reset(k_, expected_faces);
     oriented_.reserve(expected_faces * k_);
@@ -235,16 +251,29 @@ class Front {
   // their apexes, and the prior ranks them); ranges 1, 2, ... are the shells beyond, 2^-m
   // octaves of G wide. Nearby apexes thus cost no range information at all.
   int64_t range_index(uint32_t face, u128 g) const {
-    const int64_t r = log_index(g, m_) - log_index(norm(face), m_) - (int64_t(1) << m_);
+    const int64_t r = quantised_log(g) - range_base(face);
     return r > 0 ? r : 0;
+  }
+
+  // The range of apex w for face: of G (distance ranges), or of X = 4 k^2 R^2 (circumradius
+  // ranges); kRawApex when the cell tau * w is degenerate (no circumradius) or the index is
+  // beyond what a range symbol can name: such an apex is coded raw.
+  int64_t range_of(uint32_t face, uint32_t w) {
+    if (!circumradius_ranges_) {
+      const int64_t r = range_index(face, prior(face, w));
+      return r <= kMaxRangeDelta ? r : kRawApex;
+    }
+    radius_setup(face);
+    if (!radius_of(w, radius_)) return kRawApex;
+    const int64_t r = floor_div(radius_log16(radius_), step_) - range_base(face);
+    return r <= 0 ? 0 : r <= kMaxRangeDelta ? r : kRawApex;
   }
 
   // The near list of face: the first kNearCount valid candidates of range 0 (the ball) by
   // (G, index), reordered by the prior (the signed circumradius for triangles, else G itself).
   const std::vector<uint32_t>& near_list(uint32_t face) {
     near_.clear();
-    u128 lo, hi;
-    log_interval(log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
+    const u128 hi = threshold_ceil((range_base(face) + 1) * step_);  // range 0 of G: the ball
     int64_t centre[kMaxDimension];
     face_centre(face, centre);
     std::pair<u128, uint32_t> best[kNearCount];
@@ -411,8 +440,10 @@ class Front {
     return found;
   }
 
-  // The rank of apex in its range r, or kMaxRank when it is kMaxRank or more.
+  // The rank of apex in its range r, or kMaxRank when it is kMaxRank or more (or when r names
+  // no range: kRawApex).
   uint32_t rank_of(uint32_t face, int64_t r, uint32_t apex) {
+    if (r < 0 || r > kMaxRangeDelta) return kMaxRank;
     uint32_t rank = 0;
     bool found = false;
     visit_range(face, r, [&](uint32_t v) {
@@ -431,21 +462,142 @@ class Front {
     if (induced != -creator) std::swap(out[0], out[1]);
   }
 
- private:
+  // Calls visit(v) for the candidates of range r in (G, v) order while it returns true.
+  // Distance ranges: the valid vertices whose G lies in the range's shell. Circumradius ranges:
+  // the valid vertices whose cell tau * v has X = 4 k^2 R^2 in the shell; since G <= X (v lies
+  // on the circumsphere, whose centre is within R of tau's barycentre), they lie in the ball G <
+  // ceil(the shell's upper bound), walked in (G, v) order for at most kMaxRank vertices (every
+  // vertex counts, valid or not, in the shell or not: the bound on the decoder's work).
   template <class Visit>
   void visit_range(uint32_t face, int64_t r, Visit&& visit) {
-    u128 lo, hi;
-    if (r < 0) return;
-    log_interval(r + log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
-    if (r == 0) lo = 0;
-    if (lo >= hi) return;
+    if (r < 0 || r > kMaxRangeDelta) return;
+    const int64_t j = range_base(face) + r;
+    const int64_t v_lo = j * step_, v_hi = (j + 1) * step_;
+    const u128 hi = threshold_ceil(v_hi);
     int64_t centre[kMaxDimension];
     face_centre(face, centre);
-    query_.nearest_first(centre, int64_t(k_), lo, hi, [&](u128, uint32_t v) {
-      return excluded(face, v) ? true : visit(v);
+    if (!circumradius_ranges_) {
+      const u128 lo = r == 0 ? 0 : threshold_ceil(v_lo);
+      if (lo >= hi) return;
+      query_.nearest_first(centre, int64_t(k_), lo, hi, [&](u128, uint32_t v) {
+        return excluded(face, v) ? true : visit(v);
+      });
+      return;
+    }
+    radius_setup(face);
+    uint32_t visits = 0;
+    query_.nearest_first(centre, int64_t(k_), 0, hi, [&](u128, uint32_t v) {
+      if (visits++ == kMaxRank) return false;
+      if (excluded(face, v) || !radius_of(v, radius_)) return true;
+      if ((r > 0 && radius_compare(radius_, v_lo) < 0) || radius_compare(radius_, v_hi) >= 0) return true;
+      return visit(v);
     });
   }
 
+  // floor(L16(x) / s) for an integer x (L16(0) = -2^16).
+  int64_t quantised_log(u128 x) const { return floor_div(log_index(x, 16), step_); }
+  // The range index's origin: range r holds the values with quantised_log = range_base + r
+  // (range 0 also all below): floor(L16(N) / s) + ceil(2^16 / s), about an octave above N.
+  int64_t range_base(uint32_t face) const { return quantised_log(norm(face)) + range_zero_; }
+
+  // Circumradius ranges. X(tau, w) = 4 k^2 R^2 of the cell tau * w, exact as a fraction: k = 1,
+  // X = G (R is half the edge); triangles on narrow grids, X = 4 uu (D + e^2) / D from the
+  // circumcentre key; otherwise X = k^2 (T Qn + Pn^2) / (Qn det G) from the circumsphere key.
+  // A binary64 approximation (within a relative 2^-46) decides the comparisons with the shell
+  // bounds unless it is within 2^-40 of one; exact fractions decide the rest.
+  struct Radius {
+    double approx;
+    u128 g;               // k = 1
+    CircumcentreKey tri;  // triangles on narrow grids
+    CircumsphereKey sphere;
+  };
+  void radius_setup(uint32_t face) {
+    radius_face_ = face;
+    const uint32_t* tau = faces_.sorted_vertices(face);
+    radius_triangle_ = k_ == 2 && 2 * bits_ + bit_length(d_ - 1) <= 62;  // circumcentre_key's bound, any prior
+    if (k_ == 1) {
+      face_centre(face, radius_centre_);
+    } else if (radius_triangle_) {
+      radius_uu_ = squared_length(tau[0], tau[1]);
+    } else {
+      const uint32_t* points[kMaxCellSize];
+      for (uint32_t i = 0; i < k_; ++i) points[i] = coords_ + size_t(tau[i]) * d_;
+      radius_sphere_.set(points, k_, coords_ + size_t(first_apex_[radius_face_]) * d_, d_, bits_);
+    }
+  }
+  // X for apex w of the face of the last radius_setup; false when the cell is degenerate.
+  bool radius_of(uint32_t w, Radius& x) {
+    const uint32_t* tau = faces_.sorted_vertices(radius_face_);
+    const uint32_t* p = coords_ + size_t(w) * d_;
+    if (k_ == 1) {
+      x.g = scaled_distance(w, radius_centre_);
+      x.approx = u128_to_double(x.g);
+      return x.g != 0;
+    }
+    const double scale = 4.0 * double(k_) * double(k_);
+    if (radius_triangle_) {
+      x.tri = circumcentre_key(coords_ + size_t(tau[0]) * d_, coords_ + size_t(tau[1]) * d_, p,
+                               coords_ + size_t(first_apex_[radius_face_]) * d_, d_, w);
+      if (x.tri.degenerate) return false;
+      x.approx = scale * circumcentre_radius2(x.tri, radius_uu_);
+      return true;
+    }
+    radius_sphere_.key_unless_same_side(p, w, x.sphere, false);
+    if (x.sphere.degenerate) return false;
+    x.approx = scale * radius_sphere_.radius2(x.sphere);
+    return x.approx != HUGE_VAL;  // HUGE_VAL: no valid fraction (a degenerate face; not expected)
+  }
+  // X = num / den exactly (den > 0); false when degenerate.
+  bool radius_fraction(Radius& x, WideInt2& num, WideInt2& den) {
+    if (k_ == 1) {
+      num = WideInt2::from_u128(x.g);
+      den = WideInt2(1);
+      return true;
+    }
+    if (radius_triangle_) {
+      num = (WideInt2::from_u128(x.tri.den) + WideInt2::from_u128(x.tri.num)) * WideInt2::from_u128(radius_uu_) *
+            WideInt2(4);
+      den = WideInt2::from_u128(x.tri.den);
+      return true;
+    }
+    if (!radius_sphere_.radius2_fraction(x.sphere, num, den)) return false;
+    num = num * WideInt2(uint64_t(k_) * k_);
+    return true;
+  }
+  // sign(X - threshold(v)).
+  int radius_compare(Radius& x, int64_t v) {
+    const double t = std::ldexp(double(kOctave + (v & (kOctave - 1))), int((v >> 16) - 16));
+    if (std::isfinite(x.approx) && std::isfinite(t)) {
+      if (x.approx < t * (1.0 - 0x1p-40)) return -1;
+      if (x.approx > t * (1.0 + 0x1p-40)) return 1;
+    }
+    WideInt2 num, den;
+    if (!radius_fraction(x, num, den)) return 1;  // not reached: degenerate cells are skipped
+    return compare_to_threshold(num, den, v);
+  }
+  // L16(X) = the largest v >= 0 with threshold(v) <= X (X >= N >= 1), exactly: from the binary64
+  // estimate, corrected by exact comparisons; by bisection when binary64 cannot hold X.
+  int64_t radius_log16(Radius& x) {
+    int64_t v;
+    if (std::isfinite(x.approx) && x.approx >= 1.0) {
+      int e;
+      const double mantissa = std::frexp(x.approx, &e);  // in [0.5, 1)
+      v = int64_t(e - 1) * kOctave + int64_t((2.0 * mantissa - 1.0) * double(kOctave));
+      while (v > 0 && radius_compare(x, v) < 0) --v;
+      while (radius_compare(x, v + 1) >= 0) ++v;
+      return v;
+    }
+    WideInt2 num, den;
+    radius_fraction(x, num, den);
+    int64_t lo = 0, hi = (int64_t(num.bit_length()) - int64_t(den.bit_length()) + 2) * kOctave;  // threshold(hi) > X
+    while (hi - lo > 1) {
+      const int64_t mid = lo + (hi - lo) / 2;
+      (compare_to_threshold(num, den, mid) >= 0 ? lo : hi) = mid;
+    }
+    return lo;
+  }
+
+ private:
   void face_centre(uint32_t face, int64_t* centre) const {
     const uint32_t* tau = faces_.sorted_vertices(face);
     for (uint32_t a = 0; a < d_; ++a) {
@@ -486,7 +638,16 @@ class Front {
   uint64_t face_key(const uint32_t* sorted) const { return k_ == 1 ? 0 : monotone_key(longest_edge(sorted)); }
 
   const uint32_t* coords_;
-  uint32_t d_, k_, m_, bits_;
+  uint32_t d_, k_, bits_;
+  int64_t step_ = kOctave, range_zero_ = 1;  // the range step s and ceil(2^16 / s)
+  bool circumradius_ranges_ = false;
+  // Circumradius ranges: the face of the last radius_setup and its parts.
+  uint32_t radius_face_ = 0;
+  bool radius_triangle_ = false;
+  u128 radius_uu_ = 0;
+  int64_t radius_centre_[kMaxDimension] = {};
+  CircumsphereFace radius_sphere_;
+  Radius radius_;
   bool manifold_;
   FaceTable faces_;
   std::vector<uint8_t> cells_on_face_;  // manifold prior only: 1 or 2
@@ -506,6 +667,33 @@ class Front {
   CircumsphereFace sphere_face_;
   std::vector<CircumsphereKey> sphere_keys_;
 };
+
+// The range byte (and step) of the connectivity header: bit 7 set for circumradius ranges; then
+// either m in {0, 1, 2} (the step 2^(16 - m): every stream before these kinds), or 0x40 and the
+// step s as a varint after the byte.
+void write_range_header(ByteWriter& w, const ConnectivityOptions& options) {
+  const uint32_t s = range_step_of(options), kind = options.range_kind == 1 ? kRangeCircumradius : 0;
+  for (uint32_t m = 0; m <= 2; ++m)
+    if (s == uint32_t(kOctave >> m)) return w.u8(uint8_t(kind | m));
+  w.u8(uint8_t(kind | kRangeExplicitStep));
+  w.varint(s);
+}
+
+// Fills options' range fields from the header; an error text, or empty.
+std::string read_range_header(uint32_t byte, uint64_t step, ConnectivityOptions& options) {
+  const uint32_t low = byte & 0x7F;
+  options.range_kind = (byte & kRangeCircumradius) ? 1 : 0;
+  if (low == kRangeExplicitStep) {
+    if (step < 1 || step > kMaxRangeStep)
+      return "range step " + std::to_string(step) + " (1 .. " + std::to_string(kMaxRangeStep) + ")";
+    options.range_step = uint32_t(step);
+  } else if (low <= 2) {
+    options.range_precision = low;
+  } else {
+    return "range precision " + std::to_string(byte);
+  }
+  return {};
+}
 
 bool has_repeated_vertex(const uint32_t* cell, uint32_t size) {
   for (uint32_t i = 0; i < size; ++i)
@@ -631,7 +819,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
             pending.push_back({place, 0, 0, r, apex});
             continue;
           }
-          const int64_t range = front.range_index(f, front.prior(f, apex));
+          const int64_t range = front.range_of(f, apex);
           const uint32_t rank = front.rank_of(f, range, apex);
           if (rank >= kMaxRank)  // a crowded range: the raw index instead
             pending.push_back({kNearCount, kRawApex, 0, r, apex});
@@ -682,6 +870,27 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
 
 }  // namespace
 
+void connectivity_range_probe(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
+                              uint32_t cell_size, const ConnectivityOptions& options, const uint32_t* cell,
+                              uint32_t omitted, int64_t range, std::vector<uint32_t>& candidates,
+                              std::vector<int64_t>& ranges) {
+  Front front(grid, grid_coords, vertex_count, cell_size, options, false, 1);
+  front.attach(cell);  // faces 0 .. k in order: face `omitted` lacks cell[omitted]
+  candidates.clear();
+  front.visit_range(omitted, range, [&](uint32_t v) {
+    candidates.push_back(v);
+    return true;
+  });
+  ranges.assign(vertex_count, kRawApex);
+  for (uint32_t v = 0; v < vertex_count; ++v)
+    if (!front.excluded(omitted, v)) ranges[v] = front.range_of(omitted, v);
+}
+
+uint32_t range_step_of(const ConnectivityOptions& options) {
+  if (options.range_step != 0) return options.range_step <= kMaxRangeStep ? options.range_step : 0;
+  return options.range_precision <= 16 ? uint32_t(kOctave >> options.range_precision) : 0;
+}
+
 void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
                          uint32_t cell_size, const uint32_t* cells, size_t cell_count,
                          const ConnectivityOptions& options, std::vector<uint8_t>& out,
@@ -702,7 +911,7 @@ void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, 
   w.u8(kMethodAdvancingFront);
   w.u8(cell_size);
   w.varint(cell_count);
-  w.u8(options.range_precision);
+  write_range_header(w, options);
   w.u8(manifold ? 1 : 0);
   w.u8(options.prior);
   w.varint(in.irregular.size());
@@ -720,6 +929,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   cell_size = r.u8();
   const uint64_t cell_count = r.varint();
   const uint32_t precision = r.u8();
+  const uint64_t step = (precision & 0x7F) == kRangeExplicitStep ? r.varint() : 0;
   const uint32_t topology = r.u8();
   const uint32_t prior = r.u8();
   const uint64_t irregular = r.varint();
@@ -730,7 +940,9 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
   if (cell_size < 2 || cell_size > kMaxCellSize || cell_size - 1 > grid.dimension)
     return Status::failure("connectivity section: cells of " + std::to_string(cell_size) +
                            " vertices in dimension " + std::to_string(grid.dimension));
-  if (precision > 2) return Status::failure("connectivity section: range precision " + std::to_string(precision));
+  ConnectivityOptions options{0, prior};
+  const std::string range_error = read_range_header(precision, step, options);
+  if (!range_error.empty()) return Status::failure("connectivity section: " + range_error);
   if (topology > 1) return Status::failure("connectivity section: unknown topology " + std::to_string(topology));
   const bool manifold = topology == 1;
   if (prior > 4) return Status::failure("connectivity section: unknown prior " + std::to_string(prior));
@@ -757,7 +969,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
       cells.push_back(v);
     }
 
-  Front front(grid, grid_coords, vertex_count, cell_size, ConnectivityOptions{precision, prior}, manifold,
+  Front front(grid, grid_coords, vertex_count, cell_size, options, manifold,
               size_t(cell_count - irregular));
   Models models;
   const bool delaunay = prior == 4 && cell_size >= 3;

@@ -25,7 +25,13 @@ struct ConnectivityOptions {
   uint32_t range_precision = 0;  // fraction bits of the log2 range index: 0 rough, 1 regular, 2 detailed
   uint32_t prior = 4;            // the near list's order: 0 distance, 1 signed circumradius, 2 aspect ratio, 3 volume,
                                  // 4 signed circumradius with the Delaunay apex searched beyond the 8 nearest
+  uint32_t range_kind = 0;       // 0: ranges of G (distance to tau's barycentre); 1: of the cell's circumradius
+  uint32_t range_step = 0;       // 0: 2^(16 - range_precision); else the step s, 1..2^20, of the range index in
+                                 // 2^-16 octaves of G (or of 4 k^2 R^2): the shells' ratio is about 2^(s / 2^16)
 };
+
+// The range step s that options name (range_step, or 2^(16 - range_precision)); 0 when invalid.
+uint32_t range_step_of(const ConnectivityOptions& options);
 
 // cells: cell_count * cell_size vertex indices into grid_coords (the decoded, kd-tree order).
 // cell_size = cell dimension + 1, 2..17. decoded_cells, when given, receives exactly what
@@ -42,5 +48,14 @@ void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, 
 Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
                            const uint8_t* data, size_t size, const Limits& limits,
                            uint32_t& cell_size, std::vector<uint32_t>& cells);
+
+// For tests: a front holding only `cell` (K distinct vertices); for its face without
+// cell[omitted], the candidates of `range` in rank order (circumradius ranges: within the visit
+// bound), and every vertex's range as the encoder computes it (INT64_MIN: excluded, degenerate
+// or too far: coded raw).
+void connectivity_range_probe(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
+                              uint32_t cell_size, const ConnectivityOptions& options, const uint32_t* cell,
+                              uint32_t omitted, int64_t range, std::vector<uint32_t>& candidates,
+                              std::vector<int64_t>& ranges);
 
 }  // namespace gencode

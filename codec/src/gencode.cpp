@@ -2,6 +2,7 @@
 #include "gencode.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "attribute_coder.h"
 #include "attribute_traversal.h"
@@ -16,6 +17,12 @@ namespace {
 // The first section byte names the geometry method, so that later methods fit the same type.
 constexpr uint8_t kGeometryKdTree = 0;
 }  // namespace
+
+uint32_t range_step_for_base(double base) {
+  if (!(base > 1.0) || !(base <= 256.0)) return 0;
+  const double s = std::round(131072.0 * std::log2(base));
+  return s >= 1.0 && s <= double(1u << 20) ? uint32_t(s) : 0;
+}
 
 Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension,
                      const EncodeOptions& options, EncodeResult& result) {
@@ -56,6 +63,9 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
                                std::to_string(cells[i]) + " of " + std::to_string(vertex_count));
   }
   if (options.range_precision > 2) return Status::failure("range precision must be 0, 1 or 2");
+  if (options.range_kind > 1) return Status::failure("range kind must be 0 (distance) or 1 (circumradius)");
+  if (options.range_step > (1u << 20))
+    return Status::failure("range step " + std::to_string(options.range_step) + " exceeds 2^20");
   if (options.prior > 4)
     return Status::failure("prior must be 0 (distance), 1 (circumradius), 2 (aspect ratio), 3 (volume) or 4 (Delaunay)");
   if (options.context_levels > 255)
@@ -103,7 +113,7 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     // The attributes are predicted in the traversal of the cells in DECODING order: the
     // connectivity encoder reports it (what the decoder will output), when there are attributes.
     connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count,
-                        ConnectivityOptions{options.range_precision, options.prior}, sections[1].bytes,
+                        ConnectivityOptions{options.range_precision, options.prior, options.range_kind, options.range_step}, sections[1].bytes,
                         mesh.attributes.empty() ? nullptr : &decoded_cells);
     result.connectivity_bytes = sections[1].bytes.size();
   }

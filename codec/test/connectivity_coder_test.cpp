@@ -21,28 +21,49 @@ struct Complex {
   size_t vertex_count() const { return points.size() / dimension; }
 };
 
+// The complex as the connectivity stage sees it: quantised, in kd order (the decoded vertex
+// order), its cells renumbered to that order.
+struct Prepared {
+  Quantization grid;
+  std::vector<uint32_t> decoded, cells, rank_of;
+  size_t n = 0;
+};
+Prepared prepare(const Complex& x, uint32_t bits) {
+  Prepared p;
+  const uint32_t d = x.dimension;
+  p.n = x.vertex_count();
+  std::vector<uint32_t> q, order;
+  std::vector<uint8_t> geometry;
+  EXPECT_TRUE(quantize(x.points.data(), p.n, d, bits, p.grid, q));
+  kdtree_encode(p.grid, q.data(), p.n, 0, order, geometry);
+  p.decoded.resize(p.n * d);
+  p.rank_of.resize(p.n);
+  for (size_t i = 0; i < p.n; ++i) {
+    p.rank_of[order[i]] = uint32_t(i);
+    std::copy(q.begin() + order[i] * d, q.begin() + (order[i] + 1) * d, p.decoded.begin() + i * d);
+  }
+  p.cells.resize(x.cells.size());
+  for (size_t i = 0; i < p.cells.size(); ++i) p.cells[i] = p.rank_of[x.cells[i]];
+  return p;
+}
+
 // Quantises and kd-orders the points like the geometry stage, renumbers the cells to the decoded
 // order, codes them, decodes them, and checks the multiset of oriented cells. Returns the bytes.
+size_t check_round_trip_with(const Complex& x, uint32_t bits, const ConnectivityOptions& options);
 size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision = 1, uint32_t prior = 1) {
-  const uint32_t d = x.dimension;
-  const size_t n = x.vertex_count();
-  Quantization grid;
-  std::vector<uint32_t> q;
-  EXPECT_TRUE(quantize(x.points.data(), n, d, bits, grid, q));
-  std::vector<uint32_t> order;
-  std::vector<uint8_t> geometry;
-  kdtree_encode(grid, q.data(), n, 0, order, geometry);
-  std::vector<uint32_t> decoded(n * d), rank_of(n);
-  for (size_t i = 0; i < n; ++i) {
-    rank_of[order[i]] = uint32_t(i);
-    std::copy(q.begin() + order[i] * d, q.begin() + (order[i] + 1) * d, decoded.begin() + i * d);
-  }
-  std::vector<uint32_t> cells(x.cells.size());
-  for (size_t i = 0; i < cells.size(); ++i) cells[i] = rank_of[x.cells[i]];
+  return check_round_trip_with(x, bits, ConnectivityOptions{precision, prior});
+}
+
+size_t check_round_trip_with(const Complex& x, uint32_t bits, const ConnectivityOptions& options) {
+  const Prepared p = prepare(x, bits);
+  const Quantization& grid = p.grid;
+  const std::vector<uint32_t>& decoded = p.decoded;
+  const std::vector<uint32_t>& cells = p.cells;
+  const size_t n = p.n;
   std::vector<uint8_t> stream;
   std::vector<uint32_t> reported;  // what the encoder says the decoder will output
   connectivity_encode(grid, decoded.data(), n, x.cell_size, cells.data(), cells.size() / x.cell_size,
-                      ConnectivityOptions{precision, prior}, stream, &reported);
+                      options, stream, &reported);
   uint32_t cell_size = 0;
   std::vector<uint32_t> back;
   Status st = connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size(), Limits{}, cell_size, back);
@@ -302,20 +323,11 @@ TEST(ConnectivityCoder, ConsistentOrientationCostsAlmostNothing) {
 }
 
 TEST(ConnectivityCoder, CorruptSectionsFailCleanly) {
-  const Complex sphere = icosphere(3);
-  Quantization grid;
-  std::vector<uint32_t> q, order;
-  std::vector<uint8_t> geometry, stream;
-  ASSERT_TRUE(quantize(sphere.points.data(), sphere.vertex_count(), 3, 12, grid, q));
-  kdtree_encode(grid, q.data(), sphere.vertex_count(), 0, order, geometry);
-  std::vector<uint32_t> decoded(q.size()), rank_of(order.size());
-  for (size_t i = 0; i < order.size(); ++i) {
-    rank_of[order[i]] = uint32_t(i);
-    std::copy(q.begin() + order[i] * 3, q.begin() + order[i] * 3 + 3, decoded.begin() + i * 3);
-  }
-  std::vector<uint32_t> cells(sphere.cells.size());
-  for (size_t i = 0; i < cells.size(); ++i) cells[i] = rank_of[sphere.cells[i]];
-  connectivity_encode(grid, decoded.data(), order.size(), 3, cells.data(), cells.size() / 3, {}, stream);
+  const Prepared p = prepare(icosphere(3), 12);
+  const Quantization& grid = p.grid;
+  const std::vector<uint32_t>& decoded = p.decoded;
+  std::vector<uint8_t> stream;
+  connectivity_encode(grid, decoded.data(), p.n, 3, p.cells.data(), p.cells.size() / 3, {}, stream);
   size_t refused = 0;
   for (size_t i = 0; i < stream.size(); ++i)
     for (uint8_t mask : {0x01, 0x10, 0xFF}) {
@@ -323,15 +335,271 @@ TEST(ConnectivityCoder, CorruptSectionsFailCleanly) {
       bad[i] ^= mask;
       uint32_t cs;
       std::vector<uint32_t> out;
-      Status st = connectivity_decode(grid, decoded.data(), order.size(), bad.data(), bad.size(), Limits{}, cs, out);
+      Status st = connectivity_decode(grid, decoded.data(), p.n, bad.data(), bad.size(), Limits{}, cs, out);
       if (!st) {
         ++refused;
         EXPECT_FALSE(st.message.empty());
       } else {
-        for (uint32_t v : out) ASSERT_LT(v, order.size());
+        for (uint32_t v : out) ASSERT_LT(v, p.n);
       }
     }
   EXPECT_GT(refused, stream.size());
+}
+
+}  // namespace
+}  // namespace gencode
+
+namespace gencode {
+namespace {
+
+using u128 = unsigned __int128;
+
+// The complexes the range tests run on: every kind (curves, surfaces with and without boundary,
+// volumes, 4-simplices, non-manifold and messy ones), and one whose apexes are mostly far.
+std::vector<std::pair<const char*, Complex>> range_test_complexes() {
+  std::vector<std::pair<const char*, Complex>> all;
+  all.push_back({"grid", grid_surface(12, 9)});
+  all.push_back({"icosphere", icosphere(2)});
+  all.push_back({"kuhn3", kuhn_grid(3, 3)});
+  all.push_back({"kuhn4", kuhn_grid(4, 2)});
+  all.push_back({"kuhn2", kuhn_grid(2, 5)});
+  Complex curve;
+  curve.cell_size = 2;
+  for (int i = 0; i < 80; ++i) curve.points.insert(curve.points.end(), {std::cos(i * 0.3), std::sin(i * 0.3), i * 0.05});
+  for (uint32_t i = 0; i + 1 < 80; ++i) curve.cells.insert(curve.cells.end(), {i, i + 1});
+  curve.cells.insert(curve.cells.end(), {10, 70, 3, 3});  // a chord; a repeated-vertex cell
+  curve.points.insert(curve.points.end(), {0.5, 0.5, 0.5});  // unused
+  all.push_back({"curve", curve});
+  Complex messy = grid_surface(6, 6);
+  messy.cells.insert(messy.cells.end(), {0, 1, 8, 1, 0, 8, 0, 1, 20, 4, 4, 5});  // repeated, non-manifold, irregular
+  all.push_back({"messy", messy});
+  // Far apexes: long thin triangles fanning out from a hub, each reaching across many vertices.
+  Complex fan;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 300; ++i) fan.points.insert(fan.points.end(), {10 * u(rng), 10 * u(rng), u(rng)});
+  for (uint32_t i = 1; i + 1 < 300; i += 2) fan.cells.insert(fan.cells.end(), {0, i, i + 1});
+  all.push_back({"fan", fan});
+  return all;
+}
+
+TEST(RangeKinds, EveryComplexRoundTripsWithEveryRangeKindAndStep) {
+  // Steps: rough, regular, detailed (the m fraction bits), ratios 1.5, 1.05 and 3 in distance,
+  // the finest (1) and the coarsest (2^20) steps.
+  const uint32_t steps[] = {0, 32768, 16384, range_step_for_base(1.5), range_step_for_base(1.05),
+                            range_step_for_base(3.0), 1, 1u << 20};
+  for (const auto& [name, complex] : range_test_complexes())
+    for (uint32_t kind : {0u, 1u})
+      for (uint32_t step : steps)
+        for (uint32_t prior : {0u, 4u}) {
+          SCOPED_TRACE(std::string(name) + " kind " + std::to_string(kind) + " step " + std::to_string(step) +
+                       " prior " + std::to_string(prior));
+          ConnectivityOptions options{0, prior, kind, step};
+          check_round_trip_with(complex, 12, options);
+        }
+  // The wide key paths (30 bits: no triangle fast path, WideInt circumsphere keys).
+  for (const char* name : {"grid", "kuhn3", "fan"})
+    for (const auto& [n, complex] : range_test_complexes())
+      if (std::string(n) == name) {
+        SCOPED_TRACE(name);
+        check_round_trip_with(complex, 30, ConnectivityOptions{0, 1, 1, 0});
+        check_round_trip_with(complex, 30, ConnectivityOptions{2, 0, 1, 0});
+        check_round_trip_with(complex, 30, ConnectivityOptions{0, 0, 0, range_step_for_base(1.5)});
+      }
+  check_round_trip_with(kuhn_grid(5, 1), 8, ConnectivityOptions{0, 1, 1, 0});  // 5-simplices
+}
+
+TEST(RangeKinds, LegacyStepsWriteTheLegacyStream) {
+  // range_step 2^(16 - m) is range_precision m: the same bytes (the header's short form).
+  const Prepared p = prepare(grid_surface(10, 8), 12);
+  for (uint32_t m = 0; m <= 2; ++m) {
+    std::vector<uint8_t> a, b;
+    connectivity_encode(p.grid, p.decoded.data(), p.n, 3, p.cells.data(), p.cells.size() / 3,
+                        ConnectivityOptions{m, 0, 0, 0}, a);
+    connectivity_encode(p.grid, p.decoded.data(), p.n, 3, p.cells.data(), p.cells.size() / 3,
+                        ConnectivityOptions{0, 0, 0, 65536u >> m}, b);
+    EXPECT_EQ(a, b) << m;
+    EXPECT_EQ(a[4], m);  // method, cell size, cell count (2 bytes here), then the range byte
+  }
+}
+
+// The shell enumeration (a ball walk in (G, v) order filtered by the exact shell test) against
+// a brute-force filter over all vertices of the encoder's per-vertex range (binary64 estimate
+// corrected by exact comparisons, or bisection), and the ranges against an independent
+// long-double circumradius.
+TEST(RangeKinds, CircumradiusShellsEqualBruteForce) {
+  struct Case {
+    const char* name;
+    Complex complex;
+    uint32_t bits;
+  };
+  std::vector<Case> cases;
+  for (auto& [name, c] : range_test_complexes()) cases.push_back({name, c, 12});
+  cases.push_back({"kuhn3_30", kuhn_grid(3, 3), 30});
+  cases.push_back({"grid_30", grid_surface(8, 8), 30});
+  size_t compared = 0, nonempty = 0;
+  for (const Case& test : cases) {
+    const Complex& c = test.complex;
+    const uint32_t d = c.dimension, n = uint32_t(c.vertex_count()), k = c.cell_size - 1;
+    const Prepared prepared = prepare(c, test.bits);
+    const Quantization& grid = prepared.grid;
+    const std::vector<uint32_t>& decoded = prepared.decoded;
+    const std::vector<uint32_t>& rank_of = prepared.rank_of;
+    auto point = [&](uint32_t v) { return decoded.data() + size_t(v) * d; };
+    for (uint32_t step : {65536u, 16384u, range_step_for_base(1.5), 5000u})
+      for (size_t cell = 0; cell < std::min<size_t>(c.cells.size() / c.cell_size, 6); ++cell) {
+        uint32_t tuple[17];
+        bool distinct = true;
+        for (uint32_t j = 0; j <= k; ++j) tuple[j] = rank_of[c.cells[cell * c.cell_size + j]];
+        for (uint32_t i = 0; i <= k; ++i)
+          for (uint32_t j = i + 1; j <= k; ++j) distinct &= tuple[i] != tuple[j];
+        if (!distinct) continue;
+        const ConnectivityOptions options{0, 4, 1, step};
+        std::vector<uint32_t> face;
+        for (uint32_t j = 1; j <= k; ++j) face.push_back(tuple[j]);
+        std::sort(face.begin(), face.end());
+        // G and the long-double X = 4 k^2 R^2 of every vertex.
+        std::vector<long double> x(n, -1);
+        std::vector<u128> g(n, 0);
+        for (uint32_t v = 0; v < n; ++v) {
+          for (uint32_t a = 0; a < d; ++a) {
+            int64_t t = int64_t(k) * point(v)[a];
+            for (uint32_t f : face) t -= point(f)[a];
+            g[v] += u128(uint64_t(t < 0 ? -t : t)) * uint64_t(t < 0 ? -t : t);
+          }
+          // R^2 of the simplex face + v: the circumcentre c = p0 + sum_i l_i e_i solves
+          // (e_i . e_j) l = |e_i|^2 / 2 (e_i = p_i - p0); R^2 = |sum l_i e_i|^2.
+          std::vector<std::vector<long double>> e;
+          for (uint32_t f : face)
+            if (f != face[0]) {
+              std::vector<long double> row(d);
+              for (uint32_t a = 0; a < d; ++a) row[a] = (long double)point(f)[a] - point(face[0])[a];
+              e.push_back(row);
+            }
+          std::vector<long double> row(d);
+          for (uint32_t a = 0; a < d; ++a) row[a] = (long double)point(v)[a] - point(face[0])[a];
+          e.push_back(row);
+          const size_t m = e.size();
+          std::vector<std::vector<long double>> A(m, std::vector<long double>(m + 1));
+          for (size_t i = 0; i < m; ++i) {
+            for (size_t j = 0; j < m; ++j)
+              for (uint32_t a = 0; a < d; ++a) A[i][j] += e[i][a] * e[j][a];
+            A[i][m] = A[i][i] / 2;
+          }
+          bool singular = false;
+          for (size_t p = 0; p < m && !singular; ++p) {
+            size_t best = p;
+            for (size_t r = p + 1; r < m; ++r)
+              if (std::fabs(A[r][p]) > std::fabs(A[best][p])) best = r;
+            std::swap(A[p], A[best]);
+            if (std::fabs(A[p][p]) < 1e-9L) singular = true;
+            for (size_t r = 0; r < m && !singular; ++r)
+              if (r != p) {
+                const long double f = A[r][p] / A[p][p];
+                for (size_t j = p; j <= m; ++j) A[r][j] -= f * A[p][j];
+              }
+          }
+          if (singular) continue;
+          long double r2 = 0;
+          for (uint32_t a = 0; a < d; ++a) {
+            long double s = 0;
+            for (size_t i = 0; i < m; ++i) s += A[i][m] / A[i][i] * e[i][a];
+            r2 += s * s;
+          }
+          x[v] = 4.0L * k * k * r2;
+        }
+        std::vector<uint32_t> candidates;
+        std::vector<int64_t> ranges;
+        connectivity_range_probe(grid, decoded.data(), n, c.cell_size, options, tuple, 0, 0, candidates, ranges);
+        int64_t top = 0;
+        for (uint32_t v = 0; v < n; ++v) {
+          if (ranges[v] == INT64_MIN) continue;
+          top = std::max(top, ranges[v]);
+          ASSERT_GE(x[v], 0) << test.name << ": a vertex with a range has a degenerate cell";
+          // The range from the long-double X: floor(L16(X) / s) - floor(L16(N) / s) - ceil(2^16 / s).
+          u128 longest = 0;
+          for (uint32_t i : face)
+            for (uint32_t j : face) {
+              u128 l = 0;
+              for (uint32_t a = 0; a < d; ++a) {
+                const int64_t t = int64_t(point(i)[a]) - point(j)[a];
+                l += u128(uint64_t(t < 0 ? -t : t)) * uint64_t(t < 0 ? -t : t);
+              }
+              longest = std::max(longest, l);
+            }
+          const long double norm = k == 1 ? 1.0L : (long double)(k * k) * (long double)(longest ? longest : 1);
+          auto l16 = [](long double y) {
+            int e;
+            const long double mant = std::frexp(y, &e);
+            return std::floor(((e - 1) + (2 * mant - 1)) * 65536.0L);
+          };
+          const long double expect = std::max(0.0L, std::floor(l16(x[v]) / step) - std::floor(l16(norm) / step) -
+                                                        std::ceil(65536.0L / step));
+          EXPECT_NEAR(double(ranges[v]), double(expect), 1.0) << test.name << " v " << v;
+        }
+        for (int64_t r = 0; r <= top + 1; ++r) {
+          connectivity_range_probe(grid, decoded.data(), n, c.cell_size, options, tuple, 0, r, candidates, ranges);
+          std::vector<std::pair<u128, uint32_t>> brute;
+          for (uint32_t v = 0; v < n; ++v)
+            if (ranges[v] == r) brute.push_back({g[v], v});
+          std::sort(brute.begin(), brute.end());
+          ASSERT_LT(n, 4096u);  // below the visit bound: the walk sees every vertex of the ball
+          std::vector<uint32_t> expected;
+          for (const auto& b : brute) expected.push_back(b.second);
+          EXPECT_EQ(candidates, expected) << test.name << " step " << step << " cell " << cell << " range " << r;
+          ++compared;
+          nonempty += !expected.empty();
+        }
+      }
+  }
+  EXPECT_GT(nonempty, 100u);
+  EXPECT_GT(compared, nonempty);
+}
+
+TEST(RangeKinds, BadRangeHeadersAreRefused) {
+  const Prepared p = prepare(grid_surface(6, 5), 12);
+  std::vector<uint8_t> stream;
+  connectivity_encode(p.grid, p.decoded.data(), p.n, 3, p.cells.data(), p.cells.size() / 3,
+                      ConnectivityOptions{0, 4, 1, range_step_for_base(1.5)}, stream);
+  ASSERT_EQ(stream[3], 0xC0);  // circumradius, explicit step
+  auto decode = [&](const std::vector<uint8_t>& s) {
+    uint32_t cs;
+    std::vector<uint32_t> out;
+    return connectivity_decode(p.grid, p.decoded.data(), p.n, s.data(), s.size(), Limits{}, cs, out);
+  };
+  EXPECT_TRUE(decode(stream));
+  for (uint8_t byte : {0x03, 0x83, 0x07, 0x41, 0xC1, 0x7F, 0xFF, 0x3F}) {
+    auto bad = stream;
+    bad[3] = byte;
+    const Status st = decode(bad);
+    EXPECT_FALSE(st) << int(byte);
+    if (byte != 0x41 && byte != 0xC1) {
+      EXPECT_NE(st.message.find("range precision " + std::to_string(byte)), std::string::npos) << st.message;
+    }
+  }
+  // The step: 0 and 2^20 + 1 are refused, 1 and 2^20 accepted (whatever the cells then decode to).
+  auto with_step = [&](uint64_t step) {
+    std::vector<uint8_t> s(stream.begin(), stream.begin() + 4);
+    size_t old = 4;
+    while (stream[old] & 0x80) ++old;
+    ++old;
+    do {
+      s.push_back(uint8_t((step & 0x7F) | (step > 0x7F ? 0x80 : 0)));
+      step >>= 7;
+    } while (step);
+    s.insert(s.end(), stream.begin() + old, stream.end());
+    return s;
+  };
+  for (uint64_t step : {0ull, (1ull << 20) + 1, 1ull << 40}) {
+    const Status st = decode(with_step(step));
+    EXPECT_FALSE(st);
+    EXPECT_NE(st.message.find("range step"), std::string::npos) << st.message;
+  }
+  for (uint64_t step : {1ull, 1ull << 20}) {
+    const Status st = decode(with_step(step));
+    EXPECT_TRUE(st.ok || st.message.find("range step") == std::string::npos) << st.message;
+  }
+  EXPECT_FALSE(decode(std::vector<uint8_t>(stream.begin(), stream.begin() + 4)));  // the step cut off
 }
 
 }  // namespace

@@ -67,13 +67,20 @@ check decode-mesh-obj 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.obj"
 check decode-mesh-node 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.node"
 [ -f "$tmp/tri_back.ele" ] || { echo "FAIL decode-mesh-node: no .ele"; failures=$((failures + 1)); }
 check reencode-mesh 0 "$bin" encode "$tmp/tri_back.obj" "$tmp/tri2.gnc" --quiet
-for opts in "--prior distance" "--prior circumradius --range-precision regular" "--range-precision detailed"; do
+for opts in "--prior distance" "--prior circumradius --range-precision regular" "--range-precision detailed" \
+  "--range circumradius" "--range circumradius --range-precision 1.5" "--range-precision 2.0 --prior distance"; do
   # shellcheck disable=SC2086
   check "encode-options ($opts)" 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri_o.gnc" $opts --verify
   expect_text "encode-options ($opts)" "$tmp/out" "cells and orientations identical"
 done
 check bad-prior 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --prior sideways
-check bad-precision 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --range-precision 3
+check bad-precision 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --range-precision 0.5
+expect_text bad-precision "$tmp/err" "ratio above 1"
+check bad-precision-word 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --range-precision fine
+check bad-range-kind 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --range sideways
+expect_text bad-range-kind "$tmp/err" "--range wants distance or circumradius"
+check numeric-precision 0 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --range-precision 1.5
+expect_text numeric-precision "$tmp/err" "range step 76672/65536 octaves of G"
 printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n' >"$tmp/quad.obj"
 check encode-quad 0 "$bin" encode "$tmp/quad.obj" "$tmp/quad.gnc"
 expect_text encode-quad "$tmp/err" "triangulated"
@@ -95,6 +102,10 @@ expect_text compress-report "$tmp/report.json" '"NORMAL":'
 check compress-quiet 0 "$bin" compress "$data/gltf/Box.glb" "$tmp/box2.gltf" -qp 12 -qn 8 --quiet
 [ -s "$tmp/err" ] && { echo "FAIL compress-quiet: stderr not empty"; failures=$((failures + 1)); }
 [ -f "$tmp/box2.bin" ] || { echo "FAIL compress-gltf: no .bin beside the .gltf"; failures=$((failures + 1)); }
+check compress-ranges 0 "$bin" compress "$data/gltf/Box.glb" "$tmp/box_r.glb" --range circumradius --range-precision 1.25
+expect_text compress-ranges "$tmp/err" "range step 42196/65536"
+check compress-ranges-decompress 0 "$bin" decompress "$tmp/box_r.glb" "$tmp/box_r_plain.glb" --quiet
+check compress-bad-range 2 "$bin" compress "$data/gltf/Box.glb" "$tmp/x.glb" --range far
 check gltf-info 0 "$bin" info "$tmp/box.glb"
 expect_text gltf-info "$tmp/out" "connectivity"
 check gltf-info-json 0 "$bin" info "$tmp/box.glb" --json
