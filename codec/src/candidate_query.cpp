@@ -38,6 +38,8 @@ void CandidateQuery::build(const uint32_t* grid_coords, size_t n, uint32_t d, ui
 
 void CandidateQuery::build_grid() {
   cells_.clear();
+  lanes_.clear();
+  lane_stride_ = 0;
   cell_hash_shift_ = 64;
   const size_t n = nodes_[0].end;
   if (d_ > 3 || n < 2) return;
@@ -80,6 +82,12 @@ void CandidateQuery::build_grid() {
     uint64_t i = cell_slot(c.key);
     while (cells_[i].key != kNoCell) i = (i + 1) & (cap - 1);
     cells_[i] = c;
+  }
+  if (bits_ <= 16) {
+    lane_stride_ = n + 8;
+    lanes_.assign(3 * lane_stride_, 0);
+    for (uint32_t a = 0; a < d_; ++a)
+      for (size_t i = 0; i < n; ++i) lanes_[a * lane_stride_ + i] = uint16_t(coords_[i * d_ + a]);
   }
 }
 

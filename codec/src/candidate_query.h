@@ -14,6 +14,9 @@
 #include <cstdint>
 #include <type_traits>
 #include <vector>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace gencode {
 
@@ -94,6 +97,11 @@ class CandidateQuery {
   }
   template <class Visit, class Bound>
   bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound) const;
+  // ball_in_grid's point loop over the run [begin, end) of one cell, from the 16-bit lanes: for
+  // balls whose cells all lie within 2^15 of the centre (scaled) on every axis.
+  template <class Visit, class Bound>
+  void scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale, uint64_t h, Visit& visit,
+                  Bound& bound) const;
 
   // The grid's cell side is 2^grid_shift(); no grid when cells_ is empty.
   uint32_t grid_shift() const { return shift_; }
@@ -220,6 +228,14 @@ class CandidateQuery {
   }
   std::vector<Cell> cells_;
   uint32_t shift_ = 0, cell_hash_shift_ = 64;
+  // The points' coordinates as three 16-bit lanes (x, then y, then z; zero beyond d_), each
+  // lane_stride_ = n + 8 long so that a block of 8 starting in [0, n) stays inside: for grids of
+  // at most 16 bits with a uniform grid, else empty. A copy in kd order, so that a cell's points
+  // are consecutive in each lane and 8 of them load at once.
+  std::vector<uint16_t> lanes_;
+  size_t lane_stride_ = 0;
+  static constexpr int64_t kLaneReach = int64_t(1) << 15;
+  static constexpr uint64_t kLaneMaxG = 0xBFFFFFFFull;  // >= 3 * (2^15 - 1)^2, the largest G of the lanes
 
   const uint32_t* coords_ = nullptr;
   uint32_t d_ = 0, bits_ = 0;
@@ -351,15 +367,30 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
         const uint64_t g = yz + slab[0][x];
         if (g >= h) continue;
         const uint64_t key = (c0[0] + x) | (c0[1] + y) << kCellBits | (c0[2] + z) << (2 * kCellBits);
-        uint32_t j = listed++;
-        for (; j > 0 && list[j - 1].g > g; --j) list[j] = list[j - 1];
-        list[j] = {g, key};
+        if (listed > 0 && g < list[0].g) {
+          list[listed++] = list[0];
+          list[0] = {g, key};
+        } else {
+          list[listed++] = {g, key};
+        }
       }
     }
+  // Whether every point of the listed cells has |scale * p[a] - centre[a]| < 2^15 on every axis
+  // (the cells' union box, per axis): then the 16-bit lanes give the same G (scan_lanes).
+  bool short_reach = !lanes_.empty();
+  for (uint32_t a = 0; a < d_ && short_reach; ++a) {
+    const int64_t t_lo = scale * int64_t(c0[a] << shift_) - centre[a];
+    const int64_t t_hi = scale * int64_t(((c0[a] + span[a]) << shift_) - 1) - centre[a];
+    short_reach = t_lo > -kLaneReach && t_hi < kLaneReach;
+  }
   for (uint32_t c = 0; c < listed; ++c) {
-    if (list[c].g > bound()) break;  // and so are the rest
+    if (list[c].g > bound()) continue;
     const Cell* cell = find_cell(list[c].key);
     if (!cell) continue;
+    if (short_reach) {
+      scan_lanes(cell->begin, cell->end, centre, scale, h, visit, bound);
+      continue;
+    }
     for (uint32_t i = cell->begin; i < cell->end; ++i) {
       const uint64_t g = d_ == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
                                  : point_distance<uint64_t, 0>(i, centre, scale);
@@ -367,6 +398,62 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
     }
   }
   return true;
+}
+
+template <class Visit, class Bound>
+void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale, uint64_t h,
+                                Visit& visit, Bound& bound) const {
+  const uint16_t* x = lanes_.data();
+  const uint16_t* y = x + lane_stride_;
+  const uint16_t* z = y + lane_stride_;
+#ifdef __SSE2__
+  // Modulo 2^16, scale * p - centre is t mod 2^16; as |t| < 2^15 (short_reach), the lane read
+  // as int16 is t itself. pmaddwd then sums tx^2 + ty^2 < 2^31 exactly in int32, and adding
+  // tz^2 < 2^30 stays below 3 * 2^30 < 2^32: G exactly, as uint32 (compared with the sign bit
+  // flipped, SSE2 having only signed compares). Axes beyond d_ are zero lanes against a zero
+  // centre: t = 0.
+  const __m128i s = _mm_set1_epi16(int16_t(uint16_t(scale)));
+  const __m128i cx = _mm_set1_epi16(int16_t(uint16_t(centre[0])));
+  const __m128i cy = _mm_set1_epi16(int16_t(uint16_t(d_ > 1 ? centre[1] : 0)));
+  const __m128i cz = _mm_set1_epi16(int16_t(uint16_t(d_ > 2 ? centre[2] : 0)));
+  const __m128i zero = _mm_setzero_si128(), flip = _mm_set1_epi32(INT32_MIN);
+  for (uint32_t i = begin; i < end; i += 8) {
+    // Points with G > bound() are of no use to the caller, nor those with G >= h; every G here
+    // is at most kLaneMaxG, so the limit + 1 fits in 32 bits.
+    const uint64_t limit = std::min<uint64_t>(std::min<uint64_t>(h - 1, bound()), kLaneMaxG);
+    const __m128i below = _mm_set1_epi32(int32_t(uint32_t(limit + 1) ^ 0x80000000u));
+    auto load = [&](const uint16_t* lane) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(lane + i)); };
+    const __m128i tx = _mm_sub_epi16(_mm_mullo_epi16(load(x), s), cx);
+    const __m128i ty = _mm_sub_epi16(_mm_mullo_epi16(load(y), s), cy);
+    const __m128i tz = _mm_sub_epi16(_mm_mullo_epi16(load(z), s), cz);
+    const __m128i xy_lo = _mm_unpacklo_epi16(tx, ty), xy_hi = _mm_unpackhi_epi16(tx, ty);
+    const __m128i z_lo = _mm_unpacklo_epi16(tz, zero), z_hi = _mm_unpackhi_epi16(tz, zero);
+    const __m128i g_lo = _mm_add_epi32(_mm_madd_epi16(xy_lo, xy_lo), _mm_madd_epi16(z_lo, z_lo));
+    const __m128i g_hi = _mm_add_epi32(_mm_madd_epi16(xy_hi, xy_hi), _mm_madd_epi16(z_hi, z_hi));
+    const __m128i in_lo = _mm_cmpgt_epi32(below, _mm_xor_si128(g_lo, flip));
+    const __m128i in_hi = _mm_cmpgt_epi32(below, _mm_xor_si128(g_hi, flip));
+    const __m128i in16 = _mm_packs_epi32(in_lo, in_hi);
+    uint32_t mask = uint32_t(_mm_movemask_epi8(_mm_packs_epi16(in16, zero)));
+    if (end - i < 8) mask &= (1u << (end - i)) - 1;  // the padding beyond the run
+    if (mask == 0) continue;
+    alignas(16) uint32_t g[8];
+    _mm_store_si128(reinterpret_cast<__m128i*>(g), g_lo);
+    _mm_store_si128(reinterpret_cast<__m128i*>(g + 4), g_hi);
+    for (; mask; mask &= mask - 1) {
+      const uint32_t j = uint32_t(__builtin_ctz(mask));
+      visit(u128(g[j]), i + j);
+    }
+  }
+#else
+  // The same G from the same lanes, one point at a time (|t| < 2^15 on every axis).
+  for (uint32_t i = begin; i < end; ++i) {
+    const int64_t tx = scale * int64_t(x[i]) - centre[0];
+    const int64_t ty = d_ > 1 ? scale * int64_t(y[i]) - centre[1] : 0;
+    const int64_t tz = d_ > 2 ? scale * int64_t(z[i]) - centre[2] : 0;
+    const uint64_t g = uint64_t(tx * tx + ty * ty + tz * tz);
+    if (g < h && g <= bound()) visit(u128(g), i);
+  }
+#endif
 }
 
 template <class Visit>
