@@ -28,9 +28,9 @@ class FrontQueue {
   // The face with the largest key; among equal keys, the one pushed first.
   uint32_t pop() {
     const uint32_t face = heap_[0].face;
-    heap_[0] = heap_.back();
+    const Entry last = heap_.back();
     heap_.pop_back();
-    if (!heap_.empty()) sift_down(0);
+    if (!heap_.empty()) sift_last(last);
     return face;
   }
 
@@ -52,18 +52,21 @@ class FrontQueue {
     }
     heap_[i] = e;
   }
-  void sift_down(size_t i) {
+  // Refills the root's hole with e (the former last entry): the hole first goes down to a leaf
+  // along the larger children (one comparison a level), then e rises from there. The last
+  // entry is a leaf's, so it nearly always belongs near the bottom: about half the comparisons
+  // of sifting e down from the root. (before is a strict total order, so the heap comes out
+  // the same either way.)
+  void sift_last(const Entry& e) {
     const size_t n = heap_.size();
-    const Entry e = heap_[i];
-    for (;;) {
-      size_t child = 2 * i + 1;
-      if (child >= n) break;
+    size_t i = 0;
+    for (size_t child = 1; child < n; child = 2 * i + 1) {
       if (child + 1 < n && before(heap_[child + 1], heap_[child])) ++child;
-      if (!before(heap_[child], e)) break;
       heap_[i] = heap_[child];
       i = child;
     }
     heap_[i] = e;
+    sift_up(i);
   }
   std::vector<Entry> heap_;
 };
