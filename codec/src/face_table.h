@@ -23,7 +23,7 @@ class FaceTable {
     vertices_.clear();
     vertices_.reserve(expected * k_);
     size_t cap = 16;
-    while (cap < expected * 2) cap <<= 1;
+    while (cap * 3 < expected * 4) cap <<= 1;  // a load of at most 3/4 (see full())
     slots_.assign(cap, kEmptySlot);
   }
 
@@ -36,10 +36,11 @@ class FaceTable {
   // The first half of find_or_insert: sorts face into `sorted`, returns its hash and prefetches
   // its slot, so that a cell's faces can be looked up with their cache misses overlapped.
   uint64_t prepare(const uint32_t* face, uint32_t* sorted) const {
-    std::copy(face, face + k_, sorted);
-    if (k_ == 2) {
-      if (sorted[1] < sorted[0]) std::swap(sorted[0], sorted[1]);
+    if (k_ == 2) {  // the edges of triangles: no library call for two values
+      sorted[0] = std::min(face[0], face[1]);
+      sorted[1] = std::max(face[0], face[1]);
     } else {
+      std::copy(face, face + k_, sorted);
       std::sort(sorted, sorted + k_);
     }
     const uint64_t h = hash(sorted);
@@ -49,7 +50,7 @@ class FaceTable {
 
   // The second half: h = prepare(...) for these sorted vertices.
   uint32_t find_or_insert_sorted(const uint32_t* sorted, uint64_t h, bool& created) {
-    if ((count_ + 1) * 2 > slots_.size()) grow();
+    if (full()) grow();
     size_t i = h & (slots_.size() - 1);
     const uint32_t id = probe(sorted, h, i);
     if (id != kEmpty) {
@@ -73,6 +74,10 @@ class FaceTable {
   const uint32_t* sorted_vertices(uint32_t face) const { return vertices_.data() + size_t(face) * k_; }
 
  private:
+  // Linear probing up to a load of 3/4 (about 2.5 probes to find a face, 8.5 to find a slot
+  // for a new one, nearly all in one or two cache lines): half the memory of a 1/2 load, whose
+  // first touch (page faults) and cache misses cost more than the probes.
+  bool full() const { return (size_t(count_) + 1) * 4 > slots_.size() * 3; }
   static constexpr uint32_t kEmpty = 0xFFFFFFFFu;
   static constexpr uint64_t kEmptySlot = ~uint64_t(0);
   // A slot holds a face id (low 32 bits) and the high 32 bits of its hash, so that probing
