@@ -83,36 +83,62 @@ inline bool circumcentre_less(const CircumcentreKey& x, const CircumcentreKey& y
   return x.vertex < y.vertex;
 }
 
-// a, b, w, c: grid points of d coordinates; c is the existing apex across ab. Under the
-// validity bound every dot product is below 2^62 in magnitude (64-bit), and the side's products
-// below 2^124 (128-bit).
+// The part of the keys that depends on the face alone (u = b - a, t = c - a, uu = u.u, tu =
+// t.u), computed once for a face's whole near list. a, b, c: grid points of d coordinates; c is
+// the existing apex across ab. Under the validity bound every dot product is below 2^62 in
+// magnitude (64-bit), and the side's products below 2^124 (128-bit).
+class CircumcentreFace {
+ public:
+  void set(const uint32_t* a, const uint32_t* b, const uint32_t* c, uint32_t d) {
+    a_ = a;
+    d_ = d;
+    uu_ = tu_ = 0;
+    for (uint32_t i = 0; i < d; ++i) {
+      u_[i] = int64_t(b[i]) - int64_t(a[i]);
+      t_[i] = int64_t(c[i]) - int64_t(a[i]);
+      uu_ += u_[i] * u_[i];
+      tu_ += t_[i] * u_[i];
+    }
+  }
+
+  CircumcentreKey key(const uint32_t* w, uint32_t vertex) const {
+    int64_t vv = 0, uv = 0, tv = 0;
+    for (uint32_t i = 0; i < d_; ++i) {
+      const int64_t v = int64_t(w[i]) - int64_t(a_[i]);
+      vv += v * v;
+      uv += u_[i] * v;
+      tv += t_[i] * v;
+    }
+    CircumcentreKey k;
+    k.vertex = vertex;
+    // Side: sign(v.t uu - v.u t.u) > 0 when w is on c's side; 0 (on the line ab) counts as c's side.
+    k.same_side = i128(tv) * uu_ - i128(uv) * tu_ >= 0 ? 1 : 0;
+    const int64_t e = vv - uv;  // |e| < 2^63
+    // D = uu vv - uv^2 >= 0 (Cauchy-Schwarz); every term < 2^124 under the validity bound.
+    const u128 muv = u128(uv < 0 ? -uv : uv);
+    const u128 D = u128(uu_) * u128(vv) - muv * muv;
+    k.degenerate = D == 0;
+    k.h_sign = int8_t((e > 0) - (e < 0));
+    const uint64_t me = e < 0 ? uint64_t(0) - uint64_t(e) : uint64_t(e);
+    k.num = u128(me) * me;
+    k.den = D;
+    k.approx = circumcentre_approx(k.num, k.den);
+    return k;
+  }
+
+ private:
+  static constexpr uint32_t kMaxD = 16;  // the format's largest dimension
+  const uint32_t* a_ = nullptr;
+  uint32_t d_ = 0;
+  int64_t u_[kMaxD], t_[kMaxD], uu_ = 0, tu_ = 0;
+};
+
+// One key alone (tests): the face's part and the candidate's.
 inline CircumcentreKey circumcentre_key(const uint32_t* a, const uint32_t* b, const uint32_t* w,
                                         const uint32_t* c, uint32_t d, uint32_t vertex) {
-  int64_t uu = 0, vv = 0, uv = 0, cv = 0, cu = 0;
-  for (uint32_t i = 0; i < d; ++i) {
-    const int64_t u = int64_t(b[i]) - int64_t(a[i]), v = int64_t(w[i]) - int64_t(a[i]);
-    const int64_t t = int64_t(c[i]) - int64_t(a[i]);
-    uu += u * u;
-    vv += v * v;
-    uv += u * v;
-    cv += t * v;
-    cu += t * u;
-  }
-  CircumcentreKey k;
-  k.vertex = vertex;
-  // Side: sign(v.t uu - v.u t.u) > 0 when w is on c's side; 0 (on the line ab) counts as c's side.
-  k.same_side = i128(cv) * uu - i128(uv) * cu >= 0 ? 1 : 0;
-  const int64_t e = vv - uv;  // |e| < 2^63
-  // D = uu vv - uv^2 >= 0 (Cauchy-Schwarz); every term < 2^124 under the validity bound.
-  const u128 muv = u128(uv < 0 ? -uv : uv);
-  const u128 D = u128(uu) * u128(vv) - muv * muv;
-  k.degenerate = D == 0;
-  k.h_sign = int8_t((e > 0) - (e < 0));
-  const uint64_t me = e < 0 ? uint64_t(0) - uint64_t(e) : uint64_t(e);
-  k.num = u128(me) * me;
-  k.den = D;
-  k.approx = circumcentre_approx(k.num, k.den);
-  return k;
+  CircumcentreFace face;
+  face.set(a, b, c, d);
+  return face.key(w, vertex);
 }
 
 }  // namespace gencode

@@ -259,9 +259,8 @@ class Front {
     if (prior_ >= 2 && near_.size() > 1) reorder_by_shape(face);
     if (k_ == 2 && circumcentre_prior_ && near_.size() > 1) {
       const uint32_t* tau = faces_.sorted_vertices(face);
-      const uint32_t* a = coords_ + size_t(tau[0]) * d_;
-      const uint32_t* b = coords_ + size_t(tau[1]) * d_;
-      const uint32_t* c = coords_ + size_t(first_apex_[face]) * d_;
+      CircumcentreFace circle;
+      circle.set(coords_ + size_t(tau[0]) * d_, coords_ + size_t(tau[1]) * d_, coords_ + size_t(first_apex_[face]) * d_, d_);
       // At most kNearCount keys: an insertion sort of their places, so that the 64-byte keys
       // stay where they were computed. (circumcentre_less is a strict total order: vertex
       // indices break every tie, so any correct sort gives this order.)
@@ -269,7 +268,7 @@ class Front {
       uint8_t order[kNearCount];
       const uint32_t count = uint32_t(near_.size());
       for (uint32_t i = 0; i < count; ++i) {
-        keys[i] = circumcentre_key(a, b, coords_ + size_t(near_[i]) * d_, c, d_, near_[i]);
+        keys[i] = circle.key(coords_ + size_t(near_[i]) * d_, near_[i]);
         uint32_t j = i;
         for (; j > 0 && circumcentre_less(keys[i], keys[order[j - 1]]); --j) order[j] = order[j - 1];
         order[j] = uint8_t(i);
