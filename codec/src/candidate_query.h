@@ -67,16 +67,29 @@ class CandidateQuery {
                    std::pair<u128, uint32_t>* best) const {
     if (nodes_.empty() || hi == 0 || count == 0) return 0;
     count = std::min(count, kMaxNearest);
-    Nearest<uint64_t> cell_top;
-    cell_top.count = count;
-    cell_top.full = true;  // ball_in_grid visits only G < hi
-    cell_top.hi = 0;
-    auto keep = [&](u128 g, uint32_t i) {
-      if (cell_top.accepts(uint64_t(g), i) && !reject(i)) cell_top.insert(uint64_t(g), i);
-    };
-    // Once count points are kept, a cell whose nearest G exceeds the count-th holds no better one.
-    auto bound = [&]() { return cell_top.kept < count ? ~uint64_t(0) : cell_top.g[count - 1]; };
-    if (ball_in_grid(centre, scale, hi, keep, bound)) return cell_top.write(best);
+    if (hi <= (u128(1) << 32)) {
+      // Every G is below 2^32 (the usual balls, a few edge lengths wide): the list keeps (G, i)
+      // as the one number G * 2^32 + i, whose order is the (G, i) order.
+      PackedNearest top;
+      top.count = count;
+      auto keep = [&](u128 g, uint32_t i) {
+        const uint64_t key = uint64_t(g) << 32 | i;
+        if (top.accepts(key) && !reject(i)) top.insert(key);
+      };
+      auto bound = [&]() { return top.bound(); };
+      if (ball_in_grid(centre, scale, hi, keep, bound)) return top.write(best);
+    } else {
+      Nearest<uint64_t> cell_top;
+      cell_top.count = count;
+      cell_top.full = true;  // ball_in_grid visits only G < hi
+      cell_top.hi = 0;
+      auto keep = [&](u128 g, uint32_t i) {
+        if (cell_top.accepts(uint64_t(g), i) && !reject(i)) cell_top.insert(uint64_t(g), i);
+      };
+      // Once count points are kept, a cell whose nearest G exceeds the count-th holds no better one.
+      auto bound = [&]() { return cell_top.kept < count ? ~uint64_t(0) : cell_top.g[count - 1]; };
+      if (ball_in_grid(centre, scale, hi, keep, bound)) return cell_top.write(best);
+    }
     const bool narrow = narrow_enough(centre, scale);
     if (d_ == 3)
       return narrow ? nearest_in<uint64_t, 3>(centre, scale, hi, count, reject, best)
@@ -192,6 +205,23 @@ class CandidateQuery {
     }
     uint32_t write(std::pair<u128, uint32_t>* best) const {
       for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(g[j]), i[j]};
+      return kept;
+    }
+  };
+  // Nearest for G < 2^32, each (G, i) kept as the key G * 2^32 + i: one comparison a step.
+  struct PackedNearest {
+    uint64_t key[kMaxNearest];
+    uint32_t kept = 0, count;
+    bool accepts(uint64_t k) const { return kept < count || k < key[count - 1]; }
+    void insert(uint64_t k) {
+      uint32_t j = kept < count ? kept++ : count - 1;
+      for (; j > 0 && k < key[j - 1]; --j) key[j] = key[j - 1];
+      key[j] = k;
+    }
+    // The count-th G once count points are kept: a point or cell beyond it holds no better one.
+    uint64_t bound() const { return kept < count ? ~uint64_t(0) : key[count - 1] >> 32; }
+    uint32_t write(std::pair<u128, uint32_t>* best) const {
+      for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(key[j] >> 32), uint32_t(key[j])};
       return kept;
     }
   };
