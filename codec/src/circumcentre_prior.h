@@ -11,7 +11,9 @@
 // (vv - uv)^2 below 2^126, and their cross products are compared in 256 bits.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 
 namespace gencode {
 
@@ -101,22 +103,32 @@ class CircumcentreFace {
     }
   }
 
-  CircumcentreKey key(const uint32_t* w, uint32_t vertex) const {
-    int64_t vv = 0, uv = 0, tv = 0;
+  // The candidate's dot products with v = w - a: v.v, u.v, t.v.
+  struct Dots {
+    int64_t vv, uv, tv;
+  };
+  Dots dots(const uint32_t* w) const {
+    Dots p{0, 0, 0};
     for (uint32_t i = 0; i < d_; ++i) {
       const int64_t v = int64_t(w[i]) - int64_t(a_[i]);
-      vv += v * v;
-      uv += u_[i] * v;
-      tv += t_[i] * v;
+      p.vv += v * v;
+      p.uv += u_[i] * v;
+      p.tv += t_[i] * v;
     }
+    return p;
+  }
+  // Side: sign(v.t uu - v.u t.u) > 0 when w is on c's side; 0 (on the line ab) counts as c's side.
+  int8_t same_side(const Dots& p) const { return i128(p.tv) * uu_ - i128(p.uv) * tu_ >= 0 ? 1 : 0; }
+
+  CircumcentreKey key(const uint32_t* w, uint32_t vertex) const { return key(dots(w), vertex); }
+  CircumcentreKey key(const Dots& p, uint32_t vertex) const {
     CircumcentreKey k;
     k.vertex = vertex;
-    // Side: sign(v.t uu - v.u t.u) > 0 when w is on c's side; 0 (on the line ab) counts as c's side.
-    k.same_side = i128(tv) * uu_ - i128(uv) * tu_ >= 0 ? 1 : 0;
-    const int64_t e = vv - uv;  // |e| < 2^63
+    k.same_side = same_side(p);
+    const int64_t e = p.vv - p.uv;  // |e| < 2^63
     // D = uu vv - uv^2 >= 0 (Cauchy-Schwarz); every term < 2^124 under the validity bound.
-    const u128 muv = u128(uv < 0 ? -uv : uv);
-    const u128 D = u128(uu_) * u128(vv) - muv * muv;
+    const u128 muv = u128(p.uv < 0 ? -p.uv : p.uv);
+    const u128 D = u128(uu_) * u128(p.vv) - muv * muv;
     k.degenerate = D == 0;
     k.h_sign = int8_t((e > 0) - (e < 0));
     const uint64_t me = e < 0 ? uint64_t(0) - uint64_t(e) : uint64_t(e);
@@ -132,6 +144,57 @@ class CircumcentreFace {
   uint32_t d_ = 0;
   int64_t u_[kMaxD], t_[kMaxD], uu_ = 0, tu_ = 0;
 };
+
+// candidates[0, count) (count <= kMax: vertex indices, points at coords + d * index) sorted by
+// circumcentre_less: an insertion sort of their places, so that the 64-byte keys stay where
+// they were computed. (circumcentre_less is a strict total order: vertex indices break every
+// tie, so any correct sort gives this order.)
+template <uint32_t kMax>
+void circumcentre_sort(const CircumcentreFace& face, const uint32_t* coords, uint32_t d, uint32_t* candidates,
+                       uint32_t count) {
+  CircumcentreKey keys[kMax];
+  uint8_t order[kMax];
+  for (uint32_t i = 0; i < count; ++i) {
+    keys[i] = face.key(coords + size_t(candidates[i]) * d, candidates[i]);
+    uint32_t j = i;
+    for (; j > 0 && circumcentre_less(keys[i], keys[order[j - 1]]); --j) order[j] = order[j - 1];
+    order[j] = uint8_t(i);
+  }
+  for (uint32_t i = 0; i < count; ++i) candidates[i] = keys[order[i]].vertex;
+}
+
+// The element at `place` (< count) of circumcentre_sort's order, without sorting: every
+// candidate beyond ab (same_side 0) comes before every one on the existing triangle's side, so
+// the place-th is the place-th of its side alone, and only that side's keys are computed (the
+// side needs two of the three dot products). Then a selection sort stopped at the place: most
+// apexes are first in the list, and cost count - 1 comparisons.
+template <uint32_t kMax>
+uint32_t circumcentre_select(const CircumcentreFace& face, const uint32_t* coords, uint32_t d,
+                             const uint32_t* candidates, uint32_t count, uint32_t place) {
+  CircumcentreFace::Dots dots[kMax];
+  int8_t side[kMax];
+  uint32_t beyond = 0;
+  for (uint32_t i = 0; i < count; ++i) {
+    dots[i] = face.dots(coords + size_t(candidates[i]) * d);
+    side[i] = face.same_side(dots[i]);
+    beyond += side[i] == 0;
+  }
+  const int8_t wanted = place < beyond ? 0 : 1;
+  if (wanted) place -= beyond;
+  CircumcentreKey keys[kMax];
+  uint32_t m = 0;
+  for (uint32_t i = 0; i < count; ++i)
+    if (side[i] == wanted) keys[m++] = face.key(dots[i], candidates[i]);
+  uint8_t order[kMax];
+  for (uint32_t i = 0; i < m; ++i) order[i] = uint8_t(i);
+  for (uint32_t j = 0; j <= place; ++j) {
+    uint32_t best = j;
+    for (uint32_t i = j + 1; i < m; ++i)
+      if (circumcentre_less(keys[order[i]], keys[order[best]])) best = i;
+    std::swap(order[j], order[best]);
+  }
+  return keys[order[place]].vertex;
+}
 
 // One key alone (tests): the face's part and the candidate's.
 inline CircumcentreKey circumcentre_key(const uint32_t* a, const uint32_t* b, const uint32_t* w,

@@ -173,8 +173,13 @@ class Front {
     uint32_t faces[kMaxCellSize][kMaxCellSize], sorted_faces[kMaxCellSize][kMaxCellSize];
     uint64_t hashes[kMaxCellSize];
     for (uint32_t i = 0; i <= k_; ++i) {
-      for (uint32_t j = 0, o = 0; j <= k_; ++j)
-        if (j != i) faces[i][o++] = cell[j];
+      if (k_ == 2) {  // triangles: the edge opposite cell[i], unrolled
+        faces[i][0] = cell[i == 0 ? 1 : 0];
+        faces[i][1] = cell[i == 2 ? 1 : 2];
+      } else {
+        for (uint32_t j = 0, o = 0; j <= k_; ++j)
+          if (j != i) faces[i][o++] = cell[j];
+      }
       hashes[i] = faces_.prepare(faces[i], sorted_faces[i]);
     }
     for (uint32_t i = 0; i <= k_; ++i) {
@@ -203,11 +208,17 @@ class Front {
 
   // Whether w can never be an apex of face: a vertex of the face, or one the manifold prior
   // filters out. (A raw apex must pass the same test.)
-  bool excluded(uint32_t face, uint32_t w) const {
-    const uint32_t* tau = faces_.sorted_vertices(face);
-    for (uint32_t i = 0; i < k_; ++i)  // k is small: a scan beats a binary search
-      if (tau[i] == w) return true;
-    return manifold_ && (w == first_apex_[face] || (used_[w] && open_faces_[w] == 0));
+  bool excluded(uint32_t face, uint32_t w) const { return excluded(faces_.sorted_vertices(face), first_apex_[face], w); }
+  // The same with the face's vertices tau and first apex at hand (the near-list search tests
+  // many w against one face).
+  bool excluded(const uint32_t* tau, uint32_t first_apex, uint32_t w) const {
+    if (k_ == 2) {
+      if (tau[0] == w || tau[1] == w) return true;
+    } else {
+      for (uint32_t i = 0; i < k_; ++i)  // k is small: a scan beats a binary search
+        if (tau[i] == w) return true;
+    }
+    return manifold_ && (w == first_apex || (used_[w] && open_faces_[w] == 0));
   }
 
   // Manifold prior: a face with two cells is complete and is skipped without a symbol.
@@ -235,15 +246,7 @@ class Front {
   // The near list of face: the first kNearCount valid candidates of range 0 (the ball) by
   // (G, index), reordered by the prior (the signed circumradius for triangles, else G itself).
   const std::vector<uint32_t>& near_list(uint32_t face) {
-    near_.clear();
-    u128 lo, hi;
-    log_interval(log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
-    int64_t centre[kMaxDimension];
-    face_centre(face, centre);
-    std::pair<u128, uint32_t> best[kNearCount];
-    const uint32_t kept = query_.nearest(centre, int64_t(k_), hi, kNearCount,
-                                         [&](uint32_t v) { return excluded(face, v); }, best);
-    for (uint32_t i = 0; i < kept; ++i) near_.push_back(best[i].second);
+    gather_near(face);
     if (k_ >= 2 && prior_ == 1 && near_.size() > 1 && !(k_ == 2 && circumcentre_prior_)) {
       // Cells above triangles (and triangles on grids too fine for the 128-bit path): the
       // general exact circumsphere key.
@@ -257,25 +260,23 @@ class Front {
       for (size_t i = 0; i < near_.size(); ++i) near_[i] = sphere_keys_[i].vertex;
     }
     if (prior_ >= 2 && near_.size() > 1) reorder_by_shape(face);
-    if (k_ == 2 && circumcentre_prior_ && near_.size() > 1) {
-      const uint32_t* tau = faces_.sorted_vertices(face);
-      CircumcentreFace circle;
-      circle.set(coords_ + size_t(tau[0]) * d_, coords_ + size_t(tau[1]) * d_, coords_ + size_t(first_apex_[face]) * d_, d_);
-      // At most kNearCount keys: an insertion sort of their places, so that the 64-byte keys
-      // stay where they were computed. (circumcentre_less is a strict total order: vertex
-      // indices break every tie, so any correct sort gives this order.)
-      CircumcentreKey keys[kNearCount];
-      uint8_t order[kNearCount];
-      const uint32_t count = uint32_t(near_.size());
-      for (uint32_t i = 0; i < count; ++i) {
-        keys[i] = circle.key(coords_ + size_t(near_[i]) * d_, near_[i]);
-        uint32_t j = i;
-        for (; j > 0 && circumcentre_less(keys[i], keys[order[j - 1]]); --j) order[j] = order[j - 1];
-        order[j] = uint8_t(i);
-      }
-      for (uint32_t i = 0; i < count; ++i) near_[i] = keys[order[i]].vertex;
-    }
+    if (k_ == 2 && circumcentre_prior_ && near_.size() > 1)
+      circumcentre_sort<kNearCount>(circle(face), coords_, d_, near_.data(), uint32_t(near_.size()));
     return near_;
+  }
+
+  // near_list(face)[place], or UINT32_MAX beyond the list: what the decoder needs. For triangles
+  // with the circumcentre prior (where near_list is gather_near then circumcentre_sort), that
+  // element alone is selected (circumcentre_select).
+  uint32_t near_apex(uint32_t face, uint32_t place) {
+    if (!(k_ == 2 && prior_ == 1 && circumcentre_prior_)) {
+      const auto& near = near_list(face);
+      return place < near.size() ? near[place] : UINT32_MAX;
+    }
+    gather_near(face);
+    if (place >= near_.size()) return UINT32_MAX;
+    if (near_.size() == 1) return near_[0];
+    return circumcentre_select<kNearCount>(circle(face), coords_, d_, near_.data(), uint32_t(near_.size()), place);
   }
 
   // The mesh-quality priors of the paper's section 5, for cells of any dimension: prior 2 puts
@@ -351,6 +352,28 @@ class Front {
     query_.nearest_first(centre, int64_t(k_), lo, hi, [&](u128, uint32_t v) {
       return excluded(face, v) ? true : visit(v);
     });
+  }
+
+  // near_list's candidates in (G, index) order, into near_.
+  void gather_near(uint32_t face) {
+    near_.clear();
+    u128 lo, hi;
+    log_interval(log_index(norm(face), m_) + (int64_t(1) << m_), m_, lo, hi);
+    int64_t centre[kMaxDimension];
+    face_centre(face, centre);
+    std::pair<u128, uint32_t> best[kNearCount];
+    const uint32_t* tau = faces_.sorted_vertices(face);
+    const uint32_t first_apex = first_apex_[face];
+    const uint32_t kept = query_.nearest(centre, int64_t(k_), hi, kNearCount,
+                                         [&](uint32_t v) { return excluded(tau, first_apex, v); }, best);
+    for (uint32_t i = 0; i < kept; ++i) near_.push_back(best[i].second);
+  }
+  // A triangle face's circumcentre prior: its edge and the apex of its existing triangle.
+  CircumcentreFace circle(uint32_t face) const {
+    const uint32_t* tau = faces_.sorted_vertices(face);
+    CircumcentreFace c;
+    c.set(coords_ + size_t(tau[0]) * d_, coords_ + size_t(tau[1]) * d_, coords_ + size_t(first_apex_[face]) * d_, d_);
+    return c;
   }
 
   void face_centre(uint32_t face, int64_t* centre) const {
@@ -675,9 +698,8 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
         uint32_t place = 0, apex = 0;
         while (place < kNearCount && dec.decode(models.near[place])) ++place;
         if (place < kNearCount) {
-          const auto& near = front.near_list(f);
-          if (place >= near.size()) return Status::failure("connectivity section: a place beyond the near list");
-          apex = near[place];
+          apex = front.near_apex(f, place);
+          if (apex == UINT32_MAX) return Status::failure("connectivity section: a place beyond the near list");
         } else {
           int64_t range = 0;
           uint32_t rank = 0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <random>
+#include <vector>
 
 #include "circumcentre_prior.h"
 
@@ -37,6 +38,33 @@ TEST(CircumspherePrior, AgreesWithTheTrianglePathExactly) {
     std::sort(fast.begin(), fast.end(), circumcentre_less);
     std::sort(general.begin(), general.end(), circumsphere_less);
     for (uint32_t i = 0; i < 20; ++i) ASSERT_EQ(fast[i].vertex, general[i].vertex) << "trial " << trial;
+  }
+}
+
+// circumcentre_select (the decoder's one element) and circumcentre_sort (the encoder's whole
+// list) agree at every place, on small grids (ties, collinear and coincident candidates) and
+// large ones, with candidates on both sides of the edge or on one only.
+TEST(CircumcentrePrior, SelectAgreesWithSortAtEveryPlace) {
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const uint32_t range = trial % 3 == 0 ? 6 : trial % 3 == 1 ? 4096 : (1u << 30) - 1;
+    std::vector<uint32_t> coords(3 * 11);
+    for (uint32_t& x : coords) x = rng() % range;
+    if (trial % 5 == 0)  // the edge and the candidates in the plane z = 0, the existing apex off it
+      for (uint32_t v = 0; v < 11; ++v) coords[3 * v + 2] = v == 2 ? 1 : 0;
+    const uint32_t* a = &coords[0];
+    const uint32_t* b = &coords[3];
+    if (std::equal(a, a + 3, b)) continue;
+    CircumcentreFace face;
+    face.set(a, b, &coords[6], 3);
+    const uint32_t count = 1 + rng() % 8;
+    uint32_t sorted[8];
+    for (uint32_t i = 0; i < count; ++i) sorted[i] = 3 + i;
+    const std::vector<uint32_t> candidates(sorted, sorted + count);
+    circumcentre_sort<8>(face, coords.data(), 3, sorted, count);
+    for (uint32_t place = 0; place < count; ++place)
+      ASSERT_EQ(circumcentre_select<8>(face, coords.data(), 3, candidates.data(), count, place), sorted[place])
+          << "trial " << trial << " place " << place;
   }
 }
 
