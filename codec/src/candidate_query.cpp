@@ -44,11 +44,13 @@ void CandidateQuery::build_grid() {
   const size_t n = nodes_[0].end;
   if (d_ > 3 || n < 2) return;
   // The cell side: the power of two at or above kGridSpacings times the typical nearest-neighbour
-  // distance (the median over a sample). A face's ball is about four edge lengths wide; with 3
-  // spacings about half of horse's balls fit in 2 x 2 x 2 cells and the rest go to the kd-tree,
-  // which measured fastest (6: nearly all fit, but 4x more points are tested). Only speed
-  // depends on it.
-  constexpr uint32_t kSamples = 255, kGridSpacings = 3;
+  // distance (the median over a sample), so between 4.5 and 9 spacings. A face's ball is about
+  // four edge lengths wide. With the points tested 8 at a time (scan_lanes) a cell costs more
+  // than its points: 4.5 measured best (instructions, horse / stanford-bunny / 10^6 grid:
+  // 3 spacings 700 / 513 / 7610 M, 4.5: 690 / 513 / 6943 M, 6: 690 / 521 / 6943 M). Only
+  // speed depends on it.
+  constexpr uint32_t kSamples = 255;
+  constexpr double kGridSpacings = 4.5;
   std::vector<uint64_t> nn;
   for (uint32_t s = 0; s < kSamples && s < n; ++s) {
     const uint32_t i = uint32_t((uint64_t(s) * 2 + 1) * n / (2 * std::min<size_t>(kSamples, n)));
