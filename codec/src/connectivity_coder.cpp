@@ -152,7 +152,9 @@ class Front {
   Front(const Quantization& grid, const uint32_t* coords, size_t n, uint32_t cell_size,
         const ConnectivityOptions& options, bool manifold, size_t expected_cells)
       : coords_(coords), d_(grid.dimension), k_(cell_size - 1), m_(options.range_precision), manifold_(manifold) {
-    const size_t expected_faces = expected_cells * (k_ + 1) / 2 + 16;
+    // A closed manifold has (k + 1) / 2 faces a cell; boundaries add some (a 10^6-triangle
+    // height field about 0.1%): 1/16 more, so that the face arrays are not copied when full.
+    const size_t expected_faces = expected_cells * (k_ + 1) / 2 + expected_cells / 16 + 16;
     faces_.reset(k_, expected_faces);
     oriented_.reserve(expected_faces * k_);
     sign_.reserve(expected_faces);
