@@ -3,8 +3,8 @@
 // that the normalisation of the geometric range is the largest available). Faces are keyed by
 // a 64-bit monotone image of their exact squared volume; equal keys pop in push order, which
 // both the encoder and the decoder reproduce, so the traversal is deterministic. Faces are
-// pushed in increasing id order (when they are created), so push order is id order: the heap
-// entries are just (key, face), 16 bytes, and sift with a hole instead of swaps.
+// pushed in increasing id order (when they are created), so push order is id order: an entry
+// is just (key, face), and sifts with a hole instead of swaps.
 #pragma once
 
 #include <cstdint>
@@ -14,61 +14,87 @@ namespace gencode {
 
 class FrontQueue {
  public:
-  void clear() { heap_.clear(); }
-  void reserve(size_t n) { heap_.reserve(n); }
-  bool empty() const { return heap_.empty(); }
-  size_t size() const { return heap_.size(); }
+  void clear() {
+    packed_.clear();
+    wide_.clear();
+  }
+  void reserve(size_t n) { packed_.reserve(n); }
+  bool empty() const { return packed_.empty() && wide_.empty(); }
+  size_t size() const { return packed_.size() + wide_.size(); }
 
   // face must exceed every face pushed before.
   void push(uint64_t key, uint32_t face) {
-    heap_.push_back({key, face});
-    sift_up(heap_.size() - 1);
+    if (wide_.empty() && key < kPackedKeys && face < kPackedFaces) {
+      packed_.push_back(pack(key, face));
+      sift_up(packed_, packed_.size() - 1);
+      return;
+    }
+    if (!packed_.empty()) unpack();
+    wide_.push_back({key, face});
+    sift_up(wide_, wide_.size() - 1);
   }
 
   // The face with the largest key; among equal keys, the one pushed first.
-  uint32_t pop() {
-    const uint32_t face = heap_[0].face;
-    const Entry last = heap_.back();
-    heap_.pop_back();
-    if (!heap_.empty()) sift_last(last);
-    return face;
-  }
+  uint32_t pop() { return wide_.empty() ? unpack_face(pop_top(packed_)) : pop_top(wide_).face; }
 
  private:
+  // Keys below 2^40 (monotone_key's: a bit length, then 32 bits) and faces below 2^24 (meshes
+  // up to about 5 million triangles) pack into one 64-bit number, key * 2^24 + (2^24 - 1 -
+  // face), larger first: the same order as (key descending, face ascending), in one comparison
+  // and half the memory. Beyond, the heap turns into (key, face) pairs, entry by entry (the
+  // order is the same, so the heap stays a heap), and stays so. At most one heap is non-empty.
+  static constexpr uint32_t kFaceBits = 24;
+  static constexpr uint64_t kPackedFaces = uint64_t(1) << kFaceBits, kPackedKeys = uint64_t(1) << 40;
+  static uint64_t pack(uint64_t key, uint32_t face) { return key << kFaceBits | (kPackedFaces - 1 - face); }
+  static uint32_t unpack_face(uint64_t p) { return uint32_t(kPackedFaces - 1 - (p & (kPackedFaces - 1))); }
   struct Entry {
     uint64_t key;
     uint32_t face;
   };
+  static bool before(uint64_t a, uint64_t b) { return a > b; }
   static bool before(const Entry& a, const Entry& b) {
     return a.key != b.key ? a.key > b.key : a.face < b.face;
   }
-  void sift_up(size_t i) {
-    const Entry e = heap_[i];
+  void unpack() {
+    wide_.reserve(packed_.size() + 1);
+    for (uint64_t p : packed_) wide_.push_back({p >> kFaceBits, unpack_face(p)});
+    packed_.clear();
+  }
+  template <class T>
+  static void sift_up(std::vector<T>& heap, size_t i) {
+    const T e = heap[i];
     while (i > 0) {
       const size_t parent = (i - 1) / 2;
-      if (!before(e, heap_[parent])) break;
-      heap_[i] = heap_[parent];
+      if (!before(e, heap[parent])) break;
+      heap[i] = heap[parent];
       i = parent;
     }
-    heap_[i] = e;
+    heap[i] = e;
   }
-  // Refills the root's hole with e (the former last entry): the hole first goes down to a leaf
-  // along the larger children (one comparison a level), then e rises from there. The last
+  // Removes and returns the top. The root's hole first goes down to a leaf along the larger
+  // children (one comparison a level), then the former last entry rises from there. The last
   // entry is a leaf's, so it nearly always belongs near the bottom: about half the comparisons
-  // of sifting e down from the root. (before is a strict total order, so the heap comes out
+  // of sifting it down from the root. (before is a strict total order, so the heap comes out
   // the same either way.)
-  void sift_last(const Entry& e) {
-    const size_t n = heap_.size();
+  template <class T>
+  static T pop_top(std::vector<T>& heap) {
+    const T top = heap[0];
+    const T last = heap.back();
+    heap.pop_back();
+    const size_t n = heap.size();
+    if (n == 0) return top;
     size_t i = 0;
     for (size_t child = 1; child < n; child = 2 * i + 1) {
-      if (child + 1 < n && before(heap_[child + 1], heap_[child])) ++child;
-      heap_[i] = heap_[child];
+      if (child + 1 < n && before(heap[child + 1], heap[child])) ++child;
+      heap[i] = heap[child];
       i = child;
     }
-    heap_[i] = e;
-    sift_up(i);
+    heap[i] = last;
+    sift_up(heap, i);
+    return top;
   }
-  std::vector<Entry> heap_;
+  std::vector<uint64_t> packed_;
+  std::vector<Entry> wide_;
 };
 
 }  // namespace gencode

@@ -172,14 +172,16 @@ TEST(FrontQueue, LargestKeyFirstTiesInPushOrder) {
   EXPECT_EQ(order, (std::vector<uint32_t>{1, 4, 5, 0, 2, 7, 3, 6}));
 }
 
-TEST(FrontQueue, InterleavedPushPopMatchesAStableSort) {
+// FrontQueue against a brute-force search: faces pushed from `first` on, with keys from key_of.
+template <class Key>
+void check_interleaved(uint32_t first, Key&& key_of) {
   std::mt19937 rng(3);
   FrontQueue q;
   std::vector<std::pair<uint64_t, uint32_t>> pending;  // (key, push index)
-  uint32_t next = 0;
+  uint32_t next = first;
   for (int step = 0; step < 20000; ++step) {
     if (pending.empty() || rng() % 3 != 0) {
-      const uint64_t key = rng() % 50;
+      const uint64_t key = key_of(rng);
       q.push(key, next);
       pending.push_back({key, next++});
     } else {
@@ -191,6 +193,21 @@ TEST(FrontQueue, InterleavedPushPopMatchesAStableSort) {
     }
   }
   EXPECT_EQ(q.size(), pending.size());
+}
+
+TEST(FrontQueue, InterleavedPushPopMatchesAStableSort) {
+  check_interleaved(0, [](std::mt19937& rng) { return uint64_t(rng() % 50); });
+  // Monotone keys (a bit length, then 32 bits) with many ties.
+  check_interleaved(0, [](std::mt19937& rng) { return (uint64_t(1 + rng() % 3) << 32) | (rng() % 4); });
+}
+
+// The packed entries (faces below 2^24, keys below 2^40) turn into wide ones mid-way, when a
+// face or a key does not fit: the same order throughout.
+TEST(FrontQueue, PackedAndWideEntriesPopAlike) {
+  check_interleaved((1u << 24) - 9000, [](std::mt19937& rng) { return uint64_t(rng() % 50); });
+  check_interleaved(0, [](std::mt19937& rng) {
+    return rng() % 5000 == 0 ? (uint64_t(1) << 40) + rng() % 3 : (uint64_t(rng() % 64) << 34) | (rng() % 3);
+  });
 }
 
 }  // namespace
