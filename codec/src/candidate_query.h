@@ -3,9 +3,11 @@
 // of the candidates"). A static kd-tree over the decoded vertices, which the geometry stage
 // already delivers in kd-tree order: the tree is the geometry coder's own partition with
 // one-child chains collapsed, built in O(n) from the sorted points, with a tight integer box
-// per node, and (d <= 3) a uniform grid whose cells are runs of that order. Queries are exact:
-// squared distances are integers (64-bit when they provably fit, else 128-bit), so the encoder
-// and every decoder find exactly the same candidates, whichever structure answers.
+// per node, and (d <= 3) a uniform grid whose cells are runs of that order (tested 8 points at
+// a time from 16-bit copies of the coordinates when they fit). Queries are exact: squared
+// distances are integers (32-bit lanes, 64-bit or 128-bit, each only where it provably holds
+// them), so the encoder and every decoder find exactly the same candidates, whichever structure
+// answers.
 #pragma once
 
 #include <cstddef>
@@ -102,8 +104,8 @@ class CandidateQuery {
   // particular order, from the uniform grid; false (and nothing visited) when the grid cannot
   // answer: no grid (d > 3, or a grid too fine for its 21-bit cell keys), 128-bit distances, or
   // a ball whose box spans more than kMaxSpan cells on some axis.
-  // With `bound` (a functor), the cells are visited nearest first and a cell whose nearest G
-  // exceeds bound() is skipped: for callers that can no longer use such points.
+  // With `bound` (a functor), the nearest cell is visited first, and the cells and points whose
+  // G exceeds bound() may be skipped: for callers that can no longer use such points.
   template <class Visit>
   bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const {
     return ball_in_grid(centre, scale, hi, visit, [] { return ~uint64_t(0); });
@@ -383,7 +385,9 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
       slab[a][c] = uint64_t(n) * uint64_t(n);  // below h < 2^62 wherever it matters (n < r)
     }
   }
-  // The cells that meet the ball, by increasing nearest G (an insertion sort: at most 27).
+  // The cells that meet the ball (at most 27), the nearest first, so that the bound shrinks
+  // early, the rest in listing order, each skipped once beyond the bound. (Sorting them all by
+  // distance cost more than the points it saved once points are tested 8 at a time.)
   struct Near {
     uint64_t g, key;
   };
