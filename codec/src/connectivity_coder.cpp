@@ -186,7 +186,9 @@ class Front {
     step_ = range_step_of(options);
     range_zero_ = (kOctave + step_ - 1) / step_;
     circumradius_ranges_ = options.range_kind == 1;
-    const size_t expected_faces = expected_cells * (k_ + 1) / 2 + 16;
+    // A closed manifold has (k + 1) / 2 faces a cell; boundaries add some (a 10^6-triangle
+    // height field about 0.1%): 1/16 more, so that the face arrays are not copied when full.
+    const size_t expected_faces = expected_cells * (k_ + 1) / 2 + expected_cells / 16 + 16;
     faces_.reset(k_, expected_faces);
     oriented_.reserve(expected_faces * k_);
     sign_.reserve(expected_faces);
@@ -205,11 +207,17 @@ class Front {
   // Adds a decoded cell: its faces not met before join the front, in tuple order. For the
   // manifold prior it also counts each face's cells and each vertex's one-sided faces.
   void attach(const uint32_t* cell) {
+    head_face_ = UINT32_MAX;
     uint32_t faces[kMaxCellSize][kMaxCellSize], sorted_faces[kMaxCellSize][kMaxCellSize];
     uint64_t hashes[kMaxCellSize];
     for (uint32_t i = 0; i <= k_; ++i) {
-      for (uint32_t j = 0, o = 0; j <= k_; ++j)
-        if (j != i) faces[i][o++] = cell[j];
+      if (k_ == 2) {  // triangles: the edge opposite cell[i], unrolled
+        faces[i][0] = cell[i == 0 ? 1 : 0];
+        faces[i][1] = cell[i == 2 ? 1 : 2];
+      } else {
+        for (uint32_t j = 0, o = 0; j <= k_; ++j)
+          if (j != i) faces[i][o++] = cell[j];
+      }
       hashes[i] = faces_.prepare(faces[i], sorted_faces[i]);
     }
     for (uint32_t i = 0; i <= k_; ++i) {
@@ -238,11 +246,17 @@ class Front {
 
   // Whether w can never be an apex of face: a vertex of the face, or one the manifold prior
   // filters out. (A raw apex must pass the same test.)
-  bool excluded(uint32_t face, uint32_t w) const {
-    const uint32_t* tau = faces_.sorted_vertices(face);
-    for (uint32_t i = 0; i < k_; ++i)  // k is small: a scan beats a binary search
-      if (tau[i] == w) return true;
-    return manifold_ && (w == first_apex_[face] || (used_[w] && open_faces_[w] == 0));
+  bool excluded(uint32_t face, uint32_t w) const { return excluded(faces_.sorted_vertices(face), first_apex_[face], w); }
+  // The same with the face's vertices tau and first apex at hand (the near-list search tests
+  // many w against one face).
+  bool excluded(const uint32_t* tau, uint32_t first_apex, uint32_t w) const {
+    if (k_ == 2) {
+      if (tau[0] == w || tau[1] == w) return true;
+    } else {
+      for (uint32_t i = 0; i < k_; ++i)  // k is small: a scan beats a binary search
+        if (tau[i] == w) return true;
+    }
+    return manifold_ && (w == first_apex || (used_[w] && open_faces_[w] == 0));
   }
 
   // Manifold prior: a face with two cells is complete and is skipped without a symbol.
@@ -284,16 +298,13 @@ class Front {
   // The near list of face: the first kNearCount valid candidates of range 0 (the ball) by
   // (G, index), reordered by the prior (the signed circumradius for triangles, else G itself).
   const std::vector<uint32_t>& near_list(uint32_t face) {
-    near_.clear();
-    const u128 hi = threshold_ceil((range_base(face) + 1) * step_);  // range 0 of G: the ball
-    int64_t centre[kMaxDimension];
-    face_centre(face, centre);
-    std::pair<u128, uint32_t> best[kNearCount];
-    const uint32_t kept = query_.nearest(centre, int64_t(k_), hi, kNearCount,
-                                         [&](uint32_t v) { return excluded(face, v); }, best);
-    for (uint32_t i = 0; i < kept; ++i) near_.push_back(best[i].second);
+    gather_near(face);
     delaunay_found_ = false;
     tie_row_ = kTieRows - 1;
+    // Prior 4's search goes on past the list: from its last G when it is full, else from range
+    // 0's bound (the list holds every valid candidate below it).
+    const u128 from = near_kept_ == kNearCount ? near_last_g_ : near_hi_;
+    const int64_t* centre = near_centre_;
     if (k_ >= 2 && sphere_order_ && (near_.size() > 1 || prior_ == 4) && !(k_ == 2 && circumcentre_prior_)) {
       // Cells above triangles (and triangles on grids too fine for the 128-bit path): the
       // general exact circumsphere key.
@@ -307,7 +318,7 @@ class Front {
       for (size_t i = 0; i < near_.size(); ++i) near_[i] = sphere_keys_[i].vertex;
       if (prior_ == 4) {
         const CircumsphereKey* first = sphere_keys_.empty() ? nullptr : &sphere_keys_[0];
-        delaunay_search(face, centre, kept == kNearCount ? best[kept - 1].first : hi, first,
+        delaunay_search(face, centre, from, first,
                         [&](uint32_t v, CircumsphereKey& key) {
                           sphere_face_.key_unless_same_side(coords_ + size_t(v) * d_, v, key, true);
                         },
@@ -321,39 +332,86 @@ class Front {
     }
     if ((prior_ == 2 || prior_ == 3) && near_.size() > 1) reorder_by_shape(face);
     if (k_ == 2 && circumcentre_prior_ && (near_.size() > 1 || prior_ == 4)) {
-      const uint32_t* tau = faces_.sorted_vertices(face);
-      const uint32_t* a = coords_ + size_t(tau[0]) * d_;
-      const uint32_t* b = coords_ + size_t(tau[1]) * d_;
-      const uint32_t* c = coords_ + size_t(first_apex_[face]) * d_;
-      // At most kNearCount keys: an insertion sort of their places, so that the 64-byte keys
-      // stay where they were computed. (circumcentre_less is a strict total order: vertex
-      // indices break every tie, so any correct sort gives this order.)
-      CircumcentreKey keys[kNearCount];
-      uint8_t order[kNearCount];
+      const CircumcentreFace circ = circle(face);
       const uint32_t count = uint32_t(near_.size());
-      for (uint32_t i = 0; i < count; ++i) {
-        keys[i] = circumcentre_key(a, b, coords_ + size_t(near_[i]) * d_, c, d_, near_[i]);
-        uint32_t j = i;
-        for (; j > 0 && circumcentre_less(keys[i], keys[order[j - 1]]); --j) order[j] = order[j - 1];
-        order[j] = uint8_t(i);
-      }
-      for (uint32_t i = 0; i < count; ++i) near_[i] = keys[order[i]].vertex;
+      circumcentre_sort<kNearCount>(circ, coords_, d_, near_.data(), count);
       if (prior_ == 4) {
+        const uint32_t* tau = faces_.sorted_vertices(face);
         const u128 uu = squared_length(tau[0], tau[1]);
-        delaunay_search(face, centre, kept == kNearCount ? best[kept - 1].first : hi,
-                        count ? &keys[order[0]] : nullptr,
-                        [&](uint32_t v, CircumcentreKey& key) {
-                          key = circumcentre_key(a, b, coords_ + size_t(v) * d_, c, d_, v);
-                        },
+        const CircumcentreKey first = count ? circ.key(coords_ + size_t(near_[0]) * d_, near_[0]) : CircumcentreKey{};
+        delaunay_search(face, centre, from, count ? &first : nullptr,
+                        [&](uint32_t v, CircumcentreKey& key) { key = circ.key(coords_ + size_t(v) * d_, v); },
                         [&](const CircumcentreKey& x) { return circumcentre_radius2(x, uu); });
         if (near_.size() >= 2) {
-          const CircumcentreKey x = circumcentre_key(a, b, coords_ + size_t(near_[0]) * d_, c, d_, near_[0]);
-          const CircumcentreKey y = circumcentre_key(a, b, coords_ + size_t(near_[1]) * d_, c, d_, near_[1]);
+          const CircumcentreKey x = circ.key(coords_ + size_t(near_[0]) * d_, near_[0]);
+          const CircumcentreKey y = circ.key(coords_ + size_t(near_[1]) * d_, near_[1]);
           if (beyond(x) && beyond(y)) set_tie_row(face, circumcentre_height(x, uu), circumcentre_height(y, uu));
         }
       }
     }
     return near_;
+  }
+
+  // near_list(face)[place], or UINT32_MAX beyond the list: what the decoder needs. For triangles
+  // with the circumcentre prior (where near_list is gather_near then circumcentre_sort), that
+  // element alone is selected (circumcentre_select).
+  uint32_t near_apex(uint32_t face, uint32_t place) {
+    if (place == 0 && face == head_face_) return head_first_;  // delaunay_context found it
+    if (!(k_ == 2 && prior_ == 1 && circumcentre_prior_)) {
+      const auto& near = near_list(face);
+      return place < near.size() ? near[place] : UINT32_MAX;
+    }
+    gather_near(face);
+    if (place >= near_.size()) return UINT32_MAX;
+    if (near_.size() == 1) return near_[0];
+    return circumcentre_select<kNearCount>(circle(face), coords_, d_, near_.data(), uint32_t(near_.size()), place);
+  }
+
+  // Prior 4, for the decoder: what near_list(face) would leave in delaunay_found() and
+  // tie_row(), and (for near_apex) its first entry when that is known without the whole list.
+  // Triangles on narrow grids need only the keys beyond the face: the list's order puts those
+  // first, its first entry is their best (or the Delaunay apex the search then finds), and the
+  // tie row only looks at the first two entries when both are beyond. Other cells build the list.
+  void delaunay_context(uint32_t face) {
+    head_face_ = UINT32_MAX;
+    if (!(k_ == 2 && circumcentre_prior_)) {
+      near_list(face);
+      if (!near_.empty()) head_face_ = face, head_first_ = near_[0];
+      return;
+    }
+    gather_near(face);
+    delaunay_found_ = false;
+    tie_row_ = kTieRows - 1;
+    const CircumcentreFace circ = circle(face);
+    // The best two keys beyond the face (same_side 0), in circumcentre_less order.
+    CircumcentreKey best[2];
+    uint32_t beyond_count = 0;
+    for (uint32_t v : near_) {
+      const CircumcentreFace::Dots dots = circ.dots(coords_ + size_t(v) * d_);
+      if (circ.same_side(dots)) continue;
+      const CircumcentreKey key = circ.key(dots, v);
+      if (beyond_count == 0 || circumcentre_less(key, best[0])) {
+        best[1] = best[0];
+        best[0] = key;
+      } else if (beyond_count == 1 || circumcentre_less(key, best[1])) {
+        best[1] = key;
+      }
+      ++beyond_count;
+    }
+    const uint32_t* tau = faces_.sorted_vertices(face);
+    const u128 uu = squared_length(tau[0], tau[1]);
+    const u128 from = near_kept_ == kNearCount ? near_last_g_ : near_hi_;
+    const uint32_t before = near_.empty() ? UINT32_MAX : near_[0];
+    delaunay_search(face, near_centre_, from, beyond_count ? &best[0] : nullptr,
+                    [&](uint32_t v, CircumcentreKey& key) { key = circ.key(coords_ + size_t(v) * d_, v); },
+                    [&](const CircumcentreKey& x) { return circumcentre_radius2(x, uu); });
+    const bool improved = !near_.empty() && near_[0] != before;  // the search put its apex first
+    const CircumcentreKey* x = improved ? nullptr : beyond_count ? &best[0] : nullptr;
+    const CircumcentreKey* y = improved ? (beyond_count ? &best[0] : nullptr) : beyond_count > 1 ? &best[1] : nullptr;
+    CircumcentreKey apex_key;
+    if (improved) apex_key = circ.key(coords_ + size_t(near_[0]) * d_, near_[0]), x = &apex_key;
+    if (x && y && beyond(*x) && beyond(*y)) set_tie_row(face, circumcentre_height(*x, uu), circumcentre_height(*y, uu));
+    if (improved || beyond_count) head_face_ = face, head_first_ = improved ? near_[0] : best[0].vertex;
   }
 
   // Prior 4: the model row of the near list's first place. Quantisation (and, on meshes that
@@ -669,6 +727,28 @@ class Front {
     return lo;
   }
 
+  // near_list's candidates in (G, index) order, into near_; the face's centre, range 0's bound,
+  // the list's length and its last G stay for prior 4's search.
+  void gather_near(uint32_t face) {
+    near_.clear();
+    near_hi_ = threshold_ceil((range_base(face) + 1) * step_);  // range 0 of G: the ball
+    face_centre(face, near_centre_);
+    std::pair<u128, uint32_t> best[kNearCount];
+    const uint32_t* tau = faces_.sorted_vertices(face);
+    const uint32_t first_apex = first_apex_[face];
+    near_kept_ = query_.nearest(near_centre_, int64_t(k_), near_hi_, kNearCount,
+                                [&](uint32_t v) { return excluded(tau, first_apex, v); }, best);
+    for (uint32_t i = 0; i < near_kept_; ++i) near_.push_back(best[i].second);
+    near_last_g_ = near_kept_ ? best[near_kept_ - 1].first : 0;
+  }
+  // A triangle face's circumcentre prior: its edge and the apex of its existing triangle.
+  CircumcentreFace circle(uint32_t face) const {
+    const uint32_t* tau = faces_.sorted_vertices(face);
+    CircumcentreFace c;
+    c.set(coords_ + size_t(tau[0]) * d_, coords_ + size_t(tau[1]) * d_, coords_ + size_t(first_apex_[face]) * d_, d_);
+    return c;
+  }
+
  private:
   void face_centre(uint32_t face, int64_t* centre) const {
     const uint32_t* tau = faces_.sorted_vertices(face);
@@ -734,6 +814,10 @@ class Front {
   bool circumcentre_prior_ = false;  // the triangle fast path applies
   bool sphere_order_ = false;        // prior 1 or 4: the near list in circumsphere order
   bool delaunay_found_ = false;
+  int64_t near_centre_[kMaxDimension];  // gather_near's face centre, range 0 bound, count, last G
+  u128 near_hi_ = 0, near_last_g_ = 0;
+  uint32_t near_kept_ = 0;
+  uint32_t head_face_ = UINT32_MAX, head_first_ = 0;  // delaunay_context's face and first entry
   uint32_t tie_row_ = kTieRows - 1;
   uint32_t prior_ = 1;
   ExactRational shape_keys_[kNearCount];  // reorder_by_shape's keys
@@ -1143,20 +1227,19 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
       for (uint32_t count = 0; remaining > 0 && !(manifold && count == 1); ++count) {
         // Prior 4 needs the near list first: whether it found a Delaunay apex is the end
         // marker's context. The others build it only for an apex in it.
-        const std::vector<uint32_t>* near = delaunay ? &front.near_list(f) : nullptr;
-        const uint32_t row = near && front.delaunay_found() ? 1 : 0;
+        if (delaunay) front.delaunay_context(f);
+        const uint32_t row = delaunay && front.delaunay_found() ? 1 : 0;
         if (!dec.decode(models.another[row][std::min(count, 2u)])) break;
         uint32_t place = 0, apex = 0;
-        if (near && dec.decode(models.near_first[front.tie_row()])) {
+        if (delaunay && dec.decode(models.near_first[front.tie_row()])) {
           ++place;
           while (place < kNearCount && dec.decode(models.near[place])) ++place;
-        } else if (!near) {
+        } else if (!delaunay) {
           while (place < kNearCount && dec.decode(models.near[place])) ++place;
         }
         if (place < kNearCount) {
-          if (!near) near = &front.near_list(f);
-          if (place >= near->size()) return Status::failure("connectivity section: a place beyond the near list");
-          apex = (*near)[place];
+          apex = front.near_apex(f, place);
+          if (apex == UINT32_MAX) return Status::failure("connectivity section: a place beyond the near list");
         } else {
           int64_t range = 0;
           uint32_t rank = 0;
