@@ -136,6 +136,61 @@ TEST(RangeCoder, KnownAnswerVectors) {
   EXPECT_EQ(fnv1a(out), 0xa125f70497d9ce2ull);
 }
 
+// The connectivity section's short flush, against the same reference (finish_short there), and
+// decoded back with the virtual zeros it relies on.
+TEST(RangeCoder, ShortFlushMatchesTheReferenceAndDecodes) {
+  {
+    std::vector<uint8_t> out;
+    RangeEncoder enc(out);
+    enc.finish_short();
+    EXPECT_TRUE(out.empty());
+  }
+  {
+    std::vector<uint8_t> out;
+    RangeEncoder enc(out);
+    BitModel m;
+    for (uint32_t b : {0u, 1u, 1u, 0u, 1u, 1u, 1u, 0u}) enc.encode(m, b);
+    enc.encode_bypass(0xA5, 8);
+    enc.finish_short();
+    EXPECT_EQ(out, (std::vector<uint8_t>{0x70, 0x5E}));
+    RangeDecoder dec(out.data(), out.size(), kVirtualZeros);
+    BitModel d;
+    for (uint32_t b : {0u, 1u, 1u, 0u, 1u, 1u, 1u, 0u}) EXPECT_EQ(dec.decode(d), b);
+    EXPECT_EQ(dec.decode_bypass(8), 0xA5u);
+    EXPECT_FALSE(dec.overrun());
+    EXPECT_TRUE(dec.consumed_all());
+    RangeDecoder strict(out.data(), out.size());  // without virtual zeros: past the end
+    BitModel e;
+    for (int i = 0; i < 8; ++i) strict.decode(e);
+    EXPECT_TRUE(strict.overrun());
+  }
+  std::vector<uint8_t> out;
+  RangeEncoder enc(out);
+  BitModel models[3];
+  uint32_t x = 12345;
+  std::vector<uint32_t> bits, fields;
+  for (uint32_t i = 0; i < 4096; ++i) {
+    x = (x * 1103515245u + 12345u) & 0x7FFFFFFFu;
+    const uint32_t ctx = i % 3;
+    bits.push_back((x >> 16) % (ctx + 2) == 0 ? 1 : 0);
+    enc.encode(models[ctx], bits.back());
+    if (i % 64 == 63) enc.encode_bypass(x & 0xFFFFF, 20), fields.push_back(x & 0xFFFFF);
+  }
+  enc.finish_short();
+  EXPECT_EQ(out.size(), 637u);
+  EXPECT_EQ(fnv1a(out), 0x394dcb8b1734e600ull);
+  RangeDecoder dec(out.data(), out.size(), kVirtualZeros);
+  BitModel back[3];
+  for (uint32_t i = 0, f = 0; i < 4096; ++i) {
+    ASSERT_EQ(dec.decode(back[i % 3]), bits[i]) << i;
+    if (i % 64 == 63) {
+      ASSERT_EQ(dec.decode_bypass(20), fields[f++]) << i;
+    }
+  }
+  EXPECT_FALSE(dec.overrun());
+  EXPECT_TRUE(dec.consumed_all());
+}
+
 TEST(RangeCoder, AdaptationFollowsTheSpecTable) {
   EXPECT_EQ(adapt_shift(0), 1u);
   EXPECT_EQ(adapt_shift(1), 1u);

@@ -65,6 +65,23 @@ class Encoder:
             self._shift()
         return bytes(self.out)
 
+    def finish_short(self):
+        """The connectivity section's method 1: the value of [low, low + range) with the most
+        zero low bytes (2^32, 2^24, 2^16 or 2^8 aligned), flushed, then up to 4 trailing zero
+        bytes dropped (the decoder reads them back as virtual zeros)."""
+        top = self.low + self.range
+        for shift in (32, 24, 16, 8):
+            v = -(-self.low // (1 << shift)) * (1 << shift)
+            if v < top:
+                self.low = v
+                break
+        before = len(self.out)
+        out = list(self.finish())
+        for _ in range(4):
+            if len(out) > before and out[-1] == 0:
+                out.pop()
+        return bytes(out)
+
 
 def fnv1a(data):
     h = 1469598103934665603
@@ -91,3 +108,19 @@ if __name__ == "__main__":
             e.bypass(x & 0xFFFFF, 20)
     out = e.finish()
     print("lcg: size", len(out), "fnv1a", hex(fnv1a(out)))
+    # The same three streams with the short flush.
+    print("empty, short flush:", Encoder().finish_short().hex())
+    e, m = Encoder(), Model()
+    for b in [0, 1, 1, 0, 1, 1, 1, 0]:
+        e.bit(m, b)
+    e.bypass(0xA5, 8)
+    print("short, short flush:", e.finish_short().hex())
+    e, ms, x = Encoder(), [Model(), Model(), Model()], 12345
+    for i in range(4096):
+        x = (x * 1103515245 + 12345) & 0x7FFFFFFF
+        ctx = i % 3
+        e.bit(ms[ctx], 1 if (x >> 16) % (ctx + 2) == 0 else 0)
+        if i % 64 == 63:
+            e.bypass(x & 0xFFFFF, 20)
+    out = e.finish_short()
+    print("lcg, short flush: size", len(out), "fnv1a", hex(fnv1a(out)))
