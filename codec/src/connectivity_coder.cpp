@@ -1,16 +1,24 @@
 // ConnectivityCoder: Lewiner et al., GEncode (2006), Algorithms 1 (gencode) and 2 (gdecode).
 //
 // Stream order (the spec's "Connectivity section" gives every field): the cells with a repeated
-// vertex (not simplices: no face structure) raw; then, component by component, a seed cell's
-// vertices raw, and the advancing front: the front face tau of largest key pops; for each
-// uncoded cell tau * w incident to tau: a 1 ("another cell"), w's place in tau's near list (or,
-// past it, the range index of w and its rank in that range), and an orientation flag; then a 0
-// (with the manifold prior, only for a face left without its second cell: a boundary flag).
-// Once every cell is coded nothing more is written.
+// vertex (not simplices: no face structure); then, component by component, a seed cell and the
+// advancing front: the front face tau of largest key pops; for each uncoded cell tau * w
+// incident to tau: a 1 ("another cell"), w's place in tau's near list (or, past it, the range
+// index of w and its rank in that range), and an orientation flag; then a 0 (with the manifold
+// prior, only for a face left without its second cell: a boundary flag). Once every cell is
+// coded nothing more is written. Method 1 (format 0.4, what the encoder writes) range-codes all
+// of it after a flags byte, seeds as an increment and ranks by distance; method 0 (formats 0.2
+// and 0.3) wrote indices as raw bits after the coded part, and is still decoded.
+//
+// Prior 4 (the default) heads the near list with the face's Delaunay apex, the exact
+// empty-sphere vertex beyond it, searched for past the 8 nearest; whether it exists is the end
+// marker's context, and how close the runner-up's circumcentre lies is the first place's.
 //
 // Every geometric decision is exact integer arithmetic on grid coordinates: G(tau, w) =
 // |k w - sum(tau)|^2 (k^2 times the squared distance to the barycentre) in 128 bits, the
-// range index a fixed-point log2 of G over k^2 times tau's largest squared edge length.
+// range index a fixed-point log2 of G (or of the cell's circumradius) over k^2 times tau's
+// largest squared edge length; the binary64 values the spec defines (the tie rows) are
+// computed in its order with contraction off.
 #include "connectivity_coder.h"
 
 #include <algorithm>

@@ -9,8 +9,9 @@
 // inconsistently oriented cells, repeated cells, many components); manifolds take the paper's
 // manifold prior when the encoder finds it holds. Each apex is first looked for among the 8
 // nearest valid vertices (the near list), ordered by the signed circumradius prior (the
-// Delaunay criterion, exact); the others are named by a range of |w - barycentre(tau)|,
-// normalised by tau's size, and their rank in it.
+// Delaunay criterion, exact) and, by default, headed by the face's Delaunay apex searched for
+// beyond them; the others are named by a range of |w - barycentre(tau)| (or of the cell's
+// circumradius), normalised by tau's size, and their rank in it.
 #pragma once
 
 #include <cstddef>
