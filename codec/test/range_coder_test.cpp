@@ -102,6 +102,39 @@ TEST(RangeCoder, CarryPropagatesThroughFFRuns) {
   }
 }
 
+// The streams of codec/test/reference_range_coder.py, an independent implementation of the
+// spec: "short" (8 bits in one model, then an 8-bit bypass field) and "lcg" (4096 LCG-driven bits
+// in 3 contexts, with a 20-bit bypass field every 64 bits), each flushed by finish (short_flush
+// false) or finish_short. bits and fields receive what was coded.
+const std::vector<uint32_t> kShortBits = {0, 1, 1, 0, 1, 1, 1, 0};
+std::vector<uint8_t> short_stream(bool short_flush) {
+  std::vector<uint8_t> out;
+  RangeEncoder enc(out);
+  BitModel m;
+  for (uint32_t b : kShortBits) enc.encode(m, b);
+  enc.encode_bypass(0xA5, 8);
+  short_flush ? enc.finish_short() : enc.finish();
+  return out;
+}
+std::vector<uint8_t> lcg_stream(bool short_flush, std::vector<uint32_t>& bits, std::vector<uint32_t>& fields) {
+  std::vector<uint8_t> out;
+  RangeEncoder enc(out);
+  BitModel models[3];
+  uint32_t x = 12345;
+  for (uint32_t i = 0; i < 4096; ++i) {
+    x = (x * 1103515245u + 12345u) & 0x7FFFFFFFu;
+    const uint32_t ctx = i % 3;
+    bits.push_back((x >> 16) % (ctx + 2) == 0 ? 1 : 0);
+    enc.encode(models[ctx], bits.back());
+    if (i % 64 == 63) {
+      enc.encode_bypass(x & 0xFFFFF, 20);
+      fields.push_back(x & 0xFFFFF);
+    }
+  }
+  short_flush ? enc.finish_short() : enc.finish();
+  return out;
+}
+
 TEST(RangeCoder, KnownAnswerVectors) {
   // These pin the format: a change of coder arithmetic, adaptation or flushing changes them.
   {
@@ -110,28 +143,9 @@ TEST(RangeCoder, KnownAnswerVectors) {
     enc.finish();
     EXPECT_EQ(out, (std::vector<uint8_t>{0, 0, 0, 0}));
   }
-  {
-    std::vector<uint8_t> out;
-    RangeEncoder enc(out);
-    BitModel m;
-    for (uint32_t b : {0u, 1u, 1u, 0u, 1u, 1u, 1u, 0u}) enc.encode(m, b);
-    enc.encode_bypass(0xA5, 8);
-    enc.finish();
-    EXPECT_EQ(out, (std::vector<uint8_t>{0x70, 0x5D, 0xB2, 0xFE, 0xE0, 0x00}));
-  }
-  // The same stream as codec/test/reference_range_coder.py, an independent implementation of
-  // the spec: 4096 LCG-driven bits in 3 contexts, with a 20-bit bypass field every 64 bits.
-  std::vector<uint8_t> out;
-  RangeEncoder enc(out);
-  BitModel models[3];
-  uint32_t x = 12345;
-  for (uint32_t i = 0; i < 4096; ++i) {
-    x = (x * 1103515245u + 12345u) & 0x7FFFFFFFu;
-    const uint32_t ctx = i % 3;
-    enc.encode(models[ctx], (x >> 16) % (ctx + 2) == 0 ? 1 : 0);
-    if (i % 64 == 63) enc.encode_bypass(x & 0xFFFFF, 20);
-  }
-  enc.finish();
+  EXPECT_EQ(short_stream(false), (std::vector<uint8_t>{0x70, 0x5D, 0xB2, 0xFE, 0xE0, 0x00}));
+  std::vector<uint32_t> bits, fields;
+  const std::vector<uint8_t> out = lcg_stream(false, bits, fields);
   EXPECT_EQ(out.size(), 641u);
   EXPECT_EQ(fnv1a(out), 0xa125f70497d9ce2ull);
 }
@@ -146,37 +160,21 @@ TEST(RangeCoder, ShortFlushMatchesTheReferenceAndDecodes) {
     EXPECT_TRUE(out.empty());
   }
   {
-    std::vector<uint8_t> out;
-    RangeEncoder enc(out);
-    BitModel m;
-    for (uint32_t b : {0u, 1u, 1u, 0u, 1u, 1u, 1u, 0u}) enc.encode(m, b);
-    enc.encode_bypass(0xA5, 8);
-    enc.finish_short();
+    const std::vector<uint8_t> out = short_stream(true);
     EXPECT_EQ(out, (std::vector<uint8_t>{0x70, 0x5E}));
     RangeDecoder dec(out.data(), out.size(), kVirtualZeros);
     BitModel d;
-    for (uint32_t b : {0u, 1u, 1u, 0u, 1u, 1u, 1u, 0u}) EXPECT_EQ(dec.decode(d), b);
+    for (uint32_t b : kShortBits) EXPECT_EQ(dec.decode(d), b);
     EXPECT_EQ(dec.decode_bypass(8), 0xA5u);
     EXPECT_FALSE(dec.overrun());
     EXPECT_TRUE(dec.consumed_all());
     RangeDecoder strict(out.data(), out.size());  // without virtual zeros: past the end
     BitModel e;
-    for (int i = 0; i < 8; ++i) strict.decode(e);
+    for (size_t i = 0; i < kShortBits.size(); ++i) strict.decode(e);
     EXPECT_TRUE(strict.overrun());
   }
-  std::vector<uint8_t> out;
-  RangeEncoder enc(out);
-  BitModel models[3];
-  uint32_t x = 12345;
   std::vector<uint32_t> bits, fields;
-  for (uint32_t i = 0; i < 4096; ++i) {
-    x = (x * 1103515245u + 12345u) & 0x7FFFFFFFu;
-    const uint32_t ctx = i % 3;
-    bits.push_back((x >> 16) % (ctx + 2) == 0 ? 1 : 0);
-    enc.encode(models[ctx], bits.back());
-    if (i % 64 == 63) enc.encode_bypass(x & 0xFFFFF, 20), fields.push_back(x & 0xFFFFF);
-  }
-  enc.finish_short();
+  const std::vector<uint8_t> out = lcg_stream(true, bits, fields);
   EXPECT_EQ(out.size(), 637u);
   EXPECT_EQ(fnv1a(out), 0x394dcb8b1734e600ull);
   RangeDecoder dec(out.data(), out.size(), kVirtualZeros);

@@ -90,37 +90,33 @@ def fnv1a(data):
     return h
 
 
-if __name__ == "__main__":
-    e = Encoder()
-    print("empty:", e.finish().hex())
-    e, m = Encoder(), Model()
+def short_stream(e):
+    m = Model()
     for b in [0, 1, 1, 0, 1, 1, 1, 0]:
         e.bit(m, b)
     e.bypass(0xA5, 8)
-    print("short:", e.finish().hex())
-    # 4096 bits of a fixed LCG pattern through 3 contexts, interleaved with bypass fields.
-    e, ms, x = Encoder(), [Model(), Model(), Model()], 12345
+    return e
+
+
+def lcg_stream(e):
+    """4096 bits of a fixed LCG pattern through 3 contexts, interleaved with bypass fields."""
+    ms, x = [Model(), Model(), Model()], 12345
     for i in range(4096):
         x = (x * 1103515245 + 12345) & 0x7FFFFFFF
         ctx = i % 3
         e.bit(ms[ctx], 1 if (x >> 16) % (ctx + 2) == 0 else 0)
         if i % 64 == 63:
             e.bypass(x & 0xFFFFF, 20)
-    out = e.finish()
+    return e
+
+
+if __name__ == "__main__":
+    print("empty:", Encoder().finish().hex())
+    print("short:", short_stream(Encoder()).finish().hex())
+    out = lcg_stream(Encoder()).finish()
     print("lcg: size", len(out), "fnv1a", hex(fnv1a(out)))
     # The same three streams with the short flush.
     print("empty, short flush:", Encoder().finish_short().hex())
-    e, m = Encoder(), Model()
-    for b in [0, 1, 1, 0, 1, 1, 1, 0]:
-        e.bit(m, b)
-    e.bypass(0xA5, 8)
-    print("short, short flush:", e.finish_short().hex())
-    e, ms, x = Encoder(), [Model(), Model(), Model()], 12345
-    for i in range(4096):
-        x = (x * 1103515245 + 12345) & 0x7FFFFFFF
-        ctx = i % 3
-        e.bit(ms[ctx], 1 if (x >> 16) % (ctx + 2) == 0 else 0)
-        if i % 64 == 63:
-            e.bypass(x & 0xFFFFF, 20)
-    out = e.finish_short()
+    print("short, short flush:", short_stream(Encoder()).finish_short().hex())
+    out = lcg_stream(Encoder()).finish_short()
     print("lcg, short flush: size", len(out), "fnv1a", hex(fnv1a(out)))
