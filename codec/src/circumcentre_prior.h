@@ -73,16 +73,15 @@ inline int compare_ratios(const CircumcentreKey& x, const CircumcentreKey& y) {
 
 // Smaller keys are more likely apexes: other side first, then increasing h (negative h, a
 // circumcentre behind the edge, first), degenerate triangles last; equal keys by vertex index.
+// (The side, degeneracy and sign of h combine into one group number, compared at once:
+// side 0 before 1, then h < 0, h = 0, h > 0, degenerate.)
 inline bool circumcentre_less(const CircumcentreKey& x, const CircumcentreKey& y) {
-  if (x.same_side != y.same_side) return x.same_side < y.same_side;
-  if (x.degenerate != y.degenerate) return x.degenerate < y.degenerate;
-  if (!x.degenerate) {
-    if (x.h_sign != y.h_sign) return x.h_sign < y.h_sign;
-    if (x.h_sign != 0) {
-      // |h_x| vs |h_y|: num_x * den_y vs num_y * den_x.
-      const int c = compare_ratios(x, y);
-      if (c != 0) return x.h_sign > 0 ? c < 0 : c > 0;
-    }
+  const int gx = 4 * x.same_side + (x.degenerate ? 3 : x.h_sign + 1);
+  const int gy = 4 * y.same_side + (y.degenerate ? 3 : y.h_sign + 1);
+  if (gx != gy) return gx < gy;
+  if ((gx & 1) == 0) {  // h != 0, not degenerate: |h_x| vs |h_y|, num_x * den_y vs num_y * den_x
+    const int c = compare_ratios(x, y);
+    if (c != 0) return x.h_sign > 0 ? c < 0 : c > 0;
   }
   return x.vertex < y.vertex;
 }
@@ -118,9 +117,13 @@ inline double circumcentre_radius2(const CircumcentreKey& k, u128 uu) {
 // magnitude (64-bit), and the side's products below 2^124 (128-bit).
 class CircumcentreFace {
  public:
-  void set(const uint32_t* a, const uint32_t* b, const uint32_t* c, uint32_t d) {
+  // narrow64: the grid satisfies 2 bits + bit_length(d) <= 30 (14-bit grids in 3D), so that every
+  // dot product is below 2^30 in magnitude and the side's and D's products fit in int64: the
+  // key then takes 64-bit products and signed conversions (the same values).
+  void set(const uint32_t* a, const uint32_t* b, const uint32_t* c, uint32_t d, bool narrow64 = false) {
     a_ = a;
     d_ = d;
+    narrow64_ = narrow64;
     uu_ = tu_ = 0;
     for (uint32_t i = 0; i < d; ++i) {
       u_[i] = int64_t(b[i]) - int64_t(a[i]);
@@ -145,7 +148,10 @@ class CircumcentreFace {
     return p;
   }
   // Side: sign(v.t uu - v.u t.u) > 0 when w is on c's side; 0 (on the line ab) counts as c's side.
-  int8_t same_side(const Dots& p) const { return i128(p.tv) * uu_ - i128(p.uv) * tu_ >= 0 ? 1 : 0; }
+  int8_t same_side(const Dots& p) const {
+    if (narrow64_) return p.tv * uu_ - p.uv * tu_ >= 0 ? 1 : 0;
+    return i128(p.tv) * uu_ - i128(p.uv) * tu_ >= 0 ? 1 : 0;
+  }
 
   CircumcentreKey key(const uint32_t* w, uint32_t vertex) const { return key(dots(w), vertex); }
   CircumcentreKey key(const Dots& p, uint32_t vertex) const {
@@ -153,14 +159,22 @@ class CircumcentreFace {
     k.vertex = vertex;
     k.same_side = same_side(p);
     const int64_t e = p.vv - p.uv;  // |e| < 2^63
+    k.h_sign = int8_t((e > 0) - (e < 0));
+    k.e = e;
+    if (narrow64_) {  // |e| < 2^31, D < 2^60: signed 64-bit throughout
+      const int64_t D = uu_ * p.vv - p.uv * p.uv, num = e * e;
+      k.degenerate = D == 0;
+      k.num = u128(num);
+      k.den = u128(D);
+      k.approx = D ? double(num) / double(D) : 0.0;  // two roundings and a division: within 1 + 2^-51
+      return k;
+    }
     // D = uu vv - uv^2 >= 0 (Cauchy-Schwarz); every term < 2^124 under the validity bound.
     const u128 muv = u128(p.uv < 0 ? -p.uv : p.uv);
     const u128 D = u128(uu_) * u128(p.vv) - muv * muv;
     k.degenerate = D == 0;
-    k.h_sign = int8_t((e > 0) - (e < 0));
     const uint64_t me = e < 0 ? uint64_t(0) - uint64_t(e) : uint64_t(e);
     k.num = u128(me) * me;
-    k.e = e;
     k.den = D;
     k.approx = circumcentre_approx(k.num, k.den);
     return k;
@@ -170,6 +184,7 @@ class CircumcentreFace {
   static constexpr uint32_t kMaxD = 16;  // the format's largest dimension
   const uint32_t* a_ = nullptr;
   uint32_t d_ = 0;
+  bool narrow64_ = false;
   int64_t u_[kMaxD], t_[kMaxD], uu_ = 0, tu_ = 0;
 };
 

@@ -206,6 +206,7 @@ class Front {
     prior_ = options.prior;
     sphere_order_ = options.prior == 1 || options.prior == 4;
     circumcentre_prior_ = sphere_order_ && 2 * grid.bits + bit_length(d_ - 1) <= 62;
+    circumcentre_narrow64_ = 2 * grid.bits + bit_length(d_) <= 30;
     if (manifold_) {
       used_.assign(n, 0);
       open_faces_.assign(n, 0);
@@ -215,7 +216,7 @@ class Front {
   // Adds a decoded cell: its faces not met before join the front, in tuple order. For the
   // manifold prior it also counts each face's cells and each vertex's one-sided faces.
   void attach(const uint32_t* cell) {
-    head_face_ = UINT32_MAX;
+    head_face_ = context_.face = UINT32_MAX;
     uint32_t faces[kMaxCellSize][kMaxCellSize], sorted_faces[kMaxCellSize][kMaxCellSize];
     uint64_t hashes[kMaxCellSize];
     for (uint32_t i = 0; i <= k_; ++i) {
@@ -306,6 +307,19 @@ class Front {
   // The near list of face: the first kNearCount valid candidates of range 0 (the ball) by
   // (G, index), reordered by the prior (the signed circumradius for triangles, else G itself).
   const std::vector<uint32_t>& near_list(uint32_t face) {
+    if (face == context_.face) {
+      // delaunay_context(face) ran since the last attach: its gathered list, search and tie row
+      // are this list's (the search starts from the same best key, so it ends the same).
+      near_.assign(context_.list, context_.list + context_.count);
+      circumcentre_sort<kNearCount>(circle(face), coords_, d_, near_.data(), context_.count);
+      if (context_.improved) {
+        if (near_.size() == kNearCount) near_.pop_back();
+        near_.insert(near_.begin(), context_.apex);
+      }
+      delaunay_found_ = context_.found;
+      tie_row_ = context_.tie_row;
+      return near_;
+    }
     gather_near(face);
     delaunay_found_ = false;
     tie_row_ = kTieRows - 1;
@@ -388,6 +402,9 @@ class Front {
       return;
     }
     gather_near(face);
+    context_.face = face;
+    context_.count = uint32_t(near_.size());
+    std::copy(near_.begin(), near_.end(), context_.list);
     delaunay_found_ = false;
     tie_row_ = kTieRows - 1;
     const CircumcentreFace circ = circle(face);
@@ -420,6 +437,10 @@ class Front {
     if (improved) apex_key = circ.key(coords_ + size_t(near_[0]) * d_, near_[0]), x = &apex_key;
     if (x && y && beyond(*x) && beyond(*y)) set_tie_row(face, circumcentre_height(*x, uu), circumcentre_height(*y, uu));
     if (improved || beyond_count) head_face_ = face, head_first_ = improved ? near_[0] : best[0].vertex;
+    context_.improved = improved;
+    context_.apex = improved ? near_[0] : 0;
+    context_.found = delaunay_found_;
+    context_.tie_row = tie_row_;
   }
 
   // Prior 4: the model row of the near list's first place. Quantisation (and, on meshes that
@@ -753,7 +774,8 @@ class Front {
   CircumcentreFace circle(uint32_t face) const {
     const uint32_t* tau = faces_.sorted_vertices(face);
     CircumcentreFace c;
-    c.set(coords_ + size_t(tau[0]) * d_, coords_ + size_t(tau[1]) * d_, coords_ + size_t(first_apex_[face]) * d_, d_);
+    c.set(coords_ + size_t(tau[0]) * d_, coords_ + size_t(tau[1]) * d_, coords_ + size_t(first_apex_[face]) * d_, d_,
+          circumcentre_narrow64_);
     return c;
   }
 
@@ -791,9 +813,15 @@ class Front {
     return best;
   }
   // The range's normalisation: k^2 times tau's largest squared edge (1 for a vertex face).
+  // A popped face asks for it several times (its range 0, the search's cap, the tie row): the
+  // last face's value is kept.
   u128 norm(uint32_t face) const {
     if (k_ == 1) return 1;
-    return u128(k_) * k_ * std::max<u128>(longest_edge(faces_.sorted_vertices(face)), 1);
+    if (face != norm_face_) {
+      norm_face_ = face;
+      norm_ = u128(k_) * k_ * std::max<u128>(longest_edge(faces_.sorted_vertices(face)), 1);
+    }
+    return norm_;
   }
   uint64_t face_key(const uint32_t* sorted) const { return k_ == 1 ? 0 : monotone_key(longest_edge(sorted)); }
 
@@ -820,12 +848,22 @@ class Front {
   CandidateQuery query_;
   std::vector<uint32_t> near_;
   bool circumcentre_prior_ = false;  // the triangle fast path applies
+  bool circumcentre_narrow64_ = false;  // and its keys fit 64-bit products (CircumcentreFace::set)
   bool sphere_order_ = false;        // prior 1 or 4: the near list in circumsphere order
   bool delaunay_found_ = false;
   int64_t near_centre_[kMaxDimension];  // gather_near's face centre, range 0 bound, count, last G
   u128 near_hi_ = 0, near_last_g_ = 0;
   uint32_t near_kept_ = 0;
   uint32_t head_face_ = UINT32_MAX, head_first_ = 0;  // delaunay_context's face and first entry
+  // What delaunay_context (the triangle path) found for its face, until the next attach: the
+  // gathered list in (G, v) order, whether the search put a vertex first, which, and the context.
+  struct {
+    uint32_t face = UINT32_MAX, count = 0, list[kNearCount] = {};
+    bool improved = false, found = false;
+    uint32_t apex = 0, tie_row = 0;
+  } context_;
+  mutable uint32_t norm_face_ = UINT32_MAX;  // norm()'s last face and its value
+  mutable u128 norm_ = 0;
   uint32_t tie_row_ = kTieRows - 1;
   uint32_t prior_ = 1;
   ExactRational shape_keys_[kNearCount];  // reorder_by_shape's keys

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -38,6 +39,36 @@ TEST(CircumspherePrior, AgreesWithTheTrianglePathExactly) {
     std::sort(fast.begin(), fast.end(), circumcentre_less);
     std::sort(general.begin(), general.end(), circumsphere_less);
     for (uint32_t i = 0; i < 20; ++i) ASSERT_EQ(fast[i].vertex, general[i].vertex) << "trial " << trial;
+  }
+}
+
+// The 64-bit key path (grids with 2 bits + bit_length(d) <= 30) computes the same key fields as
+// the 128-bit one, up to the largest coordinates that bound allows (14 bits in 3D, 13 in 4 to
+// 7 dimensions), with coincident, collinear and random candidates; approx stays within its bound.
+TEST(CircumcentrePrior, NarrowKeysEqualTheWideOnes) {
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 3000; ++trial) {
+    const uint32_t d = trial % 4 == 3 ? 7 : 3, bits = d == 3 ? 14 : 13;
+    ASSERT_LE(2 * bits + (d == 3 ? 2 : 3), 30u);
+    const uint32_t top = (1u << bits) - 1;
+    std::vector<uint32_t> coords(d * 4);
+    for (uint32_t& x : coords) {
+      const uint32_t r = rng() % 8;
+      x = r == 0 ? 0 : r == 1 ? top : trial % 3 == 0 ? rng() % 5 : rng() % (top + 1);
+    }
+    if (trial % 7 == 0) std::copy(coords.begin(), coords.begin() + d, coords.begin() + 3 * d);  // w = a
+    const uint32_t *a = &coords[0], *b = &coords[d], *c = &coords[2 * d], *w = &coords[3 * d];
+    CircumcentreFace wide, narrow;
+    wide.set(a, b, c, d);
+    narrow.set(a, b, c, d, true);
+    const CircumcentreKey x = wide.key(w, 1), y = narrow.key(w, 1);
+    ASSERT_EQ(x.same_side, y.same_side) << "trial " << trial;
+    ASSERT_EQ(x.degenerate, y.degenerate) << "trial " << trial;
+    ASSERT_EQ(x.h_sign, y.h_sign) << "trial " << trial;
+    ASSERT_EQ(x.e, y.e) << "trial " << trial;
+    ASSERT_TRUE(x.num == y.num && x.den == y.den) << "trial " << trial;
+    if (!y.degenerate) ASSERT_NEAR(y.approx, x.approx, std::abs(x.approx) * 0x1p-49) << "trial " << trial;
+    ASSERT_FALSE(circumcentre_less(x, y) || circumcentre_less(y, x)) << "trial " << trial;
   }
 }
 
