@@ -154,10 +154,12 @@ class CircumcentreFace {
   }
 
   CircumcentreKey key(const uint32_t* w, uint32_t vertex) const { return key(dots(w), vertex); }
-  CircumcentreKey key(const Dots& p, uint32_t vertex) const {
+  CircumcentreKey key(const Dots& p, uint32_t vertex) const { return key(p, vertex, same_side(p)); }
+  // The same with the side already known (side == same_side(p)).
+  CircumcentreKey key(const Dots& p, uint32_t vertex, int8_t side) const {
     CircumcentreKey k;
     k.vertex = vertex;
-    k.same_side = same_side(p);
+    k.same_side = side;
     const int64_t e = p.vv - p.uv;  // |e| < 2^63
     k.h_sign = int8_t((e > 0) - (e < 0));
     k.e = e;

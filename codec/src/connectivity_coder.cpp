@@ -414,7 +414,7 @@ class Front {
     for (uint32_t v : near_) {
       const CircumcentreFace::Dots dots = circ.dots(coords_ + size_t(v) * d_);
       if (circ.same_side(dots)) continue;
-      const CircumcentreKey key = circ.key(dots, v);
+      const CircumcentreKey key = circ.key(dots, v, 0);
       if (beyond_count == 0 || circumcentre_less(key, best[0])) {
         best[1] = best[0];
         best[0] = key;
@@ -517,7 +517,7 @@ class Front {
     const double root = std::sqrt(r2) + std::sqrt(offset2 * (1.0 + 0x1p-44));
     const double value = double(k_) * double(k_) * root * root * (1.0 + 0x1p-40);
     if (!(value < 0x1p125)) return cap;  // also NaN
-    const u128 r = u128(value) + 2;
+    const u128 r = (value < 0x1p63 ? u128(int64_t(value)) : u128(value)) + 2;  // the same truncation, inline below 2^63
     return r < cap ? r : cap;
   }
   static bool less_key(const CircumcentreKey& x, const CircumcentreKey& y) { return circumcentre_less(x, y); }
