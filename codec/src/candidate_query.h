@@ -72,14 +72,7 @@ class CandidateQuery {
     if (hi <= (u128(1) << 32)) {
       // Every G is below 2^32 (the usual balls, a few edge lengths wide): the list keeps (G, i)
       // as the one number G * 2^32 + i, whose order is the (G, i) order.
-      PackedNearest top;
-      top.count = count;
-      auto keep = [&](u128 g, uint32_t i) {
-        const uint64_t key = uint64_t(g) << 32 | i;
-        if (top.accepts(key) && !reject(i)) top.insert(key);
-      };
-      auto bound = [&]() { return top.bound(); };
-      if (ball_in_grid(centre, scale, hi, keep, bound)) return top.write(best);
+      return packed_nearest(centre, scale, hi, count, reject, best);
     } else {
       Nearest<uint64_t> cell_top;
       cell_top.count = count;
@@ -92,6 +85,26 @@ class CandidateQuery {
       auto bound = [&]() { return cell_top.kept < count ? ~uint64_t(0) : cell_top.g[count - 1]; };
       if (ball_in_grid(centre, scale, hi, keep, bound)) return cell_top.write(best);
     }
+    return nearest_kd(centre, scale, hi, count, reject, best);
+  }
+
+  // nearest for hi <= 2^32: from the grid when it answers, else the kd-tree.
+  template <class Reject>
+  uint32_t packed_nearest(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
+                          std::pair<u128, uint32_t>* best) const {
+    PackedNearest top;
+    top.count = count;
+    auto keep = [&](u128 g, uint32_t i) {
+      const uint64_t key = uint64_t(g) << 32 | i;
+      if (top.accepts(key) && !reject(i)) top.insert(key);
+    };
+    auto bound = [&]() { return top.bound(); };
+    if (ball_in_grid(centre, scale, hi, keep, bound)) return top.write(best);
+    return nearest_kd(centre, scale, hi, count, reject, best);
+  }
+  template <class Reject>
+  uint32_t nearest_kd(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
+                      std::pair<u128, uint32_t>* best) const {
     const bool narrow = narrow_enough(centre, scale);
     if (d_ == 3)
       return narrow ? nearest_in<uint64_t, 3>(centre, scale, hi, count, reject, best)

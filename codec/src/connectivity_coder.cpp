@@ -216,6 +216,7 @@ class Front {
   // manifold prior it also counts each face's cells and each vertex's one-sided faces.
   void attach(const uint32_t* cell) {
     head_face_ = UINT32_MAX;
+    gathered_face_ = UINT32_MAX;  // the exclusions change
     uint32_t faces[kMaxCellSize][kMaxCellSize], sorted_faces[kMaxCellSize][kMaxCellSize];
     uint64_t hashes[kMaxCellSize];
     for (uint32_t i = 0; i <= k_; ++i) {
@@ -736,8 +737,14 @@ class Front {
   }
 
   // near_list's candidates in (G, index) order, into near_; the face's centre, range 0's bound,
-  // the list's length and its last G stay for prior 4's search.
+  // the list's length and its last G stay for prior 4's search. The same face again before the
+  // next attach (the decoder's near_apex after delaunay_context) finds the same list: it is
+  // copied back, as the callers reorder near_.
   void gather_near(uint32_t face) {
+    if (face == gathered_face_) {
+      near_.assign(gathered_, gathered_ + near_kept_);
+      return;
+    }
     near_.clear();
     near_hi_ = threshold_ceil((range_base(face) + 1) * step_);  // range 0 of G: the ball
     face_centre(face, near_centre_);
@@ -746,8 +753,9 @@ class Front {
     const uint32_t first_apex = first_apex_[face];
     near_kept_ = query_.nearest(near_centre_, int64_t(k_), near_hi_, kNearCount,
                                 [&](uint32_t v) { return excluded(tau, first_apex, v); }, best);
-    for (uint32_t i = 0; i < near_kept_; ++i) near_.push_back(best[i].second);
+    for (uint32_t i = 0; i < near_kept_; ++i) near_.push_back(gathered_[i] = best[i].second);
     near_last_g_ = near_kept_ ? best[near_kept_ - 1].first : 0;
+    gathered_face_ = face;
   }
   // A triangle face's circumcentre prior: its edge and the apex of its existing triangle.
   CircumcentreFace circle(uint32_t face) const {
@@ -825,6 +833,7 @@ class Front {
   int64_t near_centre_[kMaxDimension];  // gather_near's face centre, range 0 bound, count, last G
   u128 near_hi_ = 0, near_last_g_ = 0;
   uint32_t near_kept_ = 0;
+  uint32_t gathered_face_ = UINT32_MAX, gathered_[kNearCount];  // gather_near's last face and list
   uint32_t head_face_ = UINT32_MAX, head_first_ = 0;  // delaunay_context's face and first entry
   uint32_t tie_row_ = kTieRows - 1;
   uint32_t prior_ = 1;
