@@ -464,11 +464,16 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
   const __m128i cy = _mm_set1_epi16(int16_t(uint16_t(d_ > 1 ? centre[1] : 0)));
   const __m128i cz = _mm_set1_epi16(int16_t(uint16_t(d_ > 2 ? centre[2] : 0)));
   const __m128i zero = _mm_setzero_si128(), flip = _mm_set1_epi32(INT32_MIN);
-  for (uint32_t i = begin; i < end; i += 8) {
-    // Points with G > bound() are of no use to the caller, nor those with G >= h; every G here
-    // is at most kLaneMaxG, so the limit + 1 fits in 32 bits.
+  // Points with G > bound() are of no use to the caller, nor those with G >= h; every G here is
+  // at most kLaneMaxG, so the limit + 1 fits in 32 bits. bound() only changes when points are
+  // visited: the limit is recomputed then.
+  auto below_limit = [&]() {
     const uint64_t limit = std::min<uint64_t>(std::min<uint64_t>(h - 1, bound()), kLaneMaxG);
-    const __m128i below = _mm_set1_epi32(int32_t(uint32_t(limit + 1) ^ 0x80000000u));
+    return _mm_set1_epi32(int32_t(uint32_t(limit + 1) ^ 0x80000000u));
+  };
+  __m128i below = below_limit();
+  // The points i .. i + 7 whose bits are in `valid`.
+  auto block = [&](uint32_t i, uint32_t valid) __attribute__((always_inline)) {
     auto load = [&](const uint16_t* lane) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(lane + i)); };
     const __m128i tx = _mm_sub_epi16(_mm_mullo_epi16(load(x), s), cx);
     const __m128i ty = _mm_sub_epi16(_mm_mullo_epi16(load(y), s), cy);
@@ -480,9 +485,8 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
     const __m128i in_lo = _mm_cmpgt_epi32(below, _mm_xor_si128(g_lo, flip));
     const __m128i in_hi = _mm_cmpgt_epi32(below, _mm_xor_si128(g_hi, flip));
     const __m128i in16 = _mm_packs_epi32(in_lo, in_hi);
-    uint32_t mask = uint32_t(_mm_movemask_epi8(_mm_packs_epi16(in16, zero)));
-    if (end - i < 8) mask &= (1u << (end - i)) - 1;  // the padding beyond the run
-    if (mask == 0) continue;
+    uint32_t mask = uint32_t(_mm_movemask_epi8(_mm_packs_epi16(in16, zero))) & valid;
+    if (mask == 0) return;
     alignas(16) uint32_t g[8];
     _mm_store_si128(reinterpret_cast<__m128i*>(g), g_lo);
     _mm_store_si128(reinterpret_cast<__m128i*>(g + 4), g_hi);
@@ -490,7 +494,11 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
       const uint32_t j = uint32_t(__builtin_ctz(mask));
       visit(u128(g[j]), i + j);
     }
-  }
+    below = below_limit();
+  };
+  uint32_t i = begin;
+  for (; end - i >= 8; i += 8) block(i, 0xFF);
+  if (i < end) block(i, (1u << (end - i)) - 1);  // the lanes beyond the run are another cell's
 #else
   // The same G from the same lanes, one point at a time (|t| < 2^15 on every axis).
   for (uint32_t i = begin; i < end; ++i) {
