@@ -223,20 +223,23 @@ class CandidateQuery {
       return kept;
     }
   };
-  // Nearest for G < 2^32, each (G, i) kept as the key G * 2^32 + i: one comparison a step.
+  // Nearest for G < 2^32, each (G, i) kept as the key G * 2^32 + i: one comparison a step. The
+  // list is slots[1 .. kept], after a sentinel 0 that no key is below, so that the insertion's
+  // shift needs no index test (and little of the caller's registers).
   struct PackedNearest {
-    uint64_t key[kMaxNearest];
+    uint64_t slots[kMaxNearest + 1];
     uint32_t kept = 0, count;
-    bool accepts(uint64_t k) const { return kept < count || k < key[count - 1]; }
+    PackedNearest() { slots[0] = 0; }
+    bool accepts(uint64_t k) const { return kept < count || k < slots[count]; }
     void insert(uint64_t k) {
-      uint32_t j = kept < count ? kept++ : count - 1;
-      for (; j > 0 && k < key[j - 1]; --j) key[j] = key[j - 1];
-      key[j] = k;
+      uint64_t* p = slots + (kept < count ? ++kept : count);
+      for (; k < p[-1]; --p) *p = p[-1];
+      *p = k;
     }
     // The count-th G once count points are kept: a point or cell beyond it holds no better one.
-    uint64_t bound() const { return kept < count ? ~uint64_t(0) : key[count - 1] >> 32; }
+    uint64_t bound() const { return kept < count ? ~uint64_t(0) : slots[count] >> 32; }
     uint32_t write(std::pair<u128, uint32_t>* best) const {
-      for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(key[j] >> 32), uint32_t(key[j])};
+      for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(slots[j + 1] >> 32), uint32_t(slots[j + 1])};
       return kept;
     }
   };
