@@ -207,7 +207,7 @@ class Front {
     sphere_order_ = options.prior == 1 || options.prior == 4;
     circumcentre_prior_ = sphere_order_ && 2 * grid.bits + bit_length(d_ - 1) <= 62;
     if (manifold_) {
-      used_.assign(n, 0);
+      closed_.assign(n, 0);
       open_faces_.assign(n, 0);
     }
   }
@@ -250,7 +250,7 @@ class Front {
       queue_.push(face_key(sorted), id);
     }
     if (manifold_)
-      for (uint32_t j = 0; j <= k_; ++j) used_[cell[j]] = 1;
+      for (uint32_t j = 0; j <= k_; ++j) closed_[cell[j]] = open_faces_[cell[j]] == 0;  // now used
   }
 
   // Whether w can never be an apex of face: a vertex of the face, or one the manifold prior
@@ -265,7 +265,7 @@ class Front {
       for (uint32_t i = 0; i < k_; ++i)  // k is small: a scan beats a binary search
         if (tau[i] == w) return true;
     }
-    return manifold_ && (w == first_apex || (used_[w] && open_faces_[w] == 0));
+    return manifold_ && (w == first_apex || closed_[w]);
   }
 
   // Manifold prior: a face with two cells is complete and is skipped without a symbol.
@@ -820,7 +820,9 @@ class Front {
   FaceTable faces_;
   std::vector<uint8_t> cells_on_face_;  // manifold prior only: 1 or 2
   std::vector<uint32_t> first_apex_;    // the apex of the cell that created the face
-  std::vector<uint8_t> used_;           // manifold prior only, per vertex
+  // Manifold prior only, per vertex: in a cell, and no face with one cell (used, and
+  // open_faces_ 0). Only a cell's vertices change either, so attach updates it for them.
+  std::vector<uint8_t> closed_;
   std::vector<uint32_t> open_faces_;    // manifold prior only, per vertex: faces with one cell
   std::vector<uint32_t> oriented_;
   std::vector<uint8_t> sign_;
