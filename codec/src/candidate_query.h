@@ -127,9 +127,11 @@ class CandidateQuery {
   bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound) const;
   // ball_in_grid's point loop over the run [begin, end) of one cell, from the 16-bit lanes: for
   // balls whose cells all lie within 2^15 of the centre (scaled) on every axis.
-  template <class Visit, class Bound>
+  template <uint32_t D, int64_t S, class Visit, class Bound>
   void scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale, uint64_t h, Visit& visit,
                   Bound& bound) const;
+  template <uint32_t D, int64_t S, class Visit, class Bound>
+  bool ball_in_grid_in(const int64_t* centre, int64_t scale, uint64_t h, Visit& visit, Bound& bound) const;
 
   // The grid's cell side is 2^grid_shift(); no grid when cells_ is empty.
   uint32_t grid_shift() const { return shift_; }
@@ -375,9 +377,18 @@ template <class Visit, class Bound>
 bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound) const {
   if (cells_.empty() || hi > (u128(1) << 62) || !narrow_enough(centre, scale)) return false;
   if (hi == 0) return true;
-  // r >= sqrt(hi): a point of the ball has |scale * p[a] - centre[a]| < r on every axis. (The
+  // Triangles in 3D (d = 3, scale k = 2) with constant trip counts and shifts for the divisions.
+  if (d_ == 3 && scale == 2) return ball_in_grid_in<3, 2>(centre, scale, uint64_t(hi), visit, bound);
+  return ball_in_grid_in<0, 0>(centre, scale, uint64_t(hi), visit, bound);
+}
+
+template <uint32_t D, int64_t S, class Visit, class Bound>
+bool CandidateQuery::ball_in_grid_in(const int64_t* centre, int64_t scale_arg, uint64_t h, Visit& visit,
+                                     Bound& bound) const {
+  const uint32_t d = D ? D : d_;  // D, S: the dimension and scale when known at compile time
+  const int64_t scale = S ? S : scale_arg;
+  // r >= sqrt(h): a point of the ball has |scale * p[a] - centre[a]| < r on every axis. (The
   // floating-point square root only seeds r; the loop makes the bound hold.)
-  const uint64_t h = uint64_t(hi);
   uint64_t r = uint64_t(std::sqrt(double(h)));
   while (r * r < h) ++r;
   const int64_t top = (int64_t(1) << bits_) - 1;
@@ -386,7 +397,7 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
   // distances sum to h or more holds no point of the ball, and is not looked up.
   uint64_t c0[3] = {0, 0, 0}, span[3] = {1, 1, 1};
   uint64_t slab[3][kMaxSpan] = {{0}, {0}, {0}};
-  for (uint32_t a = 0; a < d_; ++a) {
+  for (uint32_t a = 0; a < d; ++a) {
     const int64_t lo_a = centre[a] - int64_t(r), hi_a = centre[a] + int64_t(r);
     const int64_t p_lo = lo_a <= 0 ? 0 : (lo_a + scale - 1) / scale;
     const int64_t p_hi = hi_a < 0 ? -1 : std::min(top, hi_a / scale);
@@ -428,7 +439,7 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
   // Whether every point of the listed cells has |scale * p[a] - centre[a]| < 2^15 on every axis
   // (the cells' union box, per axis): then the 16-bit lanes give the same G (scan_lanes).
   bool short_reach = !lanes_.empty();
-  for (uint32_t a = 0; a < d_ && short_reach; ++a) {
+  for (uint32_t a = 0; a < d && short_reach; ++a) {
     const int64_t t_lo = scale * int64_t(c0[a] << shift_) - centre[a];
     const int64_t t_hi = scale * int64_t(((c0[a] + span[a]) << shift_) - 1) - centre[a];
     short_reach = t_lo > -kLaneReach && t_hi < kLaneReach;
@@ -438,21 +449,23 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
     const Cell* cell = find_cell(list[c].key);
     if (!cell) continue;
     if (short_reach) {
-      scan_lanes(cell->begin, cell->end, centre, scale, h, visit, bound);
+      scan_lanes<D, S>(cell->begin, cell->end, centre, scale, h, visit, bound);
       continue;
     }
     for (uint32_t i = cell->begin; i < cell->end; ++i) {
-      const uint64_t g = d_ == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
-                                 : point_distance<uint64_t, 0>(i, centre, scale);
+      const uint64_t g = d == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
+                               : point_distance<uint64_t, D>(i, centre, scale);
       if (g < h) visit(u128(g), i);
     }
   }
   return true;
 }
 
-template <class Visit, class Bound>
-void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale, uint64_t h,
+template <uint32_t D, int64_t S, class Visit, class Bound>
+void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale_arg, uint64_t h,
                                 Visit& visit, Bound& bound) const {
+  const uint32_t d = D ? D : d_;
+  const int64_t scale = S ? S : scale_arg;
   const uint16_t* x = lanes_.data();
   const uint16_t* y = x + lane_stride_;
   const uint16_t* z = y + lane_stride_;
@@ -464,8 +477,8 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
   // centre: t = 0.
   const __m128i s = _mm_set1_epi16(int16_t(uint16_t(scale)));
   const __m128i cx = _mm_set1_epi16(int16_t(uint16_t(centre[0])));
-  const __m128i cy = _mm_set1_epi16(int16_t(uint16_t(d_ > 1 ? centre[1] : 0)));
-  const __m128i cz = _mm_set1_epi16(int16_t(uint16_t(d_ > 2 ? centre[2] : 0)));
+  const __m128i cy = _mm_set1_epi16(int16_t(uint16_t(d > 1 ? centre[1] : 0)));
+  const __m128i cz = _mm_set1_epi16(int16_t(uint16_t(d > 2 ? centre[2] : 0)));
   const __m128i zero = _mm_setzero_si128(), flip = _mm_set1_epi32(INT32_MIN);
   // Points with G > bound() are of no use to the caller, nor those with G >= h; every G here is
   // at most kLaneMaxG, so the limit + 1 fits in 32 bits. bound() only changes when points are
@@ -506,8 +519,8 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
   // The same G from the same lanes, one point at a time (|t| < 2^15 on every axis).
   for (uint32_t i = begin; i < end; ++i) {
     const int64_t tx = scale * int64_t(x[i]) - centre[0];
-    const int64_t ty = d_ > 1 ? scale * int64_t(y[i]) - centre[1] : 0;
-    const int64_t tz = d_ > 2 ? scale * int64_t(z[i]) - centre[2] : 0;
+    const int64_t ty = d > 1 ? scale * int64_t(y[i]) - centre[1] : 0;
+    const int64_t tz = d > 2 ? scale * int64_t(z[i]) - centre[2] : 0;
     const uint64_t g = uint64_t(tx * tx + ty * ty + tz * tz);
     if (g < h && g <= bound()) visit(u128(g), i);
   }
