@@ -803,7 +803,23 @@ class Front {
     if (k_ == 1) return 1;
     return u128(k_) * k_ * std::max<u128>(longest_edge(faces_.sorted_vertices(face)), 1);
   }
-  uint64_t face_key(const uint32_t* sorted) const { return k_ == 1 ? 0 : monotone_key(longest_edge(sorted)); }
+  uint64_t face_key(const uint32_t* sorted) const {
+    if (k_ == 1) return 0;
+    if (k_ == 2 && d_ <= 16) {
+      // An edge: coordinates below 2^30 (kMaxBits), so each t^2 < 2^60 and their sum over at
+      // most 16 axes fits in 64 bits, the same value as squared_length's.
+      static_assert(kMaxBits <= 30, "64-bit edge lengths");
+      const uint32_t* p = coords_ + size_t(sorted[0]) * d_;
+      const uint32_t* q = coords_ + size_t(sorted[1]) * d_;
+      uint64_t s = 0;
+      for (uint32_t a = 0; a < d_; ++a) {
+        const int64_t t = int64_t(p[a]) - int64_t(q[a]);
+        s += uint64_t(t) * uint64_t(t);
+      }
+      return monotone_key(s);
+    }
+    return monotone_key(longest_edge(sorted));
+  }
 
   const uint32_t* coords_;
   uint32_t d_, k_, bits_;
