@@ -198,7 +198,7 @@ class Front {
     // height field about 0.1%): 1/16 more, so that the face arrays are not copied when full.
     const size_t expected_faces = expected_cells * (k_ + 1) / 2 + expected_cells / 16 + 16;
     faces_.reset(k_, expected_faces);
-    oriented_.reserve(expected_faces * k_);
+    if (k_ != 2) oriented_.reserve(expected_faces * k_);
     sign_.reserve(expected_faces);
     first_apex_.reserve(expected_faces);
     if (manifold_) cells_on_face_.reserve(expected_faces);
@@ -240,8 +240,12 @@ class Front {
         if (manifold_ && cells_on_face_[id] < 3) ++cells_on_face_[id];  // 3: more than a manifold allows
         continue;
       }
-      append(oriented_, face, k_);
-      sign_.push_back(uint8_t(i & 1));
+      if (k_ == 2) {
+        sign_.push_back(uint8_t((i & 1) | (face[0] != sorted[0]) << 1));  // an edge: sorted or reversed
+      } else {
+        append(oriented_, face, k_);
+        sign_.push_back(uint8_t(i & 1));
+      }
       first_apex_.push_back(cell[i]);
       if (manifold_) {
         cells_on_face_.push_back(1);
@@ -556,11 +560,13 @@ class Front {
   // The cell tau * w whose orientation continues the creating cell's consistently: it induces on
   // tau the opposite of the orientation the creating cell induced. (tau, w) induces (-1)^k.
   void base_tuple(uint32_t face, uint32_t w, uint32_t* out) const {
-    std::copy(oriented_.data() + size_t(face) * k_, oriented_.data() + size_t(face + 1) * k_, out);
+    const uint32_t* oriented = k_ == 2 ? faces_.sorted_vertices(face) : oriented_.data() + size_t(face) * k_;
+    std::copy(oriented, oriented + k_, out);
     out[k_] = w;
     const int induced = (k_ & 1) ? -1 : 1;
-    const int creator = sign_[face] ? -1 : 1;
-    if (induced != -creator) std::swap(out[0], out[1]);
+    const int creator = (sign_[face] & 1) ? -1 : 1;
+    const bool reversed = (sign_[face] >> 1) & 1;  // edges: the creating cell's order is the sorted one reversed
+    if ((induced != -creator) != reversed) std::swap(out[0], out[1]);
   }
 
  private:
@@ -840,6 +846,8 @@ class Front {
   // open_faces_ 0). Only a cell's vertices change either, so attach updates it for them.
   std::vector<uint8_t> closed_;
   std::vector<uint32_t> open_faces_;    // manifold prior only, per vertex: faces with one cell
+  // Per face: its vertices in the creating cell's order (not for edges), and that cell's sign
+  // (bit 0) and, for edges, whether that order is the sorted one reversed (bit 1).
   std::vector<uint32_t> oriented_;
   std::vector<uint8_t> sign_;
   FrontQueue queue_;
