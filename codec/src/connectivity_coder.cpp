@@ -215,46 +215,54 @@ class Front {
   // Adds a decoded cell: its faces not met before join the front, in tuple order. For the
   // manifold prior it also counts each face's cells and each vertex's one-sided faces.
   void attach(const uint32_t* cell) {
+    if (k_ == 2)
+      attach_k<2>(cell);  // triangles: constant trip counts
+    else
+      attach_k<0>(cell);
+  }
+  template <uint32_t K>
+  void attach_k(const uint32_t* cell) {
+    const uint32_t k = K ? K : k_;
     head_face_ = UINT32_MAX;
     gathered_face_ = UINT32_MAX;  // the exclusions change
     uint32_t faces[kMaxCellSize][kMaxCellSize], sorted_faces[kMaxCellSize][kMaxCellSize];
     uint64_t hashes[kMaxCellSize];
-    for (uint32_t i = 0; i <= k_; ++i) {
-      if (k_ == 2) {  // triangles: the edge opposite cell[i], unrolled
+    for (uint32_t i = 0; i <= k; ++i) {
+      if (k == 2) {  // triangles: the edge opposite cell[i], unrolled
         faces[i][0] = cell[i == 0 ? 1 : 0];
         faces[i][1] = cell[i == 2 ? 1 : 2];
       } else {
-        for (uint32_t j = 0, o = 0; j <= k_; ++j)
+        for (uint32_t j = 0, o = 0; j <= k; ++j)
           if (j != i) faces[i][o++] = cell[j];
       }
-      hashes[i] = faces_.prepare(faces[i], sorted_faces[i]);
+      hashes[i] = faces_.prepare<K>(faces[i], sorted_faces[i]);
     }
-    for (uint32_t i = 0; i <= k_; ++i) {
+    for (uint32_t i = 0; i <= k; ++i) {
       const uint32_t* face = faces[i];
       const uint32_t* sorted = sorted_faces[i];
       bool created = false;
-      const uint32_t id = faces_.find_or_insert_sorted(sorted, hashes[i], created);
+      const uint32_t id = faces_.find_or_insert_sorted<K>(sorted, hashes[i], created);
       if (!created) {
         if (manifold_ && cells_on_face_[id] == 1)
-          for (uint32_t j = 0; j < k_; ++j) --open_faces_[sorted[j]];
+          for (uint32_t j = 0; j < k; ++j) --open_faces_[sorted[j]];
         if (manifold_ && cells_on_face_[id] < 3) ++cells_on_face_[id];  // 3: more than a manifold allows
         continue;
       }
-      if (k_ == 2) {
+      if (k == 2) {
         sign_.push_back(uint8_t((i & 1) | (face[0] != sorted[0]) << 1));  // an edge: sorted or reversed
       } else {
-        append(oriented_, face, k_);
+        append(oriented_, face, k);
         sign_.push_back(uint8_t(i & 1));
       }
       first_apex_.push_back(cell[i]);
       if (manifold_) {
         cells_on_face_.push_back(1);
-        for (uint32_t j = 0; j < k_; ++j) ++open_faces_[sorted[j]];
+        for (uint32_t j = 0; j < k; ++j) ++open_faces_[sorted[j]];
       }
       queue_.push(face_key(sorted), id);
     }
     if (manifold_)
-      for (uint32_t j = 0; j <= k_; ++j) closed_[cell[j]] = open_faces_[cell[j]] == 0;  // now used
+      for (uint32_t j = 0; j <= k; ++j) closed_[cell[j]] = open_faces_[cell[j]] == 0;  // now used
   }
 
   // Whether w can never be an apex of face: a vertex of the face, or one the manifold prior

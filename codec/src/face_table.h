@@ -32,34 +32,38 @@ class FaceTable {
   uint32_t find_or_insert(const uint32_t* face, uint32_t* sorted, bool& created) {
     return find_or_insert_sorted(sorted, prepare(face, sorted), created);
   }
+  // K: the face size when known at compile time (0: face_size at run time), here and below.
 
   // The first half of find_or_insert: sorts face into `sorted`, returns its hash and prefetches
   // its slot, so that a cell's faces can be looked up with their cache misses overlapped.
+  template <uint32_t K = 0>
   uint64_t prepare(const uint32_t* face, uint32_t* sorted) const {
-    if (k_ == 2) {  // the edges of triangles: no library call for two values
+    const uint32_t k = K ? K : k_;
+    if (k == 2) {  // the edges of triangles: no library call for two values
       sorted[0] = std::min(face[0], face[1]);
       sorted[1] = std::max(face[0], face[1]);
     } else {
-      std::copy(face, face + k_, sorted);
-      std::sort(sorted, sorted + k_);
+      std::copy(face, face + k, sorted);
+      std::sort(sorted, sorted + k);
     }
-    const uint64_t h = hash(sorted);
+    const uint64_t h = hash<K>(sorted);
     __builtin_prefetch(slots_.data() + (h & (slots_.size() - 1)));
     return h;
   }
 
   // The second half: h = prepare(...) for these sorted vertices.
+  template <uint32_t K = 0>
   uint32_t find_or_insert_sorted(const uint32_t* sorted, uint64_t h, bool& created) {
     if (full()) grow();
     size_t i = h & (slots_.size() - 1);
-    const uint32_t id = probe(sorted, h, i);
+    const uint32_t id = probe<K>(sorted, h, i);
     if (id != kEmpty) {
       created = false;
       return id;
     }
     created = true;
     slots_[i] = slot(h, count_);
-    append(vertices_, sorted, k_);
+    append(vertices_, sorted, K ? K : k_);
     return count_++;
   }
 
@@ -83,24 +87,28 @@ class FaceTable {
   // A slot holds a face id (low 32 bits) and the high 32 bits of its hash, so that probing
   // compares vertex lists only when the hashes agree.
   static uint64_t slot(uint64_t h, uint32_t id) { return (h & 0xFFFFFFFF00000000ull) | id; }
+  template <uint32_t K = 0>
   uint64_t hash(const uint32_t* v) const {
     uint64_t h = 0x9E3779B97F4A7C15ull;
-    for (uint32_t i = 0; i < k_; ++i) h = (h ^ v[i]) * 0xFF51AFD7ED558CCDull;
+    for (uint32_t i = 0; i < (K ? K : k_); ++i) h = (h ^ v[i]) * 0xFF51AFD7ED558CCDull;
     return h ^ (h >> 29);
   }
+  template <uint32_t K = 0>
   bool same(const uint32_t* sorted, uint32_t id) const {
-    const uint32_t* v = vertices_.data() + size_t(id) * k_;
-    for (uint32_t j = 0; j < k_; ++j)
+    const uint32_t k = K ? K : k_;
+    const uint32_t* v = vertices_.data() + size_t(id) * k;
+    for (uint32_t j = 0; j < k; ++j)
       if (v[j] != sorted[j]) return false;
     return true;
   }
   // The id of the face, or kEmpty with i at the empty slot where it would go.
+  template <uint32_t K = 0>
   uint32_t probe(const uint32_t* sorted, uint64_t h, size_t& i) const {
     const uint64_t tag = h & 0xFFFFFFFF00000000ull;
     for (;; i = (i + 1) & (slots_.size() - 1)) {
       const uint64_t s = slots_[i];
       if (s == kEmptySlot) return kEmpty;
-      if ((s & 0xFFFFFFFF00000000ull) == tag && same(sorted, uint32_t(s))) return uint32_t(s);
+      if ((s & 0xFFFFFFFF00000000ull) == tag && same<K>(sorted, uint32_t(s))) return uint32_t(s);
     }
   }
   void grow() {
