@@ -84,10 +84,16 @@ class FrontQueue {
     const size_t n = heap.size();
     if (n == 0) return top;
     size_t i = 0;
-    for (size_t child = 1; child < n; child = 2 * i + 1) {
-      if (child + 1 < n && before(heap[child + 1], heap[child])) ++child;
+    // While both children exist, the larger one, without a branch (the choice is a coin toss
+    // for the predictor); then a lone last child.
+    for (size_t child = 1; child + 1 < n; child = 2 * i + 1) {
+      child += size_t(before(heap[child + 1], heap[child]));
       heap[i] = heap[child];
       i = child;
+    }
+    if (2 * i + 1 < n) {
+      heap[i] = heap[2 * i + 1];
+      i = 2 * i + 1;
     }
     heap[i] = last;
     sift_up(heap, i);
