@@ -197,7 +197,7 @@ class Front {
     // A closed manifold has (k + 1) / 2 faces a cell; boundaries add some (a 10^6-triangle
     // height field about 0.1%): 1/16 more, so that the face arrays are not copied when full.
     const size_t expected_faces = expected_cells * (k_ + 1) / 2 + expected_cells / 16 + 16;
-    faces_.reset(k_, expected_faces);
+    faces_.reset(k_, expected_faces, n);
     if (k_ != 2) oriented_.reserve(expected_faces * k_);
     sign_.reserve(expected_faces);
     first_apex_.reserve(expected_faces);

@@ -8,6 +8,8 @@
 
 namespace gencode {
 
+using u128 = unsigned __int128;
+
 // v += p[0, n): for the short runs of cells and faces, without insert()'s library call.
 template <class T>
 inline void append(std::vector<T>& v, const T* p, size_t n) {
@@ -16,15 +18,20 @@ inline void append(std::vector<T>& v, const T* p, size_t n) {
 
 class FaceTable {
  public:
-  // Faces of `face_size` vertices; `expected` faces (a hint, the table grows as needed).
-  void reset(uint32_t face_size, size_t expected) {
+  // Faces of `face_size` vertices; `expected` faces (a hint, the table grows as needed). With
+  // vertex_count (the vertices numbered in a spatial order, as the kd-tree's are), a face's
+  // first slots are near its smallest vertex's share of the table, so that the faces of nearby
+  // vertices share cache lines.
+  void reset(uint32_t face_size, size_t expected, size_t vertex_count = 0) {
     k_ = face_size;
     count_ = 0;
+    vertex_count_ = vertex_count;
     vertices_.clear();
     vertices_.reserve(expected * k_);
     size_t cap = 16;
     while (cap * 3 < expected * 4) cap <<= 1;  // a load of at most 3/4 (see full())
     slots_.assign(cap, kEmptySlot);
+    set_spread();
   }
 
   // The id of the face with these vertices (any order; `sorted` receives them sorted), created
@@ -47,7 +54,7 @@ class FaceTable {
       std::sort(sorted, sorted + k);
     }
     const uint64_t h = hash<K>(sorted);
-    __builtin_prefetch(slots_.data() + (h & (slots_.size() - 1)));
+    __builtin_prefetch(slots_.data() + (spread_ ? local_home(sorted) : h & (slots_.size() - 1)));
     return h;
   }
 
@@ -55,7 +62,7 @@ class FaceTable {
   template <uint32_t K = 0>
   uint32_t find_or_insert_sorted(const uint32_t* sorted, uint64_t h, bool& created) {
     if (full()) grow();
-    size_t i = h & (slots_.size() - 1);
+    size_t i = 0;
     const uint32_t id = probe<K>(sorted, h, i);
     if (id != kEmpty) {
       created = false;
@@ -70,7 +77,7 @@ class FaceTable {
   // The id of the face with these sorted vertices, or UINT32_MAX.
   uint32_t find_sorted(const uint32_t* sorted) const {
     const uint64_t h = hash(sorted);
-    size_t i = h & (slots_.size() - 1);
+    size_t i = 0;
     return probe(sorted, h, i);
   }
 
@@ -101,28 +108,53 @@ class FaceTable {
       if (v[j] != sorted[j]) return false;
     return true;
   }
-  // The id of the face, or kEmpty with i at the empty slot where it would go.
+  // With a spread, a face's slot is the first free one of the kLocalProbes from its local home,
+  // or else (those all taken) the first free one from its hash's slot; without, the latter.
+  // Slots are never freed, so a lookup that meets a free slot in the local run ends there, and
+  // one that does not goes on from the hash's slot. A stream that piles faces on one vertex
+  // (flooding) costs at most kLocalProbes extra probes per lookup: the rest is plain hashing.
+  static constexpr uint32_t kLocalProbes = 16;
+  void set_spread() {
+    // local_home(v) = v * cap / vertex_count (below cap for v < vertex_count), in 32.32 fixed
+    // point; clamped to 64 bits, as any spread gives correct lookups (only locality needs it).
+    const u128 spread = vertex_count_ ? (u128(slots_.size()) << 32) / vertex_count_ : 0;
+    spread_ = spread >> 64 ? ~uint64_t(0) : uint64_t(spread);
+  }
+  size_t local_home(const uint32_t* sorted) const {
+    return size_t((u128(sorted[0]) * spread_) >> 32) & (slots_.size() - 1);
+  }
+  // The id of the face, or kEmpty with i at the free slot where it would go.
   template <uint32_t K = 0>
   uint32_t probe(const uint32_t* sorted, uint64_t h, size_t& i) const {
     const uint64_t tag = h & 0xFFFFFFFF00000000ull;
-    for (;; i = (i + 1) & (slots_.size() - 1)) {
+    if (spread_) {
+      i = local_home(sorted);
+      for (uint32_t step = 0; step < kLocalProbes; ++step, i = (i + 1) & (slots_.size() - 1)) {
+        const uint64_t s = slots_[i];
+        if (s == kEmptySlot) return kEmpty;
+        if ((s & 0xFFFFFFFF00000000ull) == tag && same<K>(sorted, uint32_t(s))) return uint32_t(s);
+      }
+    }
+    for (i = h & (slots_.size() - 1);; i = (i + 1) & (slots_.size() - 1)) {
       const uint64_t s = slots_[i];
       if (s == kEmptySlot) return kEmpty;
       if ((s & 0xFFFFFFFF00000000ull) == tag && same<K>(sorted, uint32_t(s))) return uint32_t(s);
     }
   }
   void grow() {
-    std::vector<uint64_t> old;
-    old.swap(slots_);
-    slots_.assign(old.size() * 2, kEmptySlot);
-    for (uint64_t s : old) {
-      if (s == kEmptySlot) continue;
-      size_t i = hash(vertices_.data() + size_t(uint32_t(s)) * k_) & (slots_.size() - 1);
-      while (slots_[i] != kEmptySlot) i = (i + 1) & (slots_.size() - 1);
-      slots_[i] = s;
+    slots_.assign(slots_.size() * 2, kEmptySlot);
+    set_spread();
+    for (uint32_t id = 0; id < count_; ++id) {  // faces are distinct: probe finds each one's free slot
+      const uint32_t* v = vertices_.data() + size_t(id) * k_;
+      const uint64_t h = hash(v);
+      size_t i = 0;
+      probe(v, h, i);
+      slots_[i] = slot(h, id);
     }
   }
   uint32_t k_ = 0, count_ = 0;
+  size_t vertex_count_ = 0;
+  uint64_t spread_ = 0;
   std::vector<uint32_t> vertices_;
   std::vector<uint64_t> slots_;
 };

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <random>
 
+#include "face_table.h"
 #include "front_queue.h"
 #include "gencode.h"
 #include "test_points.h"
@@ -208,6 +210,48 @@ TEST(FrontQueue, PackedAndWideEntriesPopAlike) {
   check_interleaved(0, [](std::mt19937& rng) {
     return rng() % 5000 == 0 ? (uint64_t(1) << 40) + rng() % 3 : (uint64_t(rng() % 64) << 34) | (rng() % 3);
   });
+}
+
+// FaceTable with and without the local homes (vertex_count), through growth, against a map:
+// random triangles' edges, and a fan piling thousands of edges on vertex 0 (a flooding stream)
+// and on the last vertex, whose local runs overflow into the hashed slots.
+TEST(FaceTable, LocalHomesFindEveryFaceOnce) {
+  for (size_t vertex_count : {size_t(0), size_t(5000)}) {
+    FaceTable table;
+    table.reset(2, 16, vertex_count);  // grows many times
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> ids;
+    std::mt19937 rng(7);
+    auto add = [&](uint32_t a, uint32_t b) {
+      const uint32_t face[2] = {a, b};
+      uint32_t sorted[2];
+      bool created = false;
+      const uint32_t id = table.find_or_insert(face, sorted, created);
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      const auto it = ids.find(key);
+      ASSERT_EQ(created, it == ids.end());
+      if (created) {
+        EXPECT_EQ(id, uint32_t(ids.size()));
+        ids[key] = id;
+      } else {
+        EXPECT_EQ(id, it->second);
+      }
+      EXPECT_EQ(sorted[0], key.first);
+      EXPECT_EQ(sorted[1], key.second);
+    };
+    for (uint32_t i = 0; i < 20000; ++i) {
+      const uint32_t a = rng() % 5000, b = rng() % 5000;
+      if (a != b) add(a, b);
+      if (i % 3 == 0) add(0, 1 + i % 4999);     // the fan around vertex 0
+      if (i % 5 == 0) add(4999, i % 4999);      // and around the last vertex
+    }
+    for (const auto& [key, id] : ids) {
+      const uint32_t sorted[2] = {key.first, key.second};
+      EXPECT_EQ(table.find_sorted(sorted), id);
+    }
+    const uint32_t absent[2] = {1, 1};
+    EXPECT_EQ(table.find_sorted(absent), UINT32_MAX);
+    EXPECT_EQ(table.size(), ids.size());
+  }
 }
 
 }  // namespace
