@@ -782,6 +782,11 @@ class Front {
  private:
   void face_centre(uint32_t face, int64_t* centre) const {
     const uint32_t* tau = faces_.sorted_vertices(face);
+    if (k_ == 2 && d_ == 3) {  // an edge in 3D, unrolled
+      const uint32_t *p = coords_ + size_t(tau[0]) * 3, *q = coords_ + size_t(tau[1]) * 3;
+      for (uint32_t a = 0; a < 3; ++a) centre[a] = int64_t(p[a]) + q[a];
+      return;
+    }
     for (uint32_t a = 0; a < d_; ++a) {
       int64_t s = 0;
       for (uint32_t i = 0; i < k_; ++i) s += coords_[size_t(tau[i]) * d_ + a];
