@@ -72,14 +72,7 @@ class CandidateQuery {
     if (hi <= (u128(1) << 32)) {
       // Every G is below 2^32 (the usual balls, a few edge lengths wide): the list keeps (G, i)
       // as the one number G * 2^32 + i, whose order is the (G, i) order.
-      PackedNearest top;
-      top.count = count;
-      auto keep = [&](u128 g, uint32_t i) {
-        const uint64_t key = uint64_t(g) << 32 | i;
-        if (top.accepts(key) && !reject(i)) top.insert(key);
-      };
-      auto bound = [&]() { return top.bound(); };
-      if (ball_in_grid(centre, scale, hi, keep, bound)) return top.write(best);
+      return packed_nearest(centre, scale, hi, count, reject, best);
     } else {
       Nearest<uint64_t> cell_top;
       cell_top.count = count;
@@ -92,6 +85,26 @@ class CandidateQuery {
       auto bound = [&]() { return cell_top.kept < count ? ~uint64_t(0) : cell_top.g[count - 1]; };
       if (ball_in_grid(centre, scale, hi, keep, bound)) return cell_top.write(best);
     }
+    return nearest_kd(centre, scale, hi, count, reject, best);
+  }
+
+  // nearest for hi <= 2^32: from the grid when it answers, else the kd-tree.
+  template <class Reject>
+  uint32_t packed_nearest(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
+                          std::pair<u128, uint32_t>* best) const {
+    PackedNearest top;
+    top.count = count;
+    auto keep = [&](u128 g, uint32_t i) {
+      const uint64_t key = uint64_t(g) << 32 | i;
+      if (top.accepts(key) && !reject(i)) top.insert(key);
+    };
+    auto bound = [&]() { return top.bound(); };
+    if (ball_in_grid(centre, scale, hi, keep, bound)) return top.write(best);
+    return nearest_kd(centre, scale, hi, count, reject, best);
+  }
+  template <class Reject>
+  uint32_t nearest_kd(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
+                      std::pair<u128, uint32_t>* best) const {
     const bool narrow = narrow_enough(centre, scale);
     if (d_ == 3)
       return narrow ? nearest_in<uint64_t, 3>(centre, scale, hi, count, reject, best)
@@ -114,9 +127,11 @@ class CandidateQuery {
   bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound) const;
   // ball_in_grid's point loop over the run [begin, end) of one cell, from the 16-bit lanes: for
   // balls whose cells all lie within 2^15 of the centre (scaled) on every axis.
-  template <class Visit, class Bound>
+  template <uint32_t D, int64_t S, class Visit, class Bound>
   void scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale, uint64_t h, Visit& visit,
                   Bound& bound) const;
+  template <uint32_t D, int64_t S, class Visit, class Bound>
+  bool ball_in_grid_in(const int64_t* centre, int64_t scale, uint64_t h, Visit& visit, Bound& bound) const;
 
   // The grid's cell side is 2^grid_shift(); no grid when cells_ is empty.
   uint32_t grid_shift() const { return shift_; }
@@ -210,20 +225,23 @@ class CandidateQuery {
       return kept;
     }
   };
-  // Nearest for G < 2^32, each (G, i) kept as the key G * 2^32 + i: one comparison a step.
+  // Nearest for G < 2^32, each (G, i) kept as the key G * 2^32 + i: one comparison a step. The
+  // list is slots[1 .. kept], after a sentinel 0 that no key is below, so that the insertion's
+  // shift needs no index test (and little of the caller's registers).
   struct PackedNearest {
-    uint64_t key[kMaxNearest];
+    uint64_t slots[kMaxNearest + 1];
     uint32_t kept = 0, count;
-    bool accepts(uint64_t k) const { return kept < count || k < key[count - 1]; }
+    PackedNearest() { slots[0] = 0; }
+    bool accepts(uint64_t k) const { return kept < count || k < slots[count]; }
     void insert(uint64_t k) {
-      uint32_t j = kept < count ? kept++ : count - 1;
-      for (; j > 0 && k < key[j - 1]; --j) key[j] = key[j - 1];
-      key[j] = k;
+      uint64_t* p = slots + (kept < count ? ++kept : count);
+      for (; k < p[-1]; --p) *p = p[-1];
+      *p = k;
     }
     // The count-th G once count points are kept: a point or cell beyond it holds no better one.
-    uint64_t bound() const { return kept < count ? ~uint64_t(0) : key[count - 1] >> 32; }
+    uint64_t bound() const { return kept < count ? ~uint64_t(0) : slots[count] >> 32; }
     uint32_t write(std::pair<u128, uint32_t>* best) const {
-      for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(key[j] >> 32), uint32_t(key[j])};
+      for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(slots[j + 1] >> 32), uint32_t(slots[j + 1])};
       return kept;
     }
   };
@@ -359,9 +377,18 @@ template <class Visit, class Bound>
 bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound) const {
   if (cells_.empty() || hi > (u128(1) << 62) || !narrow_enough(centre, scale)) return false;
   if (hi == 0) return true;
-  // r >= sqrt(hi): a point of the ball has |scale * p[a] - centre[a]| < r on every axis. (The
+  // Triangles in 3D (d = 3, scale k = 2) with constant trip counts and shifts for the divisions.
+  if (d_ == 3 && scale == 2) return ball_in_grid_in<3, 2>(centre, scale, uint64_t(hi), visit, bound);
+  return ball_in_grid_in<0, 0>(centre, scale, uint64_t(hi), visit, bound);
+}
+
+template <uint32_t D, int64_t S, class Visit, class Bound>
+bool CandidateQuery::ball_in_grid_in(const int64_t* centre, int64_t scale_arg, uint64_t h, Visit& visit,
+                                     Bound& bound) const {
+  const uint32_t d = D ? D : d_;  // D, S: the dimension and scale when known at compile time
+  const int64_t scale = S ? S : scale_arg;
+  // r >= sqrt(h): a point of the ball has |scale * p[a] - centre[a]| < r on every axis. (The
   // floating-point square root only seeds r; the loop makes the bound hold.)
-  const uint64_t h = uint64_t(hi);
   uint64_t r = uint64_t(std::sqrt(double(h)));
   while (r * r < h) ++r;
   const int64_t top = (int64_t(1) << bits_) - 1;
@@ -370,7 +397,7 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
   // distances sum to h or more holds no point of the ball, and is not looked up.
   uint64_t c0[3] = {0, 0, 0}, span[3] = {1, 1, 1};
   uint64_t slab[3][kMaxSpan] = {{0}, {0}, {0}};
-  for (uint32_t a = 0; a < d_; ++a) {
+  for (uint32_t a = 0; a < d; ++a) {
     const int64_t lo_a = centre[a] - int64_t(r), hi_a = centre[a] + int64_t(r);
     const int64_t p_lo = lo_a <= 0 ? 0 : (lo_a + scale - 1) / scale;
     const int64_t p_hi = hi_a < 0 ? -1 : std::min(top, hi_a / scale);
@@ -412,7 +439,7 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
   // Whether every point of the listed cells has |scale * p[a] - centre[a]| < 2^15 on every axis
   // (the cells' union box, per axis): then the 16-bit lanes give the same G (scan_lanes).
   bool short_reach = !lanes_.empty();
-  for (uint32_t a = 0; a < d_ && short_reach; ++a) {
+  for (uint32_t a = 0; a < d && short_reach; ++a) {
     const int64_t t_lo = scale * int64_t(c0[a] << shift_) - centre[a];
     const int64_t t_hi = scale * int64_t(((c0[a] + span[a]) << shift_) - 1) - centre[a];
     short_reach = t_lo > -kLaneReach && t_hi < kLaneReach;
@@ -422,21 +449,23 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
     const Cell* cell = find_cell(list[c].key);
     if (!cell) continue;
     if (short_reach) {
-      scan_lanes(cell->begin, cell->end, centre, scale, h, visit, bound);
+      scan_lanes<D, S>(cell->begin, cell->end, centre, scale, h, visit, bound);
       continue;
     }
     for (uint32_t i = cell->begin; i < cell->end; ++i) {
-      const uint64_t g = d_ == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
-                                 : point_distance<uint64_t, 0>(i, centre, scale);
+      const uint64_t g = d == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
+                               : point_distance<uint64_t, D>(i, centre, scale);
       if (g < h) visit(u128(g), i);
     }
   }
   return true;
 }
 
-template <class Visit, class Bound>
-void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale, uint64_t h,
+template <uint32_t D, int64_t S, class Visit, class Bound>
+void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale_arg, uint64_t h,
                                 Visit& visit, Bound& bound) const {
+  const uint32_t d = D ? D : d_;
+  const int64_t scale = S ? S : scale_arg;
   const uint16_t* x = lanes_.data();
   const uint16_t* y = x + lane_stride_;
   const uint16_t* z = y + lane_stride_;
@@ -448,14 +477,19 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
   // centre: t = 0.
   const __m128i s = _mm_set1_epi16(int16_t(uint16_t(scale)));
   const __m128i cx = _mm_set1_epi16(int16_t(uint16_t(centre[0])));
-  const __m128i cy = _mm_set1_epi16(int16_t(uint16_t(d_ > 1 ? centre[1] : 0)));
-  const __m128i cz = _mm_set1_epi16(int16_t(uint16_t(d_ > 2 ? centre[2] : 0)));
+  const __m128i cy = _mm_set1_epi16(int16_t(uint16_t(d > 1 ? centre[1] : 0)));
+  const __m128i cz = _mm_set1_epi16(int16_t(uint16_t(d > 2 ? centre[2] : 0)));
   const __m128i zero = _mm_setzero_si128(), flip = _mm_set1_epi32(INT32_MIN);
-  for (uint32_t i = begin; i < end; i += 8) {
-    // Points with G > bound() are of no use to the caller, nor those with G >= h; every G here
-    // is at most kLaneMaxG, so the limit + 1 fits in 32 bits.
+  // Points with G > bound() are of no use to the caller, nor those with G >= h; every G here is
+  // at most kLaneMaxG, so the limit + 1 fits in 32 bits. bound() only changes when points are
+  // visited: the limit is recomputed then.
+  auto below_limit = [&]() {
     const uint64_t limit = std::min<uint64_t>(std::min<uint64_t>(h - 1, bound()), kLaneMaxG);
-    const __m128i below = _mm_set1_epi32(int32_t(uint32_t(limit + 1) ^ 0x80000000u));
+    return _mm_set1_epi32(int32_t(uint32_t(limit + 1) ^ 0x80000000u));
+  };
+  __m128i below = below_limit();
+  // The points i .. i + 7 whose bits are in `valid`.
+  auto block = [&](uint32_t i, uint32_t valid) __attribute__((always_inline)) {
     auto load = [&](const uint16_t* lane) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(lane + i)); };
     const __m128i tx = _mm_sub_epi16(_mm_mullo_epi16(load(x), s), cx);
     const __m128i ty = _mm_sub_epi16(_mm_mullo_epi16(load(y), s), cy);
@@ -467,9 +501,8 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
     const __m128i in_lo = _mm_cmpgt_epi32(below, _mm_xor_si128(g_lo, flip));
     const __m128i in_hi = _mm_cmpgt_epi32(below, _mm_xor_si128(g_hi, flip));
     const __m128i in16 = _mm_packs_epi32(in_lo, in_hi);
-    uint32_t mask = uint32_t(_mm_movemask_epi8(_mm_packs_epi16(in16, zero)));
-    if (end - i < 8) mask &= (1u << (end - i)) - 1;  // the padding beyond the run
-    if (mask == 0) continue;
+    uint32_t mask = uint32_t(_mm_movemask_epi8(_mm_packs_epi16(in16, zero))) & valid;
+    if (mask == 0) return;
     alignas(16) uint32_t g[8];
     _mm_store_si128(reinterpret_cast<__m128i*>(g), g_lo);
     _mm_store_si128(reinterpret_cast<__m128i*>(g + 4), g_hi);
@@ -477,13 +510,17 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
       const uint32_t j = uint32_t(__builtin_ctz(mask));
       visit(u128(g[j]), i + j);
     }
-  }
+    below = below_limit();
+  };
+  uint32_t i = begin;
+  for (; end - i >= 8; i += 8) block(i, 0xFF);
+  if (i < end) block(i, (1u << (end - i)) - 1);  // the lanes beyond the run are another cell's
 #else
   // The same G from the same lanes, one point at a time (|t| < 2^15 on every axis).
   for (uint32_t i = begin; i < end; ++i) {
     const int64_t tx = scale * int64_t(x[i]) - centre[0];
-    const int64_t ty = d_ > 1 ? scale * int64_t(y[i]) - centre[1] : 0;
-    const int64_t tz = d_ > 2 ? scale * int64_t(z[i]) - centre[2] : 0;
+    const int64_t ty = d > 1 ? scale * int64_t(y[i]) - centre[1] : 0;
+    const int64_t tz = d > 2 ? scale * int64_t(z[i]) - centre[2] : 0;
     const uint64_t g = uint64_t(tx * tx + ty * ty + tz * tz);
     if (g < h && g <= bound()) visit(u128(g), i);
   }

@@ -197,8 +197,8 @@ class Front {
     // A closed manifold has (k + 1) / 2 faces a cell; boundaries add some (a 10^6-triangle
     // height field about 0.1%): 1/16 more, so that the face arrays are not copied when full.
     const size_t expected_faces = expected_cells * (k_ + 1) / 2 + expected_cells / 16 + 16;
-    faces_.reset(k_, expected_faces);
-    oriented_.reserve(expected_faces * k_);
+    faces_.reset(k_, expected_faces, n);
+    if (k_ != 2) oriented_.reserve(expected_faces * k_);
     sign_.reserve(expected_faces);
     first_apex_.reserve(expected_faces);
     if (manifold_) cells_on_face_.reserve(expected_faces);
@@ -208,7 +208,7 @@ class Front {
     circumcentre_prior_ = sphere_order_ && 2 * grid.bits + bit_length(d_ - 1) <= 62;
     circumcentre_narrow64_ = 2 * grid.bits + bit_length(d_) <= 30;
     if (manifold_) {
-      used_.assign(n, 0);
+      closed_.assign(n, 0);
       open_faces_.assign(n, 0);
     }
   }
@@ -216,41 +216,54 @@ class Front {
   // Adds a decoded cell: its faces not met before join the front, in tuple order. For the
   // manifold prior it also counts each face's cells and each vertex's one-sided faces.
   void attach(const uint32_t* cell) {
+    if (k_ == 2)
+      attach_k<2>(cell);  // triangles: constant trip counts
+    else
+      attach_k<0>(cell);
+  }
+  template <uint32_t K>
+  void attach_k(const uint32_t* cell) {
+    const uint32_t k = K ? K : k_;
     head_face_ = context_.face = UINT32_MAX;
+    gathered_face_ = UINT32_MAX;  // the exclusions change
     uint32_t faces[kMaxCellSize][kMaxCellSize], sorted_faces[kMaxCellSize][kMaxCellSize];
     uint64_t hashes[kMaxCellSize];
-    for (uint32_t i = 0; i <= k_; ++i) {
-      if (k_ == 2) {  // triangles: the edge opposite cell[i], unrolled
+    for (uint32_t i = 0; i <= k; ++i) {
+      if (k == 2) {  // triangles: the edge opposite cell[i], unrolled
         faces[i][0] = cell[i == 0 ? 1 : 0];
         faces[i][1] = cell[i == 2 ? 1 : 2];
       } else {
-        for (uint32_t j = 0, o = 0; j <= k_; ++j)
+        for (uint32_t j = 0, o = 0; j <= k; ++j)
           if (j != i) faces[i][o++] = cell[j];
       }
-      hashes[i] = faces_.prepare(faces[i], sorted_faces[i]);
+      hashes[i] = faces_.prepare<K>(faces[i], sorted_faces[i]);
     }
-    for (uint32_t i = 0; i <= k_; ++i) {
+    for (uint32_t i = 0; i <= k; ++i) {
       const uint32_t* face = faces[i];
       const uint32_t* sorted = sorted_faces[i];
       bool created = false;
-      const uint32_t id = faces_.find_or_insert_sorted(sorted, hashes[i], created);
+      const uint32_t id = faces_.find_or_insert_sorted<K>(sorted, hashes[i], created);
       if (!created) {
         if (manifold_ && cells_on_face_[id] == 1)
-          for (uint32_t j = 0; j < k_; ++j) --open_faces_[sorted[j]];
+          for (uint32_t j = 0; j < k; ++j) --open_faces_[sorted[j]];
         if (manifold_ && cells_on_face_[id] < 3) ++cells_on_face_[id];  // 3: more than a manifold allows
         continue;
       }
-      append(oriented_, face, k_);
-      sign_.push_back(uint8_t(i & 1));
+      if (k == 2) {
+        sign_.push_back(uint8_t((i & 1) | (face[0] != sorted[0]) << 1));  // an edge: sorted or reversed
+      } else {
+        append(oriented_, face, k);
+        sign_.push_back(uint8_t(i & 1));
+      }
       first_apex_.push_back(cell[i]);
       if (manifold_) {
         cells_on_face_.push_back(1);
-        for (uint32_t j = 0; j < k_; ++j) ++open_faces_[sorted[j]];
+        for (uint32_t j = 0; j < k; ++j) ++open_faces_[sorted[j]];
       }
       queue_.push(face_key(sorted), id);
     }
     if (manifold_)
-      for (uint32_t j = 0; j <= k_; ++j) used_[cell[j]] = 1;
+      for (uint32_t j = 0; j <= k; ++j) closed_[cell[j]] = open_faces_[cell[j]] == 0;  // now used
   }
 
   // Whether w can never be an apex of face: a vertex of the face, or one the manifold prior
@@ -265,7 +278,7 @@ class Front {
       for (uint32_t i = 0; i < k_; ++i)  // k is small: a scan beats a binary search
         if (tau[i] == w) return true;
     }
-    return manifold_ && (w == first_apex || (used_[w] && open_faces_[w] == 0));
+    return manifold_ && (w == first_apex || closed_[w]);
   }
 
   // Manifold prior: a face with two cells is complete and is skipped without a symbol.
@@ -576,11 +589,13 @@ class Front {
   // The cell tau * w whose orientation continues the creating cell's consistently: it induces on
   // tau the opposite of the orientation the creating cell induced. (tau, w) induces (-1)^k.
   void base_tuple(uint32_t face, uint32_t w, uint32_t* out) const {
-    std::copy(oriented_.data() + size_t(face) * k_, oriented_.data() + size_t(face + 1) * k_, out);
+    const uint32_t* oriented = k_ == 2 ? faces_.sorted_vertices(face) : oriented_.data() + size_t(face) * k_;
+    std::copy(oriented, oriented + k_, out);
     out[k_] = w;
     const int induced = (k_ & 1) ? -1 : 1;
-    const int creator = sign_[face] ? -1 : 1;
-    if (induced != -creator) std::swap(out[0], out[1]);
+    const int creator = (sign_[face] & 1) ? -1 : 1;
+    const bool reversed = (sign_[face] >> 1) & 1;  // edges: the creating cell's order is the sorted one reversed
+    if ((induced != -creator) != reversed) std::swap(out[0], out[1]);
   }
 
  private:
@@ -757,8 +772,14 @@ class Front {
   }
 
   // near_list's candidates in (G, index) order, into near_; the face's centre, range 0's bound,
-  // the list's length and its last G stay for prior 4's search.
+  // the list's length and its last G stay for prior 4's search. The same face again before the
+  // next attach (the decoder's near_apex after delaunay_context) finds the same list: it is
+  // copied back, as the callers reorder near_.
   void gather_near(uint32_t face) {
+    if (face == gathered_face_) {
+      near_.assign(gathered_, gathered_ + near_kept_);
+      return;
+    }
     near_.clear();
     near_hi_ = threshold_ceil((range_base(face) + 1) * step_);  // range 0 of G: the ball
     face_centre(face, near_centre_);
@@ -767,8 +788,9 @@ class Front {
     const uint32_t first_apex = first_apex_[face];
     near_kept_ = query_.nearest(near_centre_, int64_t(k_), near_hi_, kNearCount,
                                 [&](uint32_t v) { return excluded(tau, first_apex, v); }, best);
-    for (uint32_t i = 0; i < near_kept_; ++i) near_.push_back(best[i].second);
+    for (uint32_t i = 0; i < near_kept_; ++i) near_.push_back(gathered_[i] = best[i].second);
     near_last_g_ = near_kept_ ? best[near_kept_ - 1].first : 0;
+    gathered_face_ = face;
   }
   // A triangle face's circumcentre prior: its edge and the apex of its existing triangle.
   CircumcentreFace circle(uint32_t face) const {
@@ -782,6 +804,11 @@ class Front {
  private:
   void face_centre(uint32_t face, int64_t* centre) const {
     const uint32_t* tau = faces_.sorted_vertices(face);
+    if (k_ == 2 && d_ == 3) {  // an edge in 3D, unrolled
+      const uint32_t *p = coords_ + size_t(tau[0]) * 3, *q = coords_ + size_t(tau[1]) * 3;
+      for (uint32_t a = 0; a < 3; ++a) centre[a] = int64_t(p[a]) + q[a];
+      return;
+    }
     for (uint32_t a = 0; a < d_; ++a) {
       int64_t s = 0;
       for (uint32_t i = 0; i < k_; ++i) s += coords_[size_t(tau[i]) * d_ + a];
@@ -823,7 +850,23 @@ class Front {
     }
     return norm_;
   }
-  uint64_t face_key(const uint32_t* sorted) const { return k_ == 1 ? 0 : monotone_key(longest_edge(sorted)); }
+  uint64_t face_key(const uint32_t* sorted) const {
+    if (k_ == 1) return 0;
+    if (k_ == 2 && d_ <= 16) {
+      // An edge: coordinates below 2^30 (kMaxBits), so each t^2 < 2^60 and their sum over at
+      // most 16 axes fits in 64 bits, the same value as squared_length's.
+      static_assert(kMaxBits <= 30, "64-bit edge lengths");
+      const uint32_t* p = coords_ + size_t(sorted[0]) * d_;
+      const uint32_t* q = coords_ + size_t(sorted[1]) * d_;
+      uint64_t s = 0;
+      for (uint32_t a = 0; a < d_; ++a) {
+        const int64_t t = int64_t(p[a]) - int64_t(q[a]);
+        s += uint64_t(t) * uint64_t(t);
+      }
+      return monotone_key(s);
+    }
+    return monotone_key(longest_edge(sorted));
+  }
 
   const uint32_t* coords_;
   uint32_t d_, k_, bits_;
@@ -840,8 +883,12 @@ class Front {
   FaceTable faces_;
   std::vector<uint8_t> cells_on_face_;  // manifold prior only: 1 or 2
   std::vector<uint32_t> first_apex_;    // the apex of the cell that created the face
-  std::vector<uint8_t> used_;           // manifold prior only, per vertex
+  // Manifold prior only, per vertex: in a cell, and no face with one cell (used, and
+  // open_faces_ 0). Only a cell's vertices change either, so attach updates it for them.
+  std::vector<uint8_t> closed_;
   std::vector<uint32_t> open_faces_;    // manifold prior only, per vertex: faces with one cell
+  // Per face: its vertices in the creating cell's order (not for edges), and that cell's sign
+  // (bit 0) and, for edges, whether that order is the sorted one reversed (bit 1).
   std::vector<uint32_t> oriented_;
   std::vector<uint8_t> sign_;
   FrontQueue queue_;
@@ -854,6 +901,7 @@ class Front {
   int64_t near_centre_[kMaxDimension];  // gather_near's face centre, range 0 bound, count, last G
   u128 near_hi_ = 0, near_last_g_ = 0;
   uint32_t near_kept_ = 0;
+  uint32_t gathered_face_ = UINT32_MAX, gathered_[kNearCount];  // gather_near's last face and list
   uint32_t head_face_ = UINT32_MAX, head_first_ = 0;  // delaunay_context's face and first entry
   // What delaunay_context (the triangle path) found for its face, until the next attach: the
   // gathered list in (G, v) order, whether the search put a vertex first, which, and the context.
