@@ -491,21 +491,46 @@ class Front {
     if (found) best_key = *first, bound = reach(radius2(best_key), spread, cap);
     uint32_t visits = 0;
     bool improved = false;
-    if (from < bound)
-      query_.nearest_first(centre, int64_t(k_), from, cap, [&](u128 g, uint32_t v) {
-        if (g >= bound || visits++ == kDelaunayVisits) return false;
-        if (std::find(near_.begin(), near_.end(), v) != near_.end() || excluded(face, v)) return true;
-        key_of(v, key);
-        if (key.same_side || key.degenerate || (found && !less_key(key, best_key))) return true;
-        best_key = key;
-        found = improved = true;
-        bound = reach(radius2(best_key), spread, cap);
-        return true;
-      });
+    auto step = [&](u128 g, uint32_t v) {
+      if (g >= bound || visits++ == kDelaunayVisits) return false;
+      if (std::find(near_.begin(), near_.end(), v) != near_.end() || excluded(face, v)) return true;
+      key_of(v, key);
+      if (key.same_side || key.degenerate || (found && !less_key(key, best_key))) return true;
+      best_key = key;
+      found = improved = true;
+      bound = reach(radius2(best_key), spread, cap);
+      return true;
+    };
+    if (from < bound && !annulus_in_order(centre, from, bound, step))
+      query_.nearest_first(centre, int64_t(k_), from, cap, step);
     delaunay_found_ = found;
     if (!improved) return;
     if (near_.size() == kNearCount) near_.pop_back();
     near_.insert(near_.begin(), best_key.vertex);
+  }
+  // Calls step(G, v) for the points with lo <= G < hi in (G, v) order until it returns false, as
+  // nearest_first(centre, k, lo, ...) would (step stops by itself at G >= hi: its bound only
+  // shrinks), from the uniform grid: one ball query, its points sorted as packed keys G * 2^32 +
+  // v. False, with nothing called, when the grid cannot answer, hi > 2^32 or the annulus holds
+  // more than kAnnulusPoints points: then nearest_first does it (a best-first kd walk, whose
+  // heap traffic made it ~50k instructions a call on the surfaces).
+  static constexpr uint32_t kAnnulusPoints = 128;
+  template <class Step>
+  bool annulus_in_order(const int64_t* centre, u128 lo, u128 hi, Step& step) {
+    if (hi > (u128(1) << 32)) return false;
+    uint64_t keys[kAnnulusPoints];
+    uint32_t count = 0;
+    bool overflow = false;
+    auto collect = [&](u128 g, uint32_t v) {
+      if (g < lo) return;
+      if (count == kAnnulusPoints) overflow = true;
+      else keys[count++] = uint64_t(g) << 32 | v;
+    };
+    if (!query_.ball_in_grid(centre, int64_t(k_), hi, collect) || overflow) return false;
+    std::sort(keys, keys + count);
+    for (uint32_t i = 0; i < count; ++i)
+      if (!step(u128(keys[i] >> 32), uint32_t(keys[i]))) break;
+    return true;
   }
   // sigma^2 = the mean squared distance of tau's vertices to their barycentre, exactly
   // sum_i |k t_i - S|^2 / k^3, in binary64 (within a factor 1 + 2^-50).

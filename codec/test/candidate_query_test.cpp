@@ -102,17 +102,27 @@ TEST(CandidateQuery, NarrowArithmeticOnlyWhenEveryDistanceFits) {
   EXPECT_FALSE(fine.narrow_enough(big, 1));
 }
 
+// Runs body(query, q, k, centre, rng) for `queries` random query centres (the sum of k random
+// points, k = 1..3) over a CandidateQuery built on pts.
+template <class Body>
+void for_random_centres(const DecodedPoints& pts, uint32_t seed, int queries, Body&& body) {
+  CandidateQuery query;
+  query.build(pts.grid_coords.data(), pts.info.vertex_count, pts.info.grid.dimension, pts.info.grid.bits);
+  std::mt19937_64 rng(seed);
+  for (int q = 0; q < queries; ++q) {
+    const int64_t k = 1 + int64_t(rng() % 3);
+    const std::vector<int64_t> centre = random_centre(pts, k, rng);
+    body(query, q, k, centre, rng);
+  }
+}
+
 // nearest() against a brute-force sort, with a rejection rule; also counts the balls the grid
 // answered, so that both paths are exercised.
 void check_nearest(const DecodedPoints& pts, uint32_t seed, int queries, size_t* grid_answers) {
   const uint32_t d = pts.info.grid.dimension;
   const size_t n = pts.info.vertex_count;
-  CandidateQuery query;
-  query.build(pts.grid_coords.data(), n, d, pts.info.grid.bits);
-  std::mt19937_64 rng(seed);
-  for (int q = 0; q < queries; ++q) {
-    const int64_t k = 1 + int64_t(rng() % 3);
-    const std::vector<int64_t> centre = random_centre(pts, k, rng);
+  for_random_centres(pts, seed, queries, [&](CandidateQuery& query, int q, int64_t k, const std::vector<int64_t>& centre,
+                                             std::mt19937_64& rng) {
     // Small balls (the grid's) and large ones (the kd-tree's).
     u128 hi = scaled_distance(pts.grid_coords.data() + (rng() % n) * d, centre.data(), k, d);
     if (q % 2) hi /= 64 * (1 + rng() % 64);
@@ -132,7 +142,7 @@ void check_nearest(const DecodedPoints& pts, uint32_t seed, int queries, size_t*
     for (uint32_t j = 0; j < kept; ++j) ASSERT_TRUE(got[j] == want[j]) << "query " << q << " place " << j;
     auto ignore = [](u128, uint32_t) {};
     if (grid_answers) *grid_answers += query.ball_in_grid(centre.data(), k, hi, ignore);
-  }
+  });
 }
 
 TEST(CandidateQuery, NearestMatchesBruteForceOnBothPaths) {
@@ -144,6 +154,41 @@ TEST(CandidateQuery, NearestMatchesBruteForceOnBothPaths) {
   check_nearest(decoded_points(testing::uniform_points(500, 5, 4), 5, 8), 14, 200, nullptr);
   check_nearest(decoded_points(testing::uniform_points(500, 3, 7), 3, 30), 15, 200, nullptr);
   check_nearest(decoded_points(testing::uniform_points(300, 16, 5), 16, 30), 16, 100, nullptr);
+}
+
+// The prior-4 search walks an annulus in (G, i) order: nearest_first's order must be the grid
+// ball's points in [lo, hi) sorted by (G, i) (what the decoder uses for small annuli).
+void check_annulus_order(const DecodedPoints& pts, uint32_t seed, int queries, size_t& grid_answers) {
+  const uint32_t d = pts.info.grid.dimension;
+  const size_t n = pts.info.vertex_count;
+  for_random_centres(pts, seed, queries, [&](CandidateQuery& query, int q, int64_t k, const std::vector<int64_t>& centre,
+                                             std::mt19937_64& rng) {
+    u128 lo = scaled_distance(pts.grid_coords.data() + (rng() % n) * d, centre.data(), k, d) / (1 + rng() % 256);
+    u128 hi = lo * (1 + rng() % 4) + rng() % 3;
+    if (q % 7 == 0) lo = 0;
+    std::vector<std::pair<u128, uint32_t>> walked, from_grid;
+    query.nearest_first(centre.data(), k, lo, hi, [&](u128 g, uint32_t i) {
+      walked.push_back({g, i});
+      return true;
+    });
+    auto collect = [&](u128 g, uint32_t i) {
+      if (g >= lo) from_grid.push_back({g, i});
+    };
+    if (!query.ball_in_grid(centre.data(), k, hi, collect)) return;
+    ++grid_answers;
+    std::sort(from_grid.begin(), from_grid.end());
+    ASSERT_EQ(walked.size(), from_grid.size()) << "query " << q;
+    for (size_t j = 0; j < walked.size(); ++j) ASSERT_TRUE(walked[j] == from_grid[j]) << "query " << q << " place " << j;
+  });
+}
+
+TEST(CandidateQuery, GridAnnulusSortedIsTheWalkOrder) {
+  size_t grid = 0;
+  check_annulus_order(decoded_points(testing::sphere_points(3000, 1), 3, 12), 21, 400, grid);
+  check_annulus_order(decoded_points(testing::clustered_points(2000, 3, 2), 3, 16), 22, 300, grid);
+  check_annulus_order(decoded_points(testing::clustered_points(2000, 3, 2), 3, 6), 23, 300, grid);  // coincident points
+  check_annulus_order(decoded_points(testing::uniform_points(800, 2, 3), 2, 10), 24, 300, grid);
+  EXPECT_GT(grid, 400u);
 }
 
 TEST(CandidateQuery, CoincidentPointsAndEdgeCases) {
