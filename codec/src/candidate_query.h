@@ -92,8 +92,7 @@ class CandidateQuery {
   template <class Reject>
   uint32_t packed_nearest(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
                           std::pair<u128, uint32_t>* best) const {
-    PackedNearest top;
-    top.count = count;
+    PackedNearest top(count);
     auto keep = [&](u128 g, uint32_t i) {
       const uint64_t key = uint64_t(g) << 32 | i;
       if (top.accepts(key) && !reject(i)) top.insert(key);
@@ -228,20 +227,29 @@ class CandidateQuery {
   // Nearest for G < 2^32, each (G, i) kept as the key G * 2^32 + i: one comparison a step. The
   // list is slots[1 .. kept], after a sentinel 0 that no key is below, so that the insertion's
   // shift needs no index test (and little of the caller's registers).
+  // The count best packed keys (G * 2^32 + i), ascending in slots[0, count); slots not yet
+  // filled hold ~0, above every key (G < 2^32 and i < 2^32 - 1), so that the insertion is the
+  // same fixed network whatever the fill: a key's place depends on the data, and a shifting loop
+  // that stops there mispredicts once an insertion (the search's main cost in wall time).
   struct PackedNearest {
-    uint64_t slots[kMaxNearest + 1];
+    uint64_t slots[kMaxNearest];
     uint32_t kept = 0, count;
-    PackedNearest() { slots[0] = 0; }
-    bool accepts(uint64_t k) const { return kept < count || k < slots[count]; }
+    explicit PackedNearest(uint32_t n) : count(n) { std::fill(slots, slots + n, ~uint64_t(0)); }
+    bool accepts(uint64_t k) const { return k < slots[count - 1]; }
     void insert(uint64_t k) {
-      uint64_t* p = slots + (kept < count ? ++kept : count);
-      for (; k < p[-1]; --p) *p = p[-1];
-      *p = k;
+      // new[j] = old[j - 1] when that is above k, else the smaller of old[j] and k.
+      for (uint32_t j = count - 1; j > 0; --j) {
+        const uint64_t before = slots[j - 1], here = slots[j];
+        slots[j] = before > k ? before : here < k ? here : k;
+      }
+      slots[0] = slots[0] < k ? slots[0] : k;
+      kept += kept < count;
     }
-    // The count-th G once count points are kept: a point or cell beyond it holds no better one.
-    uint64_t bound() const { return kept < count ? ~uint64_t(0) : slots[count] >> 32; }
+    // The count-th G once count points are kept (2^32 - 1 before: no G is above it): a point or
+    // cell beyond it holds no better one.
+    uint64_t bound() const { return slots[count - 1] >> 32; }
     uint32_t write(std::pair<u128, uint32_t>* best) const {
-      for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(slots[j + 1] >> 32), uint32_t(slots[j + 1])};
+      for (uint32_t j = 0; j < kept; ++j) best[j] = {u128(slots[j] >> 32), uint32_t(slots[j])};
       return kept;
     }
   };

@@ -207,6 +207,8 @@ class Front {
     sphere_order_ = options.prior == 1 || options.prior == 4;
     circumcentre_prior_ = sphere_order_ && 2 * grid.bits + bit_length(d_ - 1) <= 62;
     circumcentre_narrow64_ = 2 * grid.bits + bit_length(d_) <= 30;
+    // G's terms: a centre is a sum of k grid points, so |k x - centre| < k 2^bits on each axis.
+    scaled_narrow_ = u128(uint64_t(k_) << grid.bits) * (uint64_t(k_) << grid.bits) * d_ < (u128(1) << 64);
     if (manifold_) {
       closed_.assign(n, 0);
       open_faces_.assign(n, 0);
@@ -841,6 +843,14 @@ class Front {
     }
   }
   u128 scaled_distance(uint32_t v, const int64_t* centre) const {
+    if (scaled_narrow_) {  // every |k x - centre| < k 2^bits: the sum fits 64 bits (see the constructor)
+      uint64_t s = 0;
+      for (uint32_t a = 0; a < d_; ++a) {
+        const int64_t t = int64_t(k_) * int64_t(coords_[size_t(v) * d_ + a]) - centre[a];
+        s += uint64_t(t) * uint64_t(t);
+      }
+      return s;
+    }
     u128 s = 0;
     for (uint32_t a = 0; a < d_; ++a) {
       const int64_t t = int64_t(k_) * int64_t(coords_[size_t(v) * d_ + a]) - centre[a];
@@ -849,12 +859,13 @@ class Front {
     }
     return s;
   }
+  // Coordinates are below 2^30 (kMaxBits) on at most 16 axes: each t^2 < 2^60, the sum < 2^64.
   u128 squared_length(uint32_t u, uint32_t v) const {
-    u128 s = 0;
+    static_assert(kMaxBits <= 30 && kMaxDimension <= 16, "64-bit squared lengths");
+    uint64_t s = 0;
     for (uint32_t a = 0; a < d_; ++a) {
       const int64_t t = int64_t(coords_[size_t(u) * d_ + a]) - int64_t(coords_[size_t(v) * d_ + a]);
-      const uint64_t x = uint64_t(t < 0 ? -t : t);
-      s += u128(x) * x;
+      s += uint64_t(t) * uint64_t(t);
     }
     return s;
   }
@@ -920,6 +931,7 @@ class Front {
   CandidateQuery query_;
   std::vector<uint32_t> near_;
   bool circumcentre_prior_ = false;  // the triangle fast path applies
+  bool scaled_narrow_ = false;  // scaled_distance's sums fit 64 bits
   bool circumcentre_narrow64_ = false;  // and its keys fit 64-bit products (CircumcentreFace::set)
   bool sphere_order_ = false;        // prior 1 or 4: the near list in circumsphere order
   bool delaunay_found_ = false;
