@@ -237,13 +237,24 @@ class CandidateQuery {
     explicit PackedNearest(uint32_t n) : count(n) { std::fill(slots, slots + n, ~uint64_t(0)); }
     bool accepts(uint64_t k) const { return k < slots[count - 1]; }
     void insert(uint64_t k) {
-      // new[j] = old[j - 1] when that is above k, else the smaller of old[j] and k.
-      for (uint32_t j = count - 1; j > 0; --j) {
-        const uint64_t before = slots[j - 1], here = slots[j];
-        slots[j] = before > k ? before : here < k ? here : k;
+      if (count == 8) {  // the near list's size: unrolled
+        network<8>(k);
+      } else {
+        for (uint32_t j = count - 1; j > 0; --j) step(j, k);
+        slots[0] = slots[0] < k ? slots[0] : k;
       }
-      slots[0] = slots[0] < k ? slots[0] : k;
       kept += kept < count;
+    }
+    // new[j] = old[j - 1] when that is above k, else the smaller of old[j] and k.
+    void step(uint32_t j, uint64_t k) {
+      const uint64_t before = slots[j - 1], here = slots[j];
+      slots[j] = before > k ? before : here < k ? here : k;
+    }
+    template <uint32_t N>
+    void network(uint64_t k) {
+#pragma GCC unroll 8
+      for (uint32_t j = N - 1; j > 0; --j) step(j, k);
+      slots[0] = slots[0] < k ? slots[0] : k;
     }
     // The count-th G once count points are kept (2^32 - 1 before: no G is above it): a point or
     // cell beyond it holds no better one.
