@@ -44,13 +44,15 @@ void CandidateQuery::build_grid() {
   const size_t n = nodes_[0].end;
   if (d_ > 3 || n < 2) return;
   // The cell side: the power of two at or above kGridSpacings times the typical nearest-neighbour
-  // distance (the median over a sample), so between 4.5 and 9 spacings. A face's ball is about
+  // distance (the median over a sample), so between 6 and 12 spacings. A face's ball is about
   // four edge lengths wide. With the points tested 8 at a time (scan_lanes) a cell costs more
-  // than its points: 4.5 measured best (instructions, horse / stanford-bunny / 10^6 grid:
-  // 3 spacings 700 / 513 / 7610 M, 4.5: 690 / 513 / 6943 M, 6: 690 / 521 / 6943 M). Only
-  // speed depends on it.
+  // than its points, in instructions and in mispredicted branches (each cell is a loop with
+  // its own trip count): 6 measured best with both counted (session 6, decode of stanford-bunny
+  // 513 M instructions and 4.67 M mispredicts at 4.5, 502 M and 3.85 M at 6; rocker-arm 159 M
+  // and 1.73 M, 147 M and 1.24 M; horse and the height fields the same cells at both; 3
+  // spacings worse everywhere, 8 worse on the height fields). Only speed depends on it.
   constexpr uint32_t kSamples = 255;
-  constexpr double kGridSpacings = 4.5;
+  constexpr double kGridSpacings = 6.0;
   std::vector<uint64_t> nn;
   for (uint32_t s = 0; s < kSamples && s < n; ++s) {
     const uint32_t i = uint32_t((uint64_t(s) * 2 + 1) * n / (2 * std::min<size_t>(kSamples, n)));
