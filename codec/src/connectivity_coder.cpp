@@ -323,10 +323,11 @@ class Front {
   // (G, index), reordered by the prior (the signed circumradius for triangles, else G itself).
   const std::vector<uint32_t>& near_list(uint32_t face) {
     if (face == context_.face) {
-      // delaunay_context(face) ran since the last attach: its gathered list, search and tie row
-      // are this list's (the search starts from the same best key, so it ends the same).
-      near_.assign(context_.list, context_.list + context_.count);
-      circumcentre_sort<kNearCount>(circle(face), coords_, d_, near_.data(), context_.count);
+      // delaunay_context(face) ran since the last attach: its gathered list (which gather_near
+      // still holds), search and tie row are this list's (the search starts from the same best
+      // key, so it ends the same).
+      gather_near(face);
+      circumcentre_sort<kNearCount>(circle(face), coords_, d_, near_.data(), uint32_t(near_.size()));
       if (context_.improved) {
         if (near_.size() == kNearCount) near_.pop_back();
         near_.insert(near_.begin(), context_.apex);
@@ -418,8 +419,6 @@ class Front {
     }
     gather_near(face);
     context_.face = face;
-    context_.count = uint32_t(near_.size());
-    std::copy(near_.begin(), near_.end(), context_.list);
     delaunay_found_ = false;
     tie_row_ = kTieRows - 1;
     const CircumcentreFace circ = circle(face);
@@ -940,10 +939,11 @@ class Front {
   uint32_t near_kept_ = 0;
   uint32_t gathered_face_ = UINT32_MAX, gathered_[kNearCount];  // gather_near's last face and list
   uint32_t head_face_ = UINT32_MAX, head_first_ = 0;  // delaunay_context's face and first entry
-  // What delaunay_context (the triangle path) found for its face, until the next attach: the
-  // gathered list in (G, v) order, whether the search put a vertex first, which, and the context.
+  // What delaunay_context (the triangle path) found for its face, until the next attach (its
+  // gathered list stays in gathered_): whether the search put a vertex first, which, and the
+  // contexts.
   struct {
-    uint32_t face = UINT32_MAX, count = 0, list[kNearCount] = {};
+    uint32_t face = UINT32_MAX;
     bool improved = false, found = false;
     uint32_t apex = 0, tie_row = 0;
   } context_;
