@@ -869,6 +869,7 @@ class Front {
     return s;
   }
   u128 longest_edge(const uint32_t* tau) const {
+    if (k_ == 2) return squared_length(tau[0], tau[1]);  // an edge: itself
     u128 best = 0;
     for (uint32_t i = 0; i < k_; ++i)
       for (uint32_t j = i + 1; j < k_; ++j) best = std::max(best, squared_length(tau[i], tau[j]));
@@ -885,23 +886,7 @@ class Front {
     }
     return norm_;
   }
-  uint64_t face_key(const uint32_t* sorted) const {
-    if (k_ == 1) return 0;
-    if (k_ == 2 && d_ <= 16) {
-      // An edge: coordinates below 2^30 (kMaxBits), so each t^2 < 2^60 and their sum over at
-      // most 16 axes fits in 64 bits, the same value as squared_length's.
-      static_assert(kMaxBits <= 30, "64-bit edge lengths");
-      const uint32_t* p = coords_ + size_t(sorted[0]) * d_;
-      const uint32_t* q = coords_ + size_t(sorted[1]) * d_;
-      uint64_t s = 0;
-      for (uint32_t a = 0; a < d_; ++a) {
-        const int64_t t = int64_t(p[a]) - int64_t(q[a]);
-        s += uint64_t(t) * uint64_t(t);
-      }
-      return monotone_key(s);
-    }
-    return monotone_key(longest_edge(sorted));
-  }
+  uint64_t face_key(const uint32_t* sorted) const { return k_ == 1 ? 0 : monotone_key(longest_edge(sorted)); }
 
   const uint32_t* coords_;
   uint32_t d_, k_, bits_;
