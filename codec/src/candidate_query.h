@@ -225,10 +225,8 @@ class CandidateQuery {
     }
   };
   // Nearest for G < 2^32, each (G, i) kept as the key G * 2^32 + i: one comparison a step. The
-  // list is slots[1 .. kept], after a sentinel 0 that no key is below, so that the insertion's
-  // shift needs no index test (and little of the caller's registers).
-  // The count best packed keys (G * 2^32 + i), ascending in slots[0, count); slots not yet
-  // filled hold ~0, above every key (G < 2^32 and i < 2^32 - 1), so that the insertion is the
+  // count best keys, ascending in slots[0, count); slots not yet filled hold ~0, above every key
+  // (G < 2^32, and i < 2^32 - 1 under every vertex limit), so that the insertion is the
   // same fixed network whatever the fill: a key's place depends on the data, and a shifting loop
   // that stops there mispredicts once an insertion (the search's main cost in wall time).
   struct PackedNearest {
