@@ -202,6 +202,7 @@ class Front {
     sign_.reserve(expected_faces);
     first_apex_.reserve(expected_faces);
     if (manifold_) cells_on_face_.reserve(expected_faces);
+    queue_.reserve(expected_faces);
     query_.build(coords, n, d_, grid.bits);
     prior_ = options.prior;
     sphere_order_ = options.prior == 1 || options.prior == 4;
@@ -1233,10 +1234,13 @@ void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, 
   w.bytes(coded_bytes.data(), coded_bytes.size());
 }
 
-Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
-                           const uint8_t* data, size_t size, const Limits& limits,
-                           uint32_t& cell_size, std::vector<uint32_t>& cells) {
-  cells.clear();
+namespace {
+
+// connectivity_decode into the storage that storage(n) returns for the header's n indices
+// (nullptr: no room).
+template <class Storage>
+Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count, const uint8_t* data,
+                    size_t size, const Limits& limits, uint32_t& cell_size, Storage&& storage) {
   ByteReader r(data, size);
   const uint32_t method = r.u8();
   cell_size = r.u8();
@@ -1288,7 +1292,14 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
     irregular = count;
   }
   if (irregular > cell_count) return Status::failure("connectivity section: more irregular cells than cells");
-  cells.reserve(size_t(cell_count) * cell_size);
+  uint32_t* const cells = storage(size_t(cell_count) * cell_size);
+  if (cells == nullptr && cell_count > 0)
+    return Status::failure("connectivity section: " + std::to_string(cell_count) + " cells exceed the output");
+  size_t written = 0;
+  auto append_cell = [&](const uint32_t* tuple) {
+    std::copy(tuple, tuple + cell_size, cells + written);
+    written += cell_size;
+  };
 
   auto read_index = [&](uint32_t& v) {
     if (packed) {
@@ -1302,7 +1313,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
     for (uint32_t j = 0; j < cell_size; ++j) {
       uint32_t v;
       if (!read_index(v)) return Status::failure("connectivity section: bad or truncated irregular cell");
-      cells.push_back(v);
+      cells[written++] = v;
     }
 
   Front front(grid, grid_coords, vertex_count, cell_size, options, manifold,
@@ -1334,7 +1345,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
       if (dec.overrun()) return Status::failure("connectivity section is truncated");
     }
     if (has_repeated_vertex(tuple, cell_size)) return Status::failure("connectivity section: seed cell repeats a vertex");
-    append(cells, tuple, cell_size);
+    append_cell(tuple);
     --remaining;
     front.attach(tuple);
     while (remaining > 0 && !front.empty()) {
@@ -1373,7 +1384,7 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
         front.base_tuple(f, apex, tuple);
         if (dec.decode(models.orientation)) std::swap(tuple[0], tuple[1]);
         if (dec.overrun()) return Status::failure("connectivity section is truncated");
-        append(cells, tuple, cell_size);
+        append_cell(tuple);
         front.attach(tuple);
         --remaining;
       }
@@ -1384,6 +1395,27 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
     return Status::failure("connectivity section: unused bytes after the raw bits");
   if (packed && !dec.consumed_all()) return Status::failure("connectivity section: unused bytes after the coded part");
   return Status::success();
+}
+
+}  // namespace
+
+Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
+                           const uint8_t* data, size_t size, const Limits& limits, uint32_t& cell_size,
+                           std::vector<uint32_t>& cells) {
+  cells.clear();
+  const Status st = decode_cells(grid, grid_coords, vertex_count, data, size, limits, cell_size, [&](size_t n) {
+    cells.resize(n);
+    return cells.data();
+  });
+  if (!st) cells.clear();
+  return st;
+}
+
+Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
+                           const uint8_t* data, size_t size, const Limits& limits, uint32_t& cell_size,
+                           uint32_t* cells, size_t capacity) {
+  return decode_cells(grid, grid_coords, vertex_count, data, size, limits, cell_size,
+                      [&](size_t n) { return n <= capacity ? cells : nullptr; });
 }
 
 }  // namespace gencode

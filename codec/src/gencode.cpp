@@ -181,21 +181,32 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
   }
   Status st = decode_geometry(info, data, q, positions);
   if (!st) return st;
+  // The cells go straight into the caller's vector or buffer (the target is sized from the
+  // header, which parse_stream read), else into working memory for the attributes.
   std::vector<uint32_t> own_cells;
-  std::vector<uint32_t>& cells = cells_out != nullptr ? *cells_out : own_cells;
+  const uint32_t* cells = nullptr;
+  size_t cell_count = 0;
   uint32_t cell_size = 0;
   if (cells_wanted)
     for (const SectionInfo& s : info.sections)
       if (s.type == uint32_t(SectionType::Connectivity)) {
-        st = connectivity_decode(info.grid, q, info.vertex_count, data + s.offset, size_t(s.size), limits, cell_size,
-                                 cells);
+        const uint8_t* section = data + s.offset;
+        if (cells_target != nullptr && cells_out == nullptr) {
+          st = connectivity_decode(info.grid, q, info.vertex_count, section, size_t(s.size), limits, cell_size,
+                                   cells_target, size_t(info.cell_count) * info.cell_size);
+          cells = cells_target;
+        } else {
+          std::vector<uint32_t>& into = cells_out != nullptr ? *cells_out : own_cells;
+          st = connectivity_decode(info.grid, q, info.vertex_count, section, size_t(s.size), limits, cell_size,
+                                   into);
+          cells = into.data();
+        }
         if (!st) return st;
-        if (cells_target != nullptr) std::copy(cells.begin(), cells.end(), cells_target);
+        cell_count = size_t(info.cell_count);
       }
   if (!attributes_wanted) return Status::success();
   AttributeTopology topology;
-  topology.build(info.vertex_count, cell_size, cells.data(), cell_size ? cells.size() / cell_size : 0, q,
-                 info.grid.dimension);
+  topology.build(info.vertex_count, cell_size, cells, cell_size ? cell_count : 0, q, info.grid.dimension);
   const AttributeContext ctx{&info.grid, q, &topology};
   for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i) {
     if (attribute_outputs[i] == nullptr) continue;

@@ -75,6 +75,22 @@ size_t check_round_trip_with(const Complex& x, uint32_t bits, const Connectivity
               same_oriented_cells(back.data(), cells.data(), cells.size() / x.cell_size, x.cell_size))
       << "cells differ";
   EXPECT_EQ(reported, back) << "the encoder's decoded order differs from the decoder's";
+  // Into a caller's buffer (decode_into's path): the same cells at the header's size; a buffer
+  // one index short is refused before decoding.
+  std::vector<uint32_t> buffer(cells.size() + 1, 0xDEADBEEF);
+  uint32_t buffer_cell_size = 0;
+  st = connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size(), Limits{}, buffer_cell_size,
+                           buffer.data(), cells.size());
+  EXPECT_TRUE(st) << st.message;
+  EXPECT_EQ(buffer_cell_size, x.cell_size);
+  EXPECT_TRUE(std::equal(back.begin(), back.end(), buffer.begin()));
+  EXPECT_EQ(buffer.back(), 0xDEADBEEFu) << "wrote past the header's cells";
+  if (!cells.empty()) {
+    st = connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size(), Limits{}, buffer_cell_size,
+                             buffer.data(), cells.size() - 1);
+    EXPECT_FALSE(st);
+    EXPECT_NE(st.message.find("exceed the output"), std::string::npos) << st.message;
+  }
   // Every prefix of the section decodes in bounded work without a crash, to a clear error or to
   // well-formed cells: a method 1 decoder reads up to kVirtualZeros zeros past the end, and a
   // garbled tail may take a path that needs no more bytes (the stream container's section size
