@@ -11,6 +11,9 @@
 #include <iterator>
 #include <string>
 #include <vector>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <nlohmann/json.hpp>
 
@@ -245,22 +248,36 @@ bool load_stream(const std::string& path, gencode::DecodedPoints& decoded, std::
 int cmd_decode(const Args& args) {
   if (args.positional.size() != 2) return usage_error("decode takes IN.gnc and OUT");
   std::string error;
-  gencode::DecodedPoints decoded;
-  double decode_ms = 0;
-  if (!load_stream(args.positional[0], decoded, error, &decode_ms)) return fail(error);
+  std::vector<uint8_t> bytes;
+  if (!read_file(args.positional[0], bytes, error)) return fail(error);
+  // Only the grid coordinates and the cells, into the buffers the mesh keeps: the file gets its
+  // own float64 dequantisation, so the decoder's float32 positions would be a wasted copy.
+  const auto t0 = std::chrono::steady_clock::now();
+  gencode::StreamInfo info;
+  gencode::Status st = gencode::read_stream_info(bytes.data(), bytes.size(), info);
+  std::vector<uint32_t> grid_coords;
   gencode::io::Mesh mesh;
-  mesh.dimension = decoded.info.grid.dimension;
-  mesh.positions.resize(decoded.grid_coords.size());
+  if (st) {
+    grid_coords.resize(size_t(info.vertex_count) * info.grid.dimension);
+    mesh.simplices.resize(size_t(info.cell_count) * info.cell_size);
+    gencode::DecodeTargets targets;
+    targets.grid_coords = grid_coords.data();
+    targets.cells = mesh.simplices.empty() ? nullptr : mesh.simplices.data();
+    st = gencode::decode_into(bytes.data(), bytes.size(), targets);
+  }
+  const double decode_ms = ms_since(t0);
+  if (!st) return fail(args.positional[0] + ": " + st.message);
+  mesh.dimension = info.grid.dimension;
+  mesh.positions.resize(grid_coords.size());
   // Files get the float64 dequantisation: exact at every supported bit depth.
-  for (size_t i = 0; i < decoded.grid_coords.size(); ++i)
-    mesh.positions[i] = gencode::dequantize(decoded.info.grid, uint32_t(i % mesh.dimension), decoded.grid_coords[i]);
-  mesh.simplex_size = decoded.cell_size;
-  const size_t cell_count = decoded.cell_count();
-  mesh.simplices = std::move(decoded.cells);
-  if (!gencode::io::write_mesh(args.positional[1], mesh, error, decoded.info.grid.bits > 24)) return fail(error);
+  for (size_t i = 0; i < grid_coords.size(); ++i)
+    mesh.positions[i] = gencode::dequantize(info.grid, uint32_t(i % mesh.dimension), grid_coords[i]);
+  mesh.simplex_size = info.cell_size;
+  const size_t cell_count = size_t(info.cell_count);
+  if (!gencode::io::write_mesh(args.positional[1], mesh, error, info.grid.bits > 24)) return fail(error);
   if (!args.quiet)
     std::printf("%s -> %s: %" PRIu64 " vertices, dimension %u, %zu cells, decoded in %.1f ms\n",
-                args.positional[0].c_str(), args.positional[1].c_str(), decoded.info.vertex_count,
+                args.positional[0].c_str(), args.positional[1].c_str(), info.vertex_count,
                 mesh.dimension, cell_count, decode_ms);
   return 0;
 }
@@ -389,7 +406,21 @@ int cmd_info(const Args& args) {
 
 }  // namespace
 
+// A command runs once and exits, its stages freeing large arrays that the next one allocates
+// again (the decoder's face table, then the writer's buffers). glibc hands blocks above 128 KiB
+// back to the kernel on free, and every page of a new block costs a fault when first written:
+// on the virtual machines this is benchmarked on, 5-10 us per 4 KiB page, a sixth of a whole
+// `gencode decode` of horse. Large blocks come from the heap instead, which keeps freed memory
+// for reuse (2970 -> 2230 faults, 5-6% of that decode's wall time; the peak grows by < 1 MiB).
+static void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks beyond 32 MiB are still mapped
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
 int main(int argc, char** argv) {
+  keep_freed_memory();
   if (argc < 2) return usage_error("no command given");
   const std::string command = argv[1];
   if (command == "--help" || command == "-h" || command == "help") {

@@ -63,18 +63,43 @@ bool read_file(const std::string& path, std::string& data, std::string& error) {
   return true;
 }
 
-bool write_file(const std::string& path, const std::string& data, std::string& error) {
-  File f(std::fopen(path.c_str(), "wb"));
-  if (!f) {
-    error = path + ": cannot create: " + std::strerror(errno);
-    return false;
+// A file being written. Writers append text to `text` and call spill() after each record: once
+// the text holds kChunk bytes it goes to the file, so an output is never held whole (a binary
+// PLY of 10^7 triangles is 170 MB) and the same buffer pages are written over (each new page
+// costs a fault; the whole-file buffer was a sixth of the pages of a `gencode decode` of horse).
+// The file is created at the first spill or at finish(): a writer that refuses before its first
+// kChunk bytes leaves no file behind.
+class Output {
+ public:
+  static constexpr size_t kChunk = size_t(1) << 18;
+  explicit Output(std::string path) : path_(std::move(path)) { text.reserve(kChunk + 4096); }
+  std::string text;
+  void spill() {
+    if (text.size() >= kChunk) flush();
   }
-  bool ok = std::fwrite(data.data(), 1, data.size(), f.get()) == data.size();
-  // fclose flushes: a full disk shows up here, not in fwrite.
-  ok = (std::fclose(f.release()) == 0) && ok;
-  if (!ok) error = path + ": cannot write: " + std::strerror(errno);
-  return ok;
-}
+  // Writes what is left and closes the file; false (and `error`) when any step failed.
+  bool finish(std::string& error) {
+    flush();
+    if (file_) ok_ = (std::fclose(file_.release()) == 0) && ok_;  // fclose flushes: a full disk shows here
+    if (!ok_) error = path_ + (opened_ ? ": cannot write: " : ": cannot create: ") + reason_;
+    return ok_;
+  }
+
+ private:
+  void flush() {
+    if (ok_ && !file_) {
+      file_.reset(std::fopen(path_.c_str(), "wb"));
+      opened_ = bool(file_);
+      if (!file_) ok_ = false, reason_ = std::strerror(errno);
+    }
+    if (ok_ && std::fwrite(text.data(), 1, text.size(), file_.get()) != text.size())
+      ok_ = false, reason_ = std::strerror(errno);
+    text.clear();
+  }
+  std::string path_, reason_;
+  File file_;
+  bool ok_ = true, opened_ = false;
+};
 
 bool file_exists(const std::string& path) {
   std::error_code ec;
@@ -1090,15 +1115,16 @@ bool simplices_are(const Mesh& m, std::initializer_list<uint32_t> sizes) {
   return std::find(sizes.begin(), sizes.end(), m.simplex_size) != sizes.end();
 }
 
-bool write_obj(const Mesh& m, std::string& out, std::string& why) {
+bool write_obj(const Mesh& m, Output& o, std::string& why) {
   if (m.dimension != 3) return refuse(why, "OBJ holds 3-D positions only");
   if (!simplices_are(m, {2, 3}))
     return refuse(why, "OBJ cannot hold simplices of size " + std::to_string(m.simplex_size));
-  out.reserve(m.positions.size() * 12 + m.polygon_vertices.size() * 8);
+  std::string& out = o.text;
   for (size_t i = 0; i < m.vertex_count(); ++i) {
     out += "v ";
     put_vertex(out, m, i);
     out += '\n';
+    o.spill();
   }
   for_each_face(m, [&](const uint32_t* v, size_t n) {
     out += 'f';
@@ -1107,6 +1133,7 @@ bool write_obj(const Mesh& m, std::string& out, std::string& why) {
       put(out, uint64_t(v[k]) + 1);
     }
     out += '\n';
+    o.spill();
   });
   // Consecutive edges sharing an end become one polyline: the reader splits it back into the
   // same pairs in the same order.
@@ -1123,13 +1150,14 @@ bool write_obj(const Mesh& m, std::string& out, std::string& why) {
       put(out, uint64_t(pairs[i + 1]) + 1);
     }
     out += '\n';
+    o.spill();
   }
   return true;
 }
 
-bool write_off(const Mesh& m, std::string& out, std::string& why) {
+bool write_off(const Mesh& m, Output& o, std::string& why) {
   if (!m.edges.empty() || !simplices_are(m, {3})) return refuse(why, "OFF holds faces only");
-  out.reserve(m.positions.size() * 12 + m.polygon_vertices.size() * 8);
+  std::string& out = o.text;
   if (m.dimension == 3) {
     out += "OFF\n";
   } else {
@@ -1144,6 +1172,7 @@ bool write_off(const Mesh& m, std::string& out, std::string& why) {
   for (size_t i = 0; i < m.vertex_count(); ++i) {
     put_vertex(out, m, i);
     out += '\n';
+    o.spill();
   }
   for_each_face(m, [&](const uint32_t* v, size_t n) {
     put(out, uint64_t(n));
@@ -1152,6 +1181,7 @@ bool write_off(const Mesh& m, std::string& out, std::string& why) {
       put(out, uint64_t(v[k]));
     }
     out += '\n';
+    o.spill();
   });
   return true;
 }
@@ -1164,7 +1194,7 @@ char* put_le_at(char* p, T v) {
 }
 
 
-bool write_ply(const Mesh& m, std::string& out, std::string& why, bool double_precision) {
+bool write_ply(const Mesh& m, Output& o, std::string& why, bool double_precision) {
   if (m.dimension != 3) return refuse(why, "PLY holds 3-D positions only");
   if (!simplices_are(m, {2, 3}))
     return refuse(why, "PLY cannot hold simplices of size " + std::to_string(m.simplex_size));
@@ -1180,7 +1210,8 @@ bool write_ply(const Mesh& m, std::string& out, std::string& why, bool double_pr
   if (m.simplex_size == 2) pairs.insert(pairs.end(), m.simplices.begin(), m.simplices.end());
   // int is what most readers expect for indices; uint only when int cannot count that far.
   const char* index_type = m.vertex_count() > size_t(std::numeric_limits<int32_t>::max()) ? "uint" : "int";
-  out = "ply\nformat binary_little_endian 1.0\nelement vertex ";
+  std::string& out = o.text;
+  out += "ply\nformat binary_little_endian 1.0\nelement vertex ";
   put(out, uint64_t(m.vertex_count()));
   const char* coordinate = double_precision ? "double" : "float";
   for (const char* axis : {"x", "y", "z"}) out += std::string("\nproperty ") + coordinate + " " + axis;
@@ -1196,19 +1227,41 @@ bool write_ply(const Mesh& m, std::string& out, std::string& why, bool double_pr
     out += std::string("\nproperty ") + index_type + " vertex1\nproperty " + index_type + " vertex2";
   }
   out += "\nend_header\n";
-  // The body is sized at once and written through a pointer: one append call per value
-  // measured 8% of a whole `gencode decode` of horse.
-  size_t body = m.positions.size() * (double_precision ? 8 : 4) + pairs.size() * 4;
-  for_each_face(m, [&](const uint32_t*, size_t n) { body += (largest > 255 ? 4 : 1) + 4 * n; });
-  const size_t header = out.size();
-  out.resize(header + body);
-  char* p = &out[header];
-  for (double x : m.positions) p = double_precision ? put_le_at(p, x) : put_le_at(p, float(x));
+  // Records are written through a pointer into room made for a batch of them: one append call
+  // per value measured 8% of a whole `gencode decode` of horse. `room(n)` makes n more bytes at
+  // the end of the text; `done(p)` keeps them up to p and spills.
+  char* p = nullptr;
+  auto room = [&](size_t n) {
+    const size_t at = out.size();
+    out.resize(at + n);
+    p = &out[at];
+  };
+  auto done = [&] {
+    out.resize(size_t(p - out.data()));
+    o.spill();
+  };
+  constexpr size_t kBatch = 4096;
+  for (size_t i = 0; i < m.positions.size(); i += kBatch) {
+    const size_t end = std::min(m.positions.size(), i + kBatch);
+    room((end - i) * (double_precision ? 8 : 4));
+    for (size_t j = i; j < end; ++j)
+      p = double_precision ? put_le_at(p, m.positions[j]) : put_le_at(p, float(m.positions[j]));
+    done();
+  }
+  size_t batched = 0;
   for_each_face(m, [&](const uint32_t* v, size_t n) {
+    if (batched == 0) room(kBatch * (4 + 4 * largest));
     p = largest > 255 ? put_le_at(p, uint32_t(n)) : put_le_at(p, uint8_t(n));
     for (size_t k = 0; k < n; ++k) p = put_le_at(p, v[k]);
+    if (++batched == kBatch) batched = 0, done();
   });
-  for (uint32_t v : pairs) p = put_le_at(p, v);
+  if (batched) done();
+  for (size_t i = 0; i < pairs.size(); i += kBatch) {
+    const size_t end = std::min(pairs.size(), i + kBatch);
+    room((end - i) * 4);
+    for (size_t j = i; j < end; ++j) p = put_le_at(p, pairs[j]);
+    done();
+  }
   return true;
 }
 
@@ -1246,8 +1299,8 @@ bool write_tetgen(const std::string& path, const Mesh& m, std::string& error, bo
   std::string why;
   if (!ele_cells(m, cells, size, why)) return refuse(error, path + ": " + why);
   if (ele_path && cells.empty()) return refuse(error, path + ": the mesh has no cells for a .ele");
-  std::string out;
-  out.reserve(m.positions.size() * 12 + 32);
+  Output node(node_path);
+  std::string& out = node.text;
   put(out, uint64_t(m.vertex_count()));
   out += ' ';
   put(out, uint64_t(m.dimension));
@@ -1257,31 +1310,34 @@ bool write_tetgen(const std::string& path, const Mesh& m, std::string& error, bo
     out += ' ';
     put_vertex(out, m, i);
     out += '\n';
+    node.spill();
   }
-  if (!write_file(node_path, out, error)) return false;
+  if (!node.finish(error)) return false;
   if (cells.empty()) {
     if (file_exists(ele_path_name) && std::remove(ele_path_name.c_str()) != 0)
       return refuse(error, ele_path_name + ": cannot remove the stale .ele: " + std::strerror(errno));
     return true;
   }
-  out.clear();
+  Output ele(ele_path_name);
+  std::string& text = ele.text;
   size_t count = cells.size() / size;
-  put(out, uint64_t(count));
-  out += ' ';
-  put(out, uint64_t(size));
-  out += " 0\n";
+  put(text, uint64_t(count));
+  text += ' ';
+  put(text, uint64_t(size));
+  text += " 0\n";
   for (size_t i = 0; i < count; ++i) {
-    put(out, uint64_t(i));
+    put(text, uint64_t(i));
     for (uint32_t k = 0; k < size; ++k) {
-      out += ' ';
-      put(out, uint64_t(cells[i * size + k]));
+      text += ' ';
+      put(text, uint64_t(cells[i * size + k]));
     }
-    out += '\n';
+    text += '\n';
+    ele.spill();
   }
-  return write_file(ele_path_name, out, error);
+  return ele.finish(error);
 }
 
-bool write_medit(const Mesh& m, std::string& out, std::string& why) {
+bool write_medit(const Mesh& m, Output& o, std::string& why) {
   if (m.dimension != 3) return refuse(why, "Medit output is 3-D only");
   if (!simplices_are(m, {2, 3, 4}))
     return refuse(why, "Medit cannot hold simplices of size " + std::to_string(m.simplex_size));
@@ -1298,13 +1354,14 @@ bool write_medit(const Mesh& m, std::string& out, std::string& why) {
   // Simplices go before polygon triangles so that a triangle mesh keeps its order.
   if (m.simplex_size == 2 || m.simplex_size == 3)
     by_size[m.simplex_size].insert(by_size[m.simplex_size].begin(), m.simplices.begin(), m.simplices.end());
-  out.reserve(m.positions.size() * 12 + m.simplices.size() * 8 + 128);
+  std::string& out = o.text;
   out += "MeshVersionFormatted 2\n\nDimension 3\n\nVertices\n";
   put(out, uint64_t(m.vertex_count()));
   out += '\n';
   for (size_t i = 0; i < m.vertex_count(); ++i) {
     put_vertex(out, m, i);
     out += " 0\n";
+    o.spill();
   }
   auto section = [&](const char* keyword, const std::vector<uint32_t>& cells, uint32_t size) {
     if (cells.empty()) return;
@@ -1319,6 +1376,7 @@ bool write_medit(const Mesh& m, std::string& out, std::string& why) {
         out += ' ';
       }
       out += "0\n";
+      o.spill();
     }
   };
   section("Edges", by_size[2], 2);
@@ -1380,7 +1438,8 @@ bool write_impl(const std::string& path, const Mesh& m, std::string& error, bool
   if (!validate_impl(m, error)) return refuse(error, path + ": " + error);
   std::string_view ext = extension_of(path);
   if (iequals(ext, "node") || iequals(ext, "ele")) return write_tetgen(path, m, error, iequals(ext, "ele"));
-  std::string out, why;
+  Output out(path);
+  std::string why;
   bool ok;
   if (iequals(ext, "obj"))
     ok = write_obj(m, out, why);
@@ -1393,7 +1452,7 @@ bool write_impl(const std::string& path, const Mesh& m, std::string& error, bool
   else
     return refuse(error, path + ": unknown mesh format '" + std::string(ext) + "'");
   if (!ok) return refuse(error, path + ": " + why);
-  return write_file(path, out, error);
+  return out.finish(error);
 }
 
 bool read_impl(const std::string& path, Mesh& mesh, std::string& error, std::vector<std::string>* warnings) {

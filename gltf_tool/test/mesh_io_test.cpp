@@ -493,11 +493,43 @@ TEST_F(MeshIoFiles, RoundTripMedit) {
   expect_same(round_trip(edges, "e.MESH"), edges);
 }
 
+// Outputs far larger than the writers' 256 KiB chunk (each is passed to the file in pieces):
+// every format reads back the same mesh, and a writer's file is complete when it returns.
+TEST_F(MeshIoFiles, LargeOutputsRoundTripInChunks) {
+  constexpr uint32_t kSide = 160;  // 25921 vertices, 51200 triangles: 0.9 MB of binary PLY
+  Mesh m;
+  for (uint32_t y = 0; y <= kSide; ++y)
+    for (uint32_t x = 0; x <= kSide; ++x)
+      m.positions.insert(m.positions.end(), {double(x) * 0.25, double(y) * -0.5, double((x * 7 + y * 3) % 11)});
+  m.polygon_offsets.push_back(0);
+  for (uint32_t y = 0; y < kSide; ++y)
+    for (uint32_t x = 0; x < kSide; ++x) {
+      const uint32_t a = y * (kSide + 1) + x;
+      m.polygon_vertices.insert(m.polygon_vertices.end(), {a, a + 1, a + kSide + 2, a, a + kSide + 2, a + kSide + 1});
+      m.polygon_offsets.push_back(uint32_t(m.polygon_vertices.size()) - 3);
+      m.polygon_offsets.push_back(uint32_t(m.polygon_vertices.size()));
+    }
+  const size_t chunk = size_t(1) << 18;
+  for (const char* name : {"big.obj", "big.off", "big.ply"}) {
+    expect_same(round_trip(m, name), m);
+    EXPECT_GT(fs::file_size(path(name)), 3 * chunk) << name;
+  }
+  expect_same(round_trip(m, "big_double.ply", true), m);
+  Mesh tri = m;  // Medit and .node/.ele give triangles back as simplices
+  tri.simplex_size = 3;
+  tri.simplices = tri.polygon_vertices;
+  tri.polygon_offsets.clear();
+  tri.polygon_vertices.clear();
+  for (const char* name : {"big.mesh", "big.ele"}) expect_same(round_trip(tri, name), tri);
+  for (const char* name : {"big.mesh", "big.ele", "big.node"}) EXPECT_GT(fs::file_size(path(name)), chunk) << name;
+}
+
 TEST_F(MeshIoFiles, WritersRefuseWhatTheFormatCannotHold) {
   std::string error;
   auto refuses = [&](const Mesh& m, const std::string& name, const char* why, bool dp = false) {
     EXPECT_FALSE(gencode::io::write_mesh(path(name), m, error, dp)) << name;
     EXPECT_NE(error.find(why), std::string::npos) << name << ": " << error;
+    EXPECT_FALSE(fs::exists(path(name))) << name << ": a refused mesh leaves no file";
   };
   Mesh flat = awkward_mesh(2);
   refuses(flat, "a.obj", "3-D");
