@@ -64,6 +64,35 @@ class CandidateQuery {
   // annulus(centre, scale, 0, hi) sorted by (G, i) without the rejected ones. (Balls that the
   // uniform grid covers are answered from it instead: the same points.)
   static constexpr uint32_t kMaxNearest = 32;
+
+  // A rejection rule as data, for nearest(): the face's `count` vertices and an extra vertex
+  // (UINT32_MAX: none), and, when `closed` is set, every vertex whose bit is set there (bit
+  // i % 8 of byte i / 8, the array padded with 2 bytes beyond the last vertex's). The grid's
+  // 16-bit lanes apply it to 8 points at once, so the points it rejects are never visited: no
+  // branch per candidate on whether it is rejected (a coin toss for the predictor near the
+  // front, where about a third of the points are closed).
+  struct Exclusion {
+    const uint32_t* vertices = nullptr;
+    uint32_t count = 0, extra = UINT32_MAX;
+    const uint8_t* closed = nullptr;
+    bool operator()(uint32_t i) const {
+      bool out = i == extra || (closed != nullptr && ((closed[i >> 3] >> (i & 7)) & 1));
+      for (uint32_t j = 0; j < count; ++j) out |= vertices[j] == i;
+      return out;
+    }
+    // Bit j set: point i + j is rejected (j < 8).
+    uint32_t block(uint32_t i) const {
+      auto bit = [i](uint32_t v) { const uint32_t o = v - i; return uint32_t(o < 8) << (o & 7); };
+      uint32_t m = bit(extra);
+      for (uint32_t j = 0; j < count; ++j) m |= bit(vertices[j]);
+      if (closed != nullptr) {
+        const uint32_t w = uint32_t(closed[i >> 3]) | uint32_t(closed[(i >> 3) + 1]) << 8;
+        m |= (w >> (i & 7)) & 0xFF;
+      }
+      return m;
+    }
+  };
+
   template <class Reject>
   uint32_t nearest(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject&& reject,
                    std::pair<u128, uint32_t>* best) const {
@@ -93,12 +122,20 @@ class CandidateQuery {
   uint32_t packed_nearest(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
                           std::pair<u128, uint32_t>* best) const {
     PackedNearest top(count);
-    auto keep = [&](u128 g, uint32_t i) {
-      const uint64_t key = uint64_t(g) << 32 | i;
-      if (top.accepts(key) && !reject(i)) top.insert(key);
-    };
     auto bound = [&]() { return top.bound(); };
-    if (ball_in_grid(centre, scale, hi, keep, bound)) return top.write(best);
+    if constexpr (std::is_same_v<std::decay_t<Reject>, Exclusion>) {
+      auto keep = [&](u128 g, uint32_t i) {  // the grid visits no rejected point
+        const uint64_t key = uint64_t(g) << 32 | i;
+        if (top.accepts(key)) top.insert(key);
+      };
+      if (ball_in_grid(centre, scale, hi, keep, bound, reject)) return top.write(best);
+    } else {
+      auto keep = [&](u128 g, uint32_t i) {
+        const uint64_t key = uint64_t(g) << 32 | i;
+        if (top.accepts(key) && !reject(i)) top.insert(key);
+      };
+      if (ball_in_grid(centre, scale, hi, keep, bound)) return top.write(best);
+    }
     return nearest_kd(centre, scale, hi, count, reject, best);
   }
   template <class Reject>
@@ -122,15 +159,22 @@ class CandidateQuery {
   bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit) const {
     return ball_in_grid(centre, scale, hi, visit, [] { return ~uint64_t(0); });
   }
-  template <class Visit, class Bound>
-  bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound) const;
+  // With `filter` (an Exclusion), the points it rejects are not visited.
+  struct NoFilter {
+    bool operator()(uint32_t) const { return false; }
+    uint32_t block(uint32_t) const { return 0; }
+  };
+  template <class Visit, class Bound, class Filter = NoFilter>
+  bool ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound,
+                    const Filter& filter = Filter()) const;
   // ball_in_grid's point loop over the run [begin, end) of one cell, from the 16-bit lanes: for
   // balls whose cells all lie within 2^15 of the centre (scaled) on every axis.
-  template <uint32_t D, int64_t S, class Visit, class Bound>
+  template <uint32_t D, int64_t S, class Visit, class Bound, class Filter>
   void scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale, uint64_t h, Visit& visit,
-                  Bound& bound) const;
-  template <uint32_t D, int64_t S, class Visit, class Bound>
-  bool ball_in_grid_in(const int64_t* centre, int64_t scale, uint64_t h, Visit& visit, Bound& bound) const;
+                  Bound& bound, const Filter& filter) const;
+  template <uint32_t D, int64_t S, class Visit, class Bound, class Filter>
+  bool ball_in_grid_in(const int64_t* centre, int64_t scale, uint64_t h, Visit& visit, Bound& bound,
+                       const Filter& filter) const;
 
   // The grid's cell side is 2^grid_shift(); no grid when cells_ is empty.
   uint32_t grid_shift() const { return shift_; }
@@ -390,18 +434,19 @@ uint32_t CandidateQuery::nearest_in(const int64_t* centre, int64_t scale, u128 h
   return list.write(best);
 }
 
-template <class Visit, class Bound>
-bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound) const {
+template <class Visit, class Bound, class Filter>
+bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi, Visit& visit, Bound&& bound,
+                                  const Filter& filter) const {
   if (cells_.empty() || hi > (u128(1) << 62) || !narrow_enough(centre, scale)) return false;
   if (hi == 0) return true;
   // Triangles in 3D (d = 3, scale k = 2) with constant trip counts and shifts for the divisions.
-  if (d_ == 3 && scale == 2) return ball_in_grid_in<3, 2>(centre, scale, uint64_t(hi), visit, bound);
-  return ball_in_grid_in<0, 0>(centre, scale, uint64_t(hi), visit, bound);
+  if (d_ == 3 && scale == 2) return ball_in_grid_in<3, 2>(centre, scale, uint64_t(hi), visit, bound, filter);
+  return ball_in_grid_in<0, 0>(centre, scale, uint64_t(hi), visit, bound, filter);
 }
 
-template <uint32_t D, int64_t S, class Visit, class Bound>
+template <uint32_t D, int64_t S, class Visit, class Bound, class Filter>
 bool CandidateQuery::ball_in_grid_in(const int64_t* centre, int64_t scale_arg, uint64_t h, Visit& visit,
-                                     Bound& bound) const {
+                                     Bound& bound, const Filter& filter) const {
   const uint32_t d = D ? D : d_;  // D, S: the dimension and scale when known at compile time
   const int64_t scale = S ? S : scale_arg;
   // r >= sqrt(h): a point of the ball has |scale * p[a] - centre[a]| < r on every axis. (The
@@ -466,21 +511,21 @@ bool CandidateQuery::ball_in_grid_in(const int64_t* centre, int64_t scale_arg, u
     const Cell* cell = find_cell(list[c].key);
     if (!cell) continue;
     if (short_reach) {
-      scan_lanes<D, S>(cell->begin, cell->end, centre, scale, h, visit, bound);
+      scan_lanes<D, S>(cell->begin, cell->end, centre, scale, h, visit, bound, filter);
       continue;
     }
     for (uint32_t i = cell->begin; i < cell->end; ++i) {
       const uint64_t g = d == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
                                : point_distance<uint64_t, D>(i, centre, scale);
-      if (g < h) visit(u128(g), i);
+      if (g < h && !filter(i)) visit(u128(g), i);
     }
   }
   return true;
 }
 
-template <uint32_t D, int64_t S, class Visit, class Bound>
+template <uint32_t D, int64_t S, class Visit, class Bound, class Filter>
 void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* centre, int64_t scale_arg, uint64_t h,
-                                Visit& visit, Bound& bound) const {
+                                Visit& visit, Bound& bound, const Filter& filter) const {
   const uint32_t d = D ? D : d_;
   const int64_t scale = S ? S : scale_arg;
   const uint16_t* x = lanes_.data();
@@ -520,6 +565,7 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
     const __m128i in16 = _mm_packs_epi32(in_lo, in_hi);
     uint32_t mask = uint32_t(_mm_movemask_epi8(_mm_packs_epi16(in16, zero))) & valid;
     if (mask == 0) return;
+    mask &= ~filter.block(i);
     alignas(16) uint32_t g[8];
     _mm_store_si128(reinterpret_cast<__m128i*>(g), g_lo);
     _mm_store_si128(reinterpret_cast<__m128i*>(g + 4), g_hi);
@@ -539,7 +585,7 @@ void CandidateQuery::scan_lanes(uint32_t begin, uint32_t end, const int64_t* cen
     const int64_t ty = d > 1 ? scale * int64_t(y[i]) - centre[1] : 0;
     const int64_t tz = d > 2 ? scale * int64_t(z[i]) - centre[2] : 0;
     const uint64_t g = uint64_t(tx * tx + ty * ty + tz * tz);
-    if (g < h && g <= bound()) visit(u128(g), i);
+    if (g < h && g <= bound() && !filter(i)) visit(u128(g), i);
   }
 #endif
 }

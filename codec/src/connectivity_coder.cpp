@@ -211,7 +211,7 @@ class Front {
     // G's terms: a centre is a sum of k grid points, so |k x - centre| < k 2^bits on each axis.
     scaled_narrow_ = u128(uint64_t(k_) << grid.bits) * (uint64_t(k_) << grid.bits) * d_ < (u128(1) << 64);
     if (manifold_) {
-      closed_.assign(n, 0);
+      closed_.assign(n / 8 + 3, 0);  // a bit per vertex, and the padding Exclusion::block reads
       open_faces_.assign(n, 0);
     }
   }
@@ -266,7 +266,11 @@ class Front {
       queue_.push(face_key(sorted), id);
     }
     if (manifold_)
-      for (uint32_t j = 0; j <= k; ++j) closed_[cell[j]] = open_faces_[cell[j]] == 0;  // now used
+      for (uint32_t j = 0; j <= k; ++j) {  // now used
+        const uint32_t v = cell[j];
+        const uint8_t bit = uint8_t(1u << (v & 7));
+        closed_[v >> 3] = open_faces_[v] == 0 ? closed_[v >> 3] | bit : closed_[v >> 3] & ~bit;
+      }
   }
 
   // Whether w can never be an apex of face: a vertex of the face, or one the manifold prior
@@ -281,7 +285,7 @@ class Front {
       for (uint32_t i = 0; i < k_; ++i)  // k is small: a scan beats a binary search
         if (tau[i] == w) return true;
     }
-    return manifold_ && (w == first_apex || closed_[w]);
+    return manifold_ && (w == first_apex || ((closed_[w >> 3] >> (w & 7)) & 1));
   }
 
   // Manifold prior: a face with two cells is complete and is skipped without a symbol.
@@ -813,8 +817,11 @@ class Front {
     std::pair<u128, uint32_t> best[kNearCount];
     const uint32_t* tau = faces_.sorted_vertices(face);
     const uint32_t first_apex = first_apex_[face];
-    near_kept_ = query_.nearest(near_centre_, int64_t(k_), near_hi_, kNearCount,
-                                [&](uint32_t v) { return excluded(tau, first_apex, v); }, best);
+    CandidateQuery::Exclusion exclusion;  // excluded(tau, first_apex, v) as data
+    exclusion.vertices = tau;
+    exclusion.count = k_;
+    if (manifold_) exclusion.extra = first_apex, exclusion.closed = closed_.data();
+    near_kept_ = query_.nearest(near_centre_, int64_t(k_), near_hi_, kNearCount, exclusion, best);
     for (uint32_t i = 0; i < near_kept_; ++i) near_.push_back(gathered_[i] = best[i].second);
     near_last_g_ = near_kept_ ? best[near_kept_ - 1].first : 0;
     gathered_face_ = face;
@@ -904,8 +911,9 @@ class Front {
   FaceTable faces_;
   std::vector<uint8_t> cells_on_face_;  // manifold prior only: 1 or 2
   std::vector<uint32_t> first_apex_;    // the apex of the cell that created the face
-  // Manifold prior only, per vertex: in a cell, and no face with one cell (used, and
-  // open_faces_ 0). Only a cell's vertices change either, so attach updates it for them.
+  // Manifold prior only, a bit per vertex (bit v % 8 of byte v / 8): in a cell, and no face with
+  // one cell (used, and open_faces_ 0). Only a cell's vertices change either, so attach updates
+  // it for them.
   std::vector<uint8_t> closed_;
   std::vector<uint32_t> open_faces_;    // manifold prior only, per vertex: faces with one cell
   // Per face: its vertices in the creating cell's order (not for edges), and that cell's sign

@@ -17,25 +17,40 @@ class FrontQueue {
   void clear() {
     packed_.clear();
     wide_.clear();
+    hot_count_ = 0;
   }
   void reserve(size_t n) { packed_.reserve(n); }
-  bool empty() const { return packed_.empty() && wide_.empty(); }
-  size_t size() const { return packed_.size() + wide_.size(); }
+  bool empty() const { return hot_count_ == 0 && packed_.empty() && wide_.empty(); }
+  size_t size() const { return hot_count_ + packed_.size() + wide_.size(); }
 
   // face must exceed every face pushed before.
   void push(uint64_t key, uint32_t face) {
-    if (wide_.empty() && key < kPackedKeys && face < kPackedFaces) {
-      packed_.push_back(pack(key, face));
-      sift_up(packed_, packed_.size() - 1);
-      return;
+    if (hot_count_ == kHot) {
+      push_heap(hot_[0]);
+      for (uint32_t i = 1; i < kHot; ++i) hot_[i - 1] = hot_[i];
+      --hot_count_;
     }
-    if (!packed_.empty()) unpack();
-    wide_.push_back({key, face});
-    sift_up(wide_, wide_.size() - 1);
+    hot_[hot_count_++] = {key, face};
   }
 
   // The face with the largest key; among equal keys, the one pushed first.
-  uint32_t pop() { return wide_.empty() ? unpack_face(pop_top(packed_)) : pop_top(wide_).face; }
+  uint32_t pop() {
+    // The advancing front mostly pops a face its last cell has just created (on the corpus
+    // surfaces more than half the pops take the newest face): the last kHot pushes wait outside
+    // the heap, and one that beats the heap's top leaves without a sift through it (at 10^6
+    // triangles each level of the heap is a cache miss).
+    if (hot_count_ > 0) {
+      uint32_t best = 0;
+      for (uint32_t i = 1; i < hot_count_; ++i) best = before(hot_[i], hot_[best]) ? i : best;
+      if (heap_empty() || before(hot_[best], heap_top())) {
+        const uint32_t face = hot_[best].face;
+        for (uint32_t i = best + 1; i < hot_count_; ++i) hot_[i - 1] = hot_[i];
+        --hot_count_;
+        return face;
+      }
+    }
+    return wide_.empty() ? unpack_face(pop_top(packed_)) : pop_top(wide_).face;
+  }
 
  private:
   // Keys below 2^40 (monotone_key's: a bit length, then 32 bits) and faces below 2^24 (meshes
@@ -51,6 +66,24 @@ class FrontQueue {
     uint64_t key;
     uint32_t face;
   };
+  // The newest pushes, oldest first; any order would pop the same faces (the order is total).
+  static constexpr uint32_t kHot = 2;
+  Entry hot_[kHot];
+  uint32_t hot_count_ = 0;
+  bool heap_empty() const { return packed_.empty() && wide_.empty(); }
+  Entry heap_top() const {
+    return wide_.empty() ? Entry{packed_[0] >> kFaceBits, unpack_face(packed_[0])} : wide_[0];
+  }
+  void push_heap(const Entry& e) {
+    if (wide_.empty() && e.key < kPackedKeys && e.face < kPackedFaces) {
+      packed_.push_back(pack(e.key, e.face));
+      sift_up(packed_, packed_.size() - 1);
+      return;
+    }
+    if (!packed_.empty()) unpack();
+    wide_.push_back(e);
+    sift_up(wide_, wide_.size() - 1);
+  }
   static bool before(uint64_t a, uint64_t b) { return a > b; }
   static bool before(const Entry& a, const Entry& b) {
     return a.key != b.key ? a.key > b.key : a.face < b.face;

@@ -142,6 +142,30 @@ void check_nearest(const DecodedPoints& pts, uint32_t seed, int queries, size_t*
     for (uint32_t j = 0; j < kept; ++j) ASSERT_TRUE(got[j] == want[j]) << "query " << q << " place " << j;
     auto ignore = [](u128, uint32_t) {};
     if (grid_answers) *grid_answers += query.ball_in_grid(centre.data(), k, hi, ignore);
+    // The same with the rule as data (what the grid's lanes apply 8 points at a time): a face's
+    // vertices, an extra vertex and a bit set of closed vertices, about a third of them.
+    std::vector<uint8_t> closed(n / 8 + 3, 0);
+    for (uint32_t i = 0; i < n; ++i)
+      if (rng() % 3 == 0) closed[i >> 3] |= uint8_t(1u << (i & 7));
+    const uint32_t face[3] = {uint32_t(rng() % n), uint32_t(rng() % n), uint32_t(rng() % n)};
+    CandidateQuery::Exclusion exclusion;
+    exclusion.vertices = face;
+    exclusion.count = uint32_t(k);
+    if (q % 3 != 0) exclusion.extra = uint32_t(rng() % n);
+    if (q % 4 != 0) exclusion.closed = closed.data();
+    want.clear();
+    for (uint32_t i = 0; i < n; ++i) {
+      const u128 g = scaled_distance(pts.grid_coords.data() + size_t(i) * d, centre.data(), k, d);
+      bool out = i == exclusion.extra || (exclusion.closed && ((closed[i >> 3] >> (i & 7)) & 1));
+      for (int64_t j = 0; j < k; ++j) out = out || face[j] == i;
+      if (g < hi && !out) want.push_back({g, i});
+    }
+    std::sort(want.begin(), want.end());
+    want.resize(std::min<size_t>(want.size(), count));
+    const uint32_t excluded_kept = query.nearest(centre.data(), k, hi, count, exclusion, got);
+    ASSERT_EQ(excluded_kept, want.size()) << "query " << q << " with an Exclusion";
+    for (uint32_t j = 0; j < excluded_kept; ++j)
+      ASSERT_TRUE(got[j] == want[j]) << "query " << q << " place " << j << " with an Exclusion";
   });
 }
 
