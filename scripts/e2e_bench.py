@@ -8,7 +8,8 @@ For every mesh (OBJ/PLY; --grid N writes a binary PLY height field of about N tr
 same surface as gencode_bench --synthetic-mesh) both tools encode the same file at the same
 quantisation and decode their own stream to a PLY file. Runs are interleaved (gencode, draco,
 gencode, ...) so that the machine's load hits both alike; the medians and their ratios are
-printed. Quote the ratios: absolute times on a shared machine are noisy.
+printed, then the ratios of the fastest runs (the least disturbed by other load). Quote the
+ratios: absolute times on a shared machine are noisy.
 """
 import argparse, math, os, statistics, struct, subprocess, sys, tempfile, time
 
@@ -55,7 +56,8 @@ def main():
         p = os.path.join(tmp, "grid_%d.ply" % n)
         write_grid_ply(p, n)
         inputs.append(p)
-    print("%-22s %9s %9s %6s | %9s %9s %6s" % ("mesh", "gnc enc", "drc enc", "ratio", "gnc dec", "drc dec", "ratio"))
+    print("%-22s %9s %9s %6s | %9s %9s %6s | %13s" % ("mesh", "gnc enc", "drc enc", "ratio", "gnc dec", "drc dec", "ratio",
+                                                     "fastest e/d"))
     for path in inputs:
         name = os.path.basename(path)
         g, d = os.path.join(tmp, "x.gnc"), os.path.join(tmp, "x.drc")
@@ -67,7 +69,9 @@ def main():
             gd.append(timed([a.gencode, "decode", g, gp, "--quiet"]))
             dd.append(timed(["draco_decoder", "-i", d, "-o", dp]))
         m = [statistics.median(x) * 1000 for x in (ge, de, gd, dd)]
-        print("%-22s %7.0fms %7.0fms %6.2f | %7.0fms %7.0fms %6.2f" % (name, m[0], m[1], m[0] / m[1], m[2], m[3], m[2] / m[3]))
+        f = [min(x) for x in (ge, de, gd, dd)]  # the fastest runs: what the machine's load left alone
+        print("%-22s %7.0fms %7.0fms %6.2f | %7.0fms %7.0fms %6.2f | %6.2f %6.2f" %
+              (name, m[0], m[1], m[0] / m[1], m[2], m[3], m[2] / m[3], f[0] / f[1], f[2] / f[3]))
         sys.stdout.flush()
 
 

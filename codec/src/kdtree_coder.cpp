@@ -231,6 +231,20 @@ void kdtree_encode(const Quantization& grid, const uint32_t* grid_coords, size_t
   w.bytes(raw_bytes.data(), raw_bytes.size());
 }
 
+namespace {
+
+// One point's d coordinates: inline for 3D, where the library call that std::copy of a run-time
+// length becomes cost 15% of the geometry decoder's instructions (horse: 29.9 M -> 25.5 M).
+inline void copy_point(const uint32_t* from, uint32_t d, uint32_t* to) {
+  if (d == 3) {
+    to[0] = from[0], to[1] = from[1], to[2] = from[2];
+    return;
+  }
+  std::copy(from, from + d, to);
+}
+
+}  // namespace
+
 Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_t* data,
                      size_t size, uint32_t* grid_coords) {
   const uint32_t d = grid.dimension;
@@ -255,7 +269,7 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
   size_t top = 0;
   auto push = [&](const DecNode& n, const uint32_t* corner) {
     stack[top] = n;
-    std::copy(corner, corner + d, corners.data() + top * d);
+    copy_point(corner, d, corners.data() + top * d);
     ++top;
   };
   std::vector<uint32_t> cell(d, 0);
@@ -269,13 +283,13 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
   }
   auto emit = [&](const uint32_t* p, uint64_t copies) {
     for (uint64_t c = 0; c < copies; ++c, ++written)
-      std::copy(p, p + d, grid_coords + written * d);
+      copy_point(p, d, grid_coords + written * d);
   };
 
   while (top > 0) {
     --top;
     const DecNode node = stack[top];
-    std::copy(corners.data() + top * d, corners.data() + (top + 1) * d, cell.begin());
+    copy_point(corners.data() + top * d, d, cell.data());
 
     if (node.kind == kLone) {
       const uint32_t* prev = written > 0 ? grid_coords + (written - 1) * d : nullptr;
