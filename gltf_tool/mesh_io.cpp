@@ -1227,9 +1227,10 @@ bool write_ply(const Mesh& m, Output& o, std::string& why, bool double_precision
     out += std::string("\nproperty ") + index_type + " vertex1\nproperty " + index_type + " vertex2";
   }
   out += "\nend_header\n";
-  // Records are written through a pointer into room made for a batch of them: one append call
-  // per value measured 8% of a whole `gencode decode` of horse. `room(n)` makes n more bytes at
-  // the end of the text; `done(p)` keeps them up to p and spills.
+  // Values are written through a pointer into room made for a batch of coordinates or indices,
+  // or for one face: one append call per value measured 8% of a whole `gencode decode` of horse.
+  // room(n) makes n more bytes at the end of the text and points p at them; done() keeps the
+  // text up to p and spills.
   char* p = nullptr;
   auto room = [&](size_t n) {
     const size_t at = out.size();
@@ -1248,14 +1249,12 @@ bool write_ply(const Mesh& m, Output& o, std::string& why, bool double_precision
       p = double_precision ? put_le_at(p, m.positions[j]) : put_le_at(p, float(m.positions[j]));
     done();
   }
-  size_t batched = 0;
-  for_each_face(m, [&](const uint32_t* v, size_t n) {
-    if (batched == 0) room(kBatch * (4 + 4 * largest));
+  for_each_face(m, [&](const uint32_t* v, size_t n) {  // room for this face alone: polygons can be large
+    room((largest > 255 ? 4 : 1) + 4 * n);
     p = largest > 255 ? put_le_at(p, uint32_t(n)) : put_le_at(p, uint8_t(n));
     for (size_t k = 0; k < n; ++k) p = put_le_at(p, v[k]);
-    if (++batched == kBatch) batched = 0, done();
+    done();
   });
-  if (batched) done();
   for (size_t i = 0; i < pairs.size(); i += kBatch) {
     const size_t end = std::min(pairs.size(), i + kBatch);
     room((end - i) * 4);

@@ -522,6 +522,20 @@ TEST_F(MeshIoFiles, LargeOutputsRoundTripInChunks) {
   tri.polygon_vertices.clear();
   for (const char* name : {"big.mesh", "big.ele"}) expect_same(round_trip(tri, name), tri);
   for (const char* name : {"big.mesh", "big.ele", "big.node"}) EXPECT_GT(fs::file_size(path(name)), chunk) << name;
+  // One polygon of 70000 vertices (its record alone is larger than a chunk) among triangles.
+  Mesh polygon;
+  polygon.polygon_offsets = {0};
+  for (uint32_t i = 0; i < 70000; ++i) {
+    polygon.positions.insert(polygon.positions.end(), {double(i % 977), double(i / 977), 0.5});
+    polygon.polygon_vertices.push_back(i);
+  }
+  polygon.polygon_offsets.push_back(70000);
+  for (uint32_t i = 0; i + 2 < 3000; i += 3) {
+    polygon.polygon_vertices.insert(polygon.polygon_vertices.end(), {i, i + 1, i + 2});
+    polygon.polygon_offsets.push_back(uint32_t(polygon.polygon_vertices.size()));
+  }
+  expect_same(round_trip(polygon, "polygon.ply"), polygon);
+  expect_same(round_trip(polygon, "polygon.obj"), polygon);
 }
 
 TEST_F(MeshIoFiles, WritersRefuseWhatTheFormatCannotHold) {
