@@ -814,7 +814,7 @@ class Front {
     near_.clear();
     near_hi_ = threshold_ceil((range_base(face) + 1) * step_);  // range 0 of G: the ball
     face_centre(face, near_centre_);
-    std::pair<u128, uint32_t> best[kNearCount];
+    std::pair<u128, uint32_t>* best = near_best_;  // a member: a local array was zeroed each call
     const uint32_t* tau = faces_.sorted_vertices(face);
     const uint32_t first_apex = first_apex_[face];
     CandidateQuery::Exclusion exclusion;  // excluded(tau, first_apex, v) as data
@@ -932,6 +932,7 @@ class Front {
   u128 near_hi_ = 0, near_last_g_ = 0;
   uint32_t near_kept_ = 0;
   uint32_t gathered_face_ = UINT32_MAX, gathered_[kNearCount];  // gather_near's last face and list
+  std::pair<u128, uint32_t> near_best_[kNearCount];  // gather_near's query output
   uint32_t head_face_ = UINT32_MAX, head_first_ = 0;  // delaunay_context's face and first entry
   // What delaunay_context (the triangle path) found for its face, until the next attach (its
   // gathered list stays in gathered_): whether the search put a vertex first, which, and the
