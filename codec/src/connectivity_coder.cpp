@@ -292,7 +292,20 @@ class Front {
   bool complete(uint32_t face) const { return manifold_ && cells_on_face_[face] >= 2; }
 
   bool empty() const { return queue_.empty(); }
-  uint32_t pop() { return queue_.pop(); }
+  // The next pop is the newest face (created a moment ago, so in cache) or the heap's top,
+  // whose per-face data is anywhere in arrays of megabytes: it is fetched while this face is
+  // worked on (at 10^6 triangles the first read of a popped face's first apex was a cache
+  // miss that cost 8% of the decode).
+  uint32_t pop() {
+    const uint32_t face = queue_.pop();
+    const uint32_t next = queue_.heap_top();
+    if (next != UINT32_MAX) {
+      __builtin_prefetch(faces_.sorted_vertices(next));
+      __builtin_prefetch(first_apex_.data() + next);
+      if (manifold_) __builtin_prefetch(cells_on_face_.data() + next);
+    }
+    return face;
+  }
   const uint32_t* sorted_vertices(uint32_t face) const { return faces_.sorted_vertices(face); }
 
   // G(tau, w) = |k w - sum(tau)|^2.

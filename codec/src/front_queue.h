@@ -33,6 +33,10 @@ class FrontQueue {
     hot_[hot_count_++] = {key, face};
   }
 
+  // The face at the heap's top (not counting the newest pushes), UINT32_MAX when it is empty:
+  // the next pop unless a newer face beats it.
+  uint32_t heap_top() const { return heap_empty() ? UINT32_MAX : heap_top_entry().face; }
+
   // The face with the largest key; among equal keys, the one pushed first.
   uint32_t pop() {
     // The advancing front mostly pops a face its last cell has just created (on the corpus
@@ -42,7 +46,7 @@ class FrontQueue {
     if (hot_count_ > 0) {
       uint32_t best = 0;
       for (uint32_t i = 1; i < hot_count_; ++i) best = before(hot_[i], hot_[best]) ? i : best;
-      if (heap_empty() || before(hot_[best], heap_top())) {
+      if (heap_empty() || before(hot_[best], heap_top_entry())) {
         const uint32_t face = hot_[best].face;
         for (uint32_t i = best + 1; i < hot_count_; ++i) hot_[i - 1] = hot_[i];
         --hot_count_;
@@ -71,7 +75,7 @@ class FrontQueue {
   Entry hot_[kHot];
   uint32_t hot_count_ = 0;
   bool heap_empty() const { return packed_.empty() && wide_.empty(); }
-  Entry heap_top() const {
+  Entry heap_top_entry() const {
     return wide_.empty() ? Entry{packed_[0] >> kFaceBits, unpack_face(packed_[0])} : wide_[0];
   }
   void push_heap(const Entry& e) {
