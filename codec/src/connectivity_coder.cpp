@@ -1258,11 +1258,30 @@ void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, 
 
 namespace {
 
-// connectivity_decode into the storage that storage(n) returns for the header's n indices
-// (nullptr: no room).
-template <class Storage>
+// Where connectivity_decode puts the cells: make_room(n) for the header's n indices (false: no
+// room), then append(p, m) as cells are decoded (n in all at most). A vector grows only with the
+// cells decoded: a hostile header's count costs reserved memory, not written memory.
+struct VectorCells {
+  std::vector<uint32_t>& cells;
+  bool make_room(size_t n) {
+    cells.reserve(n);
+    return true;
+  }
+  void append(const uint32_t* p, size_t m) { gencode::append(cells, p, m); }
+};
+struct BufferCells {
+  uint32_t* cells;
+  size_t capacity, used = 0;
+  bool make_room(size_t n) const { return n <= capacity; }
+  void append(const uint32_t* p, size_t m) {
+    std::copy(p, p + m, cells + used);
+    used += m;
+  }
+};
+
+template <class Cells>
 Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count, const uint8_t* data,
-                    size_t size, const Limits& limits, uint32_t& cell_size, Storage&& storage) {
+                    size_t size, const Limits& limits, uint32_t& cell_size, Cells& cells) {
   ByteReader r(data, size);
   const uint32_t method = r.u8();
   cell_size = r.u8();
@@ -1314,14 +1333,8 @@ Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_
     irregular = count;
   }
   if (irregular > cell_count) return Status::failure("connectivity section: more irregular cells than cells");
-  uint32_t* const cells = storage(size_t(cell_count) * cell_size);
-  if (cells == nullptr && cell_count > 0)
+  if (!cells.make_room(size_t(cell_count) * cell_size))
     return Status::failure("connectivity section: " + std::to_string(cell_count) + " cells exceed the output");
-  size_t written = 0;
-  auto append_cell = [&](const uint32_t* tuple) {
-    std::copy(tuple, tuple + cell_size, cells + written);
-    written += cell_size;
-  };
 
   auto read_index = [&](uint32_t& v) {
     if (packed) {
@@ -1335,7 +1348,7 @@ Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_
     for (uint32_t j = 0; j < cell_size; ++j) {
       uint32_t v;
       if (!read_index(v)) return Status::failure("connectivity section: bad or truncated irregular cell");
-      cells[written++] = v;
+      cells.append(&v, 1);
     }
 
   Front front(grid, grid_coords, vertex_count, cell_size, options, manifold,
@@ -1367,7 +1380,7 @@ Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_
       if (dec.overrun()) return Status::failure("connectivity section is truncated");
     }
     if (has_repeated_vertex(tuple, cell_size)) return Status::failure("connectivity section: seed cell repeats a vertex");
-    append_cell(tuple);
+    cells.append(tuple, cell_size);
     --remaining;
     front.attach(tuple);
     while (remaining > 0 && !front.empty()) {
@@ -1406,7 +1419,7 @@ Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_
         front.base_tuple(f, apex, tuple);
         if (dec.decode(models.orientation)) std::swap(tuple[0], tuple[1]);
         if (dec.overrun()) return Status::failure("connectivity section is truncated");
-        append_cell(tuple);
+        cells.append(tuple, cell_size);
         front.attach(tuple);
         --remaining;
       }
@@ -1425,10 +1438,8 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
                            const uint8_t* data, size_t size, const Limits& limits, uint32_t& cell_size,
                            std::vector<uint32_t>& cells) {
   cells.clear();
-  const Status st = decode_cells(grid, grid_coords, vertex_count, data, size, limits, cell_size, [&](size_t n) {
-    cells.resize(n);
-    return cells.data();
-  });
+  VectorCells into{cells};
+  const Status st = decode_cells(grid, grid_coords, vertex_count, data, size, limits, cell_size, into);
   if (!st) cells.clear();
   return st;
 }
@@ -1436,8 +1447,8 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
 Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
                            const uint8_t* data, size_t size, const Limits& limits, uint32_t& cell_size,
                            uint32_t* cells, size_t capacity) {
-  return decode_cells(grid, grid_coords, vertex_count, data, size, limits, cell_size,
-                      [&](size_t n) { return n <= capacity ? cells : nullptr; });
+  BufferCells into{cells, capacity};
+  return decode_cells(grid, grid_coords, vertex_count, data, size, limits, cell_size, into);
 }
 
 }  // namespace gencode
