@@ -409,9 +409,9 @@ int cmd_info(const Args& args) {
 // A command runs once and exits, its stages freeing large arrays that the next one allocates
 // again (the decoder's face table, then the writer's buffers). glibc hands blocks above 128 KiB
 // back to the kernel on free, and every page of a new block costs a fault when first written:
-// on the virtual machines this is benchmarked on, 5-10 us per 4 KiB page, a sixth of a whole
+// on the virtual machines this is benchmarked on, 5-14 us per 4 KiB page, 13-15% of a whole
 // `gencode decode` of horse. Large blocks come from the heap instead, which keeps freed memory
-// for reuse (2970 -> 2230 faults, 5-6% of that decode's wall time; the peak grows by < 1 MiB).
+// for reuse (2873 -> 2226 faults, 5-6% of that decode's wall time; the peak grows by < 1 MiB).
 static void keep_freed_memory() {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks beyond 32 MiB are still mapped
