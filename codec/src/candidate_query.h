@@ -121,21 +121,19 @@ class CandidateQuery {
   template <class Reject>
   uint32_t packed_nearest(const int64_t* centre, int64_t scale, u128 hi, uint32_t count, Reject& reject,
                           std::pair<u128, uint32_t>* best) const {
+    // An Exclusion is applied by the grid itself, which then visits no rejected point.
+    constexpr bool kFiltered = std::is_same_v<std::decay_t<Reject>, Exclusion>;
     PackedNearest top(count);
+    auto keep = [&](u128 g, uint32_t i) {
+      const uint64_t key = uint64_t(g) << 32 | i;
+      if (top.accepts(key) && (kFiltered || !reject(i))) top.insert(key);
+    };
     auto bound = [&]() { return top.bound(); };
-    if constexpr (std::is_same_v<std::decay_t<Reject>, Exclusion>) {
-      auto keep = [&](u128 g, uint32_t i) {  // the grid visits no rejected point
-        const uint64_t key = uint64_t(g) << 32 | i;
-        if (top.accepts(key)) top.insert(key);
-      };
-      if (ball_in_grid(centre, scale, hi, keep, bound, reject)) return top.write(best);
-    } else {
-      auto keep = [&](u128 g, uint32_t i) {
-        const uint64_t key = uint64_t(g) << 32 | i;
-        if (top.accepts(key) && !reject(i)) top.insert(key);
-      };
-      if (ball_in_grid(centre, scale, hi, keep, bound)) return top.write(best);
-    }
+    const bool answered = [&] {
+      if constexpr (kFiltered) return ball_in_grid(centre, scale, hi, keep, bound, reject);
+      else return ball_in_grid(centre, scale, hi, keep, bound);
+    }();
+    if (answered) return top.write(best);
     return nearest_kd(centre, scale, hi, count, reject, best);
   }
   template <class Reject>
