@@ -46,6 +46,7 @@ if(GENCODE_FUZZ)
   target_link_libraries(fuzz_decode PRIVATE gencode_static)
 endif()
 
-# The attribute conformance fixtures (conformance/streams: attributes_*, attribute_*).
-add_executable(gencode_attribute_fixture tools/attribute_fixture.cpp)
+# The attribute conformance fixtures (conformance/streams: attributes_*, attribute_*); the writer
+# lives with the other fixture generators in conformance/generators/.
+add_executable(gencode_attribute_fixture ${PROJECT_SOURCE_DIR}/conformance/generators/attribute_fixture.cpp)
 target_link_libraries(gencode_attribute_fixture PRIVATE gencode_static)

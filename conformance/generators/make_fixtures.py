@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Regenerates conformance/streams/ with the reference encoder (run from the repo root after a
-build: python3 conformance/make_fixtures.py build/gltf_tool/gencode). Valid streams come with
+build: python3 conformance/generators/make_fixtures.py build/gltf_tool/gencode). Valid streams come with
 their canonical dump; invalid ones are valid streams damaged in one documented way, each with
 the reference decoder's error text. Only rerun it for a deliberate format change: the fixtures
 pin the format. Fixtures written by older encoders (format 0.1 to 0.3 streams, named in
@@ -9,7 +9,7 @@ older streams still decode."""
 import os, random, struct, subprocess, sys, tempfile
 
 gencode = sys.argv[1]
-root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "streams")
+root = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "streams")
 os.makedirs(os.path.join(root, "valid"), exist_ok=True)
 os.makedirs(os.path.join(root, "invalid"), exist_ok=True)
 tmp = tempfile.mkdtemp()

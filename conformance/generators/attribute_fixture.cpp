@@ -1,6 +1,7 @@
 // Writes the conformance fixtures of the attribute sections (format 0.3): a small mesh with one
 // attribute of every kind, and two streams it damages in one way each.
-//   gencode_attribute_fixture STREAMS_DIR   (conformance/streams; then `gencode dump` makes the .txt)
+//   gencode_attribute_fixture STREAMS_DIR   (conformance/streams; then `gencode dump` makes the .txt;
+//   see conformance/generators/README.md)
 #include <cmath>
 #include <cstdio>
 #include <fstream>

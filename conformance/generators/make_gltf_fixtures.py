@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Regenerates conformance/gltf/ and conformance/attributes/ with the reference transcoder (run
-from the repo root after a build: python3 conformance/make_gltf_fixtures.py build/gltf_tool/gencode).
+from the repo root after a build: python3 conformance/generators/make_gltf_fixtures.py build/gltf_tool/gencode).
 
 gltf/valid/NAME.glb: assets compressed with EXT_gencode_compression, with NAME.txt, the canonical
 glTF dump of the decoded asset (conformance/README.md). gltf/invalid/NAME.glb: a valid one damaged
@@ -11,7 +11,7 @@ Only rerun it for a deliberate format change: the fixtures pin the format."""
 import base64, json, math, os, shutil, struct, subprocess, sys, tempfile
 
 gencode = sys.argv[1]
-here = os.path.dirname(os.path.abspath(__file__))
+here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # conformance/
 repo = os.path.dirname(here)
 testdata = os.path.join(repo, "testdata", "gltf")
 tmp = tempfile.mkdtemp()
