@@ -1,0 +1,58 @@
+# The WebAssembly decoder: the codec's own sources (codec/CMakeLists.txt's GENCODE_SOURCES, read
+# from that file at configure time, so that files moving inside codec/ need no change here)
+# plus the C ABI wrapper src/cpp/gencode_wasm.cpp, linked by Emscripten into one standalone .wasm
+# that src/gencode.js instantiates itself (no Emscripten JS glue). Built by build.sh:
+#   emcmake cmake -S web -B build-wasm && cmake --build build-wasm
+cmake_minimum_required(VERSION 3.20)
+project(gencode_web LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(GENCODE_WASM_OPT "-O3" CACHE STRING "Optimisation level of the wasm build (-O3, -O2, -Os, -Oz)")
+option(GENCODE_WASM_SIMD "Compile with -msimd128" OFF)
+set(GENCODE_WASM_MALLOC "emmalloc" CACHE STRING "Emscripten allocator (emmalloc, dlmalloc)")
+
+# As the native build (../CMakeLists.txt): bit-exact float arithmetic, no contraction.
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-exceptions -fno-rtti ${GENCODE_WASM_OPT})
+if(GENCODE_WASM_SIMD)
+  add_compile_options(-msimd128)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "")
+set(CMAKE_C_FLAGS_RELEASE "")
+
+# The codec's source list, read from codec/CMakeLists.txt (its GENCODE_SOURCES), so that the wasm
+# build always compiles exactly the files the native library does. (add_subdirectory(codec) is
+# not used: that file also names tools and tests by paths relative to the repository's root.)
+set(codec_dir ${CMAKE_CURRENT_SOURCE_DIR}/../codec)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${codec_dir}/CMakeLists.txt)
+file(READ ${codec_dir}/CMakeLists.txt codec_cmake)
+string(REGEX MATCH "set\\(GENCODE_SOURCES([^)]*)\\)" _ "${codec_cmake}")
+string(REGEX REPLACE "[ \t\r\n]+" ";" codec_sources "${CMAKE_MATCH_1}")
+list(FILTER codec_sources EXCLUDE REGEX "^$")
+list(TRANSFORM codec_sources PREPEND ${codec_dir}/)
+list(LENGTH codec_sources n)
+if(n EQUAL 0)
+  message(FATAL_ERROR "no GENCODE_SOURCES found in ${codec_dir}/CMakeLists.txt")
+endif()
+message(STATUS "codec sources: ${n} files from codec/CMakeLists.txt")
+# Include paths: codec/include, codec/src and its sub-folders (the codec's private headers).
+file(GLOB_RECURSE codec_headers LIST_DIRECTORIES false ${codec_dir}/src/*.h)
+set(codec_includes ${codec_dir}/include ${codec_dir}/src)
+foreach(h ${codec_headers})
+  get_filename_component(d ${h} DIRECTORY)
+  list(APPEND codec_includes ${d})
+endforeach()
+list(REMOVE_DUPLICATES codec_includes)
+
+add_executable(gencode_decoder src/cpp/gencode_wasm.cpp ${codec_sources})
+target_include_directories(gencode_decoder PRIVATE ${codec_includes})
+set_target_properties(gencode_decoder PROPERTIES SUFFIX ".wasm")
+set(exports _gc_malloc _gc_free _gc_error _gc_table _gc_outputs _gc_version _gc_info _gc_decode)
+string(REPLACE ";" "," exports "${exports}")
+target_link_options(gencode_decoder PRIVATE ${GENCODE_WASM_OPT} --no-entry -sSTANDALONE_WASM=1
+  -sEXPORTED_FUNCTIONS=${exports} -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB -sINITIAL_MEMORY=1MB -sTOTAL_STACK=256KB
+  -sMALLOC=${GENCODE_WASM_MALLOC} -sFILESYSTEM=0 -sERROR_ON_UNDEFINED_SYMBOLS=1)

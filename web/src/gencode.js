@@ -1,0 +1,268 @@
+// GEncode decoder for the web: the codec's C++ decoder (codec/src) compiled to WebAssembly
+// (web/src/cpp/gencode_wasm.cpp is its C ABI), with this small ES module around it. The same
+// file runs in browsers, in web workers and in node (18+); it has no dependency.
+//
+//   import { createDecoder } from 'gencode-web';
+//   const decoder = await createDecoder();            // loads ../dist/gencode_decoder.wasm
+//   const info = decoder.readInfo(bytes);             // the header only: sizes, attributes
+//   const mesh = decoder.decode(bytes);               // { info, positions, cells, attributes }
+//
+// Errors (a bad stream, a stream beyond the limits) are thrown as GencodeError, whose message
+// is the decoder's own.
+
+/** glTF componentType of each codec ComponentType (Float32, Int8, UInt8, Int16, UInt16, UInt32). */
+export const GLTF_COMPONENT_TYPES = [5126, 5120, 5121, 5122, 5123, 5125];
+const ARRAY_TYPES = [Float32Array, Int8Array, Uint8Array, Int16Array, Uint16Array, Uint32Array];
+/** Names of the codec's AttributeKind values. */
+export const ATTRIBUTE_KINDS = ['generic', 'normal', 'tangent', 'weights', 'integer'];
+
+/**
+ * The decoder's limits for untrusted input (gencode::Limits). A stream beyond one is refused
+ * before anything is allocated for it. Omitted fields take these defaults.
+ */
+export const DEFAULT_LIMITS = Object.freeze({
+  maxVertices: 2 ** 27,
+  maxDimension: 16,
+  maxVerticesPerByte: 2 ** 12,
+  maxCells: 2 ** 28,
+  maxCellsPerByte: 2 ** 12,
+  maxAttributeBytes: 2 ** 32,
+});
+const LIMIT_KEYS = Object.keys(DEFAULT_LIMITS);
+
+/** An error of the decoder: a stream it refuses, with the decoder's message. */
+export class GencodeError extends Error {
+  constructor(message) {
+    super(message);
+    this.name = 'GencodeError';
+  }
+}
+
+/** The typed-array constructor of a glTF componentType (5120 .. 5126). */
+export function arrayTypeOfComponentType(componentType) {
+  const i = GLTF_COMPONENT_TYPES.indexOf(componentType);
+  if (i < 0) throw new GencodeError(`unknown componentType ${componentType}`);
+  return ARRAY_TYPES[i];
+}
+
+const isNode = typeof process === 'object' && process.versions != null && process.versions.node != null &&
+  typeof window === 'undefined';
+
+async function loadBytes(url) {
+  if (isNode && url.protocol === 'file:') {
+    const { readFile } = await import('node:fs/promises');
+    return readFile(url);
+  }
+  const response = await fetch(url);
+  if (!response.ok) throw new GencodeError(`cannot load ${url}: HTTP ${response.status}`);
+  return new Uint8Array(await response.arrayBuffer());
+}
+
+/**
+ * Compiles the decoder's WebAssembly module once, to hand to createDecoder({ wasm }) in many
+ * places (workers: a WebAssembly.Module can be posted to a worker).
+ * @param {string|URL|ArrayBuffer|ArrayBufferView|WebAssembly.Module} [source]
+ *   default: dist/gencode_decoder.wasm beside this package's src/
+ */
+export async function compileDecoderModule(source) {
+  if (source instanceof WebAssembly.Module) return source;
+  if (source instanceof ArrayBuffer || ArrayBuffer.isView(source)) return WebAssembly.compile(source);
+  const url = source ? new URL(source, typeof location === 'object' ? location.href : import.meta.url)
+    : new URL('../dist/gencode_decoder.wasm', import.meta.url);
+  return WebAssembly.compile(await loadBytes(url));
+}
+
+function instantiate(module) {
+  let instance;
+  const imports = {
+    env: { emscripten_notify_memory_growth() {} },
+    wasi_snapshot_preview1: {
+      proc_exit(code) { throw new GencodeError(`the decoder aborted (exit ${code})`); },
+    },
+  };
+  return { imports, make: () => { instance = new WebAssembly.Instance(module, imports); return instance; } };
+}
+
+/**
+ * One decoder: a WebAssembly instance with its own memory. Calls are synchronous; use one
+ * decoder per thread (see worker_pool.js for decoding off the main thread).
+ */
+export class Decoder {
+  /** @param {WebAssembly.Instance} instance  @param {WebAssembly.Module} module */
+  constructor(instance, module, limits) {
+    this._module = module;
+    this._limits = { ...DEFAULT_LIMITS, ...(limits || {}) };
+    this._attach(instance);
+  }
+
+  _attach(instance) {
+    this._x = instance.exports;
+    if (this._x._initialize) this._x._initialize();
+    this._limitsPtr = this._x.gc_malloc(8 * LIMIT_KEYS.length);
+  }
+
+  /** The format version this decoder implements, as [major, minor]. */
+  get version() {
+    const v = this._x.gc_version();
+    return [Math.floor(v / 1000), v % 1000];
+  }
+
+  _writeLimits(limits) {
+    const l = limits ? { ...this._limits, ...limits } : this._limits;
+    const f = new Float64Array(this._x.memory.buffer, this._limitsPtr, LIMIT_KEYS.length);
+    LIMIT_KEYS.forEach((k, i) => {
+      const v = Number(l[k]);
+      if (!(v >= 0)) throw new GencodeError(`limit ${k} must be a number >= 0`);
+      f[i] = Math.min(Math.floor(v), 2 ** 53);
+    });
+    return this._limitsPtr;
+  }
+
+  _message() {
+    const x = this._x;
+    const m = new Uint8Array(x.memory.buffer);
+    const p = x.gc_error();
+    let e = p;
+    while (m[e] !== 0) e++;
+    return new TextDecoder().decode(m.subarray(p, e));
+  }
+
+  _readTable() {
+    const t = new Float64Array(this._x.memory.buffer, this._x.gc_table(), 16 + 32 + 8 * 256);
+    const d = t[4];
+    const info = {
+      versionMajor: t[0], versionMinor: t[1], flags: t[2], vertexCount: t[3], dimension: d, bits: t[5],
+      step: t[6], cellSize: t[7], cellCount: t[8], headerBytes: t[10], totalBytes: t[11],
+      origin: Array.from(t.subarray(16, 16 + d)), extent: Array.from(t.subarray(16 + d, 16 + 2 * d)),
+      attributes: [],
+    };
+    for (let k = 0, r = 16 + 2 * d; k < t[9]; k++, r += 8) {
+      info.attributes.push({
+        id: t[r], kind: t[r + 1], kindName: ATTRIBUTE_KINDS[t[r + 1]], components: t[r + 2], type: t[r + 3],
+        componentType: GLTF_COMPONENT_TYPES[t[r + 3]], normalized: t[r + 4] === 1, bits: t[r + 5],
+        outputBytes: t[r + 6], section: t[r + 7],
+      });
+    }
+    return info;
+  }
+
+  _copyIn(bytes) {
+    if (ArrayBuffer.isView(bytes)) bytes = new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+    else if (bytes instanceof ArrayBuffer) bytes = new Uint8Array(bytes);
+    else throw new GencodeError('the stream must be an ArrayBuffer or a typed array');
+    const p = this._x.gc_malloc(bytes.length);
+    if (!p) throw new GencodeError(`cannot allocate ${bytes.length} bytes for the stream`);
+    new Uint8Array(this._x.memory.buffer, p, bytes.length).set(bytes);
+    return [p, bytes.length];
+  }
+
+  // A trap (out of memory, a decoder bug) leaves the instance's memory in an unknown state: it
+  // is replaced by a fresh one, and the call throws.
+  _guard(fn) {
+    try {
+      return fn();
+    } catch (e) {
+      if (e instanceof GencodeError) throw e;
+      try { this._attach(instantiate(this._module).make()); } catch { /* next call fails again */ }
+      throw new GencodeError(`the decoder trapped: ${e && e.message}`);
+    }
+  }
+
+  /**
+   * Reads and validates a stream's header and section table (no section is decoded).
+   * @param {ArrayBuffer|ArrayBufferView} bytes  one whole stream
+   * @param {object} [limits]  overrides of the decoder's limits (DEFAULT_LIMITS' keys)
+   * @returns {object} { versionMajor, versionMinor, flags, vertexCount, dimension, bits, step,
+   *   origin, extent, cellSize, cellCount, headerBytes, totalBytes, attributes: [{ id, kind,
+   *   kindName, components, type, componentType, normalized, bits, outputBytes, section }] }
+   */
+  readInfo(bytes, limits) {
+    return this._guard(() => {
+      const [p, n] = this._copyIn(bytes);
+      try {
+        if (!this._x.gc_info(p, n, this._writeLimits(limits))) throw new GencodeError(this._message());
+        return this._readTable();
+      } finally {
+        this._x.gc_free(p);
+      }
+    });
+  }
+
+  /**
+   * Decodes one stream. The sizes come from its header first (and are checked against the
+   * limits before anything is allocated); the outputs are fresh typed arrays.
+   * @param {ArrayBuffer|ArrayBufferView} bytes  one whole stream
+   * @param {object} [options]
+   * @param {object} [options.limits]  overrides of the limits (DEFAULT_LIMITS' keys)
+   * @param {boolean} [options.gridCoords=false]  also return the grid coordinates (Uint32Array)
+   * @param {boolean} [options.positions=true]
+   * @param {boolean} [options.cells=true]
+   * @param {boolean|number[]} [options.attributes=true]  true, false, or the ids wanted
+   * @returns {{ info: object, positions: Float32Array|null, gridCoords: Uint32Array|null,
+   *   cells: Uint32Array|null, attributes: Array<object> }} positions: vertexCount x dimension,
+   *   cells: cellCount x cellSize vertex indices (null for a point set), attributes: the info's
+   *   attribute records, each with `array`, vertexCount x components values of its component
+   *   type (null when not wanted). `attribute(id)` finds one by id.
+   */
+  decode(bytes, options = {}) {
+    return this._guard(() => {
+      const x = this._x;
+      const [p, n] = this._copyIn(bytes);
+      const owned = [p];
+      try {
+        const limitsPtr = this._writeLimits(options.limits);
+        if (!x.gc_info(p, n, limitsPtr)) throw new GencodeError(this._message());
+        const info = this._readTable();
+        const values = info.vertexCount * info.dimension;
+        const alloc = (bytesNeeded) => {
+          const q = x.gc_malloc(bytesNeeded);
+          if (!q) throw new GencodeError(`cannot allocate ${bytesNeeded} bytes of output`);
+          owned.push(q);
+          return q;
+        };
+        const wantAttr = options.attributes === undefined ? true : options.attributes;
+        const posPtr = options.positions === false ? 0 : alloc(4 * values);
+        const gridPtr = options.gridCoords ? alloc(4 * values) : 0;
+        const cellValues = info.cellSize * info.cellCount;
+        const cellPtr = options.cells === false || info.cellSize === 0 ? 0 : alloc(4 * cellValues);
+        const attrPtrs = info.attributes.map((a) =>
+          wantAttr === true || (Array.isArray(wantAttr) && wantAttr.includes(a.id)) ? alloc(a.outputBytes) : 0);
+        new Uint32Array(x.memory.buffer, x.gc_outputs(), attrPtrs.length).set(attrPtrs);
+        if (!x.gc_decode(p, n, posPtr, gridPtr, cellPtr, attrPtrs.length, limitsPtr))
+          throw new GencodeError(this._message());
+        const buf = x.memory.buffer;
+        const out = {
+          info,
+          positions: posPtr ? new Float32Array(buf, posPtr, values).slice() : null,
+          gridCoords: gridPtr ? new Uint32Array(buf, gridPtr, values).slice() : null,
+          cells: cellPtr ? new Uint32Array(buf, cellPtr, cellValues).slice() : null,
+          attributes: info.attributes.map((a, k) => {
+            const T = ARRAY_TYPES[a.type];
+            const array = attrPtrs[k]
+              ? new T(buf.slice(attrPtrs[k], attrPtrs[k] + a.outputBytes)) : null;
+            return { ...a, array };
+          }),
+          attribute(id) { return this.attributes.find((a) => a.id === id) || null; },
+        };
+        return out;
+      } finally {
+        for (const q of owned) x.gc_free(q);
+      }
+    });
+  }
+}
+
+/**
+ * Creates a decoder.
+ * @param {object} [options]
+ * @param {string|URL|ArrayBuffer|ArrayBufferView|WebAssembly.Module} [options.wasm]  the
+ *   module or where to load it from (default: dist/gencode_decoder.wasm of this package)
+ * @param {object} [options.limits]  the decoder's default limits (DEFAULT_LIMITS' keys)
+ * @returns {Promise<Decoder>}
+ */
+export async function createDecoder(options = {}) {
+  const module = await compileDecoderModule(options.wasm);
+  const { imports } = instantiate(module);
+  const instance = await WebAssembly.instantiate(module, imports);
+  return new Decoder(instance, module, options.limits);
+}
