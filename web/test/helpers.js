@@ -1,7 +1,7 @@
 // Shared by the tests: paths, the native tool, the canonical dump (conformance/README.md).
-import { existsSync, readdirSync, statSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, readdirSync, rmSync, statSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
-import { dirname, join, resolve } from 'node:path';
+import { basename, dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 export const webDir = resolve(dirname(fileURLToPath(import.meta.url)), '..');
@@ -95,4 +95,43 @@ export function canonicalDump(mesh) {
     }
   }
   return lines.join('\n') + '\n';
+}
+
+// Compresses every corpus asset with the native `gencode compress` (default options: the
+// extension required) and decompresses that with `gencode decompress`, each asset in its own
+// folder of web/test-output/SUBDIR (external images are copied beside the outputs).
+export function prepareCorpus(subdir, extraCompressArgs = []) {
+  const out = join(webDir, 'test-output', subdir);
+  rmSync(out, { recursive: true, force: true });
+  const assets = [];
+  for (const source of corpusAssets()) {
+    const name = basename(source).replace(/\.(glb|gltf)$/, '');
+    const dir = join(out, name);
+    mkdirSync(dir, { recursive: true });
+    const compressed = join(dir, `${name}.gencode.glb`);
+    const plain = join(dir, `${name}.plain.glb`);
+    runNative(['compress', source, compressed, '--quiet', ...extraCompressArgs]);
+    runNative(['decompress', compressed, plain]);
+    assets.push({ name, source, dir, compressed, plain });
+  }
+  return assets;
+}
+
+// The conformance glTF assets (conformance/gltf/valid: already compressed, with POINTS, LINES
+// from a LINE_STRIP, TRIANGLE_STRIP, a fallback, morph targets with tangents, a skin), each
+// decompressed by the native tool into web/test-output/SUBDIR/conformance_NAME/.
+export function prepareConformanceGltf(subdir) {
+  const src = join(repoDir, 'conformance/gltf/valid');
+  const assets = [];
+  for (const f of readdirSync(src).filter((x) => x.endsWith('.glb')).sort()) {
+    const name = 'conformance_' + f.replace(/\.glb$/, '');
+    const dir = join(webDir, 'test-output', subdir, name);
+    mkdirSync(dir, { recursive: true });
+    const compressed = join(dir, `${name}.gencode.glb`);
+    const plain = join(dir, `${name}.plain.glb`);
+    copyFileSync(join(src, f), compressed);
+    runNative(['decompress', compressed, plain]);
+    assets.push({ name, source: join(src, f), dir, compressed, plain });
+  }
+  return assets;
 }
