@@ -186,7 +186,7 @@ void bench_primitive(const std::string& label, const tinygltf::Model& model, con
     printf("%-40s GEncode error: %s\n", label.c_str(), st.message.c_str());
     return;
   }
-  gencode::DecodedPoints out;
+  gencode::DecodedMesh out;
   st = gencode::decode(enc.stream.data(), enc.stream.size(), out);
   if (!st || out.info.vertex_count != n || out.attributes.size() != present.size()) {
     printf("%-40s GEncode round trip failed: %s\n", label.c_str(), st.message.c_str());

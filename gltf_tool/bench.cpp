@@ -131,7 +131,7 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     row.cells = row.cell_size ? cells.size() / row.cell_size : 0;
     std::vector<double> enc_ms, dec_ms;
     gencode::EncodeResult result;
-    gencode::DecodedPoints decoded;
+    gencode::DecodedMesh decoded;
     bool ok = true;
     for (int r = 0; r < repeats && ok; ++r) {
       auto t0 = std::chrono::steady_clock::now();
@@ -235,7 +235,8 @@ gencode::io::Mesh grid_mesh(size_t triangles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 4, range_kind = 0, range_step = 0;
+  gencode::EncodeOptions options;  // --mesh: all of them; the point bench: bits and context levels
+  uint32_t& bits = options.bits;
   int repeats = 5, cl = 10;
   bool json = false, mesh_mode = false;
   std::vector<fs::path> inputs;
@@ -252,18 +253,19 @@ int main(int argc, char** argv) {
     };
     if (a == "--bits") bits = uint32_t(value(1, 30));
     else if (a == "--repeats") repeats = value(1, 1000);
-    else if (a == "--context-levels") context_levels = uint32_t(value(0, 255));
+    else if (a == "--context-levels") options.context_levels = uint32_t(value(0, 255));
     else if (a == "--range-precision" || a == "--range") {
       if (i + 1 >= argc) { std::fprintf(stderr, "gencode_bench: %s needs a value\n", a.c_str()); return 2; }
       std::string error, note;
-      if (!(a == "--range" ? gltf_commands::parse_range_kind(argv[++i], range_kind, error)
-                           : gltf_commands::parse_range_precision(argv[++i], range_precision, range_step, error, &note))) {
+      gencode::ConnectivityOptions& c = options.connectivity;
+      if (!(a == "--range" ? gltf_commands::parse_range_kind(argv[++i], c.range_kind, error)
+                           : gltf_commands::parse_range_precision(argv[++i], c.range_precision, c.range_step, error, &note))) {
         std::fprintf(stderr, "gencode_bench: %s\n", error.c_str());
         return 2;
       }
       if (!note.empty()) std::fprintf(stderr, "gencode_bench: %s\n", note.c_str());
     }
-    else if (a == "--prior") prior = uint32_t(value(0, 4));
+    else if (a == "--prior") options.connectivity.prior = gencode::Prior(value(0, 4));
     else if (a == "--cl") cl = value(0, 10);
     else if (a == "--json") json = true;
     else if (a == "--mesh") mesh_mode = true;
@@ -298,9 +300,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (mesh_mode) {
-    gencode::EncodeOptions options{bits, context_levels, range_precision, prior};
-    options.range_kind = range_kind;
-    options.range_step = range_step;
     return run_mesh_bench(files, synthetic_meshes, options, repeats, json);
   }
 
@@ -320,7 +319,7 @@ int main(int argc, char** argv) {
     }
     row.vertices = mesh.vertex_count();
     row.dimension = mesh.dimension;
-    if (!run_gencode(mesh, gencode::EncodeOptions{bits, context_levels}, repeats, row)) { ++failures; rows.push_back(row); continue; }
+    if (!run_gencode(mesh, gencode::EncodeOptions{bits, options.context_levels}, repeats, row)) { ++failures; rows.push_back(row); continue; }
     if (mesh.dimension == 3 && mesh.vertex_count() > 0) {
       const auto dr = gencode::baseline::draco_points(mesh.positions.data(), mesh.vertex_count(), int(bits), cl, repeats);
       row.draco_ok = dr.ok;
@@ -350,7 +349,7 @@ int main(int argc, char** argv) {
   if (json) {
     nlohmann::ordered_json j;
     j["bits"] = bits;
-    j["context_levels"] = context_levels;
+    j["context_levels"] = options.context_levels;
     j["draco_compression_level"] = cl;
     j["repeats"] = repeats;
     j["files"] = nlohmann::ordered_json::array();

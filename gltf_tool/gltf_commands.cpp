@@ -45,7 +45,7 @@ bool parse(int argc, char** argv, const std::string& command, GltfArgs& args, st
   CompressOptions& o = args.options;
   // Our spellings and Draco's.
   const std::map<std::string, std::pair<uint32_t*, uint32_t>> bits = {
-      {"--position-bits", {&o.position_bits, 1}}, {"-qp", {&o.position_bits, 1}}, {"--bits", {&o.position_bits, 1}},
+      {"--position-bits", {&o.encode.bits, 1}}, {"-qp", {&o.encode.bits, 1}}, {"--bits", {&o.encode.bits, 1}},
       {"--normal-bits", {&o.normal_bits, 2}},     {"-qn", {&o.normal_bits, 2}},
       {"--texcoord-bits", {&o.texcoord_bits, 1}}, {"-qt", {&o.texcoord_bits, 1}},
       {"--color-bits", {&o.color_bits, 1}},       {"-qc", {&o.color_bits, 1}},
@@ -64,11 +64,12 @@ bool parse(int argc, char** argv, const std::string& command, GltfArgs& args, st
     } else if (a == "--report") {
       args.report_path = argv[++i];
     } else if (a == "--prior") {
-      if (!parse_prior(argv[++i], o.prior, error)) return false;
+      if (!parse_prior(argv[++i], o.encode.connectivity.prior, error)) return false;
     } else if (a == "--range-precision") {
-      if (!parse_range_precision(argv[++i], o.range_precision, o.range_step, error, &args.note)) return false;
+      gencode::ConnectivityOptions& c = o.encode.connectivity;
+      if (!parse_range_precision(argv[++i], c.range_precision, c.range_step, error, &args.note)) return false;
     } else if (a == "--range") {
-      if (!parse_range_kind(argv[++i], o.range_kind, error)) return false;
+      if (!parse_range_kind(argv[++i], o.encode.connectivity.range_kind, error)) return false;
     } else if (a == "--fallback" && command == "compress") {
       o.fallback = true;
     } else if (a == "--per-primitive-grid" && command == "compress") {
@@ -198,12 +199,12 @@ void dump_model(const tinygltf::Model& m) {
 
 }  // namespace
 
-bool parse_prior(const std::string& v, uint32_t& prior, std::string& error) {
-  if (v == "delaunay") prior = 4;
-  else if (v == "circumradius") prior = 1;
-  else if (v == "distance") prior = 0;
-  else if (v == "aspect") prior = 2;
-  else if (v == "volume") prior = 3;
+bool parse_prior(const std::string& v, gencode::Prior& prior, std::string& error) {
+  if (v == "delaunay") prior = gencode::Prior::Delaunay;
+  else if (v == "circumradius") prior = gencode::Prior::Circumradius;
+  else if (v == "distance") prior = gencode::Prior::Distance;
+  else if (v == "aspect") prior = gencode::Prior::AspectRatio;
+  else if (v == "volume") prior = gencode::Prior::Volume;
   else return error = "--prior wants delaunay, circumradius, distance, aspect or volume, not '" + v + "'", false;
   return true;
 }
@@ -232,9 +233,9 @@ bool parse_range_precision(const std::string& v, uint32_t& precision, uint32_t& 
   return true;
 }
 
-bool parse_range_kind(const std::string& v, uint32_t& kind, std::string& error) {
-  if (v == "distance") kind = 0;
-  else if (v == "circumradius") kind = 1;
+bool parse_range_kind(const std::string& v, gencode::RangeKind& kind, std::string& error) {
+  if (v == "distance") kind = gencode::RangeKind::Distance;
+  else if (v == "circumradius") kind = gencode::RangeKind::Circumradius;
   else return error = "--range wants distance or circumradius, not '" + v + "'", false;
   return true;
 }

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "gencode.h"
+
 namespace gltf_commands {
 
 // Whether a path names a glTF file (.gltf or .glb, any case).
@@ -16,10 +18,10 @@ bool is_gltf_path(const std::string& path);
 // range shells in distance, mapped to the nearest step (gencode::range_step_for_base), and
 // `note`, when given, says which step and exact ratio it took; --range distance (the default)
 // or circumradius. False with a message otherwise.
-bool parse_prior(const std::string& name, uint32_t& prior, std::string& error);
+bool parse_prior(const std::string& name, gencode::Prior& prior, std::string& error);
 bool parse_range_precision(const std::string& name, uint32_t& precision, uint32_t& step, std::string& error,
                            std::string* note = nullptr);
-bool parse_range_kind(const std::string& name, uint32_t& kind, std::string& error);
+bool parse_range_kind(const std::string& name, gencode::RangeKind& kind, std::string& error);
 
 // Runs argv[1] (compress, decompress or info) with its arguments; returns the exit status
 // (0 done, 1 error, 2 usage error). Messages go to stderr, the info report to stdout.

@@ -226,7 +226,7 @@ AttributePlan plan_attribute(const std::string& semantic, const Accessor& a, boo
   const bool is_float = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
   if (morph) {
     // Morph targets hold displacements, not unit vectors: a uniform grid for all of them.
-    const uint32_t bits = semantic == "POSITION" ? o.position_bits : semantic == "NORMAL" ? o.normal_bits
+    const uint32_t bits = semantic == "POSITION" ? o.encode.bits : semantic == "NORMAL" ? o.normal_bits
                           : semantic == "TANGENT" ? o.tangent_bits : o.generic_bits;
     return {gencode::AttributeKind::Generic, bits, false};
   }
@@ -421,7 +421,7 @@ struct CodedAttribute {
 bool decode_primitive(const Model& model, const uint8_t* data, size_t size, const std::vector<CodedAttribute>& coded,
                       int position_accessor, int indices_accessor, std::vector<std::vector<uint8_t>>& outputs,
                       std::vector<uint8_t>& index_bytes, std::vector<double>& positions, std::string& error) {
-  gencode::DecodedPoints decoded;
+  gencode::DecodedMesh decoded;
   gencode::Status st = gencode::decode(data, size, decoded);
   if (!st) return error = st.message, false;
   const Accessor& pa = model.accessors[size_t(position_accessor)];
@@ -529,7 +529,7 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
     }
   double side = 0;
   for (int a = 0; a < 3; ++a) side = std::max(side, hi[size_t(a)] - lo[size_t(a)]);
-  const double max_q = double((uint64_t(1) << options.position_bits) - 1);
+  const double max_q = double((uint64_t(1) << options.encode.bits) - 1);
   const double scene_step = side > 0 && std::isfinite(side) ? side / max_q : 1.0;
 
   std::vector<int> uses = accessor_uses(model);
@@ -607,12 +607,7 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
       input.cell_size = cell_size;
       input.cells = cells.data();
       input.cell_count = cell_size ? cells.size() / cell_size : 0;
-      gencode::EncodeOptions eo;
-      eo.bits = options.position_bits;
-      eo.range_precision = options.range_precision;
-      eo.prior = options.prior;
-      eo.range_kind = options.range_kind;
-      eo.range_step = options.range_step;
+      gencode::EncodeOptions eo = options.encode;
       if (!options.per_primitive_grid) eo.grid_origin = lo, eo.grid_step = scene_step;
       gencode::EncodeResult result;
       gencode::Status st = gencode::encode(input, eo, result);

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "gencode.h"
+
 namespace tinygltf {
 class Model;
 }
@@ -23,11 +25,11 @@ namespace gltf_transcoder {
 constexpr const char* kExtensionName = "EXT_gencode_compression";
 
 struct CompressOptions {
-  // Quantisation bits, with Draco's meanings (-qp -qn -qt -qc -qtg -qw -qg).
-  uint32_t position_bits = 14, normal_bits = 10, texcoord_bits = 12, color_bits = 8, tangent_bits = 10,
-           weight_bits = 8, generic_bits = 12;
-  uint32_t range_precision = 0, prior = 4;  // connectivity options, as for `gencode encode`
-  uint32_t range_kind = 0, range_step = 0;   // as gencode::EncodeOptions
+  // The codec's options, as for `gencode encode`: encode.bits are the position bits (-qp, 14 by
+  // default), encode.connectivity the connectivity options; the grid is set per primitive.
+  gencode::EncodeOptions encode{14};
+  // The attributes' quantisation bits, with Draco's meanings (-qn -qt -qc -qtg -qw -qg).
+  uint32_t normal_bits = 10, texcoord_bits = 12, color_bits = 8, tangent_bits = 10, weight_bits = 8, generic_bits = 12;
   // One position grid for the whole asset (the default: meshes that touch keep bit-identical
   // shared positions), or one per primitive (finer for small parts of a large scene).
   bool per_primitive_grid = false;

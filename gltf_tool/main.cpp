@@ -93,7 +93,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 struct Args {
   std::vector<std::string> positional;
-  uint32_t bits = 12, context_levels = 0, range_precision = 0, prior = 4, range_kind = 0, range_step = 0;
+  gencode::EncodeOptions encode;  // bits, context levels, connectivity
   bool json = false, quiet = false, verify = false;
   std::string note;  // which range step a numeric --range-precision took
 };
@@ -111,7 +111,7 @@ std::string parse_args(int argc, char** argv, const std::string& command, Args& 
       if (v.empty() || *end != '\0' || n < long(gencode::kMinBits) || n > long(gencode::kMaxBits))
         return "--bits wants a whole number from " + std::to_string(gencode::kMinBits) + " to " +
                std::to_string(gencode::kMaxBits) + ", not '" + v + "'";
-      args.bits = uint32_t(n);
+      args.encode.bits = uint32_t(n);
     } else if (a == "--context-levels") {
       if (command != "encode") return a + " is an option of encode";
       if (i + 1 >= argc) return a + " needs a value";
@@ -120,15 +120,16 @@ std::string parse_args(int argc, char** argv, const std::string& command, Args& 
       const long n = std::strtol(v.c_str(), &end, 10);
       if (v.empty() || *end != '\0' || n < 0 || n > 255)
         return "--context-levels wants a whole number from 0 to 255, not '" + v + "'";
-      args.context_levels = uint32_t(n);
+      args.encode.context_levels = uint32_t(n);
     } else if (a == "--prior" || a == "--range-precision" || a == "--range") {
       if (command != "encode") return a + " is an option of encode";
       if (i + 1 >= argc) return a + " needs a value";
       const std::string v = argv[++i];
       std::string error;
-      if (!(a == "--prior"   ? gltf_commands::parse_prior(v, args.prior, error)
-            : a == "--range" ? gltf_commands::parse_range_kind(v, args.range_kind, error)
-                             : gltf_commands::parse_range_precision(v, args.range_precision, args.range_step, error,
+      gencode::ConnectivityOptions& c = args.encode.connectivity;
+      if (!(a == "--prior"   ? gltf_commands::parse_prior(v, c.prior, error)
+            : a == "--range" ? gltf_commands::parse_range_kind(v, c.range_kind, error)
+                             : gltf_commands::parse_range_precision(v, c.range_precision, c.range_step, error,
                                                                     &args.note)))
         return error;
     } else if (a == "--json") {
@@ -146,13 +147,6 @@ std::string parse_args(int argc, char** argv, const std::string& command, Args& 
     }
   }
   return {};
-}
-
-gencode::EncodeOptions encode_options(const Args& args) {
-  gencode::EncodeOptions o{args.bits, args.context_levels, args.range_precision, args.prior};
-  o.range_kind = args.range_kind;
-  o.range_step = args.range_step;
-  return o;
 }
 
 int cmd_encode(const Args& args) {
@@ -177,7 +171,7 @@ int cmd_encode(const Args& args) {
   t0 = std::chrono::steady_clock::now();
   gencode::Status st = gencode::encode_mesh(mesh.positions.data(), mesh.vertex_count(), mesh.dimension, cell_size,
                                             cells.data(), cell_count,
-                                            encode_options(args), result);
+                                            args.encode, result);
   const double encode_ms = ms_since(t0);
   if (!st) return fail(in + ": " + st.message);
   if (!write_file(out, result.stream, error)) return fail(error);
@@ -190,7 +184,7 @@ int cmd_encode(const Args& args) {
   double max_error = 0, decode_ms = 0;
   const uint32_t d = mesh.dimension;
   if (args.verify) {
-    gencode::DecodedPoints decoded;
+    gencode::DecodedMesh decoded;
     t0 = std::chrono::steady_clock::now();
     st = gencode::decode(result.stream.data(), result.stream.size(), decoded);
     decode_ms = ms_since(t0);
@@ -215,7 +209,7 @@ int cmd_encode(const Args& args) {
     std::printf("  vertices          %zu (dimension %u)\n", n, d);
     if (cell_count)
       std::printf("  cells             %zu of dimension %u\n", cell_count, cell_size - 1);
-    std::printf("  quantisation      %u bits, step %.9g\n", args.bits, info.grid.step);
+    std::printf("  quantisation      %u bits, step %.9g\n", args.encode.bits, info.grid.step);
     std::printf("  stream            %zu bytes (geometry %zu, connectivity %zu)\n", result.stream.size(),
                 result.geometry_bytes, result.connectivity_bytes);
     const double per = n ? 8.0 / n : 0.0;
@@ -234,7 +228,7 @@ int cmd_encode(const Args& args) {
 }
 
 // Reads and decodes a stream file; the error names the file.
-bool load_stream(const std::string& path, gencode::DecodedPoints& decoded, std::string& error,
+bool load_stream(const std::string& path, gencode::DecodedMesh& decoded, std::string& error,
                  double* decode_ms = nullptr) {
   std::vector<uint8_t> bytes;
   if (!read_file(path, bytes, error)) return false;
@@ -294,7 +288,7 @@ const char* section_name(uint32_t type) {
 int cmd_dump(const Args& args) {
   if (args.positional.size() != 1) return usage_error("dump takes IN.gnc");
   std::string error;
-  gencode::DecodedPoints decoded;
+  gencode::DecodedMesh decoded;
   if (!load_stream(args.positional[0], decoded, error)) return fail(error);
   const auto& g = decoded.info.grid;
   std::printf("gencode-dump 1\nversion %u.%u\nvertices %" PRIu64 "\ndimension %u\nbits %u\nstep %a\norigin",

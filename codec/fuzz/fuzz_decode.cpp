@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   limits.max_vertices = 1u << 16;  // keeps each run small; the limit logic is what is tested
   limits.max_cells = 1u << 12;
   limits.max_attribute_bytes = 1u << 24;
-  gencode::DecodedPoints out;
+  gencode::DecodedMesh out;
   gencode::Status st = gencode::decode(data, size, out, limits);
   if (st) {
     // A success must be self-consistent.

@@ -87,6 +87,41 @@ Status quantize_on_grid(const double* coords, size_t vertex_count, Quantization&
 // ---------------------------------------------------------------------------------------------
 // Encoding
 
+// Connectivity: the prior that orders each front face's nearest candidates (the near list).
+// Recorded in the stream (the numbers are the bitstream's).
+enum class Prior : uint32_t {
+  Distance = 0,      // distance to the face's barycentre
+  Circumradius = 1,  // the signed circumradius, the Delaunay criterion, for cells of any
+                     // dimension, over the 8 nearest
+  AspectRatio = 2,   // best-shaped cell first (the paper's section 5)
+  Volume = 3,        // largest cell first (the paper's section 5)
+  Delaunay = 4,      // the default: as Circumradius, with the Delaunay apex, the exact
+                     // empty-sphere vertex beyond the face, searched for farther out and put
+                     // first, and the end marker told whether there is one: reconstructable
+                     // meshes and volumes cost far less
+};
+
+// What the range of an apex outside the near list measures (format 0.4, recorded in the stream).
+enum class RangeKind : uint32_t {
+  Distance = 0,      // the default: the squared distance G = k^2 |w - barycentre(tau)|^2
+  Circumradius = 1,  // the squared circumradius of the cell tau * w (as X = 4 k^2 R^2, which
+                     // bounds G), so that a range is a shell of cells of similar size, ranked by
+                     // G; degenerate cells (no circumradius) are named by their raw vertex index
+};
+
+struct ConnectivityOptions {
+  Prior prior = Prior::Delaunay;
+  RangeKind range_kind = RangeKind::Distance;
+  // The precision of the quantised geometric range (fraction bits of its log2): 0 rough, 1
+  // regular, 2 detailed.
+  uint32_t range_precision = 0;
+  // The ranges' width, finer than range_precision: 0 (the default) takes 2^(16 - range_precision);
+  // else 1 .. 2^20, the step s of the range index in 2^-16 octaves of G (or X): shells of ratio
+  // about 2^(s / 65536) in G, 2^(s / 131072) in distance (rough = 65536, regular = 32768,
+  // detailed = 16384). range_step_for_base() converts a ratio in distance.
+  uint32_t range_step = 0;
+};
+
 struct EncodeOptions {
   uint32_t bits = 12;
   // Below the level where a vertex becomes alone in its cell, how many levels are coded with
@@ -94,27 +129,7 @@ struct EncodeOptions {
   // for the first on scanned surfaces) and costs decoding time; 0, the default, decodes faster
   // than Draco's kd-tree coder.
   uint32_t context_levels = 0;
-  // Connectivity: the precision of the quantised geometric range (fraction bits of its log2:
-  // 0 rough, 1 regular, 2 detailed), and the prior that orders each front face's nearest
-  // candidates (0 distance to the face's barycentre; 1 signed circumradius, the Delaunay
-  // criterion, for cells of any dimension, over the 8 nearest; 2 aspect ratio, best-shaped cell
-  // first; 3 volume, largest cell first: the paper's section 5; 4, the default: as 1, with the
-  // Delaunay apex, the exact empty-sphere vertex beyond the face, searched for farther out and
-  // put first, and the end marker told whether there is one: reconstructable meshes and
-  // volumes cost far less). Both are recorded in the stream.
-  uint32_t range_precision = 0;
-  uint32_t prior = 4;
-  // What the range of an apex outside the near list measures (format 0.4, recorded in the
-  // stream): 0, the default, the squared distance G = k^2 |w - barycentre(tau)|^2; 1 the squared
-  // circumradius of the cell tau * w (as X = 4 k^2 R^2, which bounds G), so that a range is a
-  // shell of cells of similar size, ranked by G; degenerate cells (no circumradius) are named
-  // by their raw vertex index.
-  uint32_t range_kind = 0;
-  // The ranges' width, finer than range_precision: 0 (the default) takes 2^(16 - range_precision);
-  // else 1 .. 2^20, the step s of the range index in 2^-16 octaves of G (or X): shells of ratio
-  // about 2^(s / 65536) in G, 2^(s / 131072) in distance (rough = 65536, regular = 32768,
-  // detailed = 16384). range_step_for_base() converts a ratio in distance.
-  uint32_t range_step = 0;
+  ConnectivityOptions connectivity;
   // When grid_step > 0 the positions are quantised on this grid (grid_origin has dimension
   // entries, bits as above) instead of their own bounding box; see quantize_on_grid.
   std::vector<double> grid_origin;
@@ -258,7 +273,9 @@ Status read_stream_info(const uint8_t* data, size_t size, StreamInfo& info,
 Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, float* positions,
                      const Limits& limits = {});
 
-struct DecodedPoints {
+// What decode() returns: the stream info, the vertices (grid coordinates and positions), the
+// cells and the attributes.
+struct DecodedMesh {
   StreamInfo info;
   std::vector<uint32_t> grid_coords;  // vertex_count * dimension
   std::vector<float> positions;       // vertex_count * dimension
@@ -288,7 +305,7 @@ Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& target
                    const Limits& limits = {});
 
 // Convenience: reads the info, allocates and decodes every section.
-Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits& limits = {});
+Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits = {});
 
 // Whether two lists of cell_count cells of cell_size vertices hold the same cells with the same
 // orientations, as multisets: each cell up to an even permutation of its vertices (cells with a

@@ -193,7 +193,7 @@ class Front {
         manifold_(manifold) {
     step_ = range_step_of(options);
     range_zero_ = (kOctave + step_ - 1) / step_;
-    circumradius_ranges_ = options.range_kind == 1;
+    circumradius_ranges_ = options.range_kind == RangeKind::Circumradius;
     // A closed manifold has (k + 1) / 2 faces a cell; boundaries add some (a 10^6-triangle
     // height field about 0.1%): 1/16 more, so that the face arrays are not copied when full.
     const size_t expected_faces = expected_cells * (k_ + 1) / 2 + expected_cells / 16 + 16;
@@ -205,7 +205,7 @@ class Front {
     queue_.reserve(expected_faces);
     query_.build(coords, n, d_, grid.bits);
     prior_ = options.prior;
-    sphere_order_ = options.prior == 1 || options.prior == 4;
+    sphere_order_ = options.prior == Prior::Circumradius || options.prior == Prior::Delaunay;
     circumcentre_prior_ = sphere_order_ && 2 * grid.bits + bit_length(d_ - 1) <= 62;
     circumcentre_narrow64_ = 2 * grid.bits + bit_length(d_) <= 30;
     // G's terms: a centre is a sum of k grid points, so |k x - centre| < k 2^bits on each axis.
@@ -361,7 +361,7 @@ class Front {
     // 0's bound (the list holds every valid candidate below it).
     const u128 from = near_kept_ == kNearCount ? near_last_g_ : near_hi_;
     const int64_t* centre = near_centre_;
-    if (k_ >= 2 && sphere_order_ && (near_.size() > 1 || prior_ == 4) && !(k_ == 2 && circumcentre_prior_)) {
+    if (k_ >= 2 && sphere_order_ && (near_.size() > 1 || prior_ == Prior::Delaunay) && !(k_ == 2 && circumcentre_prior_)) {
       // Cells above triangles (and triangles on grids too fine for the 128-bit path): the
       // general exact circumsphere key.
       const uint32_t* tau = faces_.sorted_vertices(face);
@@ -372,7 +372,7 @@ class Front {
       for (uint32_t v : near_) sphere_keys_.push_back(sphere_face_.key(coords_ + size_t(v) * d_, v));
       std::sort(sphere_keys_.begin(), sphere_keys_.end(), circumsphere_less);
       for (size_t i = 0; i < near_.size(); ++i) near_[i] = sphere_keys_[i].vertex;
-      if (prior_ == 4) {
+      if (prior_ == Prior::Delaunay) {
         const CircumsphereKey* first = sphere_keys_.empty() ? nullptr : &sphere_keys_[0];
         delaunay_search(face, centre, from, first,
                         [&](uint32_t v, CircumsphereKey& key) {
@@ -386,12 +386,12 @@ class Front {
         }
       }
     }
-    if ((prior_ == 2 || prior_ == 3) && near_.size() > 1) reorder_by_shape(face);
-    if (k_ == 2 && circumcentre_prior_ && (near_.size() > 1 || prior_ == 4)) {
+    if ((prior_ == Prior::AspectRatio || prior_ == Prior::Volume) && near_.size() > 1) reorder_by_shape(face);
+    if (k_ == 2 && circumcentre_prior_ && (near_.size() > 1 || prior_ == Prior::Delaunay)) {
       const CircumcentreFace circ = circle(face);
       const uint32_t count = uint32_t(near_.size());
       circumcentre_sort<kNearCount>(circ, coords_, d_, near_.data(), count);
-      if (prior_ == 4) {
+      if (prior_ == Prior::Delaunay) {
         const uint32_t* tau = faces_.sorted_vertices(face);
         const u128 uu = squared_length(tau[0], tau[1]);
         const CircumcentreKey first = count ? circ.key(coords_ + size_t(near_[0]) * d_, near_[0]) : CircumcentreKey{};
@@ -413,7 +413,7 @@ class Front {
   // element alone is selected (circumcentre_select).
   uint32_t near_apex(uint32_t face, uint32_t place) {
     if (place == 0 && face == head_face_) return head_first_;  // delaunay_context found it
-    if (!(k_ == 2 && prior_ == 1 && circumcentre_prior_)) {
+    if (!(k_ == 2 && prior_ == Prior::Circumradius && circumcentre_prior_)) {
       const auto& near = near_list(face);
       return place < near.size() ? near[place] : UINT32_MAX;
     }
@@ -592,7 +592,7 @@ class Front {
     const size_t n = near_.size();
     for (size_t i = 0; i < n; ++i) {
       points[k_] = coords_ + size_t(near_[i]) * d_;
-      if (prior_ == 2) shape_keys_[i] = aspect_ratio(points, k_, d_);
+      if (prior_ == Prior::AspectRatio) shape_keys_[i] = aspect_ratio(points, k_, d_);
       else {
         const WideInt v2 = squared_volume_scaled(points, k_, d_);  // vol^2 ascending, 0 (degenerate) last
         shape_keys_[i] = v2.is_zero() ? infinite_rational() : ExactRational{v2, WideInt(1)};
@@ -958,7 +958,7 @@ class Front {
   mutable uint32_t norm_face_ = UINT32_MAX;  // norm()'s last face and its value
   mutable u128 norm_ = 0;
   uint32_t tie_row_ = kTieRows - 1;
-  uint32_t prior_ = 1;
+  Prior prior_ = Prior::Circumradius;
   ExactRational shape_keys_[kNearCount];  // reorder_by_shape's keys
   CircumsphereFace sphere_face_;
   std::vector<CircumsphereKey> sphere_keys_;
@@ -971,11 +971,11 @@ class Front {
 // m in {0, 1, 2} or 3 for a step s as a varint after the byte, bit 6 zero, bit 7 circumradius
 // ranges. (The same choices as the range byte above, in four bits.)
 void write_packed_flags(ByteWriter& w, const ConnectivityOptions& options, bool manifold) {
-  const uint32_t s = range_step_of(options), kind = options.range_kind == 1 ? 1 : 0;
+  const uint32_t s = range_step_of(options), kind = options.range_kind == RangeKind::Circumradius ? 1 : 0;
   uint32_t code = 3;
   for (uint32_t m = 0; m <= 2; ++m)
     if (s == uint32_t(kOctave >> m)) code = m;
-  w.u8(uint8_t((manifold ? 1 : 0) | (options.prior << 1) | (code << 4) | (kind << 7)));
+  w.u8(uint8_t((manifold ? 1 : 0) | (uint32_t(options.prior) << 1) | (code << 4) | (kind << 7)));
   if (code == 3) w.varint(s);
 }
 // The range byte that method 1's flags stand for (bit 6 set when they are malformed).
@@ -987,7 +987,7 @@ uint32_t range_byte_of_flags(uint32_t flags) {
 // Fills options' range fields from the header; an error text, or empty.
 std::string read_range_header(uint32_t byte, uint64_t step, ConnectivityOptions& options) {
   const uint32_t low = byte & 0x7F;
-  options.range_kind = (byte & kRangeCircumradius) ? 1 : 0;
+  options.range_kind = (byte & kRangeCircumradius) ? RangeKind::Circumradius : RangeKind::Distance;
   if (low == kRangeExplicitStep) {
     if (step < 1 || step > kMaxRangeStep)
       return "range step " + std::to_string(step) + " (1 .. " + std::to_string(kMaxRangeStep) + ")";
@@ -1093,7 +1093,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
   std::vector<Pending> pending;
   uint32_t tuple[kMaxCellSize];
   // The end marker's context row: prior 4 asks whether the face has a Delaunay apex.
-  const bool delaunay = options.prior == 4 && k >= 2;
+  const bool delaunay = options.prior == Prior::Delaunay && k >= 2;
   auto another_row = [&](uint32_t f) -> uint32_t {
     if (!delaunay) return 0;
     front.near_list(f);
@@ -1310,7 +1310,8 @@ Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_
   if (cell_size < 2 || cell_size > kMaxCellSize || cell_size - 1 > grid.dimension)
     return Status::failure("connectivity section: cells of " + std::to_string(cell_size) +
                            " vertices in dimension " + std::to_string(grid.dimension));
-  ConnectivityOptions options{0, prior};
+  ConnectivityOptions options;
+  options.prior = Prior(prior);  // checked below, before it is used
   const std::string range_error = read_range_header(precision, step, options);
   if (!range_error.empty()) return Status::failure("connectivity section: " + range_error);
   if (topology > 1) return Status::failure("connectivity section: unknown topology " + std::to_string(topology));
@@ -1353,7 +1354,7 @@ Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_
 
   Front front(grid, grid_coords, vertex_count, cell_size, options, manifold,
               size_t(cell_count - irregular));
-  const bool delaunay = prior == 4 && cell_size >= 3;
+  const bool delaunay = options.prior == Prior::Delaunay && cell_size >= 3;
   uint64_t remaining = cell_count - irregular;
   uint32_t tuple[kMaxCellSize];
   uint32_t previous_first = 0;

@@ -22,14 +22,7 @@
 
 namespace gencode {
 
-struct ConnectivityOptions {
-  uint32_t range_precision = 0;  // fraction bits of the log2 range index: 0 rough, 1 regular, 2 detailed
-  uint32_t prior = 4;            // the near list's order: 0 distance, 1 signed circumradius, 2 aspect ratio, 3 volume,
-                                 // 4 signed circumradius with the Delaunay apex searched beyond the 8 nearest
-  uint32_t range_kind = 0;       // 0: ranges of G (distance to tau's barycentre); 1: of the cell's circumradius
-  uint32_t range_step = 0;       // 0: 2^(16 - range_precision); else the step s, 1..2^20, of the range index in
-                                 // 2^-16 octaves of G (or of 4 k^2 R^2): the shells' ratio is about 2^(s / 2^16)
-};
+// ConnectivityOptions (the prior, the range kind and width) is public: gencode.h.
 
 // The range step s that options name (range_step, or 2^(16 - range_precision)); 0 when invalid.
 uint32_t range_step_of(const ConnectivityOptions& options);

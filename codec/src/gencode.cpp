@@ -62,11 +62,13 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
         return Status::failure("cell " + std::to_string(i / cell_size) + " refers to vertex " +
                                std::to_string(cells[i]) + " of " + std::to_string(vertex_count));
   }
-  if (options.range_precision > 2) return Status::failure("range precision must be 0, 1 or 2");
-  if (options.range_kind > 1) return Status::failure("range kind must be 0 (distance) or 1 (circumradius)");
-  if (options.range_step > (1u << 20))
-    return Status::failure("range step " + std::to_string(options.range_step) + " exceeds 2^20");
-  if (options.prior > 4)
+  const ConnectivityOptions& connectivity = options.connectivity;
+  if (connectivity.range_precision > 2) return Status::failure("range precision must be 0, 1 or 2");
+  if (uint32_t(connectivity.range_kind) > 1)
+    return Status::failure("range kind must be 0 (distance) or 1 (circumradius)");
+  if (connectivity.range_step > (1u << 20))
+    return Status::failure("range step " + std::to_string(connectivity.range_step) + " exceeds 2^20");
+  if (uint32_t(connectivity.prior) > 4)
     return Status::failure("prior must be 0 (distance), 1 (circumradius), 2 (aspect ratio), 3 (volume) or 4 (Delaunay)");
   if (options.context_levels > 255)
     return Status::failure("context_levels " + std::to_string(options.context_levels) + " exceeds 255");
@@ -113,7 +115,7 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     // The attributes are predicted in the traversal of the cells in DECODING order: the
     // connectivity encoder reports it (what the decoder will output), when there are attributes.
     connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count,
-                        ConnectivityOptions{options.range_precision, options.prior, options.range_kind, options.range_step}, sections[1].bytes,
+                        connectivity, sections[1].bytes,
                         mesh.attributes.empty() ? nullptr : &decoded_cells);
     result.connectivity_bytes = sections[1].bytes.size();
   }
@@ -240,8 +242,8 @@ Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& target
                          targets.attribute_outputs);
 }
 
-Status decode(const uint8_t* data, size_t size, DecodedPoints& out, const Limits& limits) {
-  out = DecodedPoints{};
+Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits) {
+  out = DecodedMesh{};
   Status st = parse_stream(data, size, limits, out.info);
   if (!st) return st;
   const size_t values = out.info.vertex_count * out.info.grid.dimension;

@@ -123,7 +123,7 @@ TEST(AttributeCoder, SphereEveryKindWithinItsBounds) {
   const TestMesh& m = c.mesh;
   const std::vector<uint32_t>& order = c.enc.order;
   ASSERT_EQ(c.enc.attribute_bytes.size(), 7u);
-  DecodedPoints out;
+  DecodedMesh out;
   Status st = decode(c.enc.stream.data(), c.enc.stream.size(), out);
   ASSERT_TRUE(st) << st.message;
   ASSERT_EQ(out.info.vertex_count, m.n);
@@ -141,7 +141,7 @@ TEST(AttributeCoder, SphereEveryKindWithinItsBounds) {
   // Positions are untouched by the attributes.
   EncodeResult plain;
   ASSERT_TRUE(encode_mesh(m.coords.data(), m.n, 3, 3, m.triangles.data(), m.triangles.size() / 3, EncodeOptions{12}, plain));
-  DecodedPoints plain_out;
+  DecodedMesh plain_out;
   ASSERT_TRUE(decode(plain.stream.data(), plain.stream.size(), plain_out));
   EXPECT_EQ(plain_out.positions, out.positions);
   EXPECT_EQ(plain_out.cells, out.cells);
@@ -188,7 +188,7 @@ TEST(AttributeCoder, SphereEveryKindWithinItsBounds) {
 TEST(AttributeCoder, CoincidentVerticesKeepTheirOwnValues) {
   Coded c;
   encode_sphere(c, 8, 12);
-  DecodedPoints out;
+  DecodedMesh out;
   ASSERT_TRUE(decode(c.enc.stream.data(), c.enc.stream.size(), out));
   // The seam: vertices s = 0 and s = segments share positions, differ in u (0 and 1).
   size_t seams = 0;
@@ -206,7 +206,7 @@ TEST(AttributeCoder, DecodeIntoEqualsDecode) {
   Coded c;
   encode_sphere(c, 10, 14);
   const auto& s = c.enc.stream;
-  DecodedPoints out;
+  DecodedMesh out;
   ASSERT_TRUE(decode(s.data(), s.size(), out));
   StreamInfo info;
   ASSERT_TRUE(read_stream_info(s.data(), s.size(), info));
@@ -238,7 +238,7 @@ TEST(AttributeCoder, DecodeIntoEqualsDecode) {
 
 // Round trip of a mesh given as coordinates and cells, values checked by a callback.
 void round_trip(const std::vector<double>& coords, uint32_t d, uint32_t cell_size, const std::vector<uint32_t>& cells,
-                const std::vector<AttributeInput>& attributes, DecodedPoints& out, EncodeResult& enc) {
+                const std::vector<AttributeInput>& attributes, DecodedMesh& out, EncodeResult& enc) {
   MeshInput in;
   in.coords = coords.data();
   in.vertex_count = coords.size() / d;
@@ -266,7 +266,7 @@ TEST(AttributeCoder, PointSetAndCurve) {
     std::vector<uint32_t> edges;
     if (cell_size == 2)
       for (uint32_t i = 0; i + 1 < n; ++i) edges.insert(edges.end(), {i, i + 1});
-    DecodedPoints out;
+    DecodedMesh out;
     EncodeResult enc;
     round_trip(p, 3, cell_size, edges,
                {attribute(1, AttributeKind::Normal, 3, p, 12), attribute(2, AttributeKind::Generic, 3, generic, 14),
@@ -299,7 +299,7 @@ TEST(AttributeCoder, IntegerExtremesAndTetrahedra) {
     i8[i] = i % 2 ? -128.0 : 127.0;
     f[i] = double(int(i) - 30) * 1000.0;
   }
-  DecodedPoints out;
+  DecodedMesh out;
   EncodeResult enc;
   round_trip(coords, 3, 4, tets,
              {attribute(0, AttributeKind::Integer, 1, u32, 0, ComponentType::UInt32),
@@ -330,7 +330,7 @@ TEST(AttributeCoder, EmptyAndSingleVertex) {
     EncodeResult enc;
     Status st = encode(in, EncodeOptions{10}, enc);
     ASSERT_TRUE(st) << st.message;
-    DecodedPoints out;
+    DecodedMesh out;
     st = decode(enc.stream.data(), enc.stream.size(), out);
     ASSERT_TRUE(st) << st.message;
     ASSERT_EQ(out.attributes.size(), 4u);
@@ -381,7 +381,7 @@ TEST(AttributeCoder, TruncatedAndCorruptSectionsAreRefusedCleanly) {
   StreamInfo info;
   ASSERT_TRUE(read_stream_info(s.data(), s.size(), info));
   for (size_t len = 0; len < s.size(); ++len) {
-    DecodedPoints out;
+    DecodedMesh out;
     Status st = decode(s.data(), len, out);
     EXPECT_FALSE(st) << "prefix " << len;
     EXPECT_FALSE(st.message.empty());
@@ -393,7 +393,7 @@ TEST(AttributeCoder, TruncatedAndCorruptSectionsAreRefusedCleanly) {
     for (uint8_t mask : {0x01, 0x10, 0xFF}) {
       auto t = s;
       t[i] ^= mask;
-      DecodedPoints out;
+      DecodedMesh out;
       Status st = decode(t.data(), t.size(), out);
       if (st) {
         ++decoded;
@@ -416,7 +416,7 @@ TEST(AttributeCoder, TruncatedAndCorruptSectionsAreRefusedCleanly) {
       }
       std::vector<uint8_t> t;
       write_stream(info.grid, info.vertex_count, parts, t);
-      DecodedPoints out;
+      DecodedMesh out;
       Status st = decode(t.data(), t.size(), out);
       EXPECT_FALSE(st) << "attribute " << a.id << " cut at " << cut;
     }
@@ -432,7 +432,7 @@ TEST(AttributeCoder, OutputLimitIsEnforcedBeforeDecoding) {
   for (const AttributeInfo& a : info.attributes) total += a.output_bytes;
   Limits limits;
   limits.max_attribute_bytes = total - 1;
-  DecodedPoints out;
+  DecodedMesh out;
   Status st = decode(c.enc.stream.data(), c.enc.stream.size(), out, limits);
   EXPECT_FALSE(st);
   EXPECT_NE(st.message.find("limit"), std::string::npos) << st.message;

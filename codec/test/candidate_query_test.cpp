@@ -15,10 +15,10 @@ namespace gencode {
 namespace {
 
 // Decoded (kd-ordered) grid points of a generated set, as the connectivity stage sees them.
-DecodedPoints decoded_points(const std::vector<double>& p, uint32_t d, uint32_t bits) {
+DecodedMesh decoded_points(const std::vector<double>& p, uint32_t d, uint32_t bits) {
   EncodeResult enc;
   EXPECT_TRUE(encode_points(p.data(), p.size() / d, d, EncodeOptions{bits}, enc));
-  DecodedPoints out;
+  DecodedMesh out;
   EXPECT_TRUE(decode(enc.stream.data(), enc.stream.size(), out));
   return out;
 }
@@ -33,7 +33,7 @@ u128 scaled_distance(const uint32_t* p, const int64_t* centre, int64_t scale, ui
 }
 
 // The sum of k random points: a face's barycentre scaled by k.
-std::vector<int64_t> random_centre(const DecodedPoints& pts, int64_t k, std::mt19937_64& rng) {
+std::vector<int64_t> random_centre(const DecodedMesh& pts, int64_t k, std::mt19937_64& rng) {
   const uint32_t d = pts.info.grid.dimension;
   std::vector<int64_t> centre(d, 0);
   for (int64_t j = 0; j < k; ++j) {
@@ -43,7 +43,7 @@ std::vector<int64_t> random_centre(const DecodedPoints& pts, int64_t k, std::mt1
   return centre;
 }
 
-void check_against_brute_force(const DecodedPoints& pts, uint32_t seed, int queries) {
+void check_against_brute_force(const DecodedMesh& pts, uint32_t seed, int queries) {
   const uint32_t d = pts.info.grid.dimension;
   const size_t n = pts.info.vertex_count;
   CandidateQuery query;
@@ -105,7 +105,7 @@ TEST(CandidateQuery, NarrowArithmeticOnlyWhenEveryDistanceFits) {
 // Runs body(query, q, k, centre, rng) for `queries` random query centres (the sum of k random
 // points, k = 1..3) over a CandidateQuery built on pts.
 template <class Body>
-void for_random_centres(const DecodedPoints& pts, uint32_t seed, int queries, Body&& body) {
+void for_random_centres(const DecodedMesh& pts, uint32_t seed, int queries, Body&& body) {
   CandidateQuery query;
   query.build(pts.grid_coords.data(), pts.info.vertex_count, pts.info.grid.dimension, pts.info.grid.bits);
   std::mt19937_64 rng(seed);
@@ -118,7 +118,7 @@ void for_random_centres(const DecodedPoints& pts, uint32_t seed, int queries, Bo
 
 // nearest() against a brute-force sort, with a rejection rule; also counts the balls the grid
 // answered, so that both paths are exercised.
-void check_nearest(const DecodedPoints& pts, uint32_t seed, int queries, size_t* grid_answers) {
+void check_nearest(const DecodedMesh& pts, uint32_t seed, int queries, size_t* grid_answers) {
   const uint32_t d = pts.info.grid.dimension;
   const size_t n = pts.info.vertex_count;
   for_random_centres(pts, seed, queries, [&](CandidateQuery& query, int q, int64_t k, const std::vector<int64_t>& centre,
@@ -182,7 +182,7 @@ TEST(CandidateQuery, NearestMatchesBruteForceOnBothPaths) {
 
 // The prior-4 search walks an annulus in (G, i) order: nearest_first's order must be the grid
 // ball's points in [lo, hi) sorted by (G, i) (what the decoder uses for small annuli).
-void check_annulus_order(const DecodedPoints& pts, uint32_t seed, int queries, size_t& grid_answers) {
+void check_annulus_order(const DecodedMesh& pts, uint32_t seed, int queries, size_t& grid_answers) {
   const uint32_t d = pts.info.grid.dimension;
   const size_t n = pts.info.vertex_count;
   for_random_centres(pts, seed, queries, [&](CandidateQuery& query, int q, int64_t k, const std::vector<int64_t>& centre,

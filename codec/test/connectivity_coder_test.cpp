@@ -51,8 +51,11 @@ Prepared prepare(const Complex& x, uint32_t bits) {
 // Quantises and kd-orders the points like the geometry stage, renumbers the cells to the decoded
 // order, codes them, decodes them, and checks the multiset of oriented cells. Returns the bytes.
 size_t check_round_trip_with(const Complex& x, uint32_t bits, const ConnectivityOptions& options);
-size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision = 1, uint32_t prior = 1) {
-  return check_round_trip_with(x, bits, ConnectivityOptions{precision, prior});
+size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision = 1, Prior prior = Prior::Circumradius) {
+  ConnectivityOptions options;
+  options.prior = prior;
+  options.range_precision = precision;
+  return check_round_trip_with(x, bits, options);
 }
 
 size_t check_round_trip_with(const Complex& x, uint32_t bits, const ConnectivityOptions& options) {
@@ -272,8 +275,8 @@ TEST(ConnectivityCoder, TriangleSurfaces) {
 TEST(ConnectivityCoder, EveryPriorRoundTrips) {
   Complex sphere = grid_surface(16, 12);
   std::vector<size_t> sizes;
-  for (uint32_t prior : {0u, 1u, 2u, 3u, 4u}) {
-    SCOPED_TRACE(prior);
+  for (Prior prior : {Prior::Distance, Prior::Circumradius, Prior::AspectRatio, Prior::Volume, Prior::Delaunay}) {
+    SCOPED_TRACE(uint32_t(prior));
     sizes.push_back(check_round_trip(sphere, 12, 0, prior));
     check_round_trip(kuhn_grid(3, 3), 12, 0, prior);
     check_round_trip(kuhn_grid(4, 2), 10, 0, prior);
@@ -463,12 +466,12 @@ TEST(RangeKinds, EveryComplexRoundTripsWithEveryRangeKindAndStep) {
   const uint32_t steps[] = {0, 32768, 16384, range_step_for_base(1.5), range_step_for_base(1.05),
                             range_step_for_base(3.0), 1, 1u << 20};
   for (const auto& [name, complex] : range_test_complexes())
-    for (uint32_t kind : {0u, 1u})
+    for (RangeKind kind : {RangeKind::Distance, RangeKind::Circumradius})
       for (uint32_t step : steps)
-        for (uint32_t prior : {0u, 4u}) {
-          SCOPED_TRACE(std::string(name) + " kind " + std::to_string(kind) + " step " + std::to_string(step) +
-                       " prior " + std::to_string(prior));
-          ConnectivityOptions options{0, prior, kind, step};
+        for (Prior prior : {Prior::Distance, Prior::Delaunay}) {
+          SCOPED_TRACE(std::string(name) + " kind " + std::to_string(uint32_t(kind)) + " step " +
+                       std::to_string(step) + " prior " + std::to_string(uint32_t(prior)));
+          ConnectivityOptions options{prior, kind, 0, step};
           check_round_trip_with(complex, 12, options);
         }
   // The wide key paths (30 bits: no triangle fast path, WideInt circumsphere keys).
@@ -476,11 +479,11 @@ TEST(RangeKinds, EveryComplexRoundTripsWithEveryRangeKindAndStep) {
     for (const auto& [n, complex] : range_test_complexes())
       if (std::string(n) == name) {
         SCOPED_TRACE(name);
-        check_round_trip_with(complex, 30, ConnectivityOptions{0, 1, 1, 0});
-        check_round_trip_with(complex, 30, ConnectivityOptions{2, 0, 1, 0});
-        check_round_trip_with(complex, 30, ConnectivityOptions{0, 0, 0, range_step_for_base(1.5)});
+        check_round_trip_with(complex, 30, ConnectivityOptions{Prior::Circumradius, RangeKind::Circumradius, 0, 0});
+        check_round_trip_with(complex, 30, ConnectivityOptions{Prior::Distance, RangeKind::Circumradius, 2, 0});
+        check_round_trip_with(complex, 30, ConnectivityOptions{Prior::Distance, RangeKind::Distance, 0, range_step_for_base(1.5)});
       }
-  check_round_trip_with(kuhn_grid(5, 1), 8, ConnectivityOptions{0, 1, 1, 0});  // 5-simplices
+  check_round_trip_with(kuhn_grid(5, 1), 8, ConnectivityOptions{Prior::Circumradius, RangeKind::Circumradius, 0, 0});  // 5-simplices
 }
 
 TEST(RangeKinds, LegacyStepsWriteTheLegacyStream) {
@@ -489,9 +492,9 @@ TEST(RangeKinds, LegacyStepsWriteTheLegacyStream) {
   for (uint32_t m = 0; m <= 2; ++m) {
     std::vector<uint8_t> a, b;
     connectivity_encode(p.grid, p.decoded.data(), p.n, 3, p.cells.data(), p.cells.size() / 3,
-                        ConnectivityOptions{m, 0, 0, 0}, a);
+                        ConnectivityOptions{Prior::Distance, RangeKind::Distance, m, 0}, a);
     connectivity_encode(p.grid, p.decoded.data(), p.n, 3, p.cells.data(), p.cells.size() / 3,
-                        ConnectivityOptions{0, 0, 0, 65536u >> m}, b);
+                        ConnectivityOptions{Prior::Distance, RangeKind::Distance, 0, 65536u >> m}, b);
     EXPECT_EQ(a, b) << m;
     // method, cell size, cell count (2 bytes here), then the flags: bits 4-5 the precision m, and
     // no explicit step.
@@ -531,7 +534,7 @@ TEST(RangeKinds, CircumradiusShellsEqualBruteForce) {
         for (uint32_t i = 0; i <= k; ++i)
           for (uint32_t j = i + 1; j <= k; ++j) distinct &= tuple[i] != tuple[j];
         if (!distinct) continue;
-        const ConnectivityOptions options{0, 4, 1, step};
+        const ConnectivityOptions options{Prior::Delaunay, RangeKind::Circumradius, 0, step};
         std::vector<uint32_t> face;
         for (uint32_t j = 1; j <= k; ++j) face.push_back(tuple[j]);
         std::sort(face.begin(), face.end());
@@ -637,7 +640,7 @@ TEST(RangeKinds, BadRangeHeadersAreRefused) {
   const Prepared p = prepare(grid_surface(6, 5), 12);
   std::vector<uint8_t> stream;
   connectivity_encode(p.grid, p.decoded.data(), p.n, 3, p.cells.data(), p.cells.size() / 3,
-                      ConnectivityOptions{0, 4, 1, range_step_for_base(1.5)}, stream);
+                      ConnectivityOptions{Prior::Delaunay, RangeKind::Circumradius, 0, range_step_for_base(1.5)}, stream);
   // The flags: manifold, prior 4, explicit step (3 in bits 4-5), circumradius (bit 7).
   ASSERT_EQ(stream[3], 0x01 | (4 << 1) | (3 << 4) | 0x80);
   auto decode = [&](const std::vector<uint8_t>& s) {

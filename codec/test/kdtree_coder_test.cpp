@@ -20,7 +20,7 @@ size_t check_round_trip(const std::vector<double>& p, uint32_t d, uint32_t bits,
   Quantization g;
   std::vector<uint32_t> q;
   EXPECT_TRUE(quantize(p.data(), n, d, bits, g, q));
-  DecodedPoints out;
+  DecodedMesh out;
   st = decode(enc.stream.data(), enc.stream.size(), out);
   EXPECT_TRUE(st) << st.message;
   EXPECT_EQ(out.info.vertex_count, n);
@@ -93,7 +93,7 @@ TEST(KdTreeCoder, DecodedOrderIsTheInterleavedKeyOrder) {
   const auto p = testing::uniform_points(500, 3, 77);
   EncodeResult enc;
   ASSERT_TRUE(encode_points(p.data(), 500, 3, EncodeOptions{10}, enc));
-  DecodedPoints out;
+  DecodedMesh out;
   ASSERT_TRUE(decode(enc.stream.data(), enc.stream.size(), out));
   auto key = [&](size_t i) {  // 30-bit Morton key, axis 0 most significant at each bit
     uint64_t k = 0;

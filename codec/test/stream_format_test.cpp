@@ -40,7 +40,7 @@ TEST(StreamFormat, EveryPrefixIsRefusedCleanly) {
   for (uint32_t d : {3u, 5u}) {
     const auto s = sample_stream(300, d);
     for (size_t len = 0; len < s.size(); ++len) {
-      DecodedPoints out;
+      DecodedMesh out;
       Status st = decode(s.data(), len, out);
       EXPECT_FALSE(st) << "prefix " << len;
       EXPECT_FALSE(st.message.empty());
@@ -56,7 +56,7 @@ TEST(StreamFormat, FlippedBytesNeverCrashOrHang) {
     for (uint8_t mask : {0x01, 0x80, 0xFF}) {
       auto t = s;
       t[i] ^= mask;
-      DecodedPoints out;
+      DecodedMesh out;
       Status st = decode(t.data(), t.size(), out);
       if (st) {
         ++decoded;
@@ -84,7 +84,7 @@ TEST(StreamFormat, HostileHeadersAreRefusedBeforeAllocating) {
     write_stream(g, n, sections, out);
     return out;
   };
-  DecodedPoints out;
+  DecodedMesh out;
   Status st = decode(make(uint64_t(1) << 40).data(), make(uint64_t(1) << 40).size(), out);
   EXPECT_FALSE(st);
   EXPECT_NE(st.message.find("limit"), std::string::npos) << st.message;
@@ -123,7 +123,7 @@ TEST(StreamFormat, UnknownSectionsCriticalOrAncillary) {
   for (uint32_t type : {7u, 100u}) {
     std::vector<uint8_t> out;
     write_stream(g, 3, {{1, geometry}, {type, {9, 9, 9}}}, out);
-    DecodedPoints dec;
+    DecodedMesh dec;
     Status st = decode(out.data(), out.size(), dec);
     EXPECT_EQ(bool(st), type >= kFirstAncillarySection) << type << ": " << st.message;
   }

@@ -74,7 +74,7 @@ TEST(AttributeCorpus, SurfacesWithNormalsTexcoordsColours) {
     gencode::EncodeResult enc;
     gencode::Status st = gencode::encode(in, gencode::EncodeOptions{12}, enc);
     ASSERT_TRUE(st) << st.message;
-    gencode::DecodedPoints out;
+    gencode::DecodedMesh out;
     st = gencode::decode(enc.stream.data(), enc.stream.size(), out);
     ASSERT_TRUE(st) << st.message;
     ASSERT_EQ(out.info.vertex_count, n);

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 // Decoded vertex i must be input vertex order[i] within half a step, order a permutation, and
 // the decoded cells the input's cells with their orientations.
 // Returns the connectivity section's bits per vertex.
-double check_file(const fs::path& path, uint32_t bits, uint32_t prior = gencode::EncodeOptions{}.prior) {
+double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = gencode::ConnectivityOptions{}.prior) {
   SCOPED_TRACE(path.string() + " at " + std::to_string(bits) + " bits");
   gencode::io::Mesh mesh;
   std::string error;
@@ -30,13 +30,13 @@ double check_file(const fs::path& path, uint32_t bits, uint32_t prior = gencode:
   const size_t cell_count = cell_size ? cells.size() / cell_size : 0;
   gencode::EncodeResult enc;
   gencode::EncodeOptions options{bits};
-  options.prior = prior;
+  options.connectivity.prior = prior;
   gencode::Status st = gencode::encode_mesh(mesh.positions.data(), n, d, cell_size, cells.data(), cell_count,
                                             options, enc);
   EXPECT_TRUE(st) << st.message;
   if (!st) return 0;
   [&] {
-  gencode::DecodedPoints out;
+  gencode::DecodedMesh out;
   st = gencode::decode(enc.stream.data(), enc.stream.size(), out);
   ASSERT_TRUE(st) << st.message;
   ASSERT_EQ(out.info.vertex_count, n);
@@ -87,9 +87,9 @@ TEST(CorpusRoundTrip, ShippedSample) {
 TEST(CorpusRoundTrip, ReconstructableMeshesCostLittle) {
   const fs::path dir = fs::path(GENCODE_TESTDATA_DIR) / "reconstructable";
   const double plane = check_file(dir / "delaunay_plane2000.obj", 12);
-  const double plane_near_only = check_file(dir / "delaunay_plane2000.obj", 12, 1);
+  const double plane_near_only = check_file(dir / "delaunay_plane2000.obj", 12, gencode::Prior::Circumradius);
   const double simplices = check_file(dir / "delaunay4d_300.node", 12);
-  const double simplices_near_only = check_file(dir / "delaunay4d_300.node", 12, 1);
+  const double simplices_near_only = check_file(dir / "delaunay4d_300.node", 12, gencode::Prior::Circumradius);
   EXPECT_LT(plane, 0.35);
   EXPECT_GT(plane_near_only, 2 * plane);
   EXPECT_LT(simplices, 1.5);

@@ -308,7 +308,7 @@ void expect_same_primitive(const tinygltf::Model& a, const tinygltf::Primitive& 
     if (kv.first != "POSITION") attrs.emplace_back(values_of(a, kv.second), values_of(b, pb.attributes.at(kv.first)));
   // Matching: decoded vertex j -> the unused input vertex within a few grid steps whose
   // attributes are closest (vertices that share a position differ in their attributes).
-  const double step = (o.per_primitive_grid ? side : scene_side(a)) / double((1u << o.position_bits) - 1);
+  const double step = (o.per_primitive_grid ? side : scene_side(a)) / double((1u << o.encode.bits) - 1);
   const double cell = std::max(step, 1e-12) * 4;
   std::map<std::array<long long, 3>, std::vector<uint32_t>> buckets;
   auto key = [&](const double* x) {
