@@ -38,22 +38,11 @@ set(GENCODE_CORPUS_DIR "${CMAKE_SOURCE_DIR}/../shared/corpus" CACHE PATH "The sh
 set(GENCODE_TESTDATA_DIR "${CMAKE_SOURCE_DIR}/testdata")
 
 add_subdirectory(codec)
-if(GENCODE_TOOLS)
+# The fuzz build (GENCODE_TOOLS=OFF) still takes gltf_tool/ for its fuzz targets, which need
+# neither Draco nor the CLI.
+if(GENCODE_TOOLS OR GENCODE_FUZZ)
   add_subdirectory(gltf_tool)
 endif()
 if(GENCODE_TESTS AND GENCODE_TOOLS)
   add_subdirectory(conformance)
-endif()
-if(GENCODE_FUZZ)
-  # The mesh readers need nothing but the standard library, so they are fuzzed without the tools.
-  add_executable(fuzz_mesh_io gltf_tool/fuzz/fuzz_mesh_io.cpp gltf_tool/mesh_io.cpp)
-  target_include_directories(fuzz_mesh_io PRIVATE gltf_tool)
-  target_link_options(fuzz_mesh_io PRIVATE -fsanitize=fuzzer)
-  # The glTF binding's decoder (header-only tinygltf, no Draco, no image codecs).
-  find_package(nlohmann_json 3 REQUIRED)
-  find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
-  add_executable(fuzz_gltf_decompress gltf_tool/fuzz/fuzz_gltf_decompress.cpp gltf_tool/gltf_transcoder.cpp)
-  target_include_directories(fuzz_gltf_decompress PRIVATE gltf_tool ${STB_INCLUDE_DIR})
-  target_link_libraries(fuzz_gltf_decompress PRIVATE gencode_static nlohmann_json::nlohmann_json)
-  target_link_options(fuzz_gltf_decompress PRIVATE -fsanitize=fuzzer)
 endif()

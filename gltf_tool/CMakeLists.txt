@@ -1,3 +1,13 @@
+# The tools by job: mesh file formats (mesh_formats/), the fuzz targets (fuzz/), and, with
+# GENCODE_TOOLS, everything that needs tinygltf and Draco.
+add_subdirectory(mesh_formats)
+if(GENCODE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+if(NOT GENCODE_TOOLS)
+  return()
+endif()
+
 find_package(draco REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)
@@ -8,11 +18,6 @@ find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 add_library(gencode_tinygltf STATIC tinygltf_impl.cpp)
 target_include_directories(gencode_tinygltf PUBLIC ${STB_INCLUDE_DIR})
 target_link_libraries(gencode_tinygltf PUBLIC nlohmann_json::nlohmann_json draco::draco)
-
-# Mesh file formats (OBJ, OFF/nOFF, PLY, TetGen .node/.ele, Medit .mesh): shared by the CLI,
-# the bench and the tests.
-add_library(gencode_io STATIC mesh_io.cpp)
-target_include_directories(gencode_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The Draco baseline the bench compares against.
 add_library(gencode_draco_baseline STATIC draco_baseline.cpp)
