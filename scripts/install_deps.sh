@@ -31,3 +31,24 @@ if [ ! -f "$tools/node_modules/gltf-validator/package.json" ]; then
   mkdir -p "$tools"
   npm install --prefix "$tools" --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10 >/dev/null
 fi
+
+# == web (web/README.md): Debian's Emscripten (the WebAssembly decoder), Chromium (the headless
+# render test), brotli (the size figure); the npm packages of web/package-lock.json (three,
+# puppeteer-core without a browser download, glTF-Transform) into web/node_modules.
+root="$(cd "$(dirname "$0")/.." && pwd)"
+web_missing=()
+for p in emscripten chromium brotli; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || web_missing+=("$p")
+done
+if [ ${#web_missing[@]} -gt 0 ]; then
+  echo "installing: ${web_missing[*]}" >&2
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq "${web_missing[@]}" >/dev/null
+fi
+if [ ! -f "$root/web/node_modules/.package-lock.json" ] || [ "$root/web/package-lock.json" -nt "$root/web/node_modules/.package-lock.json" ]; then
+  echo "installing: web/package-lock.json's npm packages into web/node_modules" >&2
+  (cd "$root/web" && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --silent >/dev/null)
+fi
+# == end web

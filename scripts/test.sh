@@ -14,6 +14,15 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
+# == web: the WebAssembly decoder (web/build.sh: Debian's Emscripten, the codec's own sources),
+# checked against the native `gencode` of the Release build above; the three.js plugin and the
+# glTF-Transform extension on every corpus asset, rendered in headless Chromium (web/README.md).
+echo "== web: WebAssembly decoder, three.js plugin, glTF-Transform, headless Chromium"
+web/build.sh "$PWD/build-wasm"
+GENCODE="$(find "$PWD/build" -name gencode -type f -perm -u+x | sort | head -n 1)"
+(cd web && GENCODE="$GENCODE" node --test test/*.test.js)
+# == end web
+
 echo "== clang Release build and tests (the conformance streams decode bit for bit alike)"
 CC=clang CXX=clang++ cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build-clang -j"$jobs"
