@@ -24,10 +24,14 @@
 
 namespace gencode {
 
-// Format version written by this library. A decoder reads every stream with the same major
-// version and a minor version up to its own; see the spec's "Versioning" section.
+// Format version read by this library. A decoder reads every stream with the same major
+// version and a minor version up to its own; see the spec's "Versioning" section. A stream is
+// labelled with the lowest minor version that has every feature it uses: 0.4 for the classic
+// method, 0.5 when it holds a mixed section (Method::Mixed), so that classic streams still
+// decode with 0.4 decoders.
 constexpr uint32_t kVersionMajor = 0;
-constexpr uint32_t kVersionMinor = 4;
+constexpr uint32_t kVersionMinor = 5;
+constexpr uint32_t kVersionMinorClassic = 4;
 
 constexpr uint32_t kMaxDimension = 16;  // ambient dimensions 1..16
 constexpr uint32_t kMinBits = 1;        // quantisation bits per coordinate
@@ -122,6 +126,19 @@ struct ConnectivityOptions {
   uint32_t range_step = 0;
 };
 
+// How positions and cells are coded (format 0.5).
+enum class Method : uint32_t {
+  Auto = 0,     // the default: the smaller of the two streams, per mesh
+  Classic = 1,  // the paper's design: every position by the kd-tree, then the cells from the
+                // geometry: best for point sets, meshes a Delaunay-like reconstruction rebuilds,
+                // volumes and higher dimensions
+  Mixed = 2,    // positions and triangles by one advancing front: each new vertex predicted
+                // across the front edge (parallelogram, in the gate triangle's frame), each
+                // existing apex named among the front's neighbours; seams (vertices sharing a
+                // position) coded as copies of one position. Triangle meshes in 3-D only;
+                // anything else falls back to Classic
+};
+
 struct EncodeOptions {
   uint32_t bits = 12;
   // Below the level where a vertex becomes alone in its cell, how many levels are coded with
@@ -134,6 +151,7 @@ struct EncodeOptions {
   // entries, bits as above) instead of their own bounding box; see quantize_on_grid.
   std::vector<double> grid_origin;
   double grid_step = 0.0;
+  Method method = Method::Classic;
 };
 
 // The range step whose shells have the ratio `base` in distance (base^2 in G): round(2^17 log2
@@ -199,8 +217,9 @@ struct EncodeResult {
   // order[i] is the input index of the i-th decoded vertex. The decoded order is the kd-tree
   // order (deterministic); later stages and callers use it to carry per-vertex data along.
   std::vector<uint32_t> order;
-  size_t geometry_bytes = 0;
-  size_t connectivity_bytes = 0;
+  Method method = Method::Classic;  // the method used (never Auto)
+  size_t geometry_bytes = 0;       // Mixed: the whole mixed section
+  size_t connectivity_bytes = 0;   // Mixed: 0
   std::vector<size_t> attribute_bytes;  // per MeshInput::attributes entry, its section's size
 };
 
@@ -227,6 +246,7 @@ enum class SectionType : uint32_t {
   Geometry = 1,      // kd-tree coded vertex positions
   Connectivity = 2,  // advancing-front coded cells
   Attribute = 3,     // one per attribute (format 0.3)
+  Mixed = 4,         // positions and triangles together (format 0.5), instead of 1 and 2
 };
 
 // An attribute's description, from its section's header.
@@ -253,8 +273,9 @@ struct StreamInfo {
   uint32_t flags = 0;
   uint64_t vertex_count = 0;
   Quantization grid;
-  // From the connectivity section's header, when there is one: cell_count cells of cell_size
-  // vertices (cell dimension + 1). 0 and 0 for a point set.
+  Method method = Method::Classic;  // Mixed when the stream has a mixed section
+  // From the connectivity (or mixed) section's header, when there is one: cell_count cells of
+  // cell_size vertices (cell dimension + 1). 0 and 0 for a point set.
   uint32_t cell_size = 0;
   uint64_t cell_count = 0;
   std::vector<SectionInfo> sections;

@@ -6,9 +6,10 @@
 
 #include "attribute_coder.h"
 #include "attribute_traversal.h"
-#include "connectivity_coder.h"
+#include "connectivity/coder.h"
 #include "dequantize.h"
 #include "kdtree_coder.h"
+#include "mixed/mixed_coder.h"
 #include "stream_format.h"
 
 namespace gencode {
@@ -42,6 +43,49 @@ Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension
   return encode(mesh, options, result);
 }
 
+namespace {
+
+// The classic method: every position by the kd-tree, then the cells from the decoded geometry.
+// decoded receives the grid points in decoded order; decoded_cells the cells as the decoder
+// returns them (when want_cells).
+void encode_classic(const Quantization& grid, const std::vector<uint32_t>& q, size_t vertex_count, uint32_t cell_size,
+                    const uint32_t* cells, size_t cell_count, const EncodeOptions& options, bool want_cells,
+                    std::vector<SectionPayload>& sections, EncodeResult& result, std::vector<uint32_t>& decoded,
+                    std::vector<uint32_t>& decoded_cells) {
+  const uint32_t dimension = grid.dimension;
+  const ConnectivityOptions& connectivity = options.connectivity;
+  sections.assign(1, SectionPayload{uint32_t(SectionType::Geometry), {}});
+  sections[0].bytes.push_back(kGeometryKdTree);
+  kdtree_encode(grid, q.data(), vertex_count, options.context_levels, result.order, sections[0].bytes);
+  result.geometry_bytes = sections[0].bytes.size();
+  // Later stages see what the decoder sees: grid points in decoded order.
+  std::vector<uint32_t> decoded_index;
+  if (cell_count > 0 || want_cells) {
+    decoded.resize(vertex_count * dimension);
+    decoded_index.resize(vertex_count);
+    for (size_t i = 0; i < vertex_count; ++i) {
+      const uint32_t src = result.order[i];
+      decoded_index[src] = uint32_t(i);
+      std::copy(q.begin() + size_t(src) * dimension, q.begin() + size_t(src + 1) * dimension,
+                decoded.begin() + i * dimension);
+    }
+  }
+  if (cell_count > 0) {
+    std::vector<uint32_t> renumbered(cell_count * cell_size);
+    for (size_t i = 0; i < renumbered.size(); ++i) renumbered[i] = decoded_index[cells[i]];
+    sections.push_back({uint32_t(SectionType::Connectivity), {}});
+    // The attributes are predicted in the traversal of the cells in DECODING order: the
+    // connectivity encoder reports it (what the decoder will output), when there are attributes.
+    connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count,
+                        connectivity, sections[1].bytes,
+                        !want_cells ? nullptr : &decoded_cells);
+    result.connectivity_bytes = sections[1].bytes.size();
+  }
+  result.method = Method::Classic;
+}
+
+}  // namespace
+
 Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult& result) {
   result = EncodeResult{};
   const double* coords = mesh.coords;
@@ -70,6 +114,8 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     return Status::failure("range step " + std::to_string(connectivity.range_step) + " exceeds 2^20");
   if (uint32_t(connectivity.prior) > 4)
     return Status::failure("prior must be 0 (distance), 1 (circumradius), 2 (aspect ratio), 3 (volume) or 4 (Delaunay)");
+  if (uint32_t(options.method) > uint32_t(Method::Mixed))
+    return Status::failure("method must be auto, classic or mixed");
   if (options.context_levels > 255)
     return Status::failure("context_levels " + std::to_string(options.context_levels) + " exceeds 255");
   Quantization grid;
@@ -90,34 +136,35 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
       if (mesh.attributes[i].id == mesh.attributes[j].id)
         return Status::failure("two attributes have the id " + std::to_string(mesh.attributes[i].id));
   if (mesh.attributes.size() + 2 > kMaxSections) return Status::failure("too many attributes");
-  std::vector<SectionPayload> sections(1);
-  sections[0].type = uint32_t(SectionType::Geometry);
-  sections[0].bytes.push_back(kGeometryKdTree);
-  kdtree_encode(grid, q.data(), vertex_count, options.context_levels, result.order, sections[0].bytes);
-  result.geometry_bytes = sections[0].bytes.size();
-  // Later stages see what the decoder sees: grid points in decoded order.
-  std::vector<uint32_t> decoded, decoded_index;
-  if (cell_count > 0 || !mesh.attributes.empty()) {
-    decoded.resize(vertex_count * dimension);
-    decoded_index.resize(vertex_count);
-    for (size_t i = 0; i < vertex_count; ++i) {
-      const uint32_t src = result.order[i];
-      decoded_index[src] = uint32_t(i);
-      std::copy(q.begin() + size_t(src) * dimension, q.begin() + size_t(src + 1) * dimension,
-                decoded.begin() + i * dimension);
-    }
+  // Positions and cells: by the classic method (kd-tree, then the cells from the geometry),
+  // the mixed method (one front for both), or both and the smaller.
+  const bool mixed_possible = cell_count > 0 && mixed_supports(dimension, cell_size);
+  const bool try_mixed = mixed_possible && options.method != Method::Classic;
+  const bool try_classic = !mixed_possible || options.method != Method::Mixed;
+  std::vector<SectionPayload> sections, mixed_sections;
+  std::vector<uint32_t> decoded, decoded_cells, mixed_order, mixed_cells;
+  const bool want_cells = !mesh.attributes.empty();
+  if (try_mixed) {
+    mixed_sections.push_back({uint32_t(SectionType::Mixed), {}});
+    mixed_encode(grid, q.data(), vertex_count, cells, cell_count, mixed_sections[0].bytes, mixed_order, mixed_cells);
   }
-  std::vector<uint32_t> decoded_cells;
-  if (cell_count > 0) {
-    std::vector<uint32_t> renumbered(cell_count * cell_size);
-    for (size_t i = 0; i < renumbered.size(); ++i) renumbered[i] = decoded_index[cells[i]];
-    sections.push_back({uint32_t(SectionType::Connectivity), {}});
-    // The attributes are predicted in the traversal of the cells in DECODING order: the
-    // connectivity encoder reports it (what the decoder will output), when there are attributes.
-    connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count,
-                        connectivity, sections[1].bytes,
-                        mesh.attributes.empty() ? nullptr : &decoded_cells);
-    result.connectivity_bytes = sections[1].bytes.size();
+  if (try_classic) {
+    encode_classic(grid, q, vertex_count, cell_size, cells, cell_count, options, want_cells, sections, result,
+                   decoded, decoded_cells);
+  }
+  size_t classic_bytes = 0;
+  for (const SectionPayload& s : sections) classic_bytes += s.bytes.size();
+  if (try_mixed && (!try_classic || mixed_sections[0].bytes.size() < classic_bytes)) {
+    sections = std::move(mixed_sections);
+    result.method = Method::Mixed;
+    result.order = std::move(mixed_order);
+    result.geometry_bytes = sections[0].bytes.size();
+    result.connectivity_bytes = 0;
+    decoded_cells = std::move(mixed_cells);
+    decoded.assign(vertex_count * dimension, 0);
+    for (size_t i = 0; i < vertex_count; ++i)
+      std::copy(q.begin() + size_t(result.order[i]) * dimension, q.begin() + size_t(result.order[i] + 1) * dimension,
+                decoded.begin() + i * dimension);
   }
   if (!mesh.attributes.empty()) {
     AttributeTopology topology;
@@ -149,21 +196,78 @@ Status read_stream_info(const uint8_t* data, size_t size, StreamInfo& info, cons
 
 namespace {
 
-Status decode_geometry(const StreamInfo& info, const uint8_t* data, uint32_t* q, float* positions) {
-  const SectionInfo* geometry = nullptr;
+void dequantize_all(const StreamInfo& info, const uint32_t* q, float* positions) {
+  if (positions == nullptr) return;
+  const uint32_t d = info.grid.dimension;
+  for (size_t i = 0; i < info.vertex_count; ++i)
+    for (uint32_t a = 0; a < d; ++a)
+      positions[i * d + a] = float(dequantize_value(info.grid.origin[a], info.grid.step, q[i * d + a]));
+}
+
+const SectionInfo* find_section(const StreamInfo& info, SectionType type) {
   for (const SectionInfo& s : info.sections)
-    if (s.type == uint32_t(SectionType::Geometry)) geometry = &s;
+    if (s.type == uint32_t(type)) return &s;
+  return nullptr;
+}
+
+// The mixed section: positions and cells together (cells may be null when unwanted).
+Status decode_mixed(const StreamInfo& info, const uint8_t* data, const Limits& limits, uint32_t* q, float* positions,
+                    uint32_t* cells) {
+  const SectionInfo* mixed = find_section(info, SectionType::Mixed);
+  Status st = mixed_decode(info.grid, info.vertex_count, data + mixed->offset, size_t(mixed->size), limits, q, cells);
+  if (!st) return st;
+  dequantize_all(info, q, positions);
+  return Status::success();
+}
+
+Status decode_geometry(const StreamInfo& info, const uint8_t* data, const Limits& limits, uint32_t* q,
+                       float* positions) {
+  if (info.method == Method::Mixed) return decode_mixed(info, data, limits, q, positions, nullptr);
+  const SectionInfo* geometry = find_section(info, SectionType::Geometry);
   const uint8_t* payload = data + geometry->offset;
   if (geometry->size < 1) return Status::failure("empty geometry section");
   if (payload[0] != kGeometryKdTree)
     return Status::failure("unknown geometry method " + std::to_string(payload[0]));
-  const uint32_t d = info.grid.dimension;
   Status st = kdtree_decode(info.grid, info.vertex_count, payload + 1, size_t(geometry->size - 1), q);
   if (!st) return st;
-  if (positions != nullptr)
-    for (size_t i = 0; i < info.vertex_count; ++i)
-      for (uint32_t a = 0; a < d; ++a) positions[i * d + a] = float(dequantize_value(info.grid.origin[a], info.grid.step, q[i * d + a]));
+  dequantize_all(info, q, positions);
   return Status::success();
+}
+
+Status decode_attributes(const StreamInfo& info, const uint8_t* data, const uint32_t* q, const uint32_t* cells,
+                         uint32_t cell_size, size_t cell_count, const std::vector<void*>& attribute_outputs) {
+  AttributeTopology topology;
+  topology.build(info.vertex_count, cell_size, cells, cell_size ? cell_count : 0, q, info.grid.dimension);
+  const AttributeContext ctx{&info.grid, q, &topology};
+  for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i) {
+    if (attribute_outputs[i] == nullptr) continue;
+    const SectionInfo& s = info.sections[info.attributes[i].section];
+    Status st = decode_attribute(ctx, data + s.offset, size_t(s.size), attribute_outputs[i]);
+    if (!st) return st;
+  }
+  return Status::success();
+}
+
+Status decode_mixed_sections(const StreamInfo& info, const uint8_t* data, const Limits& limits, uint32_t* q,
+                             float* positions, std::vector<uint32_t>* cells_out, uint32_t* cells_target,
+                             const std::vector<void*>& attribute_outputs, bool attributes_wanted) {
+  const size_t cell_values = size_t(info.cell_count) * info.cell_size;
+  std::vector<uint32_t> own_cells;
+  uint32_t* cells = cells_target;
+  if (cells_out != nullptr) {
+    cells_out->resize(cell_values);
+    cells = cells_out->data();
+  } else if (cells == nullptr && attributes_wanted) {
+    own_cells.resize(cell_values);
+    cells = own_cells.data();
+  }
+  Status st = decode_mixed(info, data, limits, q, positions, cells);
+  if (!st) {
+    if (cells_out != nullptr) cells_out->clear();
+    return st;
+  }
+  if (!attributes_wanted) return Status::success();
+  return decode_attributes(info, data, q, cells, info.cell_size, size_t(info.cell_count), attribute_outputs);
 }
 
 // Every stage after the header: the outputs that are null are not wanted (the grid coordinates
@@ -181,7 +285,10 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
     own.resize(info.vertex_count * info.grid.dimension);
     q = own.data();
   }
-  Status st = decode_geometry(info, data, q, positions);
+  if (info.method == Method::Mixed)
+    return decode_mixed_sections(info, data, limits, q, positions, cells_out, cells_target, attribute_outputs,
+                                 attributes_wanted);
+  Status st = decode_geometry(info, data, limits, q, positions);
   if (!st) return st;
   // The cells go straight into the caller's vector or buffer (the target is sized from the
   // header, which parse_stream read), else into working memory for the attributes.
@@ -207,16 +314,7 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
         cell_count = size_t(info.cell_count);
       }
   if (!attributes_wanted) return Status::success();
-  AttributeTopology topology;
-  topology.build(info.vertex_count, cell_size, cells, cell_size ? cell_count : 0, q, info.grid.dimension);
-  const AttributeContext ctx{&info.grid, q, &topology};
-  for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i) {
-    if (attribute_outputs[i] == nullptr) continue;
-    const SectionInfo& s = info.sections[info.attributes[i].section];
-    st = decode_attribute(ctx, data + s.offset, size_t(s.size), attribute_outputs[i]);
-    if (!st) return st;
-  }
-  return Status::success();
+  return decode_attributes(info, data, q, cells, cell_size, cell_count, attribute_outputs);
 }
 
 }  // namespace
@@ -231,7 +329,7 @@ Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, fl
     own.resize(info.vertex_count * info.grid.dimension);
     grid_coords = own.data();
   }
-  return decode_geometry(info, data, grid_coords, positions);
+  return decode_geometry(info, data, limits, grid_coords, positions);
 }
 
 Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& targets, const Limits& limits) {
@@ -257,7 +355,7 @@ Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& 
   }
   std::vector<uint32_t>* cells = nullptr;
   for (const SectionInfo& s : out.info.sections)
-    if (s.type == uint32_t(SectionType::Connectivity)) cells = &out.cells;
+    if (s.type == uint32_t(SectionType::Connectivity) || s.type == uint32_t(SectionType::Mixed)) cells = &out.cells;
   st = decode_sections(out.info, data, limits, out.grid_coords.data(), out.positions.data(), cells, nullptr, outputs);
   if (!st) return st;
   out.cell_size = out.info.cell_size;

@@ -6,6 +6,7 @@
 
 #include "attribute_coder.h"
 #include "byte_io.h"
+#include "mixed/mixed_coder.h"
 
 namespace gencode {
 
@@ -13,8 +14,11 @@ void write_stream(const Quantization& grid, uint64_t vertex_count,
                   const std::vector<SectionPayload>& sections, std::vector<uint8_t>& out) {
   ByteWriter w(out);
   w.bytes(kMagic, 4);
+  // The lowest minor version with every feature the stream uses.
+  bool mixed = false;
+  for (const SectionPayload& s : sections) mixed = mixed || s.type == uint32_t(SectionType::Mixed);
   w.u8(kVersionMajor);
-  w.u8(kVersionMinor);
+  w.u8(mixed ? kVersionMinor : kVersionMinorClassic);
   w.u16(0);  // flags: none defined yet
   w.varint(grid.dimension);
   w.u8(grid.bits);
@@ -89,7 +93,7 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
     return Status::failure("section count " + std::to_string(section_count) + " exceeds " +
                            std::to_string(kMaxSections));
   uint64_t total = 0;
-  bool geometry = false, connectivity = false;
+  bool geometry = false, connectivity = false, mixed = false;
   for (uint64_t i = 0; i < section_count; ++i) {
     SectionInfo s;
     const uint64_t type = r.varint();
@@ -103,6 +107,9 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
     } else if (s.type == uint32_t(SectionType::Connectivity)) {
       if (connectivity) return Status::failure("more than one connectivity section");
       connectivity = true;
+    } else if (s.type == uint32_t(SectionType::Mixed)) {
+      if (mixed) return Status::failure("more than one mixed section");
+      mixed = true;
     } else if (s.type == uint32_t(SectionType::Attribute)) {
       // Read below, once the connectivity header is known.
     } else if (s.type < kFirstAncillarySection) {
@@ -113,7 +120,10 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
     total += s.size;
     info.sections.push_back(s);
   }
-  if (!geometry) return Status::failure("the stream has no geometry section");
+  if (mixed && (geometry || connectivity))
+    return Status::failure("a mixed section replaces the geometry and connectivity sections: the stream has both");
+  if (!geometry && !mixed) return Status::failure("the stream has no geometry section");
+  info.method = mixed ? Method::Mixed : Method::Classic;
   info.header_bytes = r.position();
   if (total != r.remaining())
     return Status::failure("the sections declare " + std::to_string(total) + " bytes, the stream holds " +
@@ -123,7 +133,7 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
   for (SectionInfo& s : info.sections) {
     s.offset = offset;
     offset += s.size;
-    if (s.type == uint32_t(SectionType::Geometry) &&
+    if ((s.type == uint32_t(SectionType::Geometry) || s.type == uint32_t(SectionType::Mixed)) &&
         info.vertex_count > limits.max_vertices_per_byte * (s.size + 1))
       return Status::failure("the geometry section (" + std::to_string(s.size) + " bytes) cannot hold " +
                              std::to_string(info.vertex_count) + " vertices within the decoder's limits");
@@ -141,6 +151,15 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
     if (info.cell_count > limits.max_cells || info.cell_count > limits.max_cells_per_byte * (s.size + 1))
       return Status::failure("connectivity section: " + std::to_string(info.cell_count) +
                              " cells exceed the decoder's limits");
+  }
+  for (const SectionInfo& s : info.sections) {
+    if (s.type != uint32_t(SectionType::Mixed)) continue;
+    if (info.grid.dimension != 3) return Status::failure("mixed section: the grid must have 3 dimensions");
+    MixedHeader h;
+    Status st = mixed_read_header(data + s.offset, size_t(s.size), info.vertex_count, limits, h);
+    if (!st) return st;
+    info.cell_size = h.cell_count > 0 ? h.cell_size : 0;
+    info.cell_count = h.cell_count;
   }
   uint64_t attribute_bytes = 0;
   for (uint32_t i = 0; i < info.sections.size(); ++i) {

@@ -25,7 +25,7 @@ TEST(StreamFormat, HeaderFieldsRoundTrip) {
   StreamInfo info;
   ASSERT_TRUE(read_stream_info(s.data(), s.size(), info));
   EXPECT_EQ(info.version_major, kVersionMajor);
-  EXPECT_EQ(info.version_minor, kVersionMinor);
+  EXPECT_EQ(info.version_minor, kVersionMinorClassic);  // classic streams keep the 0.4 label
   EXPECT_EQ(info.vertex_count, 405u);
   EXPECT_EQ(info.grid.dimension, 3u);
   EXPECT_EQ(info.grid.bits, 12u);

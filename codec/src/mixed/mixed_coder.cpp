@@ -1,0 +1,714 @@
+// MixedCoder: see mixed_coder.h. The front pass is written once, as a template over the side
+// (encoder or decoder), so that both compute every context and candidate list with the same
+// code; the encoder's side answers each decision from the input mesh (EncoderOracle), the
+// decoder's reads it from the stream.
+#include "mixed/mixed_coder.h"
+
+#include <algorithm>
+#include <numeric>
+#ifdef GENCODE_MIXED_STATS
+#include <cmath>
+#endif
+
+#include "byte_io.h"
+#include "kdtree_coder.h"
+#include "mixed/local_frame.h"
+#include "mixed/residual_coder.h"
+#include "mixed/surface_front.h"
+#include "mixed/vertex_copies.h"
+#include "range_coder.h"
+
+namespace gencode {
+
+namespace {
+
+constexpr uint32_t kMixedMethodSurface = 0;
+constexpr uint32_t kScoreBins = 8;     // 0..7, and kScoreBins: no front neighbour
+constexpr uint32_t kLengthBins = 16;   // bit length of the gate edge's largest coordinate difference
+constexpr uint32_t kSeedContexts = 3;  // seed vertex 0, 1, 2
+// A frame residual never exceeds a few grid sides (2^30 each): larger ones are corrupt.
+constexpr int64_t kMaxFrameResidual = int64_t(1) << 33;
+
+uint32_t bit_length(uint64_t v) { return v == 0 ? 0 : 64u - uint32_t(__builtin_clzll(v)); }
+
+// All adaptive models of the front pass, in the order of the spec's context table.
+struct FrontModels {
+  BitModel more[3];                           // [decoded triangles on the edge: 1, 2, 3+]
+  BitModel flipped;                           // the triangle's orientation against the gate's
+  BitModel is_new[kScoreBins + 1];            // [score bin of the first neighbour]
+  BitModel not_first[kScoreBins];             // [score bin of the first neighbour]
+  BitModel stop[4];                           // rank r >= 1 among the neighbours: unary
+  BitModel near_rank[kExpGolombContexts];
+  BitModel seed_existing;
+  ResidualModels residuals{3 * kLengthBins + kSeedContexts};
+};
+
+u128 squared_distance(const int64_t* p, const int64_t* q) {
+  u128 s = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t d = p[i] - q[i];
+    const uint64_t m = uint64_t(d < 0 ? -d : d);
+    s += u128(m) * m;
+  }
+  return s;
+}
+
+// 16 |u - P|^2 against t |b - a|^2 for t = 1, 2, 4, ..., 64: how far a neighbour lies from the
+// prediction, in units of the gate's length (bin 0 within a quarter of it).
+uint32_t score_bin(u128 d2, u128 len2) {
+  uint32_t bin = 0;
+  for (uint32_t t = 1; t <= 64 && bin < kScoreBins - 1; t <<= 1)
+    if (d2 * 16 >= len2 * t) ++bin;
+  return bin;
+}
+
+uint32_t length_bin(const int64_t* a, const int64_t* b) {
+  uint64_t m = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t d = b[i] - a[i];
+    m = std::max(m, uint64_t(d < 0 ? -d : d));
+  }
+  return std::min(bit_length(m), kLengthBins - 1);
+}
+
+struct Candidate {
+  u128 d2;
+  uint32_t v;
+  bool operator<(const Candidate& o) const { return d2 != o.d2 ? d2 < o.d2 : v < o.v; }
+};
+
+// ---------------------------------------------------------------------------------------------
+// The two sides. Each offers the same primitives; the encoder's take the value to code.
+
+#ifdef GENCODE_MIXED_STATS
+}  // namespace
+double g_mixed_cost[16];
+int g_mixed_cat = 0;
+namespace {
+inline double cost_of(const BitModel& m, uint32_t b) {
+  const double p0 = m.p0 / 65536.0;
+  return -std::log2(b ? 1 - p0 : p0);
+}
+inline double residual_cost(const ResidualContext& m, int64_t v) {
+  double c = cost_of(m.nonzero, v != 0);
+  if (v == 0) return c;
+  c += cost_of(m.negative, v < 0);
+  const uint64_t u = uint64_t(v < 0 ? -v : v);
+  uint32_t k = 63u - uint32_t(__builtin_clzll(u));
+  for (uint32_t i = 0; i < k; ++i) c += cost_of(m.prefix[i], 1);
+  c += cost_of(m.prefix[k], 0);
+  if (k >= 1) { uint32_t b1 = uint32_t((u - (uint64_t(1) << k)) >> (k - 1)) & 1; c += cost_of(m.suffix[k][0], b1);
+    if (k >= 2) { uint32_t b2 = uint32_t((u - (uint64_t(1) << k)) >> (k - 2)) & 1; c += cost_of(m.suffix[k][1 + b1], b2) + (k - 2); } }
+  return c;
+}
+#define MIXED_COST(x) (g_mixed_cost[g_mixed_cat] += (x))
+#define MIXED_CAT(n) (g_mixed_cat = (n))
+#else
+#define MIXED_COST(x) ((void)0)
+#define MIXED_CAT(n) ((void)0)
+#endif
+
+struct EncodeSide {
+  static constexpr bool encoding = true;
+  RangeEncoder& enc;
+  uint32_t bit(BitModel& m, uint32_t b) {
+    MIXED_COST(cost_of(m, b));
+    enc.encode(m, b);
+    return b;
+  }
+  bool residual(ResidualContext& m, int64_t& v) {
+    MIXED_COST(residual_cost(m, v));
+    encode_residual(enc, m, v);
+    return true;
+  }
+  bool exp_golomb(BitModel* m, uint32_t max_value, uint32_t& v) {
+    (void)max_value;
+    encode_exp_golomb(enc, m, v);
+    return true;
+  }
+  uint32_t bypass(uint32_t v, uint32_t bits) {
+    MIXED_COST(bits);
+    if (bits > 0) enc.encode_bypass(v, bits);
+    return v;
+  }
+};
+
+struct DecodeSide {
+  static constexpr bool encoding = false;
+  RangeDecoder& dec;
+  uint32_t bit(BitModel& m, uint32_t) { return dec.decode(m); }
+  bool residual(ResidualContext& m, int64_t& v) { return decode_residual(dec, m, v); }
+  bool exp_golomb(BitModel* m, uint32_t max_value, uint32_t& v) { return decode_exp_golomb(dec, m, max_value, v); }
+  uint32_t bypass(uint32_t, uint32_t bits) { return bits > 0 ? dec.decode_bypass(bits) : 0; }
+};
+
+// What the encoder knows: the welded regular triangles, each edge's triangles, and which
+// triangles and positions the front has reached.
+struct EncoderOracle {
+  const uint32_t* grid = nullptr;          // welded positions' grid coordinates
+  std::vector<uint32_t> triangles;          // welded ids, 3 per regular triangle
+  std::vector<uint32_t> input_triangle;     // regular triangle -> input cell index
+  // Each welded edge's triangles: sorted (key, triangle) pairs, a cursor per first occurrence.
+  std::vector<uint64_t> edge_keys;
+  std::vector<uint32_t> edge_triangles;
+  std::vector<uint32_t> edge_cursor;
+  std::vector<uint8_t> decoded;
+  std::vector<uint32_t> front_index;        // welded id -> front vertex (kNoIndex: not reached)
+  std::vector<uint32_t> welded_of_front;    // front vertex -> welded id
+  std::vector<uint32_t> decoded_triangle;   // front triangle -> regular triangle
+  size_t seed_cursor = 0;
+
+  static uint64_t key(uint32_t a, uint32_t b) { return a < b ? uint64_t(a) << 32 | b : uint64_t(b) << 32 | a; }
+
+  void build(size_t welded_count) {
+    const size_t n = triangles.size() / 3;
+    std::vector<std::pair<uint64_t, uint32_t>> pairs;
+    pairs.reserve(n * 3);
+    for (uint32_t t = 0; t < n; ++t)
+      for (uint32_t s = 0; s < 3; ++s)
+        pairs.push_back({key(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3]), t});
+    std::sort(pairs.begin(), pairs.end());
+    edge_keys.resize(pairs.size());
+    edge_triangles.resize(pairs.size());
+    for (size_t i = 0; i < pairs.size(); ++i) edge_keys[i] = pairs[i].first, edge_triangles[i] = pairs[i].second;
+    edge_cursor.assign(pairs.size(), 0);
+    decoded.assign(n, 0);
+    front_index.assign(welded_count, kNoIndex);
+  }
+
+  // The next triangle on edge (a, b) of welded ids that the front has not decoded.
+  uint32_t next_triangle(uint32_t a, uint32_t b) {
+    const uint64_t k = key(a, b);
+    const size_t first = size_t(std::lower_bound(edge_keys.begin(), edge_keys.end(), k) - edge_keys.begin());
+    uint32_t& cursor = edge_cursor[first];
+    for (size_t i = first + cursor; i < edge_keys.size() && edge_keys[i] == k; ++i, ++cursor)
+      if (!decoded[edge_triangles[i]]) return edge_triangles[i];
+    return kNoIndex;
+  }
+
+  uint32_t next_seed() {
+    while (seed_cursor < decoded.size() && decoded[seed_cursor]) ++seed_cursor;
+    return seed_cursor < decoded.size() ? uint32_t(seed_cursor) : kNoIndex;
+  }
+};
+
+// The front pass. On the encoder's side `oracle` is the input; on the decoder's it is null.
+template <class Side>
+class FrontPass {
+ public:
+  FrontPass(Side side, SurfaceFront& front, const Quantization& grid, uint64_t front_vertices,
+            uint64_t front_triangles, EncoderOracle* oracle)
+      : side_(side), front_(front), grid_(grid), front_vertices_(front_vertices),
+        front_triangles_(front_triangles), oracle_(oracle) {}
+
+  Status run() {
+    while (front_.triangle_count() < front_triangles_) {
+      if (!front_.has_gate()) {
+        Status st = seed();
+        if (!st) return st;
+        continue;
+      }
+      const Gate g = front_.pop_gate();
+      const uint32_t* t = front_.triangle(g.triangle);
+      const uint32_t a = t[g.slot], b = t[(g.slot + 1) % 3], c = t[(g.slot + 2) % 3];
+      const uint32_t edge = front_.triangle_edge(g.triangle, g.slot);
+      if (front_.edge(edge).closed) continue;
+      // Every remaining triangle on the edge, then the edge closes.
+      while (front_.triangle_count() < front_triangles_) {
+        const uint32_t count = front_.edge(edge).count;
+        uint32_t input = kNoIndex;
+        if constexpr (Side::encoding)
+          input = oracle_->next_triangle(oracle_->welded_of_front[a], oracle_->welded_of_front[b]);
+        MIXED_CAT(0);
+        if (!side_.bit(models_.more[std::min(count, 3u) - 1], input != kNoIndex)) {
+          front_.close_edge(edge);
+          break;
+        }
+        Status st = attach(g.triangle, edge, a, b, c, input);
+        if (!st) return st;
+      }
+    }
+    return Status::success();
+  }
+
+ private:
+  // A triangle across gate (a, b) of triangle `parent` (opposite c).
+  Status attach(uint32_t parent, uint32_t edge, uint32_t a, uint32_t b, uint32_t c, uint32_t input) {
+    uint32_t flipped = 0, apex_welded = kNoIndex;
+    if constexpr (Side::encoding) {
+      const uint32_t* w = &oracle_->triangles[size_t(input) * 3];
+      const uint32_t wa = oracle_->welded_of_front[a], wb = oracle_->welded_of_front[b];
+      // Consistent orientation: the input triangle holds the directed edge b -> a.
+      for (uint32_t s = 0; s < 3; ++s) {
+        if (w[s] == wa && w[(s + 1) % 3] == wb) flipped = 1;
+        if (w[s] != wa && w[s] != wb) apex_welded = w[s];
+      }
+    }
+    MIXED_CAT(1);
+    flipped = side_.bit(models_.flipped, flipped);
+    const int64_t* pa = front_.position(a);
+    const int64_t* pb = front_.position(b);
+    const int64_t* pc = front_.position(c);
+    int64_t prediction[3];
+    for (int i = 0; i < 3; ++i) prediction[i] = pa[i] + pb[i] - pc[i];
+    u128 len2 = squared_distance(pa, pb);
+    if (len2 == 0) len2 = 1;
+
+    front_.front_neighbours(a, b, neighbours_);
+    ranked_.clear();
+    for (const uint32_t u : neighbours_) ranked_.push_back({squared_distance(front_.position(u), prediction), u});
+    std::sort(ranked_.begin(), ranked_.end());
+    const uint32_t bin = ranked_.empty() ? kScoreBins : score_bin(ranked_[0].d2, len2);
+
+    uint32_t apex = kNoIndex;
+    bool is_new = false;
+    if constexpr (Side::encoding) {
+      apex = oracle_->front_index[apex_welded];
+      is_new = apex == kNoIndex;
+    }
+    MIXED_CAT(2);
+    is_new = side_.bit(models_.is_new[bin], is_new);
+    if (is_new) {
+      if (front_.vertex_count() >= front_vertices_)
+        return Status::failure("mixed section: more new vertices than the header announces");
+      int64_t p[3];
+      if constexpr (Side::encoding)
+        for (int i = 0; i < 3; ++i) p[i] = oracle_->grid[size_t(apex_welded) * 3 + i];
+      // The residual in the gate triangle's frame: normal, along the edge, across it.
+      const LocalFrame frame = local_frame(pa, pb, pc);
+      const uint32_t lbin = length_bin(pa, pb);
+      int64_t w[3] = {0, 0, 0};
+      if constexpr (Side::encoding) {
+        for (int i = 0; i < 3; ++i) w[i] = p[i] - prediction[i];
+        to_frame(frame, w);
+      }
+      for (uint32_t r = 0; r < 3; ++r) {
+        MIXED_CAT(r == 0 ? 5 : 6);
+        if (!side_.residual(models_.residuals[r * kLengthBins + lbin], w[r]))
+          return Status::failure("mixed section: corrupt residual");
+        if (w[r] > kMaxFrameResidual || w[r] < -kMaxFrameResidual)
+          return Status::failure("mixed section: residual out of range");
+      }
+      from_frame(frame, w);
+      for (int i = 0; i < 3; ++i) p[i] = prediction[i] + w[i];
+      Status st = check_position(p);
+      if (!st) return st;
+      apex = front_.add_vertex(p);
+      if constexpr (Side::encoding) {
+        oracle_->front_index[apex_welded] = apex;
+        oracle_->welded_of_front.push_back(apex_welded);
+      }
+    } else {
+      Status st = existing_apex(a, b, prediction, bin, apex);
+      if (!st) return st;
+    }
+    if (apex == a || apex == b) return Status::failure("mixed section: a triangle repeats a vertex");
+    const uint32_t tuple[3] = {flipped ? a : b, flipped ? b : a, apex};
+    if (!front_.add_triangle(tuple, parent, edge)) return Status::failure("mixed section: a triangle on a closed edge");
+    if constexpr (Side::encoding) {
+      oracle_->decoded[input] = 1;
+      oracle_->decoded_triangle.push_back(input);
+    }
+    return Status::success();
+  }
+
+  // An apex already decoded: its rank among the front neighbours (by distance to the
+  // prediction), else among the front vertices near the prediction, else its index.
+  Status existing_apex(uint32_t a, uint32_t b, const int64_t* prediction, uint32_t bin, uint32_t& apex) {
+    const uint32_t f = uint32_t(ranked_.size());
+    uint32_t r = f;
+    if constexpr (Side::encoding)
+      for (uint32_t i = 0; i < f; ++i)
+        if (ranked_[i].v == apex) r = i;
+    if (f > 0) {
+      MIXED_CAT(3);
+      if (!side_.bit(models_.not_first[bin], r != 0)) {
+        apex = ranked_[0].v;
+        return Status::success();
+      }
+      uint32_t i = 1;
+      for (; i < f; ++i)
+        if (side_.bit(models_.stop[std::min(i - 1, 3u)], r == i)) break;
+      if (i < f) {
+        apex = ranked_[i].v;
+        return Status::success();
+      }
+    }
+    front_.near_front_vertices(prediction, a, b, neighbours_, near_);
+    ranked_.clear();
+    for (const uint32_t u : near_) ranked_.push_back({squared_distance(front_.position(u), prediction), u});
+    std::sort(ranked_.begin(), ranked_.end());
+    if (ranked_.size() > kMaxNearCandidates) ranked_.resize(kMaxNearCandidates);
+    const uint32_t g = uint32_t(ranked_.size());
+    uint32_t s = g;
+    if constexpr (Side::encoding)
+      for (uint32_t i = 0; i < g; ++i)
+        if (ranked_[i].v == apex) s = i;
+    MIXED_CAT(4);
+    if (!side_.exp_golomb(models_.near_rank, g, s)) return Status::failure("mixed section: corrupt near rank");
+    if (s < g) {
+      apex = ranked_[s].v;
+      return Status::success();
+    }
+    return vertex_index(apex);
+  }
+
+  // A decoded vertex by its index: bypass bits, as many as the count of decoded vertices needs.
+  Status vertex_index(uint32_t& v) {
+    const uint32_t n = front_.vertex_count();
+    if (n == 0) return Status::failure("mixed section: a vertex index before any vertex");
+    v = side_.bypass(v, bit_length(n - 1));
+    if (v >= n) return Status::failure("mixed section: vertex index out of range");
+    return Status::success();
+  }
+
+  Status check_position(const int64_t* p) const {
+    for (int i = 0; i < 3; ++i)
+      if (p[i] < 0 || p[i] > int64_t(grid_.extent[i]))
+        return Status::failure("mixed section: a position outside the grid");
+    return Status::success();
+  }
+
+  // A new component: three vertices, each an existing one (by index) or a new position coded
+  // from the previous seed's first vertex, the seed's first, the middle of its first two.
+  Status seed() {
+    uint32_t input = kNoIndex;
+    const uint32_t* w = nullptr;
+    if constexpr (Side::encoding) {
+      input = oracle_->next_seed();
+      w = &oracle_->triangles[size_t(input) * 3];
+    }
+    uint32_t tuple[3];
+    for (uint32_t j = 0; j < 3; ++j) {
+      uint32_t v = kNoIndex;
+      if constexpr (Side::encoding) v = oracle_->front_index[w[j]];
+      MIXED_CAT(7);
+      if (side_.bit(models_.seed_existing, v != kNoIndex)) {
+        Status st = vertex_index(v);
+        if (!st) return st;
+      } else {
+        if (front_.vertex_count() >= front_vertices_)
+          return Status::failure("mixed section: more new vertices than the header announces");
+        int64_t ref[3] = {0, 0, 0};
+        for (int i = 0; i < 3; ++i) {
+          if (j == 0) ref[i] = last_seed_[i];
+          else if (j == 1) ref[i] = front_.position(tuple[0])[i];
+          else ref[i] = (front_.position(tuple[0])[i] + front_.position(tuple[1])[i]) >> 1;
+        }
+        int64_t p[3];
+        for (int i = 0; i < 3; ++i) {
+          if constexpr (Side::encoding) p[i] = oracle_->grid[size_t(w[j]) * 3 + i];
+          int64_t d = p[i] - ref[i];
+          if (!side_.residual(models_.residuals[3 * kLengthBins + j], d))
+            return Status::failure("mixed section: corrupt seed position");
+          p[i] = ref[i] + d;
+        }
+        Status st = check_position(p);
+        if (!st) return st;
+        v = front_.add_vertex(p);
+        if constexpr (Side::encoding) {
+          oracle_->front_index[w[j]] = v;
+          oracle_->welded_of_front.push_back(w[j]);
+        }
+      }
+      tuple[j] = v;
+    }
+    if (tuple[0] == tuple[1] || tuple[1] == tuple[2] || tuple[0] == tuple[2])
+      return Status::failure("mixed section: a seed triangle repeats a vertex");
+    if (!front_.add_triangle(tuple, kNoIndex, kNoIndex))
+      return Status::failure("mixed section: a seed triangle on a closed edge");
+    std::copy(front_.position(tuple[0]), front_.position(tuple[0]) + 3, last_seed_);
+    if constexpr (Side::encoding) {
+      oracle_->decoded[input] = 1;
+      oracle_->decoded_triangle.push_back(input);
+    }
+    return Status::success();
+  }
+
+  Side side_;
+  SurfaceFront& front_;
+  const Quantization& grid_;
+  const uint64_t front_vertices_, front_triangles_;
+  EncoderOracle* oracle_;
+  FrontModels models_;
+  int64_t last_seed_[3] = {0, 0, 0};
+  std::vector<uint32_t> neighbours_, near_;
+  std::vector<Candidate> ranked_;
+};
+
+// The search grid's cell: about the mean gate length (the bit length of the mean of the
+// triangles' largest coordinate differences), so that the 27 cells around a prediction hold
+// the front a few edges around it.
+uint32_t search_shift_for(const uint32_t* grid, const std::vector<uint32_t>& triangles) {
+  const size_t n = triangles.size() / 3;
+  if (n == 0) return 0;
+  uint64_t sum = 0;
+  for (size_t t = 0; t < n; ++t)
+    for (uint32_t s = 0; s < 3; ++s) {
+      const uint32_t* p = grid + size_t(triangles[t * 3 + s]) * 3;
+      const uint32_t* q = grid + size_t(triangles[t * 3 + (s + 1) % 3]) * 3;
+      uint32_t m = 0;
+      for (int i = 0; i < 3; ++i) m = std::max(m, p[i] > q[i] ? p[i] - q[i] : q[i] - p[i]);
+      sum += m;
+    }
+  return std::min(bit_length(sum / (3 * n)), 30u);
+}
+
+}  // namespace
+
+Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count, const Limits& limits,
+                         MixedHeader& h) {
+  ByteReader r(data, size);
+  const uint32_t method = r.u8();
+  h.cell_size = uint32_t(r.varint());
+  h.cell_count = r.varint();
+  h.front_vertices = r.varint();
+  h.rest_vertices = r.varint();
+  h.irregular_cells = r.varint();
+  h.flags = r.u8();
+  h.search_shift = r.u8();
+  h.kdtree_bytes = r.varint();
+  if (r.failed()) return Status::failure("mixed section: truncated header");
+  if (method != kMixedMethodSurface) return Status::failure("mixed section: unknown method " + std::to_string(method));
+  if (h.cell_size != 3) return Status::failure("mixed section: cells of " + std::to_string(h.cell_size) + " vertices (3 expected)");
+  if (h.flags > kMixedHasCopies) return Status::failure("mixed section: unknown flags");
+  if (h.search_shift > 30) return Status::failure("mixed section: search shift above 30");
+  if (h.front_vertices > vertex_count || h.rest_vertices > vertex_count - h.front_vertices)
+    return Status::failure("mixed section: more positions than vertices");
+  if (h.irregular_cells > h.cell_count) return Status::failure("mixed section: more irregular cells than cells");
+  if (h.cell_count > limits.max_cells) return Status::failure("mixed section: cell count above the limit");
+  if (h.cell_count > (uint64_t(size) + 1) * limits.max_cells_per_byte)
+    return Status::failure("mixed section: more cells than its size can hold");
+  if ((h.cell_count > h.irregular_cells) != (h.front_vertices >= 3) ||
+      (h.cell_count == h.irregular_cells && h.front_vertices != 0))
+    return Status::failure("mixed section: front vertices without front triangles, or the reverse");
+  if (vertex_count > h.front_vertices + h.rest_vertices && h.cell_count == 0)
+    return Status::failure("mixed section: copies without cells");
+  if (h.kdtree_bytes > r.remaining()) return Status::failure("mixed section: kd-tree part larger than the section");
+  h.kdtree_offset = r.position();
+  h.front_offset = h.kdtree_offset + size_t(h.kdtree_bytes);
+  return Status::success();
+}
+
+void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
+                  size_t cell_count, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
+                  std::vector<uint32_t>& decoded_cells) {
+  // Weld the referenced vertices by grid position.
+  std::vector<uint8_t> referenced(vertex_count, 0);
+  for (size_t i = 0; i < cell_count * 3; ++i) referenced[cells[i]] = 1;
+  std::vector<uint32_t> by_position;
+  for (uint32_t v = 0; v < vertex_count; ++v)
+    if (referenced[v]) by_position.push_back(v);
+  std::sort(by_position.begin(), by_position.end(), [&](uint32_t x, uint32_t y) {
+    const uint32_t *px = q + size_t(x) * 3, *py = q + size_t(y) * 3;
+    if (px[0] != py[0]) return px[0] < py[0];
+    if (px[1] != py[1]) return px[1] < py[1];
+    if (px[2] != py[2]) return px[2] < py[2];
+    return x < y;
+  });
+  std::vector<uint32_t> welded_of(vertex_count, kNoIndex), welded_grid;
+  for (size_t i = 0; i < by_position.size(); ++i) {
+    const uint32_t v = by_position[i];
+    if (i == 0 || !std::equal(q + size_t(v) * 3, q + size_t(v) * 3 + 3, q + size_t(by_position[i - 1]) * 3))
+      welded_grid.insert(welded_grid.end(), q + size_t(v) * 3, q + size_t(v) * 3 + 3);
+    welded_of[v] = uint32_t(welded_grid.size() / 3 - 1);
+  }
+  const size_t welded_count = welded_grid.size() / 3;
+
+  EncoderOracle oracle;
+  oracle.grid = welded_grid.data();
+  std::vector<uint32_t> irregular;
+  for (uint32_t c = 0; c < cell_count; ++c) {
+    const uint32_t w0 = welded_of[cells[c * 3]], w1 = welded_of[cells[c * 3 + 1]], w2 = welded_of[cells[c * 3 + 2]];
+    if (w0 == w1 || w1 == w2 || w0 == w2) {
+      irregular.push_back(c);
+      continue;
+    }
+    oracle.triangles.insert(oracle.triangles.end(), {w0, w1, w2});
+    oracle.input_triangle.push_back(c);
+  }
+  oracle.build(welded_count);
+  const size_t front_triangles = oracle.input_triangle.size();
+  const uint32_t shift = search_shift_for(welded_grid.data(), oracle.triangles);
+
+  // The front pass.
+  SurfaceFront front;
+  front.reserve(welded_count, front_triangles, shift);
+  std::vector<uint8_t> coded;
+  RangeEncoder enc(coded);
+  std::vector<uint32_t> front_welded;
+  {
+    size_t reached = 0;
+    std::vector<uint8_t> in_front(welded_count, 0);
+    for (uint32_t w : oracle.triangles) in_front[w] = 1;
+    for (uint8_t f : in_front) reached += f;
+    FrontPass<EncodeSide> pass(EncodeSide{enc}, front, grid, reached, front_triangles, &oracle);
+    pass.run();
+  }
+  const uint32_t front_vertices = front.vertex_count();
+
+  // The rest: welded positions the front did not reach (only in irregular cells), and
+  // unreferenced vertices, one point each.
+  std::vector<uint32_t> rest_source;  // welded id, or vertex_count + input vertex
+  std::vector<uint32_t> rest_grid;
+  for (uint32_t w = 0; w < welded_count; ++w)
+    if (oracle.front_index[w] == kNoIndex) {
+      rest_source.push_back(w);
+      rest_grid.insert(rest_grid.end(), &welded_grid[size_t(w) * 3], &welded_grid[size_t(w) * 3] + 3);
+    }
+  for (uint32_t v = 0; v < vertex_count; ++v)
+    if (!referenced[v]) {
+      rest_source.push_back(uint32_t(welded_count) + v);
+      rest_grid.insert(rest_grid.end(), q + size_t(v) * 3, q + size_t(v) * 3 + 3);
+    }
+  std::vector<uint32_t> rest_order;
+  std::vector<uint8_t> kd;
+  kdtree_encode(grid, rest_grid.data(), rest_source.size(), 0, rest_order, kd);
+  // Position index of every welded id, and of the unreferenced vertices.
+  std::vector<uint32_t> position_of_welded(welded_count, kNoIndex);
+  for (uint32_t w = 0; w < welded_count; ++w) position_of_welded[w] = oracle.front_index[w];
+  std::vector<uint32_t> lone_position;  // (position, input vertex) of unreferenced vertices
+  const uint32_t positions = front_vertices + uint32_t(rest_source.size());
+  for (uint32_t i = 0; i < rest_order.size(); ++i) {
+    const uint32_t src = rest_source[rest_order[i]];
+    if (src < welded_count) position_of_welded[src] = front_vertices + i;
+    else lone_position.insert(lone_position.end(), {front_vertices + i, src - uint32_t(welded_count)});
+  }
+
+  // Irregular cells by position index, then the corners' copies.
+  EncodeSide side{enc};
+  const uint32_t index_bits = bit_length(positions > 0 ? positions - 1 : 0);
+  for (const uint32_t c : irregular)
+    for (uint32_t j = 0; j < 3; ++j) side.bypass(position_of_welded[welded_of[cells[c * 3 + j]]], index_bits);
+
+  // The corners in decoding order, as input vertices and as positions.
+  CornerList corners;
+  corners.positions = positions;
+  for (uint32_t t = 0; t < front.triangle_count(); ++t) {
+    const uint32_t* tuple = front.triangle(t);
+    const uint32_t c = oracle.input_triangle[oracle.decoded_triangle[t]];
+    for (uint32_t j = 0; j < 3; ++j) {
+      const uint32_t w = oracle.welded_of_front[tuple[j]];
+      uint32_t v = kNoIndex;
+      for (uint32_t k = 0; k < 3; ++k)
+        if (welded_of[cells[c * 3 + k]] == w) v = cells[c * 3 + k];
+      corners.vertex.push_back(v);
+      corners.position.push_back(tuple[j]);
+    }
+    corners.parent.push_back(front.parent(t));
+  }
+  for (const uint32_t c : irregular) {
+    for (uint32_t j = 0; j < 3; ++j) {
+      corners.vertex.push_back(cells[c * 3 + j]);
+      corners.position.push_back(position_of_welded[welded_of[cells[c * 3 + j]]]);
+    }
+    corners.parent.push_back(kNoIndex);
+  }
+  const bool has_copies = welded_count + (vertex_count - by_position.size()) != vertex_count;
+  std::vector<uint32_t> corner_copy;
+  if (has_copies) encode_vertex_copies(enc, corners, corner_copy);
+  else corner_copy.assign(corners.vertex.size(), 0);
+  enc.finish();
+
+  // The decoded vertex numbering: positions in order, each position's copies in order.
+  std::vector<uint32_t> copies(positions, 0);
+  for (size_t i = 0; i < corners.vertex.size(); ++i)
+    copies[corners.position[i]] = std::max(copies[corners.position[i]], corner_copy[i] + 1);
+  for (size_t i = 0; i + 1 < lone_position.size(); i += 2) copies[lone_position[i]] = 1;
+  std::vector<uint32_t> base(positions + 1, 0);
+  for (uint32_t p = 0; p < positions; ++p) base[p + 1] = base[p] + copies[p];
+  order.assign(vertex_count, kNoIndex);
+  decoded_cells.resize(corners.vertex.size());
+  for (size_t i = 0; i < corners.vertex.size(); ++i) {
+    const uint32_t vid = base[corners.position[i]] + corner_copy[i];
+    order[vid] = corners.vertex[i];
+    decoded_cells[i] = vid;
+  }
+  for (size_t i = 0; i + 1 < lone_position.size(); i += 2) order[base[lone_position[i]]] = lone_position[i + 1];
+
+  ByteWriter w(out);
+  w.u8(kMixedMethodSurface);
+  w.varint(3);
+  w.varint(cell_count);
+  w.varint(front_vertices);
+  w.varint(rest_source.size());
+  w.varint(irregular.size());
+  w.u8(has_copies ? kMixedHasCopies : 0);
+  w.u8(shift);
+  w.varint(kd.size());
+  w.bytes(kd.data(), kd.size());
+  w.bytes(coded.data(), coded.size());
+}
+
+Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8_t* data, size_t size,
+                    const Limits& limits, uint32_t* grid_coords, uint32_t* cells) {
+  if (grid.dimension != 3) return Status::failure("mixed section: the grid must have 3 dimensions");
+  MixedHeader h;
+  Status st = mixed_read_header(data, size, vertex_count, limits, h);
+  if (!st) return st;
+  const uint64_t front_triangles = h.cell_count - h.irregular_cells;
+  std::vector<uint32_t> rest(size_t(h.rest_vertices) * 3);
+  st = kdtree_decode(grid, size_t(h.rest_vertices), data + h.kdtree_offset, size_t(h.kdtree_bytes), rest.data());
+  if (!st) return st;
+
+  SurfaceFront front;
+  front.reserve(size_t(h.front_vertices), size_t(front_triangles), h.search_shift);
+  RangeDecoder dec(data + h.front_offset, size - h.front_offset);
+  {
+    FrontPass<DecodeSide> pass(DecodeSide{dec}, front, grid, h.front_vertices, front_triangles, nullptr);
+    st = pass.run();
+    if (!st) return st;
+  }
+  if (front.vertex_count() != h.front_vertices)
+    return Status::failure("mixed section: fewer new vertices than the header announces");
+  const uint64_t positions = h.front_vertices + h.rest_vertices;
+  DecodeSide side{dec};
+  CornerList corners;
+  corners.positions = uint32_t(positions);
+  corners.position.reserve(size_t(h.cell_count) * 3);
+  for (uint32_t t = 0; t < front.triangle_count(); ++t) {
+    corners.position.insert(corners.position.end(), front.triangle(t), front.triangle(t) + 3);
+    corners.parent.push_back(front.parent(t));
+  }
+  const uint32_t index_bits = bit_length(positions > 0 ? positions - 1 : 0);
+  for (uint64_t c = 0; c < h.irregular_cells; ++c) {
+    for (uint32_t j = 0; j < 3; ++j) {
+      const uint32_t p = side.bypass(0, index_bits);
+      if (p >= positions) return Status::failure("mixed section: irregular cell position out of range");
+      corners.position.push_back(p);
+    }
+    corners.parent.push_back(kNoIndex);
+  }
+  std::vector<uint32_t> corner_copy;
+  if (h.flags & kMixedHasCopies) {
+    st = decode_vertex_copies(dec, corners, corner_copy);
+    if (!st) return st;
+  } else {
+    corner_copy.assign(corners.position.size(), 0);
+  }
+  if (dec.overrun()) return Status::failure("mixed section: truncated");
+  if (!dec.consumed_all()) return Status::failure("mixed section: unused bytes at the end");
+
+  std::vector<uint32_t> copies(size_t(positions), 0);
+  for (size_t i = 0; i < corners.position.size(); ++i)
+    copies[corners.position[i]] = std::max(copies[corners.position[i]], corner_copy[i] + 1);
+  std::vector<uint64_t> base(size_t(positions) + 1, 0);
+  for (size_t p = 0; p < positions; ++p) base[p + 1] = base[p] + (copies[p] ? copies[p] : 1);
+  if (base[size_t(positions)] != vertex_count)
+    return Status::failure("mixed section: the copies make " + std::to_string(base[size_t(positions)]) +
+                           " vertices, the header " + std::to_string(vertex_count));
+  if (grid_coords != nullptr)
+    for (size_t p = 0; p < positions; ++p) {
+      uint32_t xyz[3];
+      if (p < h.front_vertices)
+        for (int i = 0; i < 3; ++i) xyz[i] = uint32_t(front.position(uint32_t(p))[i]);
+      else
+        std::copy(&rest[(p - h.front_vertices) * 3], &rest[(p - h.front_vertices) * 3] + 3, xyz);
+      for (uint64_t v = base[p]; v < base[p + 1]; ++v) std::copy(xyz, xyz + 3, grid_coords + v * 3);
+    }
+  if (cells != nullptr)
+    for (size_t i = 0; i < corners.position.size(); ++i) cells[i] = uint32_t(base[corners.position[i]] + corner_copy[i]);
+  return Status::success();
+}
+
+}  // namespace gencode

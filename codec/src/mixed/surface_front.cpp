@@ -1,0 +1,184 @@
+// SurfaceFront: see surface_front.h.
+#include "mixed/surface_front.h"
+
+#include <algorithm>
+
+namespace gencode {
+
+namespace {
+inline uint64_t mix(uint64_t k) {
+  k ^= k >> 33;
+  k *= 0xff51afd7ed558ccdull;
+  k ^= k >> 33;
+  return k;
+}
+uint32_t bits_for(size_t n) {
+  uint32_t b = 4;
+  while ((size_t(1) << b) < n && b < 40) ++b;
+  return b;
+}
+}  // namespace
+
+void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_shift) {
+  positions_.reserve(vertices * 3);
+  triangles_.reserve(triangles * 3);
+  triangle_edges_.reserve(triangles * 3);
+  parents_.reserve(triangles);
+  heads_.reserve(vertices);
+  bucket_next_.reserve(vertices);
+  // A closed surface has 1.5 edges a triangle; separate triangles have 3. The table grows.
+  const size_t edges = triangles + triangles / 2 + 16;
+  edges_.reserve(edges);
+  prev_.reserve(edges * 2);
+  next_.reserve(edges * 2);
+  slot_bits_ = bits_for(edges + edges / 2);
+  slots_.assign(size_t(1) << slot_bits_, Slot{0, 0});
+  search_shift_ = search_shift;
+  bucket_bits_ = bits_for(vertices + 1);
+  bucket_heads_.assign(size_t(1) << bucket_bits_, kNoIndex);
+}
+
+size_t SurfaceFront::bucket(int64_t cx, int64_t cy, int64_t cz) const {
+  const uint64_t key = uint64_t(cx) * 0x9E3779B97F4A7C15ull ^ uint64_t(cy) * 0xC2B2AE3D27D4EB4Full ^
+                       uint64_t(cz) * 0x165667B19E3779F9ull;
+  return size_t(mix(key) >> (64 - bucket_bits_));
+}
+
+uint32_t SurfaceFront::add_vertex(const int64_t* p) {
+  const uint32_t v = vertex_count();
+  positions_.insert(positions_.end(), p, p + 3);
+  heads_.push_back(kNoIndex);
+  const size_t b = bucket(p[0] >> search_shift_, p[1] >> search_shift_, p[2] >> search_shift_);
+  bucket_next_.push_back(bucket_heads_[b]);
+  bucket_heads_[b] = v;
+  return v;
+}
+
+uint32_t SurfaceFront::find_edge(uint32_t a, uint32_t b) const {
+  const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+  const uint64_t key = uint64_t(lo) << 32 | hi;
+  const size_t mask = (size_t(1) << slot_bits_) - 1;
+  for (size_t s = size_t(mix(key) >> (64 - slot_bits_));; s = (s + 1) & mask) {
+    if (slots_[s].id == 0) return kNoIndex;
+    if (slots_[s].key == key) return slots_[s].id - 1;
+  }
+}
+
+void SurfaceFront::grow_edges() {
+  ++slot_bits_;
+  slots_.assign(size_t(1) << slot_bits_, Slot{0, 0});
+  const size_t mask = (size_t(1) << slot_bits_) - 1;
+  for (uint32_t id = 0; id < edges_.size(); ++id) {
+    const uint64_t key = uint64_t(edges_[id].lo) << 32 | edges_[id].hi;
+    size_t s = size_t(mix(key) >> (64 - slot_bits_));
+    while (slots_[s].id != 0) s = (s + 1) & mask;
+    slots_[s] = {key, id + 1};
+  }
+}
+
+uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
+  const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+  const uint64_t key = uint64_t(lo) << 32 | hi;
+  if ((edges_.size() + 1) * 4 > (size_t(3) << slot_bits_)) grow_edges();  // load at most 3/4
+  const size_t mask = (size_t(1) << slot_bits_) - 1;
+  size_t s = size_t(mix(key) >> (64 - slot_bits_));
+  for (; slots_[s].id != 0; s = (s + 1) & mask)
+    if (slots_[s].key == key) return slots_[s].id - 1;
+  const uint32_t id = uint32_t(edges_.size());
+  slots_[s] = {key, id + 1};
+  edges_.push_back({lo, hi, 0, 0, 0});
+  prev_.push_back(kNoIndex), prev_.push_back(kNoIndex);
+  next_.push_back(kNoIndex), next_.push_back(kNoIndex);
+  return id;
+}
+
+void SurfaceFront::link(uint32_t id) {
+  EdgeState& e = edges_[id];
+  e.linked = 1;
+  for (uint32_t side = 0; side < 2; ++side) {
+    const uint32_t v = side ? e.hi : e.lo, entry = 2 * id + side;
+    prev_[entry] = kNoIndex;
+    next_[entry] = heads_[v];
+    if (heads_[v] != kNoIndex) prev_[heads_[v]] = entry;
+    heads_[v] = entry;
+  }
+}
+
+void SurfaceFront::unlink(uint32_t id) {
+  EdgeState& e = edges_[id];
+  if (!e.linked) return;
+  e.linked = 0;
+  for (uint32_t side = 0; side < 2; ++side) {
+    const uint32_t v = side ? e.hi : e.lo, entry = 2 * id + side;
+    if (prev_[entry] != kNoIndex) next_[prev_[entry]] = next_[entry];
+    else heads_[v] = next_[entry];
+    if (next_[entry] != kNoIndex) prev_[next_[entry]] = prev_[entry];
+  }
+}
+
+void SurfaceFront::close_edge(uint32_t id) {
+  edges_[id].closed = 1;
+  unlink(id);
+}
+
+bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gate_edge) {
+  uint32_t ids[3];
+  for (uint32_t s = 0; s < 3; ++s) {
+    ids[s] = s == 0 && gate_edge != kNoIndex ? gate_edge : insert_edge(t[s], t[s == 2 ? 0 : s + 1]);
+    if (edges_[ids[s]].closed) return false;
+  }
+  const uint32_t index = triangle_count();
+  triangles_.insert(triangles_.end(), t, t + 3);
+  triangle_edges_.insert(triangle_edges_.end(), ids, ids + 3);
+  parents_.push_back(parent);
+  for (uint32_t s = 0; s < 3; ++s) {
+    EdgeState& e = edges_[ids[s]];
+    ++e.count;
+    if (e.count == 1) link(ids[s]);
+    else if (e.count == 2) unlink(ids[s]);
+    if (s != 0 || gate_edge == kNoIndex) gates_.push_back({index, s});
+  }
+  return true;
+}
+
+void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
+  out.clear();
+  for (const uint32_t v : {a, b}) {
+    uint32_t seen = 0;
+    for (uint32_t entry = heads_[v]; entry != kNoIndex && seen < kMaxNeighbours; entry = next_[entry], ++seen) {
+      const EdgeState& e = edges_[entry >> 1];
+      const uint32_t other = (entry & 1) ? e.lo : e.hi;
+      if (other == a || other == b) continue;
+      if (std::find(out.begin(), out.end(), other) != out.end()) continue;
+      out.push_back(other);
+    }
+  }
+}
+
+void SurfaceFront::near_front_vertices(const int64_t* p, uint32_t a, uint32_t b,
+                                       const std::vector<uint32_t>& exclude, std::vector<uint32_t>& out) const {
+  out.clear();
+  int64_t centre[3];
+  for (int i = 0; i < 3; ++i) {
+    const int64_t c = p[i] < 0 ? 0 : p[i] > (int64_t(1) << 31) ? (int64_t(1) << 31) : p[i];
+    centre[i] = c >> search_shift_;
+  }
+  uint32_t visits = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int64_t cx = centre[0] + dx, cy = centre[1] + dy, cz = centre[2] + dz;
+        if (cx < 0 || cy < 0 || cz < 0) continue;
+        for (uint32_t v = bucket_heads_[bucket(cx, cy, cz)]; v != kNoIndex; v = bucket_next_[v]) {
+          if (visits++ >= kMaxNearVisits) return;
+          const int64_t* q = position(v);
+          if ((q[0] >> search_shift_) != cx || (q[1] >> search_shift_) != cy || (q[2] >> search_shift_) != cz)
+            continue;
+          if (v == a || v == b || heads_[v] == kNoIndex) continue;
+          if (std::find(exclude.begin(), exclude.end(), v) != exclude.end()) continue;
+          out.push_back(v);
+        }
+      }
+}
+
+}  // namespace gencode

@@ -1,0 +1,114 @@
+// SurfaceFront: the mixed method's advancing front over a triangle complex of any topology,
+// shared by the encoder and the decoder so that both see the same state: the decoded positions
+// and triangles, a table of edges with their number of decoded triangles, the front (the edges
+// with exactly one decoded triangle, linked per vertex, newest first), the stack of gates, and a
+// hash grid of the decoded positions for the apexes that are not front neighbours.
+//
+// An edge is "closed" once a gate on it has coded that no further triangle uses it; a closed
+// edge never takes another triangle, in a valid stream. Cost: O(1) per triangle and per gate;
+// the candidate lists are capped (kMaxNeighbours per endpoint, kMaxNearVisits per search), so a
+// hostile stream cannot make the decoder scan more than a constant per symbol.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace gencode {
+
+constexpr uint32_t kNoIndex = 0xFFFFFFFFu;
+constexpr uint32_t kMaxNeighbours = 16;   // front edges looked at per endpoint of a gate
+constexpr uint32_t kMaxNearVisits = 256;  // positions looked at by one near-vertex search
+constexpr uint32_t kMaxNearCandidates = 32;
+
+using u128 = unsigned __int128;
+using i128 = __int128;
+
+struct EdgeState {
+  uint32_t lo, hi;     // vertex indices, lo < hi
+  uint32_t count;      // decoded triangles on the edge
+  uint8_t closed;
+  uint8_t linked;      // on the front lists (count == 1 and not closed)
+};
+
+struct Gate {
+  uint32_t triangle;
+  uint32_t slot;  // the gate edge is (t[slot], t[slot + 1]), its opposite vertex t[slot + 2]
+};
+
+class SurfaceFront {
+ public:
+  // Sizes every table for the counts a (validated) header announces.
+  void reserve(size_t vertices, size_t triangles, uint32_t search_shift);
+
+  // Positions: returns the new vertex's index.
+  uint32_t add_vertex(const int64_t* p);
+  const int64_t* position(uint32_t v) const { return &positions_[size_t(v) * 3]; }
+  uint32_t vertex_count() const { return uint32_t(positions_.size() / 3); }
+
+  // Triangles: t is the tuple in decoded orientation; parent the gate's triangle (kNoIndex for
+  // seeds); gate_edge the edge of slot 0, already known (kNoIndex for seeds: every gate is
+  // pushed). False, and nothing added, when one of the new edges is closed.
+  bool add_triangle(const uint32_t* t, uint32_t parent, uint32_t gate_edge);
+  uint32_t triangle_edge(uint32_t i, uint32_t slot) const { return triangle_edges_[size_t(i) * 3 + slot]; }
+  const uint32_t* triangle(uint32_t i) const { return &triangles_[size_t(i) * 3]; }
+  uint32_t parent(uint32_t i) const { return parents_[i]; }
+  uint32_t triangle_count() const { return uint32_t(parents_.size()); }
+
+  // Edges.
+  uint32_t find_edge(uint32_t a, uint32_t b) const;
+  const EdgeState& edge(uint32_t id) const { return edges_[id]; }
+  void close_edge(uint32_t id);
+  bool edge_closed(uint32_t a, uint32_t b) const {
+    const uint32_t id = find_edge(a, b);
+    return id != kNoIndex && edges_[id].closed;
+  }
+
+  // Gates.
+  bool has_gate() const { return !gates_.empty(); }
+  Gate pop_gate() {
+    const Gate g = gates_.back();
+    gates_.pop_back();
+    return g;
+  }
+
+  // The front neighbours of a gate (a, b): the other ends of the front edges at a, then at b,
+  // at most kMaxNeighbours each, without a, b or repeats, in list order (newest first).
+  void front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const;
+  bool on_front(uint32_t v) const { return heads_[v] != kNoIndex; }
+
+  // Front vertices in the 27 search cells around p, visited in a fixed order, at most
+  // kMaxNearVisits positions looked at, without a, b and `exclude`.
+  void near_front_vertices(const int64_t* p, uint32_t a, uint32_t b, const std::vector<uint32_t>& exclude,
+                           std::vector<uint32_t>& out) const;
+
+ private:
+  uint32_t insert_edge(uint32_t a, uint32_t b);
+  uint32_t new_edge(uint32_t lo, uint32_t hi, size_t slot);
+  void link(uint32_t id);
+  void unlink(uint32_t id);
+  void grow_edges();
+  // Search cells: the prediction clamped to 0 .. 2^31, shifted by search_shift; hashed to buckets.
+  size_t bucket(int64_t cx, int64_t cy, int64_t cz) const;
+
+  std::vector<int64_t> positions_;
+  std::vector<uint32_t> triangles_, parents_;
+  std::vector<Gate> gates_;
+  std::vector<uint32_t> triangle_edges_;
+  // Open addressing on (lo, hi); a slot holds the key and edge id + 1 (0 empty).
+  struct Slot {
+    uint64_t key;
+    uint32_t id;
+  };
+  std::vector<Slot> slots_;
+  uint32_t slot_bits_ = 0;
+  std::vector<EdgeState> edges_;
+  // Front lists: entry 2 * edge + side, side 0 in lo's list, 1 in hi's.
+  std::vector<uint32_t> heads_, prev_, next_;
+  // Search grid: buckets of a hash of the cell, vertices chained newest first.
+  uint32_t search_shift_ = 0;
+  uint32_t bucket_bits_ = 0;
+  std::vector<uint32_t> bucket_heads_, bucket_next_;
+};
+
+}  // namespace gencode
