@@ -23,9 +23,11 @@ namespace gencode {
 namespace {
 
 constexpr uint32_t kMixedMethodSurface = 0;
+constexpr uint32_t kMaxApexBlend = 3;
 constexpr uint32_t kScoreBins = 8;     // 0..7, and kScoreBins: no front neighbour
 constexpr uint32_t kLengthBins = 16;   // bit length of the gate edge's largest coordinate difference
 constexpr uint32_t kSeedContexts = 3;  // seed vertex 0, 1, 2
+constexpr uint32_t kNormalBins = 3;    // the normal residual's bit length, 0, 1, 2+
 // A frame residual never exceeds a few grid sides (2^30 each): larger ones are corrupt.
 constexpr int64_t kMaxFrameResidual = int64_t(1) << 33;
 
@@ -40,7 +42,8 @@ struct FrontModels {
   BitModel stop[4];                           // rank r >= 1 among the neighbours: unary
   BitModel near_rank[kExpGolombContexts];
   BitModel seed_existing;
-  ResidualModels residuals{3 * kLengthBins + kSeedContexts};
+  // [normal: length bin] [along, across: normal residual's bin, length bin] [seed vertex]
+  ResidualModels residuals{kLengthBins + 2 * kNormalBins * kLengthBins + kSeedContexts};
 };
 
 u128 squared_distance(const int64_t* p, const int64_t* q) {
@@ -61,6 +64,9 @@ uint32_t score_bin(u128 d2, u128 len2) {
     if (d2 * 16 >= len2 * t) ++bin;
   return bin;
 }
+
+// A bumpy region (a large normal residual) has large tangential residuals too.
+uint32_t normal_bin(int64_t w) { return std::min(bit_length(uint64_t(w < 0 ? -w : w)), kNormalBins - 1); }
 
 uint32_t length_bin(const int64_t* a, const int64_t* b) {
   uint64_t m = 0;
@@ -197,9 +203,9 @@ template <class Side>
 class FrontPass {
  public:
   FrontPass(Side side, SurfaceFront& front, const Quantization& grid, uint64_t front_vertices,
-            uint64_t front_triangles, EncoderOracle* oracle)
+            uint64_t front_triangles, uint32_t blend, EncoderOracle* oracle)
       : side_(side), front_(front), grid_(grid), front_vertices_(front_vertices),
-        front_triangles_(front_triangles), oracle_(oracle) {}
+        front_triangles_(front_triangles), blend_(blend), oracle_(oracle) {}
 
   Status run() {
     while (front_.triangle_count() < front_triangles_) {
@@ -277,18 +283,22 @@ class FrontPass {
       // The residual in the gate triangle's frame: normal, along the edge, across it.
       const LocalFrame frame = local_frame(pa, pb, pc);
       const uint32_t lbin = length_bin(pa, pb);
-      int64_t w[3] = {0, 0, 0};
+      int64_t w[3] = {0, 0, 0}, offset[3];
+      regular_apex_offset(frame, pa, pb, pc, blend_, offset);
       if constexpr (Side::encoding) {
         for (int i = 0; i < 3; ++i) w[i] = p[i] - prediction[i];
         to_frame(frame, w);
+        for (int i = 0; i < 3; ++i) w[i] -= offset[i];
       }
       for (uint32_t r = 0; r < 3; ++r) {
         MIXED_CAT(r == 0 ? 5 : 6);
-        if (!side_.residual(models_.residuals[r * kLengthBins + lbin], w[r]))
+        const uint32_t ctx = r == 0 ? lbin : kLengthBins + ((r - 1) * kNormalBins + normal_bin(w[0])) * kLengthBins + lbin;
+        if (!side_.residual(models_.residuals[ctx], w[r]))
           return Status::failure("mixed section: corrupt residual");
         if (w[r] > kMaxFrameResidual || w[r] < -kMaxFrameResidual)
           return Status::failure("mixed section: residual out of range");
       }
+      for (int i = 0; i < 3; ++i) w[i] += offset[i];
       from_frame(frame, w);
       for (int i = 0; i < 3; ++i) p[i] = prediction[i] + w[i];
       Status st = check_position(p);
@@ -399,7 +409,7 @@ class FrontPass {
         for (int i = 0; i < 3; ++i) {
           if constexpr (Side::encoding) p[i] = oracle_->grid[size_t(w[j]) * 3 + i];
           int64_t d = p[i] - ref[i];
-          if (!side_.residual(models_.residuals[3 * kLengthBins + j], d))
+          if (!side_.residual(models_.residuals[kLengthBins + 2 * kNormalBins * kLengthBins + j], d))
             return Status::failure("mixed section: corrupt seed position");
           p[i] = ref[i] + d;
         }
@@ -429,6 +439,7 @@ class FrontPass {
   SurfaceFront& front_;
   const Quantization& grid_;
   const uint64_t front_vertices_, front_triangles_;
+  const uint32_t blend_;
   EncoderOracle* oracle_;
   FrontModels models_;
   int64_t last_seed_[3] = {0, 0, 0};
@@ -467,12 +478,14 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
   h.irregular_cells = r.varint();
   h.flags = r.u8();
   h.search_shift = r.u8();
+  h.apex_blend = r.u8();
   h.kdtree_bytes = r.varint();
   if (r.failed()) return Status::failure("mixed section: truncated header");
   if (method != kMixedMethodSurface) return Status::failure("mixed section: unknown method " + std::to_string(method));
   if (h.cell_size != 3) return Status::failure("mixed section: cells of " + std::to_string(h.cell_size) + " vertices (3 expected)");
   if (h.flags > kMixedHasCopies) return Status::failure("mixed section: unknown flags");
   if (h.search_shift > 30) return Status::failure("mixed section: search shift above 30");
+  if (h.apex_blend > kMaxApexBlend) return Status::failure("mixed section: apex blend above 3");
   if (h.front_vertices > vertex_count || h.rest_vertices > vertex_count - h.front_vertices)
     return Status::failure("mixed section: more positions than vertices");
   if (h.irregular_cells > h.cell_count) return Status::failure("mixed section: more irregular cells than cells");
@@ -490,9 +503,11 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
   return Status::success();
 }
 
-void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
-                  size_t cell_count, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
-                  std::vector<uint32_t>& decoded_cells) {
+namespace {
+
+void encode_with_blend(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
+                       size_t cell_count, uint32_t blend, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
+                       std::vector<uint32_t>& decoded_cells) {
   // Weld the referenced vertices by grid position.
   std::vector<uint8_t> referenced(vertex_count, 0);
   for (size_t i = 0; i < cell_count * 3; ++i) referenced[cells[i]] = 1;
@@ -542,7 +557,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
     std::vector<uint8_t> in_front(welded_count, 0);
     for (uint32_t w : oracle.triangles) in_front[w] = 1;
     for (uint8_t f : in_front) reached += f;
-    FrontPass<EncodeSide> pass(EncodeSide{enc}, front, grid, reached, front_triangles, &oracle);
+    FrontPass<EncodeSide> pass(EncodeSide{enc}, front, grid, reached, front_triangles, blend, &oracle);
     pass.run();
   }
   const uint32_t front_vertices = front.vertex_count();
@@ -635,9 +650,30 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   w.varint(irregular.size());
   w.u8(has_copies ? kMixedHasCopies : 0);
   w.u8(shift);
+  w.u8(blend);
   w.varint(kd.size());
   w.bytes(kd.data(), kd.size());
   w.bytes(coded.data(), coded.size());
+}
+
+}  // namespace
+
+void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
+                  size_t cell_count, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
+                  std::vector<uint32_t>& decoded_cells) {
+  // The blend toward the regular apex that codes this mesh smallest (the traversal does not
+  // depend on it: only the residuals change).
+  encode_with_blend(grid, q, vertex_count, cells, cell_count, 0, out, order, decoded_cells);
+  for (uint32_t blend = 1; blend <= 2; ++blend) {
+    std::vector<uint8_t> trial;
+    std::vector<uint32_t> trial_order, trial_cells;
+    encode_with_blend(grid, q, vertex_count, cells, cell_count, blend, trial, trial_order, trial_cells);
+    if (trial.size() < out.size()) {
+      out.swap(trial);
+      order.swap(trial_order);
+      decoded_cells.swap(trial_cells);
+    }
+  }
 }
 
 Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8_t* data, size_t size,
@@ -655,7 +691,8 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
   front.reserve(size_t(h.front_vertices), size_t(front_triangles), h.search_shift);
   RangeDecoder dec(data + h.front_offset, size - h.front_offset);
   {
-    FrontPass<DecodeSide> pass(DecodeSide{dec}, front, grid, h.front_vertices, front_triangles, nullptr);
+    FrontPass<DecodeSide> pass(DecodeSide{dec}, front, grid, h.front_vertices, front_triangles, h.apex_blend,
+                               nullptr);
     st = pass.run();
     if (!st) return st;
   }

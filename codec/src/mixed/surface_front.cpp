@@ -136,7 +136,12 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
     ++e.count;
     if (e.count == 1) link(ids[s]);
     else if (e.count == 2) unlink(ids[s]);
-    if (s != 0 || gate_edge == kNoIndex) gates_.push_back({index, s});
+  }
+  // Gates are pushed slot 0 (seeds only), 2, 1: the edge (t[1], t[2]), next to the gate's
+  // second vertex, is popped first (measured: 0.5% smaller than the other order).
+  for (uint32_t s = 0; s < 3; ++s) {
+    const uint32_t slot = s == 0 ? 0 : 3 - s;
+    if (slot != 0 || gate_edge == kNoIndex) gates_.push_back({index, slot});
   }
   return true;
 }
