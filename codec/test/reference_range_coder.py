@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Second, independent implementation of the GEncode range coder, written from the spec
-(extension_spec/README.md, "Entropy coder"), used to derive the known-answer vectors of
+(extension_spec/bitstream.md, "Entropy coder"), used to derive the known-answer vectors of
 range_coder_test.cpp. Run: python3 reference_range_coder.py"""
 
 
