@@ -3,10 +3,15 @@ set(GENCODE_SOURCES
   src/quantization.cpp
   src/kdtree_coder.cpp
   src/stream_format.cpp
-  src/candidate_query.cpp
-  src/connectivity_coder.cpp
-  src/wide_int.cpp
-  src/exact_geometry.cpp
+  src/connectivity/candidate_query.cpp
+  src/connectivity/coder.cpp
+  src/connectivity/header.cpp
+  src/connectivity/incidence.cpp
+  src/exact/wide_int.cpp
+  src/exact/exact_geometry.cpp
+  src/mixed/surface_front.cpp
+  src/mixed/vertex_copies.cpp
+  src/mixed/mixed_coder.cpp
   src/attribute_traversal.cpp
   src/attribute_coder.cpp
   src/gencode.cpp)
@@ -33,7 +38,8 @@ if(GENCODE_TESTS)
     test/connectivity_coder_test.cpp
     test/exact_geometry_test.cpp
     test/circumsphere_prior_test.cpp
-    test/attribute_coder_test.cpp)
+    test/attribute_coder_test.cpp
+    test/mixed_coder_test.cpp)
   target_include_directories(codec_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(codec_tests PRIVATE gencode_static GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60)

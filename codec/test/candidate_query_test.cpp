@@ -1,4 +1,4 @@
-#include "candidate_query.h"
+#include "connectivity/candidate_query.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <map>
 #include <random>
 
-#include "face_table.h"
-#include "front_queue.h"
+#include "connectivity/face_table.h"
+#include "connectivity/front_queue.h"
 #include "gencode.h"
 #include "test_points.h"
 

@@ -1,4 +1,4 @@
-#include "circumsphere_prior.h"
+#include "exact/circumsphere_key.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "circumcentre_prior.h"
+#include "exact/circumcentre_key.h"
 
 namespace gencode {
 namespace {

@@ -1,4 +1,4 @@
-#include "connectivity_coder.h"
+#include "connectivity/coder.h"
 #include "range_coder.h"
 
 #include <gtest/gtest.h>

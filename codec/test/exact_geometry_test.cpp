@@ -1,4 +1,4 @@
-#include "exact_geometry.h"
+#include "exact/exact_geometry.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "wide_int.h"
+#include "exact/wide_int.h"
 
 namespace gencode {
 

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <vector>
 
-namespace gencode {
+#include "exact/int128.h"
 
-using u128 = unsigned __int128;
+namespace gencode {
 
 // v += p[0, n): for the short runs of cells and faces, without insert()'s library call.
 template <class T>

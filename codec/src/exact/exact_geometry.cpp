@@ -1,4 +1,4 @@
-#include "exact_geometry.h"
+#include "exact/exact_geometry.h"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "wide_int.h"
+#include "exact/wide_int.h"
 
 #include <algorithm>
 

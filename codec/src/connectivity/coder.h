@@ -1,4 +1,4 @@
-// ConnectivityCoder: the connectivity stage, Lewiner et al., "GEncode: Geometry-driven
+// The connectivity stage, Lewiner et al., "GEncode: Geometry-driven
 // compression for general meshes", sections 4 and 5 (Algorithms 1 gencode and 2 gdecode).
 // With the vertices already decoded, a pure simplicial complex of any cell dimension k >= 1 in
 // any ambient dimension d >= k is coded as an advancing front: each front face tau names its
@@ -18,14 +18,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "connectivity/header.h"
 #include "gencode.h"
 
 namespace gencode {
 
-// ConnectivityOptions (the prior, the range kind and width) is public: gencode.h.
-
-// The range step s that options name (range_step, or 2^(16 - range_precision)); 0 when invalid.
-uint32_t range_step_of(const ConnectivityOptions& options);
+// The section's header (connectivity_read_header, range_step_of) is connectivity/header.h; the
+// options (Prior, RangeKind) are public: gencode.h. The files: codec/README.md.
 
 // cells: cell_count * cell_size vertex indices into grid_coords (the decoded, kd-tree order).
 // cell_size = cell dimension + 1, 2..17. decoded_cells, when given, receives exactly what

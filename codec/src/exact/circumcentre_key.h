@@ -16,27 +16,9 @@
 #include <cstdint>
 #include <utility>
 
+#include "exact/int128.h"
+
 namespace gencode {
-
-using i128 = __int128;
-using u128 = unsigned __int128;
-
-struct U256 {
-  u128 hi, lo;
-};
-
-inline U256 mul_u128(u128 a, u128 b) {
-  const uint64_t a0 = uint64_t(a), a1 = uint64_t(a >> 64), b0 = uint64_t(b), b1 = uint64_t(b >> 64);
-  const u128 p00 = u128(a0) * b0, p01 = u128(a0) * b1, p10 = u128(a1) * b0, p11 = u128(a1) * b1;
-  const u128 mid = (p00 >> 64) + uint64_t(p01) + uint64_t(p10);
-  return {p11 + (p01 >> 64) + (p10 >> 64) + (mid >> 64), (mid << 64) | uint64_t(p00)};
-}
-
-inline int compare_u256(const U256& x, const U256& y) {
-  if (x.hi != y.hi) return x.hi < y.hi ? -1 : 1;
-  if (x.lo != y.lo) return x.lo < y.lo ? -1 : 1;
-  return 0;
-}
 
 // The key of one candidate, compared by circumcentre_less.
 struct CircumcentreKey {
@@ -48,13 +30,6 @@ struct CircumcentreKey {
   int64_t e;         // vv - uv
   double approx;     // circumcentre_approx(num, den): a filter for the exact comparison
 };
-
-// x in binary64 without the library's 128-bit conversion: its two 64-bit halves convert with
-// one rounding each (the high one then scales exactly by 2^64), and their sum rounds once;
-// both terms are non-negative, so the result is within a factor (1 + 2^-53)^2 of x.
-inline double u128_to_double(u128 x) {
-  return double(uint64_t(x >> 64)) * 18446744073709551616.0 + double(uint64_t(x));
-}
 
 // num / den in binary64: the two conversions (u128_to_double) and the division round, so the
 // value is within a factor (1 + 2^-53)^5 < 1 + 2^-50 of the exact ratio (no overflow or
@@ -84,14 +59,6 @@ inline bool circumcentre_less(const CircumcentreKey& x, const CircumcentreKey& y
     if (c != 0) return x.h_sign > 0 ? c < 0 : c > 0;
   }
   return x.vertex < y.vertex;
-}
-
-// x in binary64 the way the spec's tie context defines it: rounded toward zero to its leading 64
-// bits, then to nearest (ties to even). (wide_to_double does the same for wider integers.)
-inline double binary64_of(u128 x) {
-  const uint32_t length = x >> 64 ? 128 - uint32_t(__builtin_clzll(uint64_t(x >> 64))) : 64;
-  if (length <= 64) return double(uint64_t(x));
-  return std::ldexp(double(uint64_t(x >> (length - 64))), int32_t(length - 64));
 }
 
 // The signed height of the circumcentre of (a, b, w) over ab's midpoint, in binary64, as the tie

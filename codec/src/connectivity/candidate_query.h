@@ -20,9 +20,9 @@
 #include <emmintrin.h>
 #endif
 
-namespace gencode {
+#include "exact/int128.h"
 
-using u128 = unsigned __int128;
+namespace gencode {
 
 class CandidateQuery {
  public:

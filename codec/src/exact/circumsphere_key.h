@@ -19,12 +19,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "circumcentre_prior.h"
-#include "wide_int.h"
+#include "exact/circumcentre_key.h"
+#include "exact/wide_int.h"
 
 namespace gencode {
-
-using i128 = __int128;
 
 // det of an n x n matrix (row-major, destroyed), exactly; n <= 17.
 inline WideInt exact_determinant(WideInt* m, uint32_t n) {

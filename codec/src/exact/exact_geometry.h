@@ -38,7 +38,7 @@
 
 #include <cstdint>
 
-#include "wide_int.h"
+#include "exact/wide_int.h"
 
 namespace gencode {
 

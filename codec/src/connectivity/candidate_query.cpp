@@ -1,4 +1,4 @@
-#include "candidate_query.h"
+#include "connectivity/candidate_query.h"
 
 #include <algorithm>
 
