@@ -12,7 +12,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-set(GENCODE_WASM_OPT "-O3" CACHE STRING "Optimisation level of the wasm build (-O3, -O2, -Os, -Oz)")
+set(GENCODE_WASM_OPT "-O2" CACHE STRING "Optimisation level of the wasm build (-O2, -O3, -Os, -Oz)")
 option(GENCODE_WASM_SIMD "Compile with -msimd128" OFF)
 set(GENCODE_WASM_MALLOC "emmalloc" CACHE STRING "Emscripten allocator (emmalloc, dlmalloc)")
 

@@ -2,13 +2,13 @@
 # Builds the WebAssembly decoder with Debian's Emscripten (apt-get install emscripten) into
 # web/dist/gencode_decoder.wasm, and prints its size (raw and brotli).
 #   web/build.sh [BUILD_DIR]        (default: build-wasm at the repository's root)
-# Environment: GENCODE_WASM_OPT (default -O3), GENCODE_WASM_SIMD (ON/OFF, default OFF).
+# Environment: GENCODE_WASM_OPT (default -O2: as fast as -O3 here, and smaller), GENCODE_WASM_SIMD (ON/OFF, default OFF).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="${1:-$here/../build-wasm}"
 # Debian's emcc runs under the machine's node, which may not search Debian's node modules.
 export NODE_PATH="${NODE_PATH:+$NODE_PATH:}/usr/share/nodejs"
-opt="${GENCODE_WASM_OPT:--O3}"
+opt="${GENCODE_WASM_OPT:--O2}"
 simd="${GENCODE_WASM_SIMD:-OFF}"
 emcmake cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release "-DGENCODE_WASM_OPT=$opt" \
   "-DGENCODE_WASM_SIMD=$simd" -DCMAKE_CROSSCOMPILING_EMULATOR=node -Wno-dev >/dev/null
