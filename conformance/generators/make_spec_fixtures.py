@@ -1,0 +1,228 @@
+#!/usr/bin/env python3
+"""Writes the fixtures that pin the spec points of issue 15 (extension_spec/bitstream.md), without
+touching any other fixture: run from the repo root after a build,
+    python3 conformance/generators/make_spec_fixtures.py build/gltf_tool/gencode
+Each fixture is named in the spec paragraph it pins. Some are written by the reference encoder,
+others are committed streams edited at the byte level (a new label, bytes added to a coded part,
+an appended ancillary section, a shortened coded part), with their section table rebuilt. Like
+every fixture they pin the format: rerun only for a deliberate format change."""
+import math, os, random, subprocess, sys, tempfile
+
+gencode = sys.argv[1]
+conformance = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+streams = os.path.join(conformance, "streams")
+tmp = tempfile.mkdtemp()
+rng = random.Random(15)
+
+
+# --- Writing fixtures (as make_fixtures.py does) ---------------------------------------------
+def encode(name, points, dim, bits, extra=(), cells=None):
+    node = os.path.join(tmp, name + ".node")
+    with open(node, "w") as f:
+        f.write(f"{len(points)} {dim} 0 0\n")
+        for i, p in enumerate(points):
+            f.write(f"{i} " + " ".join(repr(float(x)) for x in p) + "\n")
+    if cells:
+        with open(node[:-5] + ".ele", "w") as f:
+            f.write(f"{len(cells)} {len(cells[0])} 0\n")
+            for i, c in enumerate(cells):
+                f.write(f"{i} " + " ".join(str(v) for v in c) + "\n")
+    out = os.path.join(tmp, name + ".gnc")
+    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--quiet", *extra], check=True)
+    return open(out, "rb").read()
+
+
+def dump(path):
+    return subprocess.run([gencode, "dump", path], check=True, capture_output=True).stdout
+
+
+def valid(name, data, same_as=None):
+    path = os.path.join(streams, "valid", name + ".gnc")
+    open(path, "wb").write(data)
+    text = dump(path)
+    if same_as is not None:  # an edited stream must decode exactly as the one it was made from
+        def content(t):  # the dump without its version line (the label may differ)
+            return [line for line in t.split(b"\n") if not line.startswith(b"version ")]
+        assert content(text) == content(dump(os.path.join(streams, "valid", same_as + ".gnc"))), name
+    open(path[:-4] + ".txt", "wb").write(text)
+
+
+def invalid(name, data, expect):
+    path = os.path.join(streams, "invalid", name + ".gnc")
+    open(path, "wb").write(data)
+    r = subprocess.run([gencode, "dump", path], capture_output=True, text=True)
+    assert r.returncode != 0, name
+    assert expect in r.stderr, (name, r.stderr)
+    open(path[:-4] + ".err", "w").write(expect)
+
+
+def committed(name):
+    return open(os.path.join(streams, "valid", name + ".gnc"), "rb").read()
+
+
+# --- The container, parsed and rebuilt (bitstream.md, "Stream container") -------------------
+def read_varint(b, pos):
+    value, shift = 0, 0
+    while True:
+        byte = b[pos]
+        pos += 1
+        value |= (byte & 0x7F) << shift
+        shift += 7
+        if not byte & 0x80:
+            return value, pos
+
+
+def varint(v):
+    out = bytearray()
+    while True:
+        byte = v & 0x7F
+        v >>= 7
+        out.append(byte | (0x80 if v else 0))
+        if not v:
+            return bytes(out)
+
+
+def parse(stream):
+    """(header bytes up to the section count, [(type, payload)])."""
+    pos = 8
+    d, pos = read_varint(stream, pos)
+    pos += 1  # bits
+    _, pos = read_varint(stream, pos)  # vertex count
+    pos += 8 + 8 * d  # step, origin
+    for _ in range(d):
+        _, pos = read_varint(stream, pos)
+    head = stream[:pos]
+    count, pos = read_varint(stream, pos)
+    table = []
+    for _ in range(count):
+        t, pos = read_varint(stream, pos)
+        size, pos = read_varint(stream, pos)
+        table.append((t, size))
+    sections = []
+    for t, size in table:
+        sections.append((t, stream[pos:pos + size]))
+        pos += size
+    assert pos == len(stream)
+    return head, sections
+
+
+def build(head, sections):
+    out = bytearray(head) + varint(len(sections))
+    for t, payload in sections:
+        out += varint(t) + varint(len(payload))
+    for _, payload in sections:
+        out += payload
+    return bytes(out)
+
+
+def with_unread_coded_bytes(payload, coded_size_at, extra):
+    """The payload with `extra` appended to its coded part: coded_size is the varint at
+    coded_size_at, and the coded part follows it."""
+    size, start = read_varint(payload, coded_size_at)
+    end = start + size
+    return payload[:coded_size_at] + varint(size + len(extra)) + payload[start:end] + extra + payload[end:]
+
+
+# --- Container and versioning ----------------------------------------------------------------
+# Point 16: features are not gated by the version label. A 0.4 stream (connectivity method 1,
+# prior 4) relabelled 0.2 decodes as it is.
+grid = [[x, y, 0.1 * ((x * 7 + y * 3) % 5)] for y in range(6) for x in range(6)]
+grid_cells = []
+for y in range(5):
+    for x in range(5):
+        a = y * 6 + x
+        grid_cells += [[a, a + 1, a + 7], [a, a + 7, a + 6]]
+packed = encode("grid", grid, 3, 12, cells=grid_cells)
+head, sections = parse(packed)
+assert dict(sections)[2][0] == 1, "the current encoder writes connectivity method 1"
+valid("grid_surface_delaunay_prior_method_1", packed)
+relabelled = bytearray(packed)
+relabelled[5] = 2
+valid("version_0_2_label_with_0_4_features", bytes(relabelled), same_as="grid_surface_delaunay_prior_method_1")
+
+# Ancillary sections (types 64 and above) are skipped: one of type 64 and one of type 300 (a
+# two-byte varint type), before and after the others.
+head, sections = parse(committed("sphere_300"))
+valid("ancillary_sections_skipped",
+      build(head, [(64, b"\x01\x02\x03")] + sections + [(300, b"")]), same_as="sphere_300")
+
+# --- Entropy coder and trailing bytes (points 9 and 10) ---------------------------------------
+# The range decoder reads its 4 initial bytes even when no coded bit follows: an empty point set
+# whose geometry section's coded part holds 3 bytes is an overrun.
+head, sections = parse(committed("empty_3d"))
+(t, geometry), = sections
+assert geometry[0] == 0 and geometry[2] == 4, "method 0, context levels, coded_size 4"
+invalid("empty_geometry_coded_part_3_bytes",
+        build(head, [(t, geometry[:2] + b"\x03" + geometry[3:6])]), "geometry section is truncated")
+# Bytes of a coded part that the range decoder never reads are ignored (geometry, and method 0's
+# connectivity section); bytes after the raw part are not (make_fixtures.py: trailing_byte).
+head, sections = parse(committed("sphere_300"))
+(t, geometry), = sections
+valid("sphere_300_coded_part_with_unread_bytes",
+      build(head, [(t, with_unread_coded_bytes(geometry, 2, b"\xA5\x5A"))]), same_as="sphere_300")
+head, sections = parse(committed("grid_surface_with_boundary"))
+conn = dict(sections)[2]
+assert conn[0] == 0 and conn[3] in (0, 1, 2), "method 0, one cell-count byte, range byte without step"
+# method, cell_size, cell_count (1 byte for 50 cells), range, topology, prior, irregular_count
+# (1 byte), then coded_size.
+conn = with_unread_coded_bytes(conn, 7, b"\x00\xFF")
+valid("format_0_2_connectivity_coded_part_with_unread_bytes",
+      build(head, [(t, conn if t == 2 else p) for t, p in sections]), same_as="grid_surface_with_boundary")
+
+# --- Connectivity ----------------------------------------------------------------------------
+# Point 4: method 1's seeds, p is the previous seed's first vertex before its swap bit. Disjoint
+# triangles of both orientations: every triangle is a seed, and about half the swap bits are 1.
+tri_pts, tri_cells = [], []
+for i in range(40):
+    cx, cy = (i % 8) * 10.0, (i // 8) * 10.0
+    base = len(tri_pts)
+    tri_pts += [[cx + rng.uniform(0, 3), cy + rng.uniform(0, 3), rng.uniform(0, 1)] for _ in range(3)]
+    cell = [base, base + 1, base + 2]
+    rng.shuffle(cell)
+    tri_cells.append(cell)
+valid("seeds_swapped_in_many_components", encode("seeds", tri_pts, 3, 12, cells=tri_cells))
+
+# Point 8: with circumradius ranges a k = 1 cell whose apex coincides with the face's vertex is
+# degenerate (no range, coded raw) and no candidate. A curve along the x axis of a 4-bit grid
+# whose vertices come in coincident groups of 10, one grid step apart: each face's near list is
+# filled by its coincident copies, so its edge to the next group (G = 1: range 0) is coded by a
+# rank in range 0, counted without the copies.
+curve_pts, curve_cells = [], []
+for g in range(16):
+    for _ in range(10):
+        curve_pts.append([float(g), 0.0, 0.0])
+for g in range(15):
+    for c in range(10):
+        curve_cells.append([g * 10 + c, (g + 1) * 10 + (c * 3) % 10])
+valid("curve_coincident_candidates_circumradius_ranges",
+      encode("curve_coincident", curve_pts, 3, 4, ("--range", "circumradius"), cells=curve_cells))
+
+# Points 6 and 7: irregular cells are not attached and do not make their vertices closed. A
+# manifold surface (the manifold prior) with degenerate triangles on interior vertices, which the
+# front must still reach as apexes.
+irregular_cells = grid_cells + [[7, 7, 8], [14, 14, 14], [21, 22, 21]]
+manifold = encode("grid_irregular", grid, 3, 12, cells=irregular_cells)
+head, sections = parse(manifold)
+conn = dict(sections)[2]
+assert conn[0] == 1 and conn[3] & 1, "method 1 with the manifold prior"
+valid("grid_surface_manifold_with_irregular_cells", manifold)
+
+# Prior 4 with the general topology on triangles (a face of three cells), with irregular cells:
+# method 1's vertex indices as bypass bits.
+book = [[0, 0, 0], [0, 0, 1], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [3, 3, 3], [0.5, 0.5, 2]]
+book_cells = [[0, 1, 2], [1, 0, 3], [0, 1, 4], [2, 2, 3], [1, 2, 6], [6, 6, 5]]
+book_stream = encode("book4", book, 3, 12, cells=book_cells)
+conn = dict(parse(book_stream)[1])[2]
+assert conn[0] == 1 and not conn[3] & 1 and (conn[3] >> 1) & 7 == 4, "method 1, general, prior 4"
+valid("book_nonmanifold_delaunay_prior_irregular_cells", book_stream)
+
+# --- Geometry --------------------------------------------------------------------------------
+# Context-level passes 2 and 3 (K >= 2 d + 1 levels below a lone node).
+sphere = []
+for _ in range(200):
+    v = [rng.gauss(0, 1) for _ in range(3)]
+    r = math.sqrt(sum(x * x for x in v))
+    sphere.append([x / r for x in v])
+valid("sphere_200_context_levels_12", encode("sph12", sphere, 3, 12, ("--context-levels", "12")))
+
+print("issue-15 fixtures written to", streams)
