@@ -216,6 +216,26 @@ conn = dict(parse(book_stream)[1])[2]
 assert conn[0] == 1 and not conn[3] & 1 and (conn[3] >> 1) & 7 == 4, "method 1, general, prior 4"
 valid("book_nonmanifold_delaunay_prior_irregular_cells", book_stream)
 
+# Point 5: the Delaunay apex search starts at g0, the largest G of the near list (its 8th entry in
+# (G, v) order before the prior's reordering), and stops before its 513th visit. On a 12-bit grid
+# (step 1): the edge ab, its first triangle's apex c below it, the apex w above at G = 10^6 (under
+# 8 N = 1.28 * 10^6), a vertex at the edge's midpoint (G = 0, collinear: degenerate, so last after
+# the reordering) and 512 unused vertices below the edge, at distances 150 to 499 from the
+# midpoint. The search from ab visits 507 vertices up to w (the cloud past the near list, and
+# c): w is found. Starting from the G of the reordered list's last entry instead (the midpoint's
+# 0) adds 10 visits (the list and a, b), and the search would stop before w.
+a, b, c, w, mid = (1948, 2000), (2148, 2000), (1900, 1800), (2048, 2500), (2048, 2000)
+cloud, seen, cloud_rng = [], {0, 4 * 500 * 500}, random.Random(5)
+while len(cloud) < 512:
+    x, y = cloud_rng.randint(mid[0] - 499, mid[0] + 499), cloud_rng.randint(mid[1] - 499, mid[1] - 1)
+    g = 4 * ((x - mid[0]) ** 2 + (y - mid[1]) ** 2)
+    if 4 * 150 ** 2 <= g < 4 * 499 ** 2 and g not in seen and (x, y) not in (a, b, c):
+        seen.add(g)
+        cloud.append((x, y))
+cap_pts = [a, b, c, w, mid, (0, 2000), (4095, 2000)] + cloud
+valid("delaunay_search_cap_from_the_largest_g",
+      encode("cap", [[x, y, 0.0] for x, y in cap_pts], 3, 12, cells=[[0, 1, 2], [1, 0, 3]]))
+
 # --- Geometry --------------------------------------------------------------------------------
 # Context-level passes 2 and 3 (K >= 2 d + 1 levels below a lone node).
 sphere = []
