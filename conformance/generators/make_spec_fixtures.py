@@ -236,6 +236,19 @@ cap_pts = [a, b, c, w, mid, (0, 2000), (4095, 2000)] + cloud
 valid("delaunay_search_cap_from_the_largest_g",
       encode("cap", [[x, y, 0.0] for x, y in cap_pts], 3, 12, cells=[[0, 1, 2], [1, 0, 3]]))
 
+# Escapes. A seed whose second vertex has rank 4095 or more by distance from its first: 4200
+# unused vertices around the first, the other two far away (seed escape, a vertex index). In
+# circumradius ranges, an apex whose cell is degenerate (here collinear with the face) and not in
+# the near list is coded raw (the raw-apex escape): 12 unused vertices closer to the face.
+esc_rng = random.Random(4095)
+esc_pts = [[0.0, 0.0, 0.0], [100.0, 3.0, 0.0], [100.0, 0.0, 5.0]]
+esc_pts += [[esc_rng.uniform(0, 2), esc_rng.uniform(0, 2), esc_rng.uniform(0, 2)] for _ in range(4200)]
+valid("seed_escape_rank_4095", encode("seed_escape", esc_pts, 3, 12, cells=[[0, 1, 2]]))
+raw_pts = [[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [5.0, -4.0, 0.0], [16.0, 0.0, 0.0]]
+raw_pts += [[5.0 + esc_rng.uniform(-3, 3), esc_rng.uniform(0.5, 3), 0.0] for _ in range(12)]
+valid("raw_apex_degenerate_cell_circumradius_ranges",
+      encode("raw_apex", raw_pts, 3, 12, ("--range", "circumradius"), cells=[[0, 1, 2], [1, 0, 3]]))
+
 # --- Geometry --------------------------------------------------------------------------------
 # Context-level passes 2 and 3 (K >= 2 d + 1 levels below a lone node).
 sphere = []
