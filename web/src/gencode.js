@@ -72,15 +72,38 @@ export async function compileDecoderModule(source) {
   return WebAssembly.compile(await loadBytes(url));
 }
 
+// The module's imports. A standalone Emscripten module imports a few WASI functions, depending on
+// what the codec's sources call (proc_exit for abort; environ_* when something reads getenv):
+// an empty environment, no files, a clock; anything else unknown fails the call, not the load.
 function instantiate(module) {
-  let instance;
-  const imports = {
-    env: { emscripten_notify_memory_growth() {} },
-    wasi_snapshot_preview1: {
-      proc_exit(code) { throw new GencodeError(`the decoder aborted (exit ${code})`); },
+  let memory = null;
+  const u32 = (p, v) => new DataView(memory.buffer).setUint32(p, v, true);
+  const known = {
+    emscripten_notify_memory_growth() {},
+    proc_exit(code) { throw new GencodeError(`the decoder aborted (exit ${code})`); },
+    environ_sizes_get(count, size) { u32(count, 0); u32(size, 0); return 0; },
+    environ_get() { return 0; },
+    args_sizes_get(count, size) { u32(count, 0); u32(size, 0); return 0; },
+    args_get() { return 0; },
+    clock_time_get(id, precision, out) {
+      const ns = BigInt(Math.round((typeof performance === 'object' ? performance.now() : Date.now()) * 1e6));
+      new DataView(memory.buffer).setBigUint64(out, ns, true);
+      return 0;
     },
+    fd_write(fd, iovs, count, written) { u32(written, 0); return 8; }, // EBADF: no files
   };
-  return { imports, make: () => { instance = new WebAssembly.Instance(module, imports); return instance; } };
+  const imports = {};
+  for (const i of WebAssembly.Module.imports(module)) {
+    if (i.kind !== 'function') continue;
+    imports[i.module] ||= {};
+    imports[i.module][i.name] = known[i.name] ||
+      (() => { throw new GencodeError(`the decoder called ${i.module}.${i.name}, which this module does not provide`); });
+  }
+  return {
+    imports,
+    attach(instance) { memory = instance.exports.memory; return instance; },
+    make() { return this.attach(new WebAssembly.Instance(module, imports)); },
+  };
 }
 
 /**
@@ -262,7 +285,7 @@ export class Decoder {
  */
 export async function createDecoder(options = {}) {
   const module = await compileDecoderModule(options.wasm);
-  const { imports } = instantiate(module);
-  const instance = await WebAssembly.instantiate(module, imports);
+  const linker = instantiate(module);
+  const instance = linker.attach(await WebAssembly.instantiate(module, linker.imports));
   return new Decoder(instance, module, options.limits);
 }

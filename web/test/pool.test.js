@@ -1,0 +1,35 @@
+// The worker pool in node (worker_threads): every valid conformance stream decodes through two
+// workers to the same arrays as on the main thread; an invalid one rejects with the decoder's
+// message; the caller's buffer stays usable.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { createDecoder, GencodeError } from '../src/gencode.js';
+import { GencodeWorkerPool } from '../src/worker_pool.js';
+import { repoDir } from './helpers.js';
+
+test('the worker pool decodes as the main thread does', async () => {
+  const decoder = await createDecoder();
+  const pool = await GencodeWorkerPool.create({ workers: 2 });
+  try {
+    assert.equal(pool.size, 2);
+    const dir = join(repoDir, 'conformance/attributes/valid');
+    const files = readdirSync(dir).filter((f) => f.endsWith('.gnc')).map((f) => readFileSync(join(dir, f)));
+    const results = await Promise.all(files.map((b) => pool.decode(b)));
+    files.forEach((b, i) => {
+      const want = decoder.decode(b);
+      const got = results[i];
+      assert.deepEqual(got.info, want.info);
+      assert.deepEqual(got.positions, want.positions);
+      assert.deepEqual(got.cells, want.cells);
+      want.attributes.forEach((a) => assert.deepEqual(got.attribute(a.id).array, a.array));
+      assert.ok(b.length > 0, 'the caller keeps its bytes');
+    });
+    const bad = readFileSync(join(repoDir, 'conformance/streams/invalid/bad_magic.gnc'));
+    await assert.rejects(pool.decode(bad), (e) => e instanceof GencodeError && /bad magic/.test(e.message));
+  } finally {
+    pool.terminate();
+  }
+  await assert.rejects(pool.decode(new Uint8Array(4)), GencodeError);
+});
