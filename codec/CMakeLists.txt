@@ -14,7 +14,7 @@ set(GENCODE_SOURCES
   src/mixed/mixed_coder.cpp
   src/attribute_traversal.cpp
   src/attribute_coder.cpp
-  src/gencode.cpp)
+  src/pipeline.cpp)
 
 add_library(gencode_objects OBJECT ${GENCODE_SOURCES})
 target_include_directories(gencode_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,4 +1,7 @@
-// Public API of the codec: quantise, code the stages, assemble the stream; and the reverse.
+// The pipeline: the public API's implementation (gencode.h). Quantise, code the stages (the
+// geometry: kdtree_coder; the cells: connectivity/; or both at once: mixed/; the attributes:
+// attribute_coder), let the container (stream_format) frame their sections; and the reverse:
+// the container's frame, each stage's own section header, each stage's decoding.
 #include "gencode.h"
 
 #include <algorithm>
@@ -97,7 +100,7 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   if (coords == nullptr && vertex_count > 0) return Status::failure("null coordinates");
   if (cell_count > 0) {
     if (cells == nullptr) return Status::failure("null cells");
-    if (cell_size < 2 || cell_size > dimension + 1 || cell_size > 17)
+    if (cell_size < 2 || cell_size > dimension + 1 || cell_size > connectivity::kMaxCellSize)
       return Status::failure("cells of " + std::to_string(cell_size) + " vertices cannot be coded in dimension " +
                              std::to_string(dimension) + " (2 .. dimension + 1, at most 17)");
     if (cell_count > 0xFFFFFFFFull / cell_size) return Status::failure("too many cells");
@@ -190,8 +193,56 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   return Status::success();
 }
 
+namespace {
+
+// Each stage reads its own sections' headers, once the container has framed the sections: the
+// cells (from the connectivity or the mixed section) and the attributes, into the stream info.
+Status read_stage_headers(const uint8_t* data, const Limits& limits, StreamInfo& info) {
+  for (const SectionInfo& s : info.sections) {
+    if (s.type != uint32_t(SectionType::Connectivity)) continue;
+    ConnectivityHeader h;
+    const Status st =
+        connectivity_read_header(data + s.offset, size_t(s.size), info.grid.dimension, info.vertex_count, limits, h);
+    if (!st) return st;
+    info.cell_size = h.cell_size;
+    info.cell_count = h.cell_count;
+  }
+  for (const SectionInfo& s : info.sections) {
+    if (s.type != uint32_t(SectionType::Mixed)) continue;
+    if (info.grid.dimension != 3) return Status::failure("mixed section: the grid must have 3 dimensions");
+    MixedHeader h;
+    Status st = mixed_read_header(data + s.offset, size_t(s.size), info.vertex_count, limits, h);
+    if (!st) return st;
+    info.cell_size = h.cell_count > 0 ? h.cell_size : 0;
+    info.cell_count = h.cell_count;
+  }
+  uint64_t attribute_bytes = 0;
+  for (uint32_t i = 0; i < info.sections.size(); ++i) {
+    const SectionInfo& s = info.sections[i];
+    if (s.type != uint32_t(SectionType::Attribute)) continue;
+    AttributeHeader h;
+    Status st = parse_attribute_header(data + s.offset, size_t(s.size), info.cell_size, info.grid.dimension, h);
+    if (!st) return Status::failure("section " + std::to_string(i) + ": " + st.message);
+    for (const AttributeInfo& other : info.attributes)
+      if (other.id == h.info.id) return Status::failure("two attribute sections have the id " + std::to_string(h.info.id));
+    h.info.section = i;
+    // < 2^32 vertices x 16 components x 4 bytes: no overflow.
+    h.info.output_bytes = info.vertex_count * h.info.components * component_type_size(h.info.type);
+    attribute_bytes += h.info.output_bytes;
+    if (attribute_bytes > limits.max_attribute_bytes)
+      return Status::failure("the attributes decode to more than the decoder's limit of " +
+                             std::to_string(limits.max_attribute_bytes) + " bytes");
+    info.attributes.push_back(h.info);
+  }
+  return Status::success();
+}
+
+}  // namespace
+
 Status read_stream_info(const uint8_t* data, size_t size, StreamInfo& info, const Limits& limits) {
-  return parse_stream(data, size, limits, info);
+  const Status st = parse_stream(data, size, limits, info);  // the container: header and section table
+  if (!st) return st;
+  return read_stage_headers(data, limits, info);
 }
 
 namespace {
@@ -291,7 +342,7 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
   Status st = decode_geometry(info, data, limits, q, positions);
   if (!st) return st;
   // The cells go straight into the caller's vector or buffer (the target is sized from the
-  // header, which parse_stream read), else into working memory for the attributes.
+  // header, which read_stream_info read), else into working memory for the attributes.
   std::vector<uint32_t> own_cells;
   const uint32_t* cells = nullptr;
   size_t cell_count = 0;
@@ -322,7 +373,7 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
 Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, float* positions,
                      const Limits& limits) {
   StreamInfo info;
-  Status st = parse_stream(data, size, limits, info);
+  Status st = read_stream_info(data, size, info, limits);
   if (!st) return st;
   std::vector<uint32_t> own;
   if (grid_coords == nullptr) {
@@ -334,7 +385,7 @@ Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, fl
 
 Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& targets, const Limits& limits) {
   StreamInfo info;
-  Status st = parse_stream(data, size, limits, info);
+  Status st = read_stream_info(data, size, info, limits);
   if (!st) return st;
   return decode_sections(info, data, limits, targets.grid_coords, targets.positions, nullptr, targets.cells,
                          targets.attribute_outputs);
@@ -342,7 +393,7 @@ Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& target
 
 Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits) {
   out = DecodedMesh{};
-  Status st = parse_stream(data, size, limits, out.info);
+  Status st = read_stream_info(data, size, out.info, limits);
   if (!st) return st;
   const size_t values = out.info.vertex_count * out.info.grid.dimension;
   out.grid_coords.resize(values);

@@ -4,9 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "attribute_coder.h"
 #include "byte_io.h"
-#include "mixed/mixed_coder.h"
 
 namespace gencode {
 
@@ -137,47 +135,6 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
         info.vertex_count > limits.max_vertices_per_byte * (s.size + 1))
       return Status::failure("the geometry section (" + std::to_string(s.size) + " bytes) cannot hold " +
                              std::to_string(info.vertex_count) + " vertices within the decoder's limits");
-  }
-  for (const SectionInfo& s : info.sections) {
-    if (s.type != uint32_t(SectionType::Connectivity)) continue;
-    ByteReader c(data + s.offset, size_t(s.size));
-    c.u8();  // method, checked by the connectivity decoder
-    info.cell_size = c.u8();
-    info.cell_count = c.varint();
-    if (c.failed()) return Status::failure("truncated connectivity section header");
-    if (info.cell_size < 2 || info.cell_size > 17 || info.cell_size > info.grid.dimension + 1)
-      return Status::failure("connectivity section: cells of " + std::to_string(info.cell_size) +
-                             " vertices in dimension " + std::to_string(info.grid.dimension));
-    if (info.cell_count > limits.max_cells || info.cell_count > limits.max_cells_per_byte * (s.size + 1))
-      return Status::failure("connectivity section: " + std::to_string(info.cell_count) +
-                             " cells exceed the decoder's limits");
-  }
-  for (const SectionInfo& s : info.sections) {
-    if (s.type != uint32_t(SectionType::Mixed)) continue;
-    if (info.grid.dimension != 3) return Status::failure("mixed section: the grid must have 3 dimensions");
-    MixedHeader h;
-    Status st = mixed_read_header(data + s.offset, size_t(s.size), info.vertex_count, limits, h);
-    if (!st) return st;
-    info.cell_size = h.cell_count > 0 ? h.cell_size : 0;
-    info.cell_count = h.cell_count;
-  }
-  uint64_t attribute_bytes = 0;
-  for (uint32_t i = 0; i < info.sections.size(); ++i) {
-    const SectionInfo& s = info.sections[i];
-    if (s.type != uint32_t(SectionType::Attribute)) continue;
-    AttributeHeader h;
-    Status st = parse_attribute_header(data + s.offset, size_t(s.size), info.cell_size, info.grid.dimension, h);
-    if (!st) return Status::failure("section " + std::to_string(i) + ": " + st.message);
-    for (const AttributeInfo& other : info.attributes)
-      if (other.id == h.info.id) return Status::failure("two attribute sections have the id " + std::to_string(h.info.id));
-    h.info.section = i;
-    // < 2^32 vertices x 16 components x 4 bytes: no overflow.
-    h.info.output_bytes = info.vertex_count * h.info.components * component_type_size(h.info.type);
-    attribute_bytes += h.info.output_bytes;
-    if (attribute_bytes > limits.max_attribute_bytes)
-      return Status::failure("the attributes decode to more than the decoder's limit of " +
-                             std::to_string(limits.max_attribute_bytes) + " bytes");
-    info.attributes.push_back(h.info);
   }
   info.total_bytes = size;
   return Status::success();

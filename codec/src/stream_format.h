@@ -25,6 +25,9 @@ struct SectionPayload {
 void write_stream(const Quantization& grid, uint64_t vertex_count,
                   const std::vector<SectionPayload>& sections, std::vector<uint8_t>& out);
 
+// Reads and validates the header and the section table (each section's type, size and offset):
+// the container only frames the sections. Each stage reads its own sections' headers (the
+// cells and the attributes of StreamInfo): read_stream_info, in pipeline.cpp, calls them next.
 Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, StreamInfo& info);
 
 }  // namespace gencode
