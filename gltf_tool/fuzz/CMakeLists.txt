@@ -10,8 +10,8 @@ target_link_options(fuzz_mesh_io PRIVATE -fsanitize=fuzzer)
 # transcoder is compiled here rather than linked from the tools' library.
 find_package(nlohmann_json 3 REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
-add_executable(fuzz_gltf_decompress fuzz_gltf_decompress.cpp ../gltf_transcoder.cpp)
-target_include_directories(fuzz_gltf_decompress PRIVATE .. ${STB_INCLUDE_DIR})
+add_executable(fuzz_gltf_decompress fuzz_gltf_decompress.cpp ../gltf/gltf_transcoder.cpp)
+target_include_directories(fuzz_gltf_decompress PRIVATE ../gltf ${STB_INCLUDE_DIR})
 target_link_libraries(fuzz_gltf_decompress PRIVATE gencode_static nlohmann_json::nlohmann_json)
 target_link_options(fuzz_gltf_decompress PRIVATE -fsanitize=fuzzer)
 

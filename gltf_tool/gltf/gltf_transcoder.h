@@ -59,6 +59,10 @@ struct Report {
   std::vector<std::string> warnings;
 };
 
+// The codec's component type of a glTF componentType; false (and `out` unchanged) for one the
+// codec has no type for.
+bool to_codec_type(int component_type, gencode::ComponentType& out);
+
 // Called with (primitives done, primitives in all) during long work.
 using Progress = std::function<void(size_t, size_t)>;
 

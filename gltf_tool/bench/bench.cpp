@@ -17,9 +17,9 @@
 #include <nlohmann/json.hpp>
 
 #include "draco_baseline.h"
-#include "gltf_commands.h"
 #include "gencode.h"
 #include "mesh_io.h"
+#include "options.h"
 
 namespace {
 
@@ -235,53 +235,29 @@ gencode::io::Mesh grid_mesh(size_t triangles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gencode::EncodeOptions options;  // --mesh: all of them; the point bench: bits and context levels
-  uint32_t& bits = options.bits;
-  int repeats = 5, cl = 10;
-  bool json = false, mesh_mode = false;
-  std::vector<fs::path> inputs;
-  std::vector<size_t> synthetic;  // --synthetic N: a sphere sample of N points
-  std::vector<size_t> synthetic_meshes;  // --synthetic-mesh N: a grid surface of about N triangles
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](int lo, int hi) {
-      if (i + 1 >= argc) { std::fprintf(stderr, "gencode_bench: %s needs a value\n", a.c_str()); std::exit(2); }
-      char* end = nullptr;
-      const long v = std::strtol(argv[++i], &end, 10);
-      if (*end || v < lo || v > hi) { std::fprintf(stderr, "gencode_bench: %s wants %d..%d\n", a.c_str(), lo, hi); std::exit(2); }
-      return int(v);
-    };
-    if (a == "--bits") bits = uint32_t(value(1, 30));
-    else if (a == "--repeats") repeats = value(1, 1000);
-    else if (a == "--context-levels") options.context_levels = uint32_t(value(0, 255));
-    else if (a == "--range-precision" || a == "--range") {
-      if (i + 1 >= argc) { std::fprintf(stderr, "gencode_bench: %s needs a value\n", a.c_str()); return 2; }
-      std::string error, note;
-      gencode::ConnectivityOptions& c = options.connectivity;
-      if (!(a == "--range" ? gltf_commands::parse_range_kind(argv[++i], c.range_kind, error)
-                           : gltf_commands::parse_range_precision(argv[++i], c.range_precision, c.range_step, error, &note))) {
-        std::fprintf(stderr, "gencode_bench: %s\n", error.c_str());
-        return 2;
-      }
-      if (!note.empty()) std::fprintf(stderr, "gencode_bench: %s\n", note.c_str());
-    }
-    else if (a == "--prior") options.connectivity.prior = gencode::Prior(value(0, 4));
-    else if (a == "--cl") cl = value(0, 10);
-    else if (a == "--json") json = true;
-    else if (a == "--mesh") mesh_mode = true;
-    else if (a == "--synthetic") synthetic.push_back(size_t(value(1, 100000000)));
-    else if (a == "--synthetic-mesh") synthetic_meshes.push_back(size_t(value(2, 100000000))), mesh_mode = true;
-    else if (a == "--help" || a == "-h") {
-      std::printf("usage: gencode_bench [--mesh] [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]...\n"
-                  "                     [--synthetic-mesh N]... FILE_OR_DIR...\n"
-                  "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n"
-                  "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n"
-                  "  --prior 0..4 (distance, circumradius, aspect, volume, delaunay), --range distance|circumradius,\n"
-                  "  --range-precision rough|regular|detailed|0|1|2|RATIO (as gencode encode): connectivity options\n");
-      return 0;
-    } else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "gencode_bench: unknown option %s\n", a.c_str()); return 2; }
-    else inputs.push_back(a);
+  cli::Options parsed;
+  std::string error;
+  if (!cli::parse_options(argc, argv, 1, cli::Command::Bench, parsed, error)) {
+    std::fprintf(stderr, "gencode_bench: %s\n", error.c_str());
+    return 2;
   }
+  if (parsed.help) {
+    std::printf("usage: gencode_bench [--mesh] [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]...\n"
+                "                     [--synthetic-mesh N]... FILE_OR_DIR...\n"
+                "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n"
+                "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n"
+                "  --prior 0..4 (distance, circumradius, aspect, volume, delaunay), --range distance|circumradius,\n"
+                "  --range-precision rough|regular|detailed|0|1|2|RATIO (as gencode encode): connectivity options\n");
+    return 0;
+  }
+  if (!parsed.note.empty()) std::fprintf(stderr, "gencode_bench: %s\n", parsed.note.c_str());
+  gencode::EncodeOptions& options = parsed.encode;  // --mesh: all of them; the point bench: bits and context levels
+  const uint32_t bits = options.bits;
+  const int repeats = parsed.repeats, cl = parsed.cl;
+  const bool json = parsed.json, mesh_mode = parsed.mesh;
+  const std::vector<size_t>& synthetic = parsed.synthetic;  // --synthetic N: a sphere sample of N points
+  const std::vector<size_t>& synthetic_meshes = parsed.synthetic_meshes;  // --synthetic-mesh N: a grid surface of about N triangles
+  std::vector<fs::path> inputs(parsed.positional.begin(), parsed.positional.end());
   std::vector<fs::path> files;
   for (const fs::path& p : inputs) {
     std::error_code ec;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "gltf_transcoder.h"
+#include "options.h"
 
 namespace {
 
@@ -73,24 +74,26 @@ struct AssetRow {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string transcoder = "draco_transcoder";
-  bool json = false;
+  cli::Options parsed;
+  std::string error;
+  if (!cli::parse_options(argc, argv, 1, cli::Command::GltfBench, parsed, error)) {
+    std::fprintf(stderr, "gencode_gltf_bench: %s\n", error.c_str());
+    return 2;
+  }
+  if (parsed.help) {
+    std::printf("usage: gencode_gltf_bench [--draco-transcoder PATH] [--json] DIR_OR_FILE...\n");
+    return 0;
+  }
+  const std::string& transcoder = parsed.draco_transcoder;
+  const bool json = parsed.json;
   std::vector<fs::path> files;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--draco-transcoder" && i + 1 < argc) transcoder = argv[++i];
-    else if (a == "--json") json = true;
-    else if (a == "--help" || a == "-h") {
-      std::printf("usage: gencode_gltf_bench [--draco-transcoder PATH] [--json] DIR_OR_FILE...\n");
-      return 0;
+  for (const std::string& a : parsed.positional) {
+    std::error_code ec;
+    if (fs::is_directory(a, ec)) {
+      for (const auto& e : fs::recursive_directory_iterator(a))
+        if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") files.push_back(e.path());
     } else {
-      std::error_code ec;
-      if (fs::is_directory(a, ec)) {
-        for (const auto& e : fs::recursive_directory_iterator(a))
-          if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") files.push_back(e.path());
-      } else {
-        files.push_back(a);
-      }
+      files.push_back(a);
     }
   }
   std::sort(files.begin(), files.end());

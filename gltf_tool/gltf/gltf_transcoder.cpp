@@ -23,6 +23,18 @@
 
 namespace gltf_transcoder {
 
+bool to_codec_type(int component_type, gencode::ComponentType& out) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: out = gencode::ComponentType::Float32; return true;
+    case TINYGLTF_COMPONENT_TYPE_BYTE: out = gencode::ComponentType::Int8; return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out = gencode::ComponentType::UInt8; return true;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: out = gencode::ComponentType::Int16; return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: out = gencode::ComponentType::UInt16; return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: out = gencode::ComponentType::UInt32; return true;
+    default: return false;
+  }
+}
+
 namespace {
 
 using tinygltf::Accessor;
@@ -55,17 +67,6 @@ int component_bytes(int component_type) {
   }
 }
 
-bool to_codec_type(int component_type, gencode::ComponentType& out) {
-  switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: out = gencode::ComponentType::Float32; return true;
-    case TINYGLTF_COMPONENT_TYPE_BYTE: out = gencode::ComponentType::Int8; return true;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out = gencode::ComponentType::UInt8; return true;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: out = gencode::ComponentType::Int16; return true;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: out = gencode::ComponentType::UInt16; return true;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: out = gencode::ComponentType::UInt32; return true;
-    default: return false;
-  }
-}
 
 double integer_max(int component_type) {
   switch (component_type) {
@@ -498,14 +499,14 @@ bool check_references(const Model& model, std::string& error) {
   return true;
 }
 
-}  // namespace
+// compress_model's steps, in the order it takes them. A primitive goes through read_primitive
+// (its accessors as float64, its cells), encode_primitive, report_primitive, rewire_accessors
+// (the accessors the decoder fills lose their data), self_check (the stream decoded again: the
+// bounds come from what a decoder gets), extension_json, and keep_fallback_copy; the asset then
+// through place_streams and add_fallback_buffer.
 
-bool compress_model(Model& model, const CompressOptions& options, Report& report, std::string& error,
-                    const Progress& progress) {
-  for (const std::string& e : model.extensionsRequired)
-    if (e == kExtensionName) return error = "the asset is already compressed with " + std::string(kExtensionName), false;
-  if (!check_references(model, error)) return false;
-  // Draco input was decoded by the loader; its extension goes.
+// Draco input was decoded by the loader; its extension goes.
+void drop_draco_extension(Model& model) {
   bool had_draco = false;
   for (tinygltf::Mesh& m : model.meshes)
     for (Primitive& p : m.primitives)
@@ -514,13 +515,20 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
     remove_extension_name(model.extensionsUsed, "KHR_draco_mesh_compression");
     remove_extension_name(model.extensionsRequired, "KHR_draco_mesh_compression");
   }
+}
 
-  // The scene grid: the bounding box of every POSITION accessor.
+// The scene grid: the bounding box of every POSITION accessor, step = largest side / (2^bits - 1).
+struct SceneGrid {
+  std::vector<double> origin;
+  double step = 1.0;
+  size_t primitives = 0;  // in all meshes, for the progress report
+};
+
+bool scene_grid(const Model& model, uint32_t position_bits, SceneGrid& grid, std::string& error) {
   std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
-  size_t total_primitives = 0;
   for (const tinygltf::Mesh& m : model.meshes)
     for (const Primitive& p : m.primitives) {
-      ++total_primitives;
+      ++grid.primitives;
       auto it = p.attributes.find("POSITION");
       if (it == p.attributes.end()) continue;
       std::vector<double> v;
@@ -529,196 +537,218 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
     }
   double side = 0;
   for (int a = 0; a < 3; ++a) side = std::max(side, hi[size_t(a)] - lo[size_t(a)]);
-  const double max_q = double((uint64_t(1) << options.encode.bits) - 1);
-  const double scene_step = side > 0 && std::isfinite(side) ? side / max_q : 1.0;
+  const double max_q = double((uint64_t(1) << position_bits) - 1);
+  grid.step = side > 0 && std::isfinite(side) ? side / max_q : 1.0;
+  grid.origin = std::move(lo);
+  return true;
+}
 
-  std::vector<int> uses = accessor_uses(model);
-  std::vector<std::vector<uint8_t>> streams, fallback_data;
-  std::vector<std::pair<size_t, size_t>> coded_primitives;
-  std::vector<std::vector<std::pair<int, size_t>>> fallback_slots;  // per coded primitive: accessor, data slot
-  size_t done = 0;
-  for (size_t mi = 0; mi < model.meshes.size(); ++mi) {
-    for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
-      if (progress) progress(done, total_primitives);
-      ++done;
-      Primitive& p = model.meshes[mi].primitives[pi];
-      PrimitiveReport r;
-      r.mesh = int(mi), r.primitive = int(pi), r.mode = mode_name(p.mode);
-      auto skip = [&](const std::string& why) {
-        r.skipped = why;
-        report.warnings.push_back("mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) +
-                                  " left uncompressed: " + why);
-        report.primitives.push_back(r);
-      };
-      auto pos_it = p.attributes.find("POSITION");
-      if (pos_it == p.attributes.end()) { skip("no POSITION"); continue; }
-      const Accessor& pos_acc = model.accessors[size_t(pos_it->second)];
-      if (pos_acc.type != TINYGLTF_TYPE_VEC3 || pos_acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) {
-        skip("POSITION is not float VEC3");
-        continue;
-      }
-      const size_t n = pos_acc.count;
-      std::vector<double> positions;
-      if (!read_accessor(model, pos_it->second, false, positions, error)) return false;
-      uint32_t cell_size = 0;
-      std::vector<uint32_t> cells;
-      std::string why;
-      if (!primitive_cells(model, p, n, cell_size, cells, r.mode, why)) { skip(why); continue; }
+// One primitive as the codec takes it. `attributes[k]` points into `values[k]`.
+struct PrimitiveData {
+  int position_accessor = -1;
+  std::vector<double> positions;
+  uint32_t cell_size = 0;
+  std::vector<uint32_t> cells;
+  std::vector<std::vector<double>> values;
+  std::vector<CodedAttribute> coded;  // ids from 1 (0 names the positions, the geometry section)
+  gencode::MeshInput input;
+};
 
-      // Attributes: ids from 1 (0 names the positions, the geometry section).
-      std::vector<std::vector<double>> values;
-      std::vector<CodedAttribute> coded;
-      gencode::MeshInput input;
-      bool ok = true;
-      auto add = [&](const std::string& semantic, int target, int accessor) {
-        const Accessor& a = model.accessors[size_t(accessor)];
-        if (a.count != n) {
-          why = semantic + " has " + std::to_string(a.count) + " values for " + std::to_string(n) + " vertices";
-          return ok = false;
-        }
-        const AttributePlan plan = plan_attribute(semantic, a, target >= 0, options);
-        values.emplace_back();
-        if (!read_accessor(model, accessor, plan.as_stored, values.back(), error)) return ok = false;
-        gencode::AttributeInput in;
-        in.id = uint32_t(coded.size() + 1);
-        in.kind = plan.kind;
-        in.components = uint32_t(component_count(a.type));
-        if (!to_codec_type(a.componentType, in.type)) return ok = false;
-        in.normalized = a.normalized;
-        in.bits = plan.bits;
-        input.attributes.push_back(in);
-        coded.push_back({semantic, target, accessor, in.id});
-        return true;
-      };
-      for (const auto& kv : p.attributes)
-        if (kv.first != "POSITION" && !add(kv.first, -1, kv.second)) break;
-      for (size_t t = 0; ok && t < p.targets.size(); ++t)
-        for (const auto& kv : p.targets[t])
-          if (!add(kv.first, int(t), kv.second)) break;
-      if (!ok) {
-        if (!error.empty()) return false;
-        skip(why);
-        continue;
-      }
-      for (size_t k = 0; k < values.size(); ++k) input.attributes[k].values = values[k].data();
-      input.coords = positions.data();
-      input.vertex_count = n;
-      input.dimension = 3;
-      input.cell_size = cell_size;
-      input.cells = cells.data();
-      input.cell_count = cell_size ? cells.size() / cell_size : 0;
-      gencode::EncodeOptions eo = options.encode;
-      if (!options.per_primitive_grid) eo.grid_origin = lo, eo.grid_step = scene_step;
-      gencode::EncodeResult result;
-      gencode::Status st = gencode::encode(input, eo, result);
-      if (!st) return error = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) + ": " + st.message, false;
+enum class Read { ok, skip, fail };
 
-      r.vertices = n;
-      r.cells = input.cell_count;
-      r.raw_bytes = accessor_raw_bytes(model, pos_it->second) + accessor_raw_bytes(model, p.indices);
-      for (const CodedAttribute& c : coded) r.raw_bytes += accessor_raw_bytes(model, c.accessor);
-      r.stream_bytes = result.stream.size();
-      r.sections.push_back({"geometry", result.geometry_bytes});
-      if (cell_size) r.sections.push_back({"connectivity", result.connectivity_bytes});
-      for (size_t k = 0; k < coded.size(); ++k)
-        r.sections.push_back({(coded[k].target >= 0 ? "target" + std::to_string(coded[k].target) + "." : std::string()) +
-                                  coded[k].semantic,
-                              k < result.attribute_bytes.size() ? result.attribute_bytes[k] : 0});
+// The primitive's accessors: Read::skip with `why` when it cannot be coded, Read::fail with
+// `error` when the file is broken.
+Read read_primitive(const Model& model, const Primitive& p, const CompressOptions& options, PrimitiveData& d,
+                    std::string& mode, std::string& why, std::string& error) {
+  auto pos_it = p.attributes.find("POSITION");
+  if (pos_it == p.attributes.end()) return why = "no POSITION", Read::skip;
+  const Accessor& pos_acc = model.accessors[size_t(pos_it->second)];
+  if (pos_acc.type != TINYGLTF_TYPE_VEC3 || pos_acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+    return why = "POSITION is not float VEC3", Read::skip;
+  d.position_accessor = pos_it->second;
+  const size_t n = pos_acc.count;
+  if (!read_accessor(model, pos_it->second, false, d.positions, error)) return Read::fail;
+  if (!primitive_cells(model, p, n, d.cell_size, d.cells, mode, why)) return Read::skip;
 
-      // The accessors the decoder fills.
-      const int position_accessor = claim_accessor(model, uses, pos_it->second);
-      p.attributes["POSITION"] = position_accessor;
-      for (CodedAttribute& c : coded) {
-        c.accessor = claim_accessor(model, uses, c.accessor);
-        if (c.target < 0) p.attributes[c.semantic] = c.accessor;
-        else p.targets[size_t(c.target)][c.semantic] = c.accessor;
-      }
-      int indices_accessor = -1;
-      if (cell_size) {
-        if (p.indices >= 0) {
-          indices_accessor = claim_accessor(model, uses, p.indices);
-        } else {
-          model.accessors.emplace_back();
-          uses.push_back(1);
-          indices_accessor = int(model.accessors.size() - 1);
-        }
-        Accessor& ia = model.accessors[size_t(indices_accessor)];
-        ia.type = TINYGLTF_TYPE_SCALAR;
-        ia.normalized = false;
-        if (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT &&
-            ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
-          ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-        if (n > 65535) ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-        else if (n > 255 && ia.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
-          ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-        ia.count = cells.size();
-        ia.minValues.clear(), ia.maxValues.clear();
-        p.indices = indices_accessor;
-        p.mode = cell_size == 2 ? TINYGLTF_MODE_LINE : TINYGLTF_MODE_TRIANGLES;
-      }
-      strip_accessor_data(model.accessors[size_t(position_accessor)]);
-      for (const CodedAttribute& c : coded) strip_accessor_data(model.accessors[size_t(c.accessor)]);
-      if (indices_accessor >= 0) strip_accessor_data(model.accessors[size_t(indices_accessor)]);
-
-      // Decode what was written: the bounds come from the decoded data, and a stream that does
-      // not decode to its accessors is caught here rather than by a user.
-      std::vector<std::vector<uint8_t>> outputs;
-      std::vector<uint8_t> index_bytes;
-      std::vector<double> decoded_positions;
-      if (!decode_primitive(model, result.stream.data(), result.stream.size(), coded, position_accessor, indices_accessor,
-                            outputs, index_bytes, decoded_positions, error))
-        return error = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) + ": self-check: " + error, false;
-      set_bounds(model.accessors[size_t(position_accessor)], decoded_positions, 3);
-      for (size_t k = 0; k < coded.size(); ++k) {
-        Accessor& a = model.accessors[size_t(coded[k].accessor)];
-        if (a.minValues.empty() && a.maxValues.empty() && coded[k].target < 0) continue;
-        // Bounds of the decoded values, in the accessor's stored units.
-        std::vector<double> v;
-        const int comps = component_count(a.type), bytes = component_bytes(a.componentType);
-        for (size_t off = 0; off + size_t(bytes) <= outputs[k].size(); off += size_t(bytes))
-          v.push_back(read_component(outputs[k].data() + off, a.componentType));
-        set_bounds(a, v, comps);
-      }
-
-      Value::Object attr_ids, ext;
-      Value::Array targets(p.targets.size(), Value(Value::Object{}));
-      std::vector<Value::Object> target_ids(p.targets.size());
-      attr_ids["POSITION"] = Value(0);
-      for (const CodedAttribute& c : coded) {
-        if (c.target < 0) attr_ids[c.semantic] = Value(int(c.id));
-        else target_ids[size_t(c.target)][c.semantic] = Value(int(c.id));
-      }
-      ext["bufferView"] = Value(int(-1 - int(streams.size())));  // placeholder, set after the rebuild
-      ext["attributes"] = Value(attr_ids);
-      if (!p.targets.empty()) {
-        for (size_t t = 0; t < p.targets.size(); ++t) targets[t] = Value(target_ids[t]);
-        ext["targets"] = Value(targets);
-      }
-      p.extensions[kExtensionName] = Value(ext);
-      streams.push_back(std::move(result.stream));
-      coded_primitives.emplace_back(mi, pi);
-      if (options.fallback) {
-        std::vector<std::pair<int, size_t>> slots;
-        std::vector<uint8_t> pos_bytes;
-        append_typed(pos_bytes, decoded_positions, TINYGLTF_COMPONENT_TYPE_FLOAT);
-        slots.emplace_back(position_accessor, fallback_data.size());
-        fallback_data.push_back(std::move(pos_bytes));
-        for (size_t k = 0; k < coded.size(); ++k) {
-          slots.emplace_back(coded[k].accessor, fallback_data.size());
-          fallback_data.push_back(std::move(outputs[k]));
-        }
-        if (indices_accessor >= 0) {
-          slots.emplace_back(indices_accessor, fallback_data.size());
-          fallback_data.push_back(std::move(index_bytes));
-        }
-        fallback_slots.push_back(std::move(slots));
-      }
-      report.primitives.push_back(r);
+  bool ok = true;
+  auto add = [&](const std::string& semantic, int target, int accessor) {
+    const Accessor& a = model.accessors[size_t(accessor)];
+    if (a.count != n) {
+      why = semantic + " has " + std::to_string(a.count) + " values for " + std::to_string(n) + " vertices";
+      return ok = false;
     }
-  }
-  if (progress) progress(total_primitives, total_primitives);
+    const AttributePlan plan = plan_attribute(semantic, a, target >= 0, options);
+    d.values.emplace_back();
+    if (!read_accessor(model, accessor, plan.as_stored, d.values.back(), error)) return ok = false;
+    gencode::AttributeInput in;
+    in.id = uint32_t(d.coded.size() + 1);
+    in.kind = plan.kind;
+    in.components = uint32_t(component_count(a.type));
+    if (!to_codec_type(a.componentType, in.type)) return ok = false;
+    in.normalized = a.normalized;
+    in.bits = plan.bits;
+    d.input.attributes.push_back(in);
+    d.coded.push_back({semantic, target, accessor, in.id});
+    return true;
+  };
+  for (const auto& kv : p.attributes)
+    if (kv.first != "POSITION" && !add(kv.first, -1, kv.second)) break;
+  for (size_t t = 0; ok && t < p.targets.size(); ++t)
+    for (const auto& kv : p.targets[t])
+      if (!add(kv.first, int(t), kv.second)) break;
+  if (!ok) return error.empty() ? Read::skip : Read::fail;
 
-  // Rebuild: the kept views, then the images that were data URIs, then the streams.
+  for (size_t k = 0; k < d.values.size(); ++k) d.input.attributes[k].values = d.values[k].data();
+  d.input.coords = d.positions.data();
+  d.input.vertex_count = n;
+  d.input.dimension = 3;
+  d.input.cell_size = d.cell_size;
+  d.input.cells = d.cells.data();
+  d.input.cell_count = d.cell_size ? d.cells.size() / d.cell_size : 0;
+  return Read::ok;
+}
+
+gencode::Status encode_primitive(const PrimitiveData& d, const CompressOptions& options, const SceneGrid& grid,
+                                 gencode::EncodeResult& result) {
+  gencode::EncodeOptions eo = options.encode;
+  if (!options.per_primitive_grid) eo.grid_origin = grid.origin, eo.grid_step = grid.step;
+  return gencode::encode(d.input, eo, result);
+}
+
+// Sizes before and after, per section; from the input's accessors, so before rewiring.
+void report_primitive(const Model& model, const Primitive& p, const PrimitiveData& d,
+                      const gencode::EncodeResult& result, PrimitiveReport& r) {
+  r.vertices = d.input.vertex_count;
+  r.cells = d.input.cell_count;
+  r.raw_bytes = accessor_raw_bytes(model, d.position_accessor) + accessor_raw_bytes(model, p.indices);
+  for (const CodedAttribute& c : d.coded) r.raw_bytes += accessor_raw_bytes(model, c.accessor);
+  r.stream_bytes = result.stream.size();
+  r.sections.push_back({"geometry", result.geometry_bytes});
+  if (d.cell_size) r.sections.push_back({"connectivity", result.connectivity_bytes});
+  for (size_t k = 0; k < d.coded.size(); ++k)
+    r.sections.push_back({(d.coded[k].target >= 0 ? "target" + std::to_string(d.coded[k].target) + "." : std::string()) +
+                              d.coded[k].semantic,
+                          k < result.attribute_bytes.size() ? result.attribute_bytes[k] : 0});
+}
+
+// The accessors a coded primitive's decoder fills.
+struct Rewired {
+  int position_accessor = -1, indices_accessor = -1;
+};
+
+// Points the primitive at the accessors the decoder fills (claimed: copies where the data is
+// still needed elsewhere), describes the indices the stream decodes to, and strips their data.
+Rewired rewire_accessors(Model& model, std::vector<int>& uses, Primitive& p, PrimitiveData& d) {
+  Rewired w;
+  w.position_accessor = claim_accessor(model, uses, d.position_accessor);
+  p.attributes["POSITION"] = w.position_accessor;
+  for (CodedAttribute& c : d.coded) {
+    c.accessor = claim_accessor(model, uses, c.accessor);
+    if (c.target < 0) p.attributes[c.semantic] = c.accessor;
+    else p.targets[size_t(c.target)][c.semantic] = c.accessor;
+  }
+  const size_t n = d.input.vertex_count;
+  if (d.cell_size) {
+    if (p.indices >= 0) {
+      w.indices_accessor = claim_accessor(model, uses, p.indices);
+    } else {
+      model.accessors.emplace_back();
+      uses.push_back(1);
+      w.indices_accessor = int(model.accessors.size() - 1);
+    }
+    Accessor& ia = model.accessors[size_t(w.indices_accessor)];
+    ia.type = TINYGLTF_TYPE_SCALAR;
+    ia.normalized = false;
+    if (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT &&
+        ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
+      ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    if (n > 65535) ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    else if (n > 255 && ia.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
+      ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    ia.count = d.cells.size();
+    ia.minValues.clear(), ia.maxValues.clear();
+    p.indices = w.indices_accessor;
+    p.mode = d.cell_size == 2 ? TINYGLTF_MODE_LINE : TINYGLTF_MODE_TRIANGLES;
+  }
+  strip_accessor_data(model.accessors[size_t(w.position_accessor)]);
+  for (const CodedAttribute& c : d.coded) strip_accessor_data(model.accessors[size_t(c.accessor)]);
+  if (w.indices_accessor >= 0) strip_accessor_data(model.accessors[size_t(w.indices_accessor)]);
+  return w;
+}
+
+// What the stream decodes to, per accessor (the fallback copy is made of it).
+struct Decoded {
+  std::vector<std::vector<uint8_t>> outputs;  // per coded attribute
+  std::vector<uint8_t> index_bytes;
+  std::vector<double> positions;
+};
+
+// Decodes what was written: the bounds come from the decoded data, and a stream that does not
+// decode to its accessors is caught here rather than by a user.
+bool self_check(Model& model, const std::vector<uint8_t>& stream, const PrimitiveData& d, const Rewired& w,
+                Decoded& out, std::string& error) {
+  if (!decode_primitive(model, stream.data(), stream.size(), d.coded, w.position_accessor, w.indices_accessor,
+                        out.outputs, out.index_bytes, out.positions, error))
+    return false;
+  set_bounds(model.accessors[size_t(w.position_accessor)], out.positions, 3);
+  for (size_t k = 0; k < d.coded.size(); ++k) {
+    Accessor& a = model.accessors[size_t(d.coded[k].accessor)];
+    if (a.minValues.empty() && a.maxValues.empty() && d.coded[k].target < 0) continue;
+    // Bounds of the decoded values, in the accessor's stored units.
+    std::vector<double> v;
+    const int comps = component_count(a.type), bytes = component_bytes(a.componentType);
+    for (size_t off = 0; off + size_t(bytes) <= out.outputs[k].size(); off += size_t(bytes))
+      v.push_back(read_component(out.outputs[k].data() + off, a.componentType));
+    set_bounds(a, v, comps);
+  }
+  return true;
+}
+
+// The primitive's EXT_gencode_compression object; its bufferView is a placeholder (-1 - the
+// stream's number) until place_streams knows the view.
+void extension_json(Primitive& p, const std::vector<CodedAttribute>& coded, size_t stream_number) {
+  Value::Object attr_ids, ext;
+  Value::Array targets(p.targets.size(), Value(Value::Object{}));
+  std::vector<Value::Object> target_ids(p.targets.size());
+  attr_ids["POSITION"] = Value(0);
+  for (const CodedAttribute& c : coded) {
+    if (c.target < 0) attr_ids[c.semantic] = Value(int(c.id));
+    else target_ids[size_t(c.target)][c.semantic] = Value(int(c.id));
+  }
+  ext["bufferView"] = Value(int(-1 - int(stream_number)));
+  ext["attributes"] = Value(attr_ids);
+  if (!p.targets.empty()) {
+    for (size_t t = 0; t < p.targets.size(); ++t) targets[t] = Value(target_ids[t]);
+    ext["targets"] = Value(targets);
+  }
+  p.extensions[kExtensionName] = Value(ext);
+}
+
+// The uncompressed copy (--fallback): the decoded data of every coded accessor.
+struct FallbackCopy {
+  std::vector<std::vector<uint8_t>> data;
+  std::vector<std::pair<int, size_t>> slots;  // accessor, index into data
+};
+
+void keep_fallback_copy(const PrimitiveData& d, const Rewired& w, Decoded& decoded, FallbackCopy& fallback) {
+  std::vector<uint8_t> pos_bytes;
+  append_typed(pos_bytes, decoded.positions, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  fallback.slots.emplace_back(w.position_accessor, fallback.data.size());
+  fallback.data.push_back(std::move(pos_bytes));
+  for (size_t k = 0; k < d.coded.size(); ++k) {
+    fallback.slots.emplace_back(d.coded[k].accessor, fallback.data.size());
+    fallback.data.push_back(std::move(decoded.outputs[k]));
+  }
+  if (w.indices_accessor >= 0) {
+    fallback.slots.emplace_back(w.indices_accessor, fallback.data.size());
+    fallback.data.push_back(std::move(decoded.index_bytes));
+  }
+}
+
+// Rebuilds the buffers (the kept views, then the images that were data URIs, then the streams)
+// and gives each coded primitive's extension its stream's buffer view.
+bool place_streams(Model& model, std::vector<std::vector<uint8_t>> streams,
+                   const std::vector<std::pair<size_t, size_t>>& coded_primitives, bool fallback, std::string& error) {
   std::vector<std::vector<uint8_t>> extra;
   std::vector<int> image_of_extra;
   images_into_buffer(model, extra, image_of_extra);
@@ -740,25 +770,80 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
   }
   if (!coded_primitives.empty()) {
     add_extension_name(model.extensionsUsed, kExtensionName);
-    if (!options.fallback) add_extension_name(model.extensionsRequired, kExtensionName);
+    if (!fallback) add_extension_name(model.extensionsRequired, kExtensionName);
   }
-  if (options.fallback && !fallback_data.empty()) {
-    // The uncompressed copy: a second buffer, so a loader with the extension never fetches it.
-    tinygltf::Buffer fb;
-    for (size_t k = 0; k < fallback_slots.size(); ++k)
-      for (const auto& slot : fallback_slots[k]) {
-        while (fb.data.size() % 4) fb.data.push_back(0);
-        tinygltf::BufferView view;
-        view.buffer = int(model.buffers.size());
-        view.byteOffset = fb.data.size();
-        view.byteLength = fallback_data[slot.second].size();
-        fb.data.insert(fb.data.end(), fallback_data[slot.second].begin(), fallback_data[slot.second].end());
-        model.bufferViews.push_back(view);
-        model.accessors[size_t(slot.first)].bufferView = int(model.bufferViews.size() - 1);
+  return true;
+}
+
+// The uncompressed copy goes in a second buffer, so a loader with the extension never fetches it.
+void add_fallback_buffer(Model& model, const FallbackCopy& fallback) {
+  tinygltf::Buffer fb;
+  for (const auto& slot : fallback.slots) {
+    while (fb.data.size() % 4) fb.data.push_back(0);
+    tinygltf::BufferView view;
+    view.buffer = int(model.buffers.size());
+    view.byteOffset = fb.data.size();
+    view.byteLength = fallback.data[slot.second].size();
+    fb.data.insert(fb.data.end(), fallback.data[slot.second].begin(), fallback.data[slot.second].end());
+    model.bufferViews.push_back(view);
+    model.accessors[size_t(slot.first)].bufferView = int(model.bufferViews.size() - 1);
+  }
+  fb.name = "EXT_gencode_compression fallback";
+  model.buffers.push_back(std::move(fb));
+}
+
+}  // namespace
+
+bool compress_model(Model& model, const CompressOptions& options, Report& report, std::string& error,
+                    const Progress& progress) {
+  for (const std::string& e : model.extensionsRequired)
+    if (e == kExtensionName) return error = "the asset is already compressed with " + std::string(kExtensionName), false;
+  if (!check_references(model, error)) return false;
+  drop_draco_extension(model);
+  SceneGrid grid;
+  if (!scene_grid(model, options.encode.bits, grid, error)) return false;
+
+  std::vector<int> uses = accessor_uses(model);
+  std::vector<std::vector<uint8_t>> streams;
+  std::vector<std::pair<size_t, size_t>> coded_primitives;
+  FallbackCopy fallback;
+  size_t done = 0;
+  for (size_t mi = 0; mi < model.meshes.size(); ++mi) {
+    for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+      if (progress) progress(done, grid.primitives);
+      ++done;
+      Primitive& p = model.meshes[mi].primitives[pi];
+      const std::string where = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi);
+      PrimitiveReport r;
+      r.mesh = int(mi), r.primitive = int(pi), r.mode = mode_name(p.mode);
+      PrimitiveData d;
+      std::string why;
+      const Read read = read_primitive(model, p, options, d, r.mode, why, error);
+      if (read == Read::fail) return false;
+      if (read == Read::skip) {
+        r.skipped = why;
+        report.warnings.push_back(where + " left uncompressed: " + why);
+        report.primitives.push_back(r);
+        continue;
       }
-    fb.name = "EXT_gencode_compression fallback";
-    model.buffers.push_back(std::move(fb));
+      gencode::EncodeResult result;
+      const gencode::Status st = encode_primitive(d, options, grid, result);
+      if (!st) return error = where + ": " + st.message, false;
+      report_primitive(model, p, d, result, r);
+      const Rewired w = rewire_accessors(model, uses, p, d);
+      Decoded decoded;
+      if (!self_check(model, result.stream, d, w, decoded, error))
+        return error = where + ": self-check: " + error, false;
+      extension_json(p, d.coded, streams.size());
+      streams.push_back(std::move(result.stream));
+      coded_primitives.emplace_back(mi, pi);
+      if (options.fallback) keep_fallback_copy(d, w, decoded, fallback);
+      report.primitives.push_back(r);
+    }
   }
+  if (progress) progress(grid.primitives, grid.primitives);
+  if (!place_streams(model, std::move(streams), coded_primitives, options.fallback, error)) return false;
+  if (options.fallback && !fallback.data.empty()) add_fallback_buffer(model, fallback);
   return true;
 }
 

@@ -26,6 +26,8 @@
 #include "draco/core/encoder_buffer.h"
 #include "draco/mesh/mesh.h"
 #include "gencode.h"
+#include "gltf_transcoder.h"
+#include "options.h"
 
 namespace {
 
@@ -41,14 +43,9 @@ struct Channel {
 };
 
 gencode::ComponentType component_type(int gltf) {
-  switch (gltf) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return gencode::ComponentType::Int8;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return gencode::ComponentType::UInt8;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return gencode::ComponentType::Int16;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return gencode::ComponentType::UInt16;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return gencode::ComponentType::UInt32;
-    default: return gencode::ComponentType::Float32;
-  }
+  gencode::ComponentType type = gencode::ComponentType::Float32;
+  gltf_transcoder::to_codec_type(gltf, type);
+  return type;
 }
 
 // An accessor as doubles (normalised integers as their float meaning). False if unreadable.
@@ -223,14 +220,14 @@ void bench_primitive(const std::string& label, const tinygltf::Model& model, con
 }  // namespace
 
 int main(int argc, char** argv) {
-  int position_bits = 14, cl = 10;
-  std::vector<std::string> inputs;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--position-bits" && i + 1 < argc) position_bits = std::atoi(argv[++i]);
-    else if (a == "--cl" && i + 1 < argc) cl = std::atoi(argv[++i]);
-    else inputs.push_back(a);
+  cli::Options parsed;
+  std::string error;
+  if (!cli::parse_options(argc, argv, 1, cli::Command::AttributeBench, parsed, error)) {
+    fprintf(stderr, "gencode_attribute_bench: %s\n", error.c_str());
+    return 2;
   }
+  const int position_bits = int(parsed.compress.encode.bits), cl = parsed.cl;
+  const std::vector<std::string>& inputs = parsed.positional;
   if (inputs.empty()) {
     fprintf(stderr, "usage: gencode_attribute_bench [--position-bits 14] [--cl 10] FILES_OR_DIRS...\n");
     return 2;

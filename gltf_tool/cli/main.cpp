@@ -1,0 +1,144 @@
+// gencode: the command-line front end of the GEncode codec. The commands on mesh files and raw
+// streams are in stream_commands.cpp, the glTF ones in ../gltf/gltf_commands.cpp, the options
+// of all of them in options.cpp.
+#include <cstdio>
+#include <string>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+#include <tiny_gltf.h>
+
+#include "dump.h"
+#include "exit_status.h"
+#include "gencode.h"
+#include "gltf_commands.h"
+#include "options.h"
+#include "stream_commands.h"
+
+namespace {
+
+const char* kUsage =
+    "usage:\n"
+    "  gencode compress IN OUT [options]   glTF (.gltf or .glb) to EXT_gencode_compression\n"
+    "      --position-bits N (-qp, default 14)  --normal-bits N (-qn, 10)  --texcoord-bits N (-qt, 12)\n"
+    "      --color-bits N (-qc, 8)  --tangent-bits N (-qtg, 10)  --weight-bits N (-qw, 8)\n"
+    "      --generic-bits N (-qg, 12)  --prior P  --range K  --range-precision R (as for encode)\n"
+    "      --per-primitive-grid  one position grid per primitive instead of one for the asset\n"
+    "      --fallback   keep an uncompressed copy, so loaders without the extension still work\n"
+    "      --report out.json  --quiet\n"
+    "      Draco-compressed input (KHR_draco_mesh_compression) is decoded first.\n"
+    "  gencode decompress IN OUT [--report out.json] [--quiet]   back to plain glTF 2.0\n"
+    "  gencode info FILE.glb|FILE.gltf [--json]   per primitive: vertices, cells, section bytes\n"
+    "  gencode dump FILE.glb|FILE.gltf   the canonical text dump of the decoded asset (conformance/)\n"
+    "  gencode encode IN OUT.gnc [--bits N] [--prior P] [--range K] [--range-precision R] [--context-levels K] [--verify] [--quiet]\n"
+    "      IN: .obj .off (also nOFF) .ply (ascii, binary) .node/.ele .mesh\n"
+    "      --bits N   quantisation bits per coordinate, 1..30 (default 12); the same meaning as\n"
+    "                 Draco's -qp N: step = largest side of the bounding box / (2^N - 1)\n"
+    "      --prior P  delaunay (default: the Delaunay criterion, with an exact search for the\n"
+    "                 empty-sphere apex), circumradius (the same order over the 8 nearest only),\n"
+    "                 distance, aspect (best-shaped cell first) or volume (largest cell first):\n"
+    "                 how each front face's candidate apexes are ordered\n"
+    "      --range K  distance (default) or circumradius: what names an apex outside the near\n"
+    "                 list: the shell of its distance to the face, or of its cell's circumradius\n"
+    "      --range-precision R  rough (default), regular or detailed (also 0, 1, 2): shells of\n"
+    "                 ratio 1.414, 1.189, 1.091 in distance; or any ratio above 1 (e.g. 1.5, 2.0),\n"
+    "                 taken to the nearest step of 2^-17 octaves (the step used is printed)\n"
+    "      --context-levels K   0..255 (default 0): code K levels below each isolated vertex\n"
+    "                 with adaptive contexts: slightly smaller streams, slower decoding\n"
+    "      --verify   decode the stream at once and check it against the input (positions\n"
+    "                 within half a step, the same oriented cells); reports the round trip\n"
+    "  gencode decode IN.gnc OUT [--quiet]\n"
+    "      OUT by extension: .ply .obj .off .node\n"
+    "  gencode info IN.gnc [--json]\n"
+    "  gencode dump IN.gnc   the canonical text dump of the decoded stream (conformance/)\n"
+    "  gencode --help | --version\n"
+    "Vertices are coded by the kd-tree geometry coder, cells (edges, triangles, tetrahedra, ...\n"
+    "of any dimension) by the advancing-front connectivity coder; polygons are triangulated.\n";
+
+int usage_with_help(const std::string& why) {
+  std::fprintf(stderr, "gencode: %s\n%s", why.c_str(), kUsage);
+  return 2;
+}
+
+// A command runs once and exits, its stages freeing large arrays that the next one allocates
+// again (the decoder's face table, then the writer's buffers). glibc hands large blocks back to
+// the kernel on free, and every page of a new block costs a fault when first written, which is
+// dear on virtual machines; large blocks come from the heap instead, which keeps freed memory
+// for reuse (the measurements are in codec/notes/measuring.md).
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks beyond 32 MiB are still mapped
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
+bool command_of(const std::string& name, cli::Command& command) {
+  using cli::Command;
+  for (Command c : {Command::Encode, Command::Decode, Command::Info, Command::Dump, Command::Compress,
+                    Command::Decompress})
+    if (name == cli::command_name(c)) return command = c, true;
+  return false;
+}
+
+// compress, decompress, and info / dump on a .gltf or .glb.
+int run_gltf(cli::Command command, const cli::Options& options) {
+  using cli::Command;
+  const bool two = command == Command::Compress || command == Command::Decompress;
+  const std::string name = cli::command_name(command);
+  const size_t want = two ? 2 : 1;
+  if (options.positional.size() != want)
+    return cli::usage_error(name + (two ? " takes IN and OUT (.gltf or .glb)" : " takes one glTF file"));
+  const std::string& in = options.positional[0];
+  if (!gltf_commands::is_gltf_path(in) || (two && !gltf_commands::is_gltf_path(options.positional[1])))
+    return cli::usage_error(name + " reads and writes .gltf or .glb files");
+  if (!options.note.empty() && !options.quiet) std::fprintf(stderr, "gencode: %s\n", options.note.c_str());
+  const gltf_commands::Output output{options.quiet, options.report_path};
+  std::string error;
+  bool ok = false;
+  if (command == Command::Compress) {
+    ok = gltf_commands::compress(in, options.positional[1], options.compress, output, error);
+  } else if (command == Command::Decompress) {
+    ok = gltf_commands::decompress(in, options.positional[1], output, error);
+  } else if (command == Command::Info) {
+    ok = gltf_commands::info(in, options.json, error);
+  } else {
+    tinygltf::Model model;
+    ok = gltf_commands::decoded_model(in, model, error);
+    if (ok) cli::dump_gltf(model);
+  }
+  return ok ? 0 : cli::fail(error);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  keep_freed_memory();
+  if (argc < 2) return usage_with_help("no command given");
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    std::printf("gencode %u.%u: geometry-driven mesh compression (Lewiner et al.)\n%s", gencode::kVersionMajor,
+                gencode::kVersionMinor, kUsage);
+    return 0;
+  }
+  if (name == "--version") {
+    std::printf("gencode stream format %u.%u\n", gencode::kVersionMajor, gencode::kVersionMinor);
+    return 0;
+  }
+  cli::Command command;
+  if (!command_of(name, command)) return usage_with_help("unknown command '" + name + "'");
+  cli::Options options;
+  std::string error;
+  if (!cli::parse_options(argc, argv, 2, command, options, error)) return cli::usage_error(error);
+  using cli::Command;
+  const bool gltf = command == Command::Compress || command == Command::Decompress ||
+                    ((command == Command::Info || command == Command::Dump) && options.positional.size() == 1 &&
+                     gltf_commands::is_gltf_path(options.positional[0]));
+  if (gltf) return run_gltf(command, options);
+  switch (command) {
+    case Command::Encode: return cli::run_encode(options);
+    case Command::Decode: return cli::run_decode(options);
+    case Command::Dump: return cli::run_dump(options);
+    default: return cli::run_info(options);
+  }
+}

@@ -1,0 +1,170 @@
+// The glTF commands of the gencode CLI: compress, decompress, info, and the decoded model that
+// dump prints. Usage errors are the caller's (cli/); these report what was done.
+#include "gltf_commands.h"
+
+#include <tiny_gltf.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "gltf_transcoder.h"
+
+namespace gltf_commands {
+
+namespace {
+
+using gltf_transcoder::Report;
+
+nlohmann::ordered_json report_json(const Report& report) {
+  nlohmann::ordered_json j;
+  j["input_bytes"] = report.input_bytes;
+  j["output_bytes"] = report.output_bytes;
+  j["primitives"] = nlohmann::ordered_json::array();
+  for (const auto& p : report.primitives) {
+    nlohmann::ordered_json e;
+    e["mesh"] = p.mesh;
+    e["primitive"] = p.primitive;
+    e["mode"] = p.mode;
+    e["vertices"] = p.vertices;
+    e["cells"] = p.cells;
+    if (!p.skipped.empty()) e["skipped"] = p.skipped;
+    e["raw_bytes"] = p.raw_bytes;
+    e["stream_bytes"] = p.stream_bytes;
+    e["bits_per_vertex"] = p.vertices ? double(p.stream_bytes) * 8.0 / double(p.vertices) : 0.0;
+    nlohmann::ordered_json s = nlohmann::ordered_json::object();
+    for (const auto& sec : p.sections) s[sec.name] = sec.bytes;
+    e["sections"] = s;
+    j["primitives"].push_back(e);
+  }
+  j["warnings"] = report.warnings;
+  return j;
+}
+
+void print_primitive(const gltf_transcoder::PrimitiveReport& p, bool decoding) {
+  std::fprintf(stderr, "mesh %d primitive %d: %s, %zu vertices, %zu cells", p.mesh, p.primitive, p.mode.c_str(),
+               p.vertices, p.cells);
+  if (!p.skipped.empty()) {
+    std::fprintf(stderr, ": %s\n", p.skipped.c_str());
+    return;
+  }
+  if (decoding) {
+    std::fprintf(stderr, ": stream %zu -> %zu bytes\n", p.stream_bytes, p.raw_bytes);
+    return;
+  }
+  std::fprintf(stderr, ": %zu -> %zu bytes (%.2f bits/vertex;", p.raw_bytes, p.stream_bytes,
+               p.vertices ? double(p.stream_bytes) * 8.0 / double(p.vertices) : 0.0);
+  for (const auto& s : p.sections) std::fprintf(stderr, " %s %zu", s.name.c_str(), s.bytes);
+  std::fprintf(stderr, ")\n");
+}
+
+bool write_report(const std::string& path, const Report& report, std::string& error) {
+  std::ofstream f(path);
+  if (!f) return error = "cannot create " + path, false;
+  f << report_json(report).dump(2) << "\n";
+  return bool(f) || (error = "cannot write " + path, false);
+}
+
+// A progress bar on a terminal, for assets of several primitives.
+gltf_transcoder::Progress progress_bar(bool quiet) {
+  const bool tty = isatty(2) && !quiet;
+  return [tty](size_t done, size_t total) {
+    if (!tty || total < 2) return;
+    const int width = 30, filled = int(width * done / total);
+    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu primitives", filled, "##############################", width - filled, "",
+                 done, total);
+    if (done == total) std::fprintf(stderr, "\r%*s\r", width + 40, "");
+    std::fflush(stderr);
+  };
+}
+
+// Writes OUT, prints what was done unless quiet, and the JSON report when asked for one.
+bool finish(const tinygltf::Model& model, const std::string& in, const std::string& out, bool decoding,
+            const Output& output, Report& report, std::string& error) {
+  if (!gltf_transcoder::save_model(model, out, in, error)) return false;
+  report.output_bytes = gltf_transcoder::asset_bytes(out);
+  if (!output.quiet) {
+    for (const std::string& w : report.warnings) std::fprintf(stderr, "gencode: warning: %s\n", w.c_str());
+    for (const auto& p : report.primitives) print_primitive(p, decoding);
+    std::fprintf(stderr, "%s: %zu bytes -> %s: %zu bytes (%.3fx)\n", in.c_str(), report.input_bytes, out.c_str(),
+                 report.output_bytes,
+                 report.input_bytes ? double(report.output_bytes) / double(report.input_bytes) : 0.0);
+  }
+  return output.report_path.empty() || write_report(output.report_path, report, error);
+}
+
+// Loads IN; the report starts with its size and the loader's warnings.
+bool load(const std::string& in, tinygltf::Model& model, Report& report, std::string& error) {
+  if (!gltf_transcoder::load_model(in, model, error, report.warnings)) return false;
+  report.input_bytes = gltf_transcoder::asset_bytes(in);
+  return true;
+}
+
+}  // namespace
+
+bool is_gltf_path(const std::string& path) {
+  auto ends = [&](const char* s) {
+    const std::string x = s;
+    if (path.size() < x.size()) return false;
+    for (size_t i = 0; i < x.size(); ++i)
+      if (std::tolower(path[path.size() - x.size() + i]) != x[i]) return false;
+    return true;
+  };
+  return ends(".gltf") || ends(".glb");
+}
+
+bool compress(const std::string& in, const std::string& out, const gltf_transcoder::CompressOptions& options,
+              const Output& output, std::string& error) {
+  tinygltf::Model model;
+  Report report;
+  if (!load(in, model, report, error)) return false;
+  if (!gltf_transcoder::compress_model(model, options, report, error, progress_bar(output.quiet)))
+    return error = in + ": " + error, false;
+  return finish(model, in, out, false, output, report, error);
+}
+
+bool decompress(const std::string& in, const std::string& out, const Output& output, std::string& error) {
+  tinygltf::Model model;
+  Report report;
+  if (!load(in, model, report, error)) return false;
+  if (!gltf_transcoder::decompress_model(model, report, error)) return error = in + ": " + error, false;
+  return finish(model, in, out, true, output, report, error);
+}
+
+bool decoded_model(const std::string& in, tinygltf::Model& model, std::string& error) {
+  Report report;
+  if (!load(in, model, report, error)) return false;
+  if (!gltf_transcoder::decompress_model(model, report, error)) return error = in + ": " + error, false;
+  return true;
+}
+
+bool info(const std::string& in, bool json, std::string& error) {
+  tinygltf::Model model;
+  Report report;
+  if (!load(in, model, report, error)) return false;
+  if (!gltf_transcoder::inspect_model(model, report, error)) return error = in + ": " + error, false;
+  report.output_bytes = report.input_bytes;
+  if (json) {
+    std::printf("%s\n", report_json(report).dump(2).c_str());
+    return true;
+  }
+  std::printf("%s: %zu bytes, %zu primitive(s)\n", in.c_str(), report.input_bytes, report.primitives.size());
+  for (const auto& p : report.primitives) {
+    std::printf("  mesh %d primitive %d: %s, %zu vertices, %zu cells", p.mesh, p.primitive, p.mode.c_str(),
+                p.vertices, p.cells);
+    if (!p.skipped.empty()) {
+      std::printf(", %s\n", p.skipped.c_str());
+      continue;
+    }
+    std::printf(", stream %zu bytes (%.2f bits/vertex; decoded %zu bytes)\n", p.stream_bytes,
+                p.vertices ? double(p.stream_bytes) * 8.0 / double(p.vertices) : 0.0, p.raw_bytes);
+    for (const auto& s : p.sections) std::printf("    %-20s %zu bytes\n", s.name.c_str(), s.bytes);
+  }
+  return true;
+}
+
+}  // namespace gltf_commands
