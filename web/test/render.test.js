@@ -6,9 +6,9 @@
 // a decoder. Screenshots go to web/test-output/render/NAME/*.png.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { writeFileSync, existsSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, readdirSync, writeFileSync } from 'node:fs';
 import { join, relative } from 'node:path';
-import { prepareConformanceGltf, prepareCorpus, webDir, runNative } from './helpers.js';
+import { prepareConformanceGltf, prepareCorpus, repoDir, webDir, runNative } from './helpers.js';
 import { startServer } from '../tools/static_server.js';
 import { launchBrowser, CHROMIUM } from '../tools/browser.js';
 
@@ -95,4 +95,18 @@ test('fallback: decoded with a decoder, the fallback data without; required with
   // data-less accessors as zeros: nothing is drawn.
   const stock = await page.evaluate((u) => window.renderAsset(u, 'stock', 'sx').then(() => 'loaded', (e) => e.message), urlOf(a.compressed));
   if (stock === 'loaded') assert.equal((await page.evaluate(() => window.compareShots('sx', 'sx', 0))).foregroundA, 0);
+});
+
+test('every invalid conformance glTF asset fails to load through the plugin, with a message', async () => {
+  const dir = join(repoDir, 'conformance/gltf/invalid');
+  const files = readdirSync(dir).filter((f) => f.endsWith('.glb'));
+  assert.ok(files.length > 0);
+  const copies = join(outRoot, 'invalid');
+  mkdirSync(copies, { recursive: true });
+  for (const f of files) {
+    copyFileSync(join(dir, f), join(copies, f));
+    const err = await page.evaluate((u) => window.renderAsset(u, 'gencode', 'bad').then(() => 'loaded', (e) => e.message), urlOf(join(copies, f)));
+    assert.notEqual(err, 'loaded', `${f} must not load`);
+    assert.match(err, /EXT_gencode_compression: mesh \d+ primitive \d+: /, `${f}: ${err}`);
+  }
 });

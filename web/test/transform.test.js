@@ -4,13 +4,13 @@
 // `gencode decompress` output without the extension. The document then writes as plain glTF.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { NodeIO } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { createDecoder } from '../src/gencode.js';
 import { EXTGencodeCompression, writeUncompressed } from '../src/gltf-transform/EXTGencodeCompression.js';
-import { prepareConformanceGltf, prepareCorpus } from './helpers.js';
+import { prepareConformanceGltf, prepareCorpus, repoDir } from './helpers.js';
 
 let assets, ioGencode, ioPlain;
 
@@ -110,4 +110,16 @@ test('a damaged stream is refused with the decoder message', async () => {
   const binStart = 20 + new DataView(glb.buffer).getUint32(12, true) + 8;
   glb[binStart + (view.byteOffset || 0)] ^= 0xff;
   await assert.rejects(ioGencode.readBinary(glb), /EXT_gencode_compression\] mesh 0 primitive 0: .*magic/);
+});
+
+test('every invalid conformance glTF asset is refused, naming the extension and the primitive', async () => {
+  const dir = join(repoDir, 'conformance/gltf/invalid');
+  const files = readdirSync(dir).filter((f) => f.endsWith('.glb'));
+  assert.ok(files.length > 0);
+  for (const f of files) {
+    await assert.rejects(ioGencode.read(join(dir, f)), (e) => {
+      assert.match(e.message, /EXT_gencode_compression\] mesh \d+ primitive \d+: /, `${f}: ${e.message}`);
+      return true;
+    }, f);
+  }
 });

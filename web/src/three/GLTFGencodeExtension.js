@@ -89,6 +89,7 @@ export class GLTFGencodeExtension {
   _codedAccessors(primitive, ext, mi, pi) {
     const where = `${this.name}: mesh ${mi} primitive ${pi}:`;
     if (!Number.isInteger(ext.bufferView)) throw new Error(`${where} no integer bufferView`);
+    if (!(this.parser.json.bufferViews || [])[ext.bufferView]) throw new Error(`${where} bad bufferView ${ext.bufferView}`);
     if (!ext.attributes || typeof ext.attributes !== 'object') throw new Error(`${where} no attributes object`);
     if (ext.attributes.POSITION !== 0) throw new Error(`${where} attributes must name POSITION with id 0`);
     const coded = [];
