@@ -97,11 +97,11 @@ inline void lift_inverse(const PlaneRotation& p, int64_t* w) {
 // The blend of the prediction toward the regular apex, in the frame: `quarters` / 4 of the
 // difference between the regular triangle's apex on the gate edge (in the gate triangle's plane,
 // on the side away from c, at height |b - a| sqrt(3) / 2 over the edge's midpoint) and the
-// parallelogram point a + b - c, rounded per frame axis (the normal axis gets 0). Meshes of
+// parallelogram point a + b - c, rounded per grid axis. Meshes of
 // near-regular triangles (remeshed, scanned) predict better with it; irregular, artist-made ones
 // without: the encoder tries each and keeps the smallest stream.
-inline void regular_apex_offset(const LocalFrame& f, const int64_t* a, const int64_t* b, const int64_t* c,
-                                uint32_t quarters, int64_t* offset) {
+inline void regular_apex_offset(const int64_t* a, const int64_t* b, const int64_t* c, uint32_t quarters,
+                                int64_t* offset) {
   using namespace frame_detail;
   offset[0] = offset[1] = offset[2] = 0;
   if (quarters == 0) return;
@@ -121,10 +121,8 @@ inline void regular_apex_offset(const LocalFrame& f, const int64_t* a, const int
   const double height = std::sqrt(uu) * 0.8660254037844386 / pp;  // sqrt(3) / 2, nearest binary64
   double d[3];
   for (int k = 0; k < 3; ++k) d[k] = (v[k] - 0.5 * u[k]) - height * perp[k];
-  for (const PlaneRotation& p : f.steps) rotate_real(p, d);
   const double alpha = 0.25 * double(quarters);
-  offset[1] = round_half_up(alpha * d[1]);
-  offset[2] = round_half_up(alpha * d[2]);
+  for (int k = 0; k < 3; ++k) offset[k] = round_half_up(alpha * d[k]);
 }
 
 // Residual (x, y, z) -> (normal, along, across), and back.

@@ -23,7 +23,11 @@ namespace gencode {
 namespace {
 
 constexpr uint32_t kMixedMethodSurface = 0;
-constexpr uint32_t kMaxApexBlend = 3;
+// The prediction mode byte: bits 0-1 the blend toward the regular apex in quarters, bit 2 the
+// adaptive choice among the candidate predictions.
+constexpr uint32_t kBlendMask = 3;
+constexpr uint32_t kAdaptivePrediction = 4;
+constexpr uint32_t kMaxPredictionMode = 7;
 constexpr uint32_t kScoreBins = 8;     // 0..7, and kScoreBins: no front neighbour
 constexpr uint32_t kLengthBins = 16;   // bit length of the gate edge's largest coordinate difference
 constexpr uint32_t kSeedContexts = 3;  // seed vertex 0, 1, 2
@@ -42,8 +46,7 @@ struct FrontModels {
   BitModel stop[4];                           // rank r >= 1 among the neighbours: unary
   BitModel near_rank[kExpGolombContexts];
   BitModel seed_existing;
-  // [normal: length bin] [along, across: normal residual's bin, length bin] [seed vertex]
-  ResidualModels residuals{kLengthBins + 2 * kNormalBins * kLengthBins + kSeedContexts};
+  ResidualModels seed_residuals{kSeedContexts};  // [seed vertex]
 };
 
 u128 squared_distance(const int64_t* p, const int64_t* q) {
@@ -76,6 +79,34 @@ uint32_t length_bin(const int64_t* a, const int64_t* b) {
   }
   return std::min(bit_length(m), kLengthBins - 1);
 }
+
+// The gap at a front vertex v between the gate edge v -> w and its front neighbour u, on the side
+// away from the gate triangle's third vertex c: 0 no neighbour, 1 .. 4 an angle below 75, 105,
+// 135, 180 degrees, 5 a reflex gap.
+uint32_t gap_bin(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
+  double e[3], f[3], g[3];
+  for (int i = 0; i < 3; ++i) e[i] = double(w[i] - v[i]), f[i] = double(u[i] - v[i]), g[i] = double(c[i] - v[i]);
+  const double ef[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
+  const double eg[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
+  const double side = ef[0] * eg[0] + ef[1] * eg[1] + ef[2] * eg[2];
+  if (side > 0.0) return 5;
+  const double dot = e[0] * f[0] + e[1] * f[1] + e[2] * f[2];
+  const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+  const double norm = std::sqrt(ee * ff);
+  if (dot > 0.25881904510252074 * norm) return 1;
+  if (dot > -0.25881904510252074 * norm) return 2;
+  if (dot > -0.7071067811865476 * norm) return 3;
+  return 4;
+}
+
+constexpr uint32_t kPredictors = 7;
+constexpr uint32_t kGapBins = 6;
+
+// Which prediction of a new vertex has had the smallest squared error in this gap context.
+struct PredictorChoice {
+  uint32_t error[kGapBins * kGapBins][kPredictors] = {};
+  uint32_t count[kGapBins * kGapBins] = {};
+};
 
 struct Candidate {
   u128 d2;
@@ -148,6 +179,83 @@ struct DecodeSide {
   uint32_t bypass(uint32_t, uint32_t bits) { return bits > 0 ? dec.decode_bypass(bits) : 0; }
 };
 
+// The position of a new vertex: the candidate predictions (the parallelogram across the gate,
+// blended toward the regular apex; the parallelograms on the front edges at a and at b; their
+// means), the one with the smallest recent error in this gap context when adaptive, the
+// residual in the gate triangle's frame with its contexts, and the update of the errors.
+template <class Side>
+class PositionCoder {
+ public:
+  PositionCoder(uint32_t blend, bool adaptive) : blend_(blend), adaptive_(adaptive) {}
+
+  // p: the encoder's position in; the decoded position out.
+  Status code(Side& side, const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn,
+              const int64_t* pnn, int64_t* p) {
+    int64_t cand[kPredictors][3], blend[3];
+    regular_apex_offset(pa, pb, pc, blend_, blend);
+    bool have[kPredictors] = {true, ppn != nullptr, pnn != nullptr, false, false, false, false};
+    for (int i = 0; i < 3; ++i) {
+      cand[0][i] = pa[i] + pb[i] - pc[i] + blend[i];
+      cand[1][i] = have[1] ? pb[i] + ppn[i] - pa[i] : 0;
+      cand[2][i] = have[2] ? pa[i] + pnn[i] - pb[i] : 0;
+      cand[3][i] = (cand[0][i] + cand[1][i]) >> 1;
+      cand[4][i] = (cand[0][i] + cand[2][i]) >> 1;
+      cand[5][i] = (cand[1][i] + cand[2][i]) >> 1;
+      cand[6][i] = int64_t(std::floor(double(cand[0][i] + cand[1][i] + cand[2][i]) / 3.0 + 0.5));
+    }
+    have[3] = have[1];
+    have[4] = have[2];
+    have[5] = have[6] = have[1] && have[2];
+    const uint32_t gctx = (have[1] ? gap_bin(pa, pb, ppn, pc) : 0) * kGapBins + (have[2] ? gap_bin(pb, pa, pnn, pc) : 0);
+    uint32_t chosen = 0;
+    if (adaptive_)
+      for (uint32_t k = 1; k < kPredictors; ++k)
+        if (have[k] && choice_.error[gctx][k] < choice_.error[gctx][chosen]) chosen = k;
+    const int64_t* prediction = cand[chosen];
+    // The residual in the gate triangle's frame: normal, along the edge, across it.
+    const LocalFrame frame = local_frame(pa, pb, pc);
+    const uint32_t lbin = length_bin(pa, pb);
+    int64_t w[3] = {0, 0, 0};
+    if constexpr (Side::encoding) {
+      for (int i = 0; i < 3; ++i) w[i] = p[i] - prediction[i];
+      to_frame(frame, w);
+    }
+    for (uint32_t r = 0; r < 3; ++r) {
+      MIXED_CAT(r == 0 ? 5 : 6);
+      const uint32_t ctx =
+          r == 0 ? lbin : kLengthBins + ((r - 1) * kNormalBins + normal_bin(w[0])) * kLengthBins + lbin;
+      if (!side.residual(residuals_[ctx], w[r])) return Status::failure("mixed section: corrupt residual");
+      if (w[r] > kMaxFrameResidual || w[r] < -kMaxFrameResidual)
+        return Status::failure("mixed section: residual out of range");
+    }
+    from_frame(frame, w);
+    for (int i = 0; i < 3; ++i) p[i] = prediction[i] + w[i];
+    // Each candidate's error, as the bit lengths of its coordinate differences (a cost, not a
+    // squared error: a few outliers must not decide), halved every 64 vertices of the context.
+    for (uint32_t k = 0; k < kPredictors; ++k) {
+      if (!have[k]) continue;
+      uint32_t e = 0;
+      for (int i = 0; i < 3; ++i) {
+        const int64_t d = p[i] - cand[k][i];
+        e += bit_length(std::min(uint64_t(d < 0 ? -d : d), uint64_t(1) << 40));
+      }
+      choice_.error[gctx][k] += e;
+    }
+    if (++choice_.count[gctx] == 64) {
+      choice_.count[gctx] = 32;
+      for (uint32_t& e : choice_.error[gctx]) e >>= 1;
+    }
+    return Status::success();
+  }
+
+ private:
+  const uint32_t blend_;
+  const bool adaptive_;
+  PredictorChoice choice_;
+  // [normal: length bin] [along, across: normal residual's bin, length bin]
+  ResidualModels residuals_{kLengthBins + 2 * kNormalBins * kLengthBins};
+};
+
 // What the encoder knows: the welded regular triangles, each edge's triangles, and which
 // triangles and positions the front has reached.
 struct EncoderOracle {
@@ -162,6 +270,12 @@ struct EncoderOracle {
   std::vector<uint32_t> front_index;        // welded id -> front vertex (kNoIndex: not reached)
   std::vector<uint32_t> welded_of_front;    // front vertex -> welded id
   std::vector<uint32_t> decoded_triangle;   // front triangle -> regular triangle
+  // Every new vertex the front created, to replay the position coding with other modes.
+  struct NewVertex {
+    uint32_t a, b, c, pn, nn;
+    int64_t p[3];
+  };
+  std::vector<NewVertex> new_vertices;
   size_t seed_cursor = 0;
 
   static uint64_t key(uint32_t a, uint32_t b) { return a < b ? uint64_t(a) << 32 | b : uint64_t(b) << 32 | a; }
@@ -203,9 +317,10 @@ template <class Side>
 class FrontPass {
  public:
   FrontPass(Side side, SurfaceFront& front, const Quantization& grid, uint64_t front_vertices,
-            uint64_t front_triangles, uint32_t blend, EncoderOracle* oracle)
+            uint64_t front_triangles, uint32_t prediction_mode, EncoderOracle* oracle)
       : side_(side), front_(front), grid_(grid), front_vertices_(front_vertices),
-        front_triangles_(front_triangles), blend_(blend), oracle_(oracle) {}
+        front_triangles_(front_triangles), oracle_(oracle),
+        positions_(prediction_mode & kBlendMask, (prediction_mode & kAdaptivePrediction) != 0) {}
 
   Status run() {
     while (front_.triangle_count() < front_triangles_) {
@@ -257,6 +372,7 @@ class FrontPass {
     const int64_t* pc = front_.position(c);
     int64_t prediction[3];
     for (int i = 0; i < 3; ++i) prediction[i] = pa[i] + pb[i] - pc[i];
+    const int64_t* parallelogram = prediction;
     u128 len2 = squared_distance(pa, pb);
     if (len2 == 0) len2 = 1;
 
@@ -280,28 +396,13 @@ class FrontPass {
       int64_t p[3];
       if constexpr (Side::encoding)
         for (int i = 0; i < 3; ++i) p[i] = oracle_->grid[size_t(apex_welded) * 3 + i];
-      // The residual in the gate triangle's frame: normal, along the edge, across it.
-      const LocalFrame frame = local_frame(pa, pb, pc);
-      const uint32_t lbin = length_bin(pa, pb);
-      int64_t w[3] = {0, 0, 0}, offset[3];
-      regular_apex_offset(frame, pa, pb, pc, blend_, offset);
-      if constexpr (Side::encoding) {
-        for (int i = 0; i < 3; ++i) w[i] = p[i] - prediction[i];
-        to_frame(frame, w);
-        for (int i = 0; i < 3; ++i) w[i] -= offset[i];
-      }
-      for (uint32_t r = 0; r < 3; ++r) {
-        MIXED_CAT(r == 0 ? 5 : 6);
-        const uint32_t ctx = r == 0 ? lbin : kLengthBins + ((r - 1) * kNormalBins + normal_bin(w[0])) * kLengthBins + lbin;
-        if (!side_.residual(models_.residuals[ctx], w[r]))
-          return Status::failure("mixed section: corrupt residual");
-        if (w[r] > kMaxFrameResidual || w[r] < -kMaxFrameResidual)
-          return Status::failure("mixed section: residual out of range");
-      }
-      for (int i = 0; i < 3; ++i) w[i] += offset[i];
-      from_frame(frame, w);
-      for (int i = 0; i < 3; ++i) p[i] = prediction[i] + w[i];
-      Status st = check_position(p);
+      const uint32_t pn = front_.first_neighbour(a, b), nn = front_.first_neighbour(b, a);
+      const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
+      const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
+      if constexpr (Side::encoding) oracle_->new_vertices.push_back({a, b, c, pn, nn, {p[0], p[1], p[2]}});
+      Status st = positions_.code(side_, pa, pb, pc, ppn, pnn, p);
+      if (!st) return st;
+      st = check_position(p);
       if (!st) return st;
       apex = front_.add_vertex(p);
       if constexpr (Side::encoding) {
@@ -409,7 +510,7 @@ class FrontPass {
         for (int i = 0; i < 3; ++i) {
           if constexpr (Side::encoding) p[i] = oracle_->grid[size_t(w[j]) * 3 + i];
           int64_t d = p[i] - ref[i];
-          if (!side_.residual(models_.residuals[kLengthBins + 2 * kNormalBins * kLengthBins + j], d))
+          if (!side_.residual(models_.seed_residuals[j], d))
             return Status::failure("mixed section: corrupt seed position");
           p[i] = ref[i] + d;
         }
@@ -439,9 +540,9 @@ class FrontPass {
   SurfaceFront& front_;
   const Quantization& grid_;
   const uint64_t front_vertices_, front_triangles_;
-  const uint32_t blend_;
   EncoderOracle* oracle_;
   FrontModels models_;
+  PositionCoder<Side> positions_;
   int64_t last_seed_[3] = {0, 0, 0};
   std::vector<uint32_t> neighbours_, near_;
   std::vector<Candidate> ranked_;
@@ -478,14 +579,14 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
   h.irregular_cells = r.varint();
   h.flags = r.u8();
   h.search_shift = r.u8();
-  h.apex_blend = r.u8();
+  h.prediction_mode = r.u8();
   h.kdtree_bytes = r.varint();
   if (r.failed()) return Status::failure("mixed section: truncated header");
   if (method != kMixedMethodSurface) return Status::failure("mixed section: unknown method " + std::to_string(method));
   if (h.cell_size != 3) return Status::failure("mixed section: cells of " + std::to_string(h.cell_size) + " vertices (3 expected)");
   if (h.flags > kMixedHasCopies) return Status::failure("mixed section: unknown flags");
   if (h.search_shift > 30) return Status::failure("mixed section: search shift above 30");
-  if (h.apex_blend > kMaxApexBlend) return Status::failure("mixed section: apex blend above 3");
+  if (h.prediction_mode > kMaxPredictionMode) return Status::failure("mixed section: unknown prediction mode");
   if (h.front_vertices > vertex_count || h.rest_vertices > vertex_count - h.front_vertices)
     return Status::failure("mixed section: more positions than vertices");
   if (h.irregular_cells > h.cell_count) return Status::failure("mixed section: more irregular cells than cells");
@@ -505,9 +606,16 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
 
 namespace {
 
-void encode_with_blend(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
-                       size_t cell_count, uint32_t blend, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
-                       std::vector<uint32_t>& decoded_cells) {
+// What a first pass leaves for choosing the prediction mode: every new vertex and the positions.
+struct PositionEvents {
+  std::vector<EncoderOracle::NewVertex> new_vertices;
+  std::vector<int64_t> positions;
+};
+
+void encode_with_mode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
+                      size_t cell_count, uint32_t mode, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
+                      std::vector<uint32_t>& decoded_cells, PositionEvents* events) {
+  out.clear();
   // Weld the referenced vertices by grid position.
   std::vector<uint8_t> referenced(vertex_count, 0);
   for (size_t i = 0; i < cell_count * 3; ++i) referenced[cells[i]] = 1;
@@ -546,21 +654,29 @@ void encode_with_blend(const Quantization& grid, const uint32_t* q, size_t verte
   const size_t front_triangles = oracle.input_triangle.size();
   const uint32_t shift = search_shift_for(welded_grid.data(), oracle.triangles);
 
-  // The front pass.
-  SurfaceFront front;
-  front.reserve(welded_count, front_triangles, shift);
-  std::vector<uint8_t> coded;
-  RangeEncoder enc(coded);
-  std::vector<uint32_t> front_welded;
+  // The front pass, with the tables sized as the decoder sizes them (from the front's own
+  // vertex count: the search grid's bucket count decides which vertices a search visits).
+  size_t reached = 0;
   {
-    size_t reached = 0;
     std::vector<uint8_t> in_front(welded_count, 0);
     for (uint32_t w : oracle.triangles) in_front[w] = 1;
     for (uint8_t f : in_front) reached += f;
-    FrontPass<EncodeSide> pass(EncodeSide{enc}, front, grid, reached, front_triangles, blend, &oracle);
+  }
+  SurfaceFront front;
+  front.reserve(reached, front_triangles, shift);
+  std::vector<uint8_t> coded;
+  RangeEncoder enc(coded);
+  {
+    FrontPass<EncodeSide> pass(EncodeSide{enc}, front, grid, reached, front_triangles, mode, &oracle);
     pass.run();
   }
   const uint32_t front_vertices = front.vertex_count();
+  if (events != nullptr) {
+    events->new_vertices = std::move(oracle.new_vertices);
+    events->positions.resize(size_t(front_vertices) * 3);
+    for (uint32_t v = 0; v < front_vertices; ++v)
+      std::copy(front.position(v), front.position(v) + 3, &events->positions[size_t(v) * 3]);
+  }
 
   // The rest: welded positions the front did not reach (only in irregular cells), and
   // unreferenced vertices, one point each.
@@ -650,10 +766,28 @@ void encode_with_blend(const Quantization& grid, const uint32_t* q, size_t verte
   w.varint(irregular.size());
   w.u8(has_copies ? kMixedHasCopies : 0);
   w.u8(shift);
-  w.u8(blend);
+  w.u8(mode);
   w.varint(kd.size());
   w.bytes(kd.data(), kd.size());
   w.bytes(coded.data(), coded.size());
+}
+
+
+// The bytes the positions of the new vertices cost in prediction mode `mode` (the traversal
+// does not depend on the mode: only the residuals change).
+size_t position_cost(const PositionEvents& events, uint32_t mode) {
+  std::vector<uint8_t> scratch;
+  RangeEncoder enc(scratch);
+  EncodeSide side{enc};
+  PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
+  const int64_t* at = events.positions.data();
+  for (const EncoderOracle::NewVertex& v : events.new_vertices) {
+    int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
+    coder.code(side, at + size_t(v.a) * 3, at + size_t(v.b) * 3, at + size_t(v.c) * 3,
+               v.pn == kNoIndex ? nullptr : at + size_t(v.pn) * 3, v.nn == kNoIndex ? nullptr : at + size_t(v.nn) * 3, p);
+  }
+  enc.finish();
+  return scratch.size();
 }
 
 }  // namespace
@@ -661,19 +795,19 @@ void encode_with_blend(const Quantization& grid, const uint32_t* q, size_t verte
 void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
                   size_t cell_count, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
                   std::vector<uint32_t>& decoded_cells) {
-  // The blend toward the regular apex that codes this mesh smallest (the traversal does not
-  // depend on it: only the residuals change).
-  encode_with_blend(grid, q, vertex_count, cells, cell_count, 0, out, order, decoded_cells);
-  for (uint32_t blend = 1; blend <= 2; ++blend) {
-    std::vector<uint8_t> trial;
-    std::vector<uint32_t> trial_order, trial_cells;
-    encode_with_blend(grid, q, vertex_count, cells, cell_count, blend, trial, trial_order, trial_cells);
-    if (trial.size() < out.size()) {
-      out.swap(trial);
-      order.swap(trial_order);
-      decoded_cells.swap(trial_cells);
-    }
+  // A first pass records the new vertices; the prediction mode that codes them smallest is
+  // chosen by replaying only their positions, then the stream is coded once more if needed.
+  PositionEvents events;
+  const uint32_t first = kAdaptivePrediction;
+  encode_with_mode(grid, q, vertex_count, cells, cell_count, first, out, order, decoded_cells, &events);
+  uint32_t best = first;
+  size_t best_cost = position_cost(events, first);
+  for (uint32_t mode = 0; mode <= kMaxPredictionMode; ++mode) {
+    if (mode == first) continue;
+    const size_t cost = position_cost(events, mode);
+    if (cost < best_cost) best = mode, best_cost = cost;
   }
+  if (best != first) encode_with_mode(grid, q, vertex_count, cells, cell_count, best, out, order, decoded_cells, nullptr);
 }
 
 Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8_t* data, size_t size,
@@ -691,7 +825,7 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
   front.reserve(size_t(h.front_vertices), size_t(front_triangles), h.search_shift);
   RangeDecoder dec(data + h.front_offset, size - h.front_offset);
   {
-    FrontPass<DecodeSide> pass(DecodeSide{dec}, front, grid, h.front_vertices, front_triangles, h.apex_blend,
+    FrontPass<DecodeSide> pass(DecodeSide{dec}, front, grid, h.front_vertices, front_triangles, h.prediction_mode,
                                nullptr);
     st = pass.run();
     if (!st) return st;

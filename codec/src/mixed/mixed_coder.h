@@ -32,7 +32,8 @@ struct MixedHeader {
   uint64_t irregular_cells = 0;  // triangles with a repeated position, coded by index
   uint32_t flags = 0;            // bit 0: some position has several copies
   uint32_t search_shift = 0;     // log2 of the near-vertex search grid's cell side
-  uint32_t apex_blend = 0;       // quarters of the way from the parallelogram to the regular apex
+  uint32_t prediction_mode = 0;  // bits 0-1: quarters of the way from the parallelogram to the
+                                 // regular apex; bit 2: adaptive choice among the predictions
   uint64_t kdtree_bytes = 0;
   size_t kdtree_offset = 0;      // from the start of the section
   size_t front_offset = 0;

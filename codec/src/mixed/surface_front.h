@@ -76,6 +76,15 @@ class SurfaceFront {
   // at most kMaxNeighbours each, without a, b or repeats, in list order (newest first).
   void front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const;
   bool on_front(uint32_t v) const { return heads_[v] != kNoIndex; }
+  // The other end of v's newest front edge that does not lead to `other` (kNoIndex: none).
+  uint32_t first_neighbour(uint32_t v, uint32_t other) const {
+    for (uint32_t entry = heads_[v]; entry != kNoIndex; entry = next_[entry]) {
+      const EdgeState& e = edges_[entry >> 1];
+      const uint32_t u = (entry & 1) ? e.lo : e.hi;
+      if (u != other) return u;
+    }
+    return kNoIndex;
+  }
 
   // Front vertices in the 27 search cells around p, visited in a fixed order, at most
   // kMaxNearVisits positions looked at, without a, b and `exclude`.
