@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // Decode speed of the WebAssembly decoder (in node and in headless Chromium) against the native
-// decoder, on the same streams, in process, medians of repeats after warm-up:
-//   node web/bench/bench.js [--repeats R] [--no-browser] [STREAM.gnc ...]
+// decoder, on the same streams, in process, measured in interleaved rounds after warm-up:
+//   node web/bench/bench.js [--repeats ROUNDS] [--warmup W] [--no-browser] [STREAM.gnc ...]
 // Without files: the GEncode streams of every corpus glTF asset (`gencode compress`, default
 // options; one row per asset, its primitives' streams decoded one after the other) and, when the
 // shared corpus is there, three large scanned surfaces (`gencode encode --bits 14`). The native
@@ -17,8 +17,8 @@ import { corpusAssets, nativeGencode, repoDir, runNative, webDir } from '../test
 const args = process.argv.slice(2);
 const opt = (name, def) => { const i = args.indexOf(name); if (i < 0) return def; const v = args[i + 1]; args.splice(i, 2); return v; };
 const flag = (name) => { const i = args.indexOf(name); if (i < 0) return false; args.splice(i, 1); return true; };
-const repeats = Number(opt('--repeats', 15));
-const warmup = Number(opt('--warmup', 5));
+const repeats = Number(opt('--repeats', 7)); // rounds
+const warmup = Number(opt('--warmup', 3));
 const browser = !flag('--no-browser');
 const work = resolve(opt('--dir', join(repoDir, 'build-wasm', 'bench')));
 mkdirSync(work, { recursive: true });
@@ -77,45 +77,58 @@ function streams() {
 
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return s[s.length >> 1]; };
 
-async function nodeTimes(rows) {
+// The machine is shared (other builds run beside): the three decoders are measured in rounds,
+// native, node and Chromium one after the other in each, so that load falls on all three alike.
+// Per round and row, the best of `inner` runs; per row, the median over the rounds.
+const inner = 3;
+
+async function nodeDecoder(rows) {
   const decoder = await createDecoder();
-  return rows.map((r) => {
-    const bytes = r.files.map((f) => readFileSync(f));
-    const once = () => { const t = performance.now(); for (const b of bytes) decoder.decode(b); return performance.now() - t; };
-    for (let i = 0; i < warmup; i++) once();
-    return median(Array.from({ length: repeats }, once));
-  });
+  const bytes = rows.map((r) => r.files.map((f) => readFileSync(f)));
+  const once = (i) => { const t = performance.now(); for (const b of bytes[i]) decoder.decode(b); return performance.now() - t; };
+  for (let w = 0; w < warmup; w++) rows.forEach((_, i) => once(i));
+  return () => rows.map((_, i) => Math.min(...Array.from({ length: inner }, () => once(i))));
 }
 
-async function browserTimes(rows) {
+async function chromiumDecoder(rows) {
   const { startServer } = await import('../tools/static_server.js');
   const { launchBrowser } = await import('../tools/browser.js');
   const server = await startServer({ '/': webDir, '/bench-data/': work });
   const b = await launchBrowser();
-  try {
-    const page = await b.newPage();
-    await page.goto(server.url + 'bench/bench.html');
-    await page.waitForFunction('window.ready === true');
-    const urls = rows.map((r) => r.files.map((f) => '/bench-data/' + basename(f)));
-    return await page.evaluate((u, w, r) => window.bench(u, w, r), urls, warmup, repeats);
-  } finally {
-    await b.close();
-    await server.close();
-  }
+  const page = await b.newPage();
+  await page.goto(server.url + 'bench/bench.html');
+  await page.waitForFunction('window.ready === true');
+  await page.evaluate((u) => window.load(u), rows.map((r) => r.files.map((f) => '/bench-data/' + basename(f))));
+  await page.evaluate((w) => window.round(w), warmup);
+  return {
+    round: () => page.evaluate((n) => window.round(n), inner),
+    close: async () => { await b.close(); await server.close(); },
+  };
 }
 
 if (!nativeGencode()) throw new Error('no native gencode: set GENCODE or build it');
 const exe = buildNative();
 const rows = streams();
 const files = rows.flatMap((r) => r.files);
-const nativeOut = execFileSync(exe, [String(repeats), ...files]).toString().trim().split('\n');
-const nativeMs = new Map(nativeOut.map((l) => { const [f, med] = l.split(' '); return [f, Number(med)]; }));
-const native = rows.map((r) => r.files.reduce((s, f) => s + nativeMs.get(f), 0));
-const inNode = await nodeTimes(rows);
-const inChromium = browser ? await browserTimes(rows) : rows.map(() => NaN);
+const nativeRound = () => {
+  const out = execFileSync(exe, [String(inner), ...files]).toString().trim().split('\n');
+  const ms = new Map(out.map((l) => { const [f, , min] = l.split(' '); return [f, Number(min)]; }));
+  return rows.map((r) => r.files.reduce((s, f) => s + ms.get(f), 0));
+};
+const nodeRound = await nodeDecoder(rows);
+const chromium = browser ? await chromiumDecoder(rows) : null;
+const samples = { native: [], node: [], chromium: [] };
+for (let r = 0; r < repeats; r++) {
+  samples.native.push(nativeRound());
+  samples.node.push(nodeRound());
+  if (chromium) samples.chromium.push(await chromium.round());
+}
+if (chromium) await chromium.close();
+const perRow = (list) => rows.map((_, i) => (list.length ? median(list.map((x) => x[i])) : NaN));
+const native = perRow(samples.native), inNode = perRow(samples.node), inChromium = perRow(samples.chromium);
 const sum = (xs) => xs.reduce((a, b) => a + b, 0);
 const pad = (s, n) => String(s).padStart(n);
-console.log(`decode time, ms (median of ${repeats} after ${warmup} warm-up runs); ratio = wasm / native`);
+console.log(`decode time, ms (per row: the median over ${repeats} rounds of the best of ${inner} runs; ${warmup} warm-up runs); ratio = wasm / native`);
 console.log(`${'stream'.padEnd(28)}${pad('bytes', 9)}${pad('native', 9)}${pad('node', 9)}${pad('ratio', 7)}${pad('chromium', 10)}${pad('ratio', 7)}`);
 rows.forEach((r, i) => {
   const bytes = r.files.reduce((s, f) => s + statSync(f).size, 0);
