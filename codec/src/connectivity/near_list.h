@@ -7,7 +7,7 @@
 // Circumradius and heads the list with the face's Delaunay apex, the exact empty-sphere vertex
 // beyond the face, searched for past the list (delaunay_search); whether there is one is the end
 // marker's context, and the gap between the first two entries' circumcentre heights the first
-// place's (the tie row).
+// place's (the tie row): the search and the tie row are delaunay_apex.h.
 //
 // The decoder asks for one place of a list (apex), usually the first: for triangles with the
 // circumradius order it selects that entry without sorting, and with the Delaunay prior
@@ -26,6 +26,7 @@
 #include "connectivity/apex_ranges.h"
 #include "connectivity/candidate_query.h"
 #include "connectivity/constants.h"
+#include "connectivity/delaunay_apex.h"
 #include "connectivity/front.h"
 #include "connectivity/range_arithmetic.h"
 #include "exact/circumcentre_key.h"
@@ -190,11 +191,8 @@ class NearList {
     context_.tie_row = tie_row_;
   }
 
-  // The Delaunay prior: the model row of the near list's first place. Quantisation (and, on meshes that
-  // are not Delaunay, the mesher) moves near-cocircular apexes past each other, so the first
-  // entry is wrong mostly when the second's circumcentre height is close to it: rows 0 to 4 for
-  // a gap, relative to the face's longest edge, below 2^-8, 2^-6, 2^-4, 2^-2 or more; row 5
-  // when the list has no two entries beyond the face. Binary64, exactly as the spec defines it.
+  // The Delaunay prior: the model row of the near list's first place (tie_row_of,
+  // delaunay_apex.h); kTieRows - 1 when the list has no two entries beyond the face.
   uint32_t tie_row() const { return tie_row_; }
   // The Delaunay prior only: whether the last list's face has a Delaunay apex.
   bool delaunay_found() const { return delaunay_found_; }
@@ -202,99 +200,20 @@ class NearList {
  private:
   template <class Key>
   static bool beyond(const Key& key) { return !key.same_side && !key.degenerate; }
-  void set_tie_row(uint32_t face, double h0, double h1) {
-    const double gap = double(k_) * (h1 - h0) / std::sqrt(binary64_of(front_.norm(face)));
-    tie_row_ = gap < 0x1p-8 ? 0 : gap < 0x1p-6 ? 1 : gap < 0x1p-4 ? 2 : gap < 0x1p-2 ? 3 : 4;  // NaN: 4
-  }
+  void set_tie_row(uint32_t face, double h0, double h1) { tie_row_ = tie_row_of(k_, h0, h1, front_.norm(face)); }
 
-  // The Delaunay prior: the Delaunay apex of face, the valid vertex beyond the face (same_side 0, not
-  // degenerate) of smallest circumsphere key, searched in the ball G < 8 N(tau) (where every
-  // reconstructable corpus mesh has it) and put first in the near list. The near list already
-  // holds the candidates with (G, v) below its last; the search goes on from there in (G, v)
-  // order, and stops at the reach of the best so far (no better vertex lies farther: see
-  // reach()) or after kDelaunayVisits vertices (a bound on the work per face that hostile
-  // streams cannot lift). Exact: keys compare exactly; the reach only ends the search early
-  // where no better key can lie.
+  // The Delaunay prior: find_delaunay_apex (delaunay_apex.h) from the list's state, its apex
+  // put first.
   template <class Key, class KeyOf, class Radius2>
   void delaunay_search(uint32_t face, const int64_t* centre, u128 from, const Key* first, KeyOf&& key_of,
                        Radius2&& radius2) {
-    const u128 cap = front_.norm(face) * 8;
-    const double spread = face_spread(face, centre);
-    bool found = first && !first->same_side && !first->degenerate;
-    Key best_key, key;
-    u128 bound = cap;
-    if (found) best_key = *first, bound = reach(radius2(best_key), spread, cap);
-    uint32_t visits = 0;
+    Key best_key;
     bool improved = false;
-    auto step = [&](u128 g, uint32_t v) {
-      if (g >= bound || visits++ == kDelaunayVisits) return false;
-      if (std::find(near_.begin(), near_.end(), v) != near_.end() || front_.excluded(face, v)) return true;
-      key_of(v, key);
-      if (key.same_side || key.degenerate || (found && !less_key(key, best_key))) return true;
-      best_key = key;
-      found = improved = true;
-      bound = reach(radius2(best_key), spread, cap);
-      return true;
-    };
-    if (from < bound && !annulus_in_order(centre, from, bound, step))
-      front_.query().nearest_first(centre, int64_t(k_), from, cap, step);
-    delaunay_found_ = found;
+    delaunay_found_ = find_delaunay_apex(front_, face, centre, from, first, near_, key_of, radius2, best_key, improved);
     if (!improved) return;
     if (near_.size() == kNearCount) near_.pop_back();
     near_.insert(near_.begin(), best_key.vertex);
   }
-  // Calls step(G, v) for the points with lo <= G < hi in (G, v) order until it returns false, as
-  // nearest_first(centre, k, lo, ...) would (step stops by itself at G >= hi: its bound only
-  // shrinks), from the uniform grid: one ball query, its points sorted as packed keys G * 2^32 +
-  // v. False, with nothing called, when the grid cannot answer, hi > 2^32 or the annulus holds
-  // more than kAnnulusPoints points: then nearest_first does it (a best-first kd walk, whose
-  // heap traffic made it ~50k instructions a call on the surfaces).
-  static constexpr uint32_t kAnnulusPoints = 128;
-  template <class Step>
-  bool annulus_in_order(const int64_t* centre, u128 lo, u128 hi, Step& step) {
-    if (hi > (u128(1) << 32)) return false;
-    uint64_t keys[kAnnulusPoints];
-    uint32_t count = 0;
-    bool overflow = false;
-    auto collect = [&](u128 g, uint32_t v) {
-      if (g < lo) return;
-      if (count == kAnnulusPoints) overflow = true;
-      else keys[count++] = uint64_t(g) << 32 | v;
-    };
-    if (!front_.query().ball_in_grid(centre, int64_t(k_), hi, collect) || overflow) return false;
-    std::sort(keys, keys + count);
-    for (uint32_t i = 0; i < count; ++i)
-      if (!step(u128(keys[i] >> 32), uint32_t(keys[i]))) break;
-    return true;
-  }
-  // sigma^2 = the mean squared distance of tau's vertices to their barycentre, exactly
-  // sum_i |k t_i - S|^2 / k^3, in binary64 (within a factor 1 + 2^-50).
-  double face_spread(uint32_t face, const int64_t* centre) const {
-    const uint32_t* tau = front_.sorted_vertices(face);
-    u128 sum = 0;
-    for (uint32_t i = 0; i < k_; ++i) sum += front_.scaled_distance(tau[i], centre);
-    return u128_to_double(sum) / (double(k_) * double(k_) * double(k_));
-  }
-  // An integer above every G(tau, w') = k^2 |w' - b|^2 of a far-side w' whose key precedes the
-  // best's (b: tau's barycentre, R: the best cell's circumradius). w' lies on its own sphere
-  // through tau, whose centre c' sits at height h' <= h over tau's circumcentre c_tau; with
-  // |c_tau - b|^2 = rho^2 - sigma^2 (tau's vertices lie on its circumsphere, radius rho <= R):
-  // for h' >= 0, |w' - b| <= R' + |c' - b| = R' + sqrt(R'^2 - sigma^2) <= R + sqrt(R^2 - sigma^2);
-  // for h' < 0, w' is on the cap beyond tau, within rho of c_tau, and |w' - b| < rho +
-  // sqrt(rho^2 - sigma^2), no more. So G < k^2 (R + sqrt(R^2 - sigma^2))^2. In binary64 R^2 and
-  // sigma^2 are within 2^-48 (relative) of their values: widened by 2^-44 each way before the
-  // subtraction and by 2^-40 after the last product, the result bounds the exact one.
-  u128 reach(double radius2, double spread, u128 cap) const {
-    const double r2 = radius2 * (1.0 + 0x1p-44), s2 = spread * (1.0 - 0x1p-44);
-    const double offset2 = r2 > s2 ? r2 - s2 : 0.0;
-    const double root = std::sqrt(r2) + std::sqrt(offset2 * (1.0 + 0x1p-44));
-    const double value = double(k_) * double(k_) * root * root * (1.0 + 0x1p-40);
-    if (!(value < 0x1p125)) return cap;  // also NaN
-    const u128 r = (value < 0x1p63 ? u128(int64_t(value)) : u128(value)) + 2;  // the same truncation, inline below 2^63
-    return r < cap ? r : cap;
-  }
-  static bool less_key(const CircumcentreKey& x, const CircumcentreKey& y) { return circumcentre_less(x, y); }
-  static bool less_key(const CircumsphereKey& x, const CircumsphereKey& y) { return circumsphere_less(x, y); }
 
   // The mesh-quality priors of the paper's section 5, for cells of any dimension: AspectRatio puts
   // the candidates w whose cell tau * w has the smallest aspect ratio first (S^k / ((k!)^2
