@@ -123,3 +123,12 @@ test('every invalid conformance glTF asset is refused, naming the extension and 
     }, f);
   }
 });
+
+test('the glTF-Transform CLI configuration registers the extension and its decoder', async () => {
+  const { default: config } = await import('../src/gltf-transform/gltf-transform.config.mjs');
+  assert.ok(config.extensions.includes(EXTGencodeCompression));
+  const io = new NodeIO().registerExtensions(config.extensions);
+  config.onProgramReady({ program: null, io, Session: null });
+  const a = assets.find((x) => x.name === 'conformance_morph_cube_tangents');
+  sameDocuments(await io.read(a.compressed), await ioPlain.read(a.plain), 'through the CLI configuration');
+});
