@@ -218,6 +218,25 @@ TEST(MixedCoder, ScannedSurface) {
   round_trip(m);
 }
 
+TEST(MixedCoder, PositionsOnlyInDegenerateCellsAmongTheFront) {
+  // A front that needs near-vertex searches in a crowded spot (strips over a sparse sampling of
+  // a sphere and a dense cap, so that the searches there hit the 256-visit cap), and many
+  // positions that only degenerate cells use: those are leftovers, not front vertices, and must
+  // not change the decoder's search grid (its bucket count comes from the front's vertices).
+  std::vector<double> p = testing::sphere_points(300, 5);
+  const std::vector<double> cap = testing::uniform_points(700, 3, 6, 0.05);
+  for (size_t i = 0; i < 700; ++i) p.insert(p.end(), {cap[i * 3], cap[i * 3 + 1], 1.0 + cap[i * 3 + 2]});
+  Mesh m{p, {}};
+  for (uint32_t i = 0; i + 2 < 1000; ++i) m.cells.insert(m.cells.end(), {i, i + 1, i + 2});
+  const std::vector<double> crowd = testing::sphere_points(3000, 9);
+  for (uint32_t i = 0; i < 3000; i += 2) {
+    const uint32_t v = uint32_t(m.vertices());
+    m.coords.insert(m.coords.end(), crowd.begin() + i * 3, crowd.begin() + i * 3 + 6);
+    m.cells.insert(m.cells.end(), {v, v, v + 1});
+  }
+  round_trip(m, 16);
+}
+
 TEST(MixedCoder, HostileSectionsFailCleanly) {
   const Mesh m = sphere_mesh(8, 12);
   const size_t n = m.vertices(), cells = m.cells.size() / 3;

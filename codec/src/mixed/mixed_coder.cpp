@@ -35,14 +35,17 @@ constexpr uint32_t kNormalBins = 3;    // the normal residual's bit length, 0, 1
 // A frame residual never exceeds a few grid sides (2^30 each): larger ones are corrupt.
 constexpr int64_t kMaxFrameResidual = int64_t(1) << 33;
 
+constexpr uint32_t kGapBins = 6;     // see gap_bin
+constexpr uint32_t kGapClasses = 8;  // see gap_class
+
 uint32_t bit_length(uint64_t v) { return v == 0 ? 0 : 64u - uint32_t(__builtin_clzll(v)); }
 
 // All adaptive models of the front pass, in the order of the spec's context table.
 struct FrontModels {
   BitModel more[3];                           // [decoded triangles on the edge: 1, 2, 3+]
   BitModel flipped;                           // the triangle's orientation against the gate's
-  BitModel is_new[kScoreBins + 1];            // [score bin of the first neighbour]
-  BitModel not_first[kScoreBins];             // [score bin of the first neighbour]
+  BitModel is_new[(kScoreBins + 1) * kGapClasses];  // [score bin of the first neighbour][sharper gap]  // [score bin of the first neighbour][gap bins]
+  BitModel not_first[kScoreBins * kGapClasses];  // [score bin of the first neighbour][sharper gap]
   BitModel stop[4];                           // rank r >= 1 among the neighbours: unary
   BitModel near_rank[kExpGolombContexts];
   BitModel seed_existing;
@@ -99,8 +102,25 @@ uint32_t gap_bin(const int64_t* v, const int64_t* w, const int64_t* u, const int
   return 4;
 }
 
+// The same gap, finer, for the new-vertex decision: 0 no neighbour, 1 .. 6 below 45, 60, 75, 90,
+// 120, 180 degrees, 7 reflex.
+uint32_t gap_class(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
+  double e[3], f[3], g[3];
+  for (int i = 0; i < 3; ++i) e[i] = double(w[i] - v[i]), f[i] = double(u[i] - v[i]), g[i] = double(c[i] - v[i]);
+  const double ef[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
+  const double eg[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
+  const double side = ef[0] * eg[0] + ef[1] * eg[1] + ef[2] * eg[2];
+  if (side > 0.0) return 7;
+  const double dot = e[0] * f[0] + e[1] * f[1] + e[2] * f[2];
+  const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+  const double norm = std::sqrt(ee * ff);
+  static const double cosines[5] = {0.7071067811865476, 0.5, 0.25881904510252074, 0.0, -0.5};
+  for (uint32_t k = 0; k < 5; ++k)
+    if (dot > cosines[k] * norm) return k + 1;
+  return 6;
+}
+
 constexpr uint32_t kPredictors = 7;
-constexpr uint32_t kGapBins = 6;
 
 // Which prediction of a new vertex has had the smallest squared error in this gap context.
 struct PredictorChoice {
@@ -389,14 +409,20 @@ class FrontPass {
       is_new = apex == kNoIndex;
     }
     MIXED_CAT(2);
-    is_new = side_.bit(models_.is_new[bin], is_new);
+    // The sharper of the two front angles at the gate's ends: a sharp one is usually closed by
+    // the next triangle (its apex the front neighbour), a wide one takes a new vertex.
+    const uint32_t pn = front_.first_neighbour(a, b), nn = front_.first_neighbour(b, a);
+    uint32_t gap = kGapClasses;
+    if (pn != kNoIndex) gap = gap_class(pa, pb, front_.position(pn), pc);
+    if (nn != kNoIndex) gap = std::min(gap, gap_class(pb, pa, front_.position(nn), pc));
+    if (gap == kGapClasses) gap = 0;
+    is_new = side_.bit(models_.is_new[bin * kGapClasses + gap], is_new);
     if (is_new) {
       if (front_.vertex_count() >= front_vertices_)
         return Status::failure("mixed section: more new vertices than the header announces");
       int64_t p[3];
       if constexpr (Side::encoding)
         for (int i = 0; i < 3; ++i) p[i] = oracle_->grid[size_t(apex_welded) * 3 + i];
-      const uint32_t pn = front_.first_neighbour(a, b), nn = front_.first_neighbour(b, a);
       const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
       const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
       if constexpr (Side::encoding) oracle_->new_vertices.push_back({a, b, c, pn, nn, {p[0], p[1], p[2]}});
@@ -410,7 +436,7 @@ class FrontPass {
         oracle_->welded_of_front.push_back(apex_welded);
       }
     } else {
-      Status st = existing_apex(a, b, prediction, bin, apex);
+      Status st = existing_apex(a, b, prediction, bin, gap, apex);
       if (!st) return st;
     }
     if (apex == a || apex == b) return Status::failure("mixed section: a triangle repeats a vertex");
@@ -425,7 +451,8 @@ class FrontPass {
 
   // An apex already decoded: its rank among the front neighbours (by distance to the
   // prediction), else among the front vertices near the prediction, else its index.
-  Status existing_apex(uint32_t a, uint32_t b, const int64_t* prediction, uint32_t bin, uint32_t& apex) {
+  Status existing_apex(uint32_t a, uint32_t b, const int64_t* prediction, uint32_t bin, uint32_t gap,
+                       uint32_t& apex) {
     const uint32_t f = uint32_t(ranked_.size());
     uint32_t r = f;
     if constexpr (Side::encoding)
@@ -433,7 +460,7 @@ class FrontPass {
         if (ranked_[i].v == apex) r = i;
     if (f > 0) {
       MIXED_CAT(3);
-      if (!side_.bit(models_.not_first[bin], r != 0)) {
+      if (!side_.bit(models_.not_first[bin * kGapClasses + gap], r != 0)) {
         apex = ranked_[0].v;
         return Status::success();
       }
