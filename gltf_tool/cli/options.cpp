@@ -70,6 +70,8 @@ const OptionRow kOptions[] = {
        c.encode().context_levels = uint32_t(n);
        return true;
      }},
+    {{"--method"}, kConnectivity, true,
+     [](Context& c) { return parse_method(c.value, c.encode().method, c.error); }},
     {{"--prior"}, kConnectivity, true,
      [](Context& c) { return parse_prior(c.value, c.encode().connectivity.prior, c.error); }},
     {{"--range"}, kConnectivity, true,
@@ -174,6 +176,23 @@ bool parse_options(int argc, char** argv, int first, Command command, Options& o
     if (!row->apply(context)) return false;
   }
   return true;
+}
+
+bool parse_method(const std::string& v, gencode::Method& method, std::string& error) {
+  if (v == "auto") method = gencode::Method::Auto;
+  else if (v == "classic") method = gencode::Method::Classic;
+  else if (v == "mixed") method = gencode::Method::Mixed;
+  else return error = "--method wants auto, classic or mixed, not '" + v + "'", false;
+  return true;
+}
+
+const char* method_name(gencode::Method method) {
+  switch (method) {
+    case gencode::Method::Auto: return "auto";
+    case gencode::Method::Classic: return "classic";
+    case gencode::Method::Mixed: return "mixed";
+  }
+  return "?";
 }
 
 bool parse_prior(const std::string& v, gencode::Prior& prior, std::string& error) {

@@ -51,6 +51,9 @@ bool parse_options(int argc, char** argv, int first, Command command, Options& o
 // nearest step (gencode::range_step_for_base), and `note`, when given, says which step and
 // exact ratio it took; --range distance (the default) or circumradius.
 bool parse_prior(const std::string& name, gencode::Prior& prior, std::string& error);
+// --method auto (the default: per mesh, the smaller stream), classic or mixed.
+bool parse_method(const std::string& name, gencode::Method& method, std::string& error);
+const char* method_name(gencode::Method method);
 bool parse_range_precision(const std::string& name, uint32_t& precision, uint32_t& step, std::string& error,
                            std::string* note = nullptr);
 bool parse_range_kind(const std::string& name, gencode::RangeKind& kind, std::string& error);
