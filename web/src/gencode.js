@@ -29,6 +29,8 @@ export const DEFAULT_LIMITS = Object.freeze({
   maxAttributeBytes: 2 ** 32,
 });
 const LIMIT_KEYS = Object.keys(DEFAULT_LIMITS);
+// The module is wasm32 with at most 4 GB of memory: no one allocation reaches that.
+const MAX_ALLOCATION = 2 ** 32 - 2 ** 24;
 
 /** An error of the decoder: a stream it refuses, with the decoder's message. */
 export class GencodeError extends Error {
@@ -121,7 +123,7 @@ export class Decoder {
   _attach(instance) {
     this._x = instance.exports;
     if (this._x._initialize) this._x._initialize();
-    this._limitsPtr = this._x.gc_malloc(8 * LIMIT_KEYS.length);
+    this._limitsPtr = this._x.gc_malloc(8 * LIMIT_KEYS.length) >>> 0;
   }
 
   /** The format version this decoder implements, as [major, minor]. */
@@ -144,14 +146,14 @@ export class Decoder {
   _message() {
     const x = this._x;
     const m = new Uint8Array(x.memory.buffer);
-    const p = x.gc_error();
+    const p = x.gc_error() >>> 0;
     let e = p;
     while (m[e] !== 0) e++;
     return new TextDecoder().decode(m.subarray(p, e));
   }
 
   _readTable() {
-    const t = new Float64Array(this._x.memory.buffer, this._x.gc_table(), 16 + 32 + 8 * 256);
+    const t = new Float64Array(this._x.memory.buffer, this._x.gc_table() >>> 0, 16 + 32 + 8 * 256);
     const d = t[4];
     const info = {
       versionMajor: t[0], versionMinor: t[1], flags: t[2], vertexCount: t[3], dimension: d, bits: t[5],
@@ -173,7 +175,8 @@ export class Decoder {
     if (ArrayBuffer.isView(bytes)) bytes = new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength);
     else if (bytes instanceof ArrayBuffer) bytes = new Uint8Array(bytes);
     else throw new GencodeError('the stream must be an ArrayBuffer or a typed array');
-    const p = this._x.gc_malloc(bytes.length);
+    if (bytes.length > MAX_ALLOCATION) throw new GencodeError(`a stream of ${bytes.length} bytes does not fit the decoder's 4 GB memory`);
+    const p = this._x.gc_malloc(bytes.length) >>> 0;
     if (!p) throw new GencodeError(`cannot allocate ${bytes.length} bytes for the stream`);
     new Uint8Array(this._x.memory.buffer, p, bytes.length).set(bytes);
     return [p, bytes.length];
@@ -238,7 +241,8 @@ export class Decoder {
         const info = this._readTable();
         const values = info.vertexCount * info.dimension;
         const alloc = (bytesNeeded) => {
-          const q = x.gc_malloc(bytesNeeded);
+          if (bytesNeeded > MAX_ALLOCATION) throw new GencodeError(`${bytesNeeded} bytes of output do not fit the decoder's 4 GB memory`);
+          const q = x.gc_malloc(bytesNeeded) >>> 0;
           if (!q) throw new GencodeError(`cannot allocate ${bytesNeeded} bytes of output`);
           owned.push(q);
           return q;
@@ -250,7 +254,7 @@ export class Decoder {
         const cellPtr = options.cells === false || info.cellSize === 0 ? 0 : alloc(4 * cellValues);
         const attrPtrs = info.attributes.map((a) =>
           wantAttr === true || (Array.isArray(wantAttr) && wantAttr.includes(a.id)) ? alloc(a.outputBytes) : 0);
-        new Uint32Array(x.memory.buffer, x.gc_outputs(), attrPtrs.length).set(attrPtrs);
+        new Uint32Array(x.memory.buffer, x.gc_outputs() >>> 0, attrPtrs.length).set(attrPtrs);
         if (!x.gc_decode(p, n, posPtr, gridPtr, cellPtr, attrPtrs.length, limitsPtr))
           throw new GencodeError(this._message());
         const buf = x.memory.buffer;
