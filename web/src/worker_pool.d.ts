@@ -1,0 +1,9 @@
+// Type declarations of src/worker_pool.js.
+import type { Bytes, DecodedMesh, DecodeOptions, Limits, WasmSource } from './gencode.js';
+
+export class GencodeWorkerPool {
+  static create(options?: { workers?: number; wasm?: WasmSource; limits?: Partial<Limits>; workerURL?: string | URL }): Promise<GencodeWorkerPool>;
+  readonly size: number;
+  decode(bytes: Bytes, options?: DecodeOptions): Promise<DecodedMesh>;
+  terminate(): void;
+}
