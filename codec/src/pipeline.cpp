@@ -11,6 +11,7 @@
 #include "attribute_traversal.h"
 #include "connectivity/coder.h"
 #include "dequantize.h"
+#include "exact/int128.h"
 #include "kdtree_coder.h"
 #include "mixed/mixed_coder.h"
 #include "stream_format.h"
@@ -445,8 +446,6 @@ std::vector<uint32_t> canonical_cells(const uint32_t* cells, size_t count, uint3
               sorted.begin() + c * stride);
   return sorted;
 }
-
-using u128 = unsigned __int128;
 
 // Up to three vertices, a canonical row packs into one 128-bit integer: sorting those is a
 // plain integer sort (the common case of triangle meshes, several times faster).

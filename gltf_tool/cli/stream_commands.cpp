@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atomic_file.h"
 #include "dump.h"
 #include "exit_status.h"
 #include "gencode.h"
@@ -28,13 +29,6 @@ bool read_file(const std::string& path, std::vector<uint8_t>& bytes, std::string
   return true;
 }
 
-bool write_file(const std::string& path, const std::vector<uint8_t>& bytes, std::string& error) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) return error = "cannot create " + path, false;
-  f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-  if (!f) return error = "cannot write " + path, false;
-  return true;
-}
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -86,7 +80,7 @@ int run_encode(const Options& args) {
                                             args.encode, result);
   const double encode_ms = ms_since(t0);
   if (!st) return fail(in + ": " + st.message);
-  if (!write_file(out, result.stream, error)) return fail(error);
+  if (!gencode::io::write_file_atomically(out, result.stream.data(), result.stream.size(), error)) return fail(error);
 
   // With --verify, decode the stream back at once and check it against the input: the report
   // then states what a reader of OUT will get. Off by default: it costs a whole decode.

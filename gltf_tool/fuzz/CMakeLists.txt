@@ -12,7 +12,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 add_executable(fuzz_gltf_decompress fuzz_gltf_decompress.cpp ../gltf/gltf_transcoder.cpp)
 target_include_directories(fuzz_gltf_decompress PRIVATE ../gltf ${STB_INCLUDE_DIR})
-target_link_libraries(fuzz_gltf_decompress PRIVATE gencode_static nlohmann_json::nlohmann_json)
+target_link_libraries(fuzz_gltf_decompress PRIVATE gencode_static gencode_io nlohmann_json::nlohmann_json)
 target_link_options(fuzz_gltf_decompress PRIVATE -fsanitize=fuzzer)
 
 set_target_properties(fuzz_mesh_io fuzz_gltf_decompress PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -7,4 +7,4 @@ target_link_libraries(gencode_tinygltf PUBLIC nlohmann_json::nlohmann_json draco
 # The glTF binding (EXT_gencode_compression over tinygltf models) and its commands.
 add_library(gencode_gltf STATIC gltf_transcoder.cpp gltf_commands.cpp)
 target_include_directories(gencode_gltf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gencode_gltf PUBLIC gencode_tinygltf gencode_static nlohmann_json::nlohmann_json)
+target_link_libraries(gencode_gltf PUBLIC gencode_tinygltf gencode_static gencode_io nlohmann_json::nlohmann_json)

@@ -7,11 +7,11 @@
 
 #include <cctype>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "atomic_file.h"
 #include "gltf_transcoder.h"
 
 namespace gltf_commands {
@@ -63,10 +63,8 @@ void print_primitive(const gltf_transcoder::PrimitiveReport& p, bool decoding) {
 }
 
 bool write_report(const std::string& path, const Report& report, std::string& error) {
-  std::ofstream f(path);
-  if (!f) return error = "cannot create " + path, false;
-  f << report_json(report).dump(2) << "\n";
-  return bool(f) || (error = "cannot write " + path, false);
+  const std::string text = report_json(report).dump(2) + "\n";
+  return gencode::io::write_file_atomically(path, text.data(), text.size(), error);
 }
 
 // A progress bar on a terminal, for assets of several primitives.

@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atomic_file.h"
 #include "gencode.h"
 
 namespace gltf_transcoder {
@@ -417,6 +418,28 @@ struct CodedAttribute {
   uint32_t id = 0;
 };
 
+// Float values back in the domain glTF gives their semantic: quantisation can leave a colour
+// at 1.00003 or a normal a little off unit length, which a loader may refuse
+// (ACCESSOR_NON_CLAMPED, ACCESSOR_NON_UNIT). Colours and weights are clamped to 0..1, normals
+// and tangents' directions made unit length again (a tangent's w stays its sign).
+void keep_in_domain(const std::string& semantic, uint32_t components, std::vector<uint8_t>& bytes) {
+  const size_t n = bytes.size() / 4;
+  std::vector<float> v(n);
+  std::memcpy(v.data(), bytes.data(), n * 4);
+  if (starts_with(semantic, "COLOR_") || starts_with(semantic, "WEIGHTS_")) {
+    for (float& x : v) x = std::min(1.0f, std::max(0.0f, x));
+  } else if ((semantic == "NORMAL" && components == 3) || (semantic == "TANGENT" && components == 4)) {
+    for (size_t i = 0; i + components <= n; i += components) {
+      const double length = std::sqrt(double(v[i]) * v[i] + double(v[i + 1]) * v[i + 1] + double(v[i + 2]) * v[i + 2]);
+      if (length > 0)
+        for (int c = 0; c < 3; ++c) v[i + size_t(c)] = float(double(v[i + size_t(c)]) / length);
+    }
+  } else {
+    return;
+  }
+  std::memcpy(bytes.data(), v.data(), n * 4);
+}
+
 // Decodes one stream and returns each accessor's data (in accessor order of `coded`, then the
 // indices), checking it against the accessors' descriptions.
 bool decode_primitive(const Model& model, const uint8_t* data, size_t size, const std::vector<CodedAttribute>& coded,
@@ -450,6 +473,8 @@ bool decode_primitive(const Model& model, const uint8_t* data, size_t size, cons
       return error = "attribute " + c.semantic + " decodes to " + std::to_string(decoded.attributes[k].size()) +
                      " bytes, its accessor describes " + std::to_string(accessor_raw_bytes(model, c.accessor)),
              false;
+    if (ai.type == gencode::ComponentType::Float32 && c.target < 0)
+      keep_in_domain(c.semantic, ai.components, decoded.attributes[k]);
     outputs.push_back(std::move(decoded.attributes[k]));
   }
   index_bytes.clear();
@@ -497,6 +522,21 @@ bool check_references(const Model& model, std::string& error) {
     if (model.bufferViews[i].buffer < 0 || size_t(model.bufferViews[i].buffer) >= model.buffers.size())
       return error = "buffer view " + std::to_string(i) + " names a missing buffer", false;
   return true;
+}
+
+// glTF wants every vertex attribute element aligned to 4 bytes (an int8 VEC3 normal takes 3): such
+// data gets each element padded to a multiple of 4, and the stride to give its buffer view
+// (0: tightly packed already, no stride needed).
+size_t align_vertex_elements(const Model& model, int accessor, std::vector<uint8_t>& bytes) {
+  const Accessor& a = model.accessors[size_t(accessor)];
+  const size_t element = size_t(component_count(a.type)) * size_t(component_bytes(a.componentType));
+  if (element == 0 || element % 4 == 0) return 0;
+  const size_t stride = (element + 3) / 4 * 4;
+  std::vector<uint8_t> padded(a.count * stride, 0);
+  for (size_t i = 0; i < a.count && (i + 1) * element <= bytes.size(); ++i)
+    std::memcpy(padded.data() + i * stride, bytes.data() + i * element, element);
+  bytes = std::move(padded);
+  return stride;
 }
 
 // compress_model's steps, in the order it takes them. A primitive goes through read_primitive
@@ -563,8 +603,14 @@ Read read_primitive(const Model& model, const Primitive& p, const CompressOption
   auto pos_it = p.attributes.find("POSITION");
   if (pos_it == p.attributes.end()) return why = "no POSITION", Read::skip;
   const Accessor& pos_acc = model.accessors[size_t(pos_it->second)];
-  if (pos_acc.type != TINYGLTF_TYPE_VEC3 || pos_acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
-    return why = "POSITION is not float VEC3", Read::skip;
+  // Float, or quantised as KHR_mesh_quantization allows (8 or 16 bits, normalised or not, with
+  // the node's transform giving the scale): read as the values they stand for.
+  const int ct = pos_acc.componentType;
+  if (pos_acc.type != TINYGLTF_TYPE_VEC3 ||
+      (ct != TINYGLTF_COMPONENT_TYPE_FLOAT && ct != TINYGLTF_COMPONENT_TYPE_BYTE &&
+       ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_SHORT &&
+       ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT))
+    return why = "POSITION is not a VEC3 of float, byte or short", Read::skip;
   d.position_accessor = pos_it->second;
   const size_t n = pos_acc.count;
   if (!read_accessor(model, pos_it->second, false, d.positions, error)) return Read::fail;
@@ -642,6 +688,9 @@ Rewired rewire_accessors(Model& model, std::vector<int>& uses, Primitive& p, Pri
   Rewired w;
   w.position_accessor = claim_accessor(model, uses, d.position_accessor);
   p.attributes["POSITION"] = w.position_accessor;
+  // The stream's positions decode as float32, in the accessor's own (possibly quantised) space.
+  model.accessors[size_t(w.position_accessor)].componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  model.accessors[size_t(w.position_accessor)].normalized = false;
   for (CodedAttribute& c : d.coded) {
     c.accessor = claim_accessor(model, uses, c.accessor);
     if (c.target < 0) p.attributes[c.semantic] = c.accessor;
@@ -726,21 +775,28 @@ void extension_json(Primitive& p, const std::vector<CodedAttribute>& coded, size
 
 // The uncompressed copy (--fallback): the decoded data of every coded accessor.
 struct FallbackCopy {
+  struct Slot {
+    int accessor = -1;
+    size_t data = 0;    // index into data
+    size_t stride = 0;  // a byteStride for padded vertex data, else 0
+  };
   std::vector<std::vector<uint8_t>> data;
-  std::vector<std::pair<int, size_t>> slots;  // accessor, index into data
+  std::vector<Slot> slots;
 };
 
-void keep_fallback_copy(const PrimitiveData& d, const Rewired& w, Decoded& decoded, FallbackCopy& fallback) {
+void keep_fallback_copy(const Model& model, const PrimitiveData& d, const Rewired& w, Decoded& decoded,
+                        FallbackCopy& fallback) {
   std::vector<uint8_t> pos_bytes;
   append_typed(pos_bytes, decoded.positions, TINYGLTF_COMPONENT_TYPE_FLOAT);
-  fallback.slots.emplace_back(w.position_accessor, fallback.data.size());
+  fallback.slots.push_back({w.position_accessor, fallback.data.size(), 0});
   fallback.data.push_back(std::move(pos_bytes));
   for (size_t k = 0; k < d.coded.size(); ++k) {
-    fallback.slots.emplace_back(d.coded[k].accessor, fallback.data.size());
+    const size_t stride = align_vertex_elements(model, d.coded[k].accessor, decoded.outputs[k]);
+    fallback.slots.push_back({d.coded[k].accessor, fallback.data.size(), stride});
     fallback.data.push_back(std::move(decoded.outputs[k]));
   }
   if (w.indices_accessor >= 0) {
-    fallback.slots.emplace_back(w.indices_accessor, fallback.data.size());
+    fallback.slots.push_back({w.indices_accessor, fallback.data.size(), 0});
     fallback.data.push_back(std::move(decoded.index_bytes));
   }
 }
@@ -783,10 +839,11 @@ void add_fallback_buffer(Model& model, const FallbackCopy& fallback) {
     tinygltf::BufferView view;
     view.buffer = int(model.buffers.size());
     view.byteOffset = fb.data.size();
-    view.byteLength = fallback.data[slot.second].size();
-    fb.data.insert(fb.data.end(), fallback.data[slot.second].begin(), fallback.data[slot.second].end());
+    view.byteLength = fallback.data[slot.data].size();
+    view.byteStride = slot.stride;
+    fb.data.insert(fb.data.end(), fallback.data[slot.data].begin(), fallback.data[slot.data].end());
     model.bufferViews.push_back(view);
-    model.accessors[size_t(slot.first)].bufferView = int(model.bufferViews.size() - 1);
+    model.accessors[size_t(slot.accessor)].bufferView = int(model.bufferViews.size() - 1);
   }
   fb.name = "EXT_gencode_compression fallback";
   model.buffers.push_back(std::move(fb));
@@ -837,7 +894,7 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
       extension_json(p, d.coded, streams.size());
       streams.push_back(std::move(result.stream));
       coded_primitives.emplace_back(mi, pi);
-      if (options.fallback) keep_fallback_copy(d, w, decoded, fallback);
+      if (options.fallback) keep_fallback_copy(model, d, w, decoded, fallback);
       report.primitives.push_back(r);
     }
   }
@@ -891,6 +948,7 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
   if (!check_references(model, error)) return false;
   std::vector<std::vector<uint8_t>> extra;
   std::vector<int> accessor_of_extra;
+  std::vector<size_t> stride_of_extra;  // a byteStride for padded vertex data, else 0
   for (size_t mi = 0; mi < model.meshes.size(); ++mi)
     for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
       Primitive& p = model.meshes[mi].primitives[pi];
@@ -939,6 +997,8 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
       extra.push_back(std::move(pos_bytes));
       accessor_of_extra.push_back(pos->second);
       for (size_t k = 0; k < coded.size(); ++k) {
+        stride_of_extra.resize(extra.size() + 1, 0);
+        stride_of_extra[extra.size()] = align_vertex_elements(model, coded[k].accessor, outputs[k]);
         extra.push_back(std::move(outputs[k]));
         accessor_of_extra.push_back(coded[k].accessor);
       }
@@ -965,6 +1025,7 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
   if (!rebuild_buffers(model, std::move(extra), views, error)) return false;
   for (size_t k = 0; k < accessor_of_extra.size(); ++k) {
     model.accessors[size_t(accessor_of_extra[k])].bufferView = views[k];
+    if (k < stride_of_extra.size() && stride_of_extra[k]) model.bufferViews[size_t(views[k])].byteStride = stride_of_extra[k];
   }
   for (size_t k = 0; k < image_of_extra.size(); ++k) {
     model.images[size_t(image_of_extra[k])].bufferView = views[first_image + k];
@@ -1135,6 +1196,54 @@ bool load_model(const std::string& path, Model& model, std::string& error, std::
   return true;
 }
 
+namespace {
+// tinygltf writes the asset and its buffer files without checking the close; so it writes them
+// into a temporary folder beside the target, each file is checked against what it must hold
+// (a GLB's declared length, a .gltf that parses, each buffer's size), and only then are they
+// renamed into place, the buffers first: a failure leaves the old files, and no temporary.
+bool write_model_files(tinygltf::TinyGLTF& writer, Model& out, const std::string& path, bool binary,
+                       std::string& error) {
+  namespace fs = std::filesystem;
+  const std::string folder = gencode::io::temporary_folder_beside(path, error);
+  if (folder.empty()) return false;
+  const std::string name = fs::path(path).filename().string();
+  std::vector<std::string> files;  // written, in the order they are renamed
+  for (const tinygltf::Buffer& b : out.buffers)
+    if (!b.uri.empty() && b.uri.rfind("data:", 0) != 0) files.push_back(b.uri);
+  files.push_back(name);
+  auto check = [&]() -> bool {
+    if (!writer.WriteGltfSceneToFile(&out, folder + "/" + name, false, false, !binary, binary))
+      return error = path + ": cannot write", false;
+    std::error_code ec;
+    for (const tinygltf::Buffer& b : out.buffers) {
+      if (b.uri.empty() || b.uri.rfind("data:", 0) == 0) continue;
+      if (fs::file_size(folder + "/" + b.uri, ec) != b.data.size() || ec)
+        return error = path + ": cannot write its buffer " + b.uri, false;
+    }
+    std::vector<uint8_t> bytes;
+    if (!read_bytes(folder + "/" + name, bytes)) return error = path + ": cannot write", false;
+    if (binary) {
+      uint32_t length = 0;
+      if (bytes.size() >= 12) std::memcpy(&length, bytes.data() + 8, 4);
+      if (bytes.size() < 12 || length != bytes.size()) return error = path + ": cannot write (incomplete)", false;
+    } else if (nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false).is_discarded()) {
+      return error = path + ": cannot write (incomplete)", false;
+    }
+    const fs::path dir = fs::path(path).parent_path();
+    for (const std::string& f : files) {
+      fs::rename(folder + "/" + f, dir / f, ec);
+      if (ec) return error = (dir / f).string() + ": cannot replace it: " + ec.message(), false;
+    }
+    return true;
+  };
+  const bool ok = check();
+  std::error_code ec;
+  fs::remove_all(folder, ec);
+  return ok;
+}
+
+}  // namespace
+
 bool save_model(const Model& model, const std::string& path, const std::string& input_path, std::string& error) {
   namespace fs = std::filesystem;
   tinygltf::TinyGLTF writer;
@@ -1162,9 +1271,7 @@ bool save_model(const Model& model, const std::string& path, const std::string& 
         fs::copy_file(from, to, ec);
       }
     }
-  if (!writer.WriteGltfSceneToFile(&out, path, false, false, !binary, binary))
-    return error = "cannot write " + path, false;
-  return true;
+  return write_model_files(writer, out, path, binary, error);
 }
 
 size_t asset_bytes(const std::string& path) {

@@ -3,6 +3,7 @@
 add_library(gencode_io STATIC
   mesh_io.cpp
   files.cpp
+  atomic_file.cpp
   chunked_writer.cpp
   obj.cpp
   off.cpp

@@ -1,21 +1,21 @@
 // The file a writer fills. Writers append text to `text` and call spill() after each record:
 // once the text holds kChunk bytes it goes to the file, so an output is never held whole (a
 // binary PLY of 10^7 triangles is 170 MB) and the same buffer pages are written over rather
-// than fresh ones touched. The file is created at the first spill or at finish(): a writer that
-// refuses before its first kChunk bytes leaves no file behind.
+// than fresh ones touched. The output is an AtomicFile: it replaces the target at finish() only,
+// so a writer that refuses or fails midway leaves no file behind.
 #pragma once
 
 #include <cstddef>
 #include <string>
 
-#include "files.h"
+#include "atomic_file.h"
 
 namespace gencode::io {
 
 class ChunkedWriter {
  public:
   static constexpr size_t kChunk = size_t(1) << 18;
-  explicit ChunkedWriter(std::string path) : path_(std::move(path)) { text.reserve(kChunk + 4096); }
+  explicit ChunkedWriter(std::string path) : file_(std::move(path)) { text.reserve(kChunk + 4096); }
   std::string text;
   void spill() {
     if (text.size() >= kChunk) flush();
@@ -25,9 +25,7 @@ class ChunkedWriter {
 
  private:
   void flush();
-  std::string path_, reason_;
-  File file_;
-  bool ok_ = true, opened_ = false;
+  AtomicFile file_;
 };
 
 }  // namespace gencode::io

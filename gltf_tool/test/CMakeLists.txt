@@ -9,7 +9,8 @@ gtest_discover_tests(gltf_tool_tests DISCOVERY_TIMEOUT 60)
 # is asserted (times are for the bench's reader, not for tests).
 add_test(NAME bench_smoke COMMAND gencode_bench --repeats 1 ${GENCODE_TESTDATA_DIR}/samples)
 # glTF-Validator (npm, installed into .tools/ by scripts/install_deps.sh) on the transcoder's
-# outputs: the shipped assets, and the corpus when it is there.
+# outputs: the shipped assets (and those in other encodings), and the corpus when it is there.
 add_test(NAME gltf_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator_test.sh $<TARGET_FILE:gencode>
-         ${CMAKE_SOURCE_DIR}/.tools ${GENCODE_TESTDATA_DIR}/gltf ${GENCODE_CORPUS_DIR}/gltf)
+         ${CMAKE_SOURCE_DIR}/.tools ${GENCODE_TESTDATA_DIR}/gltf ${GENCODE_TESTDATA_DIR}/gltf_encodings
+         ${GENCODE_CORPUS_DIR}/gltf)
 add_test(NAME gencode_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gencode> ${GENCODE_TESTDATA_DIR})

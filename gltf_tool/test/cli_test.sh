@@ -124,4 +124,18 @@ check compress-not-gltf 2 "$bin" compress "$data/samples/fandisk_points.ply" "$t
 check compress-missing 1 "$bin" compress "$tmp/nope.glb" "$tmp/x.glb"
 printf 'glTF\002\000\000\000' >"$tmp/broken.glb"
 check decompress-broken 1 "$bin" decompress "$tmp/broken.glb" "$tmp/x.glb"
+# Writes that cannot lose data (issue 14.4): a failed write leaves no file, no temporary, and
+# exits non-zero; compressing a file onto itself replaces it with a complete output only.
+check compress-missing-folder 1 "$bin" compress "$data/gltf/Box.glb" "$tmp/no/such/box.glb"
+expect_text compress-missing-folder "$tmp/err" "cannot create"
+check encode-missing-folder 1 "$bin" encode "$tmp/tri.obj" "$tmp/no/such/tri.gnc"
+check decode-missing-folder 1 "$bin" decode "$tmp/tri.gnc" "$tmp/no/such/tri.ply"
+check report-missing-folder 1 "$bin" compress "$data/gltf/Box.glb" "$tmp/box_rep.glb" --report "$tmp/no/r.json" --quiet
+cp "$data/gltf/Box.glb" "$tmp/self.glb"
+check compress-onto-itself 0 "$bin" compress "$tmp/self.glb" "$tmp/self.glb" --quiet
+check compress-onto-itself-decodes 0 "$bin" decompress "$tmp/self.glb" "$tmp/self_plain.glb" --quiet
+"$bin" compress "$data/gltf/Box.glb" "$tmp/selfg.gltf" --quiet && "$bin" decompress "$tmp/selfg.gltf" "$tmp/selfg.gltf" --quiet
+check gltf-onto-itself 0 "$bin" compress "$tmp/selfg.gltf" "$tmp/selfg.gltf" --quiet
+check gltf-onto-itself-decodes 0 "$bin" dump "$tmp/selfg.gltf"
+if ls -A "$tmp" | grep -q 'tmp-'; then echo "FAIL temporaries left behind: $(ls -A "$tmp" | grep tmp-)"; failures=$((failures + 1)); fi
 [ "$failures" -eq 0 ] && echo "all CLI tests passed" || { echo "$failures CLI test(s) failed"; exit 1; }

@@ -581,6 +581,106 @@ TEST(GltfTranscoder, RefusesCorruptStreamsWithAMessage) {
 
 // The shipped assets (real Khronos samples, one Draco-compressed), and every asset of the corpus
 // when ../shared is there.
+// Every vertex attribute of a plain model is 4-byte aligned: its offset, and its stride (or its
+// element when tightly packed), as the glTF-Validator checks (MESH_PRIMITIVE_ACCESSOR_UNALIGNED).
+void expect_vertex_data_aligned(const tinygltf::Model& m) {
+  for (const auto& mesh : m.meshes)
+    for (const auto& p : mesh.primitives)
+      for (const auto& kv : p.attributes) {
+        const tinygltf::Accessor& a = m.accessors[size_t(kv.second)];
+        if (a.bufferView < 0) continue;
+        const tinygltf::BufferView& v = m.bufferViews[size_t(a.bufferView)];
+        const size_t element = size_t(comps_of(a.type) * bytes_of(a.componentType));
+        EXPECT_EQ((v.byteOffset + a.byteOffset) % 4, 0u) << kv.first;
+        EXPECT_EQ((v.byteStride ? v.byteStride : element) % 4, 0u) << kv.first;
+      }
+}
+
+// KHR_mesh_quantization input (gltf-transform quantize: int16 normalised positions, int8
+// normals, int16 texture coordinates) is compressed, not skipped; decoded, the positions are
+// float32 within a grid step of what the int16 values stood for, and every attribute is aligned.
+TEST(GltfTranscoder, QuantizedInputIsCompressed) {
+  const std::string path = std::string(GENCODE_TESTDATA_DIR) + "/gltf_encodings/Box_quantized.glb";
+  tinygltf::Model original;
+  std::string error;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(gltf_transcoder::load_model(path, original, error, warnings)) << error;
+  const tinygltf::Accessor& qa = original.accessors[size_t(original.meshes[0].primitives[0].attributes.at("POSITION"))];
+  ASSERT_EQ(qa.componentType, TINYGLTF_COMPONENT_TYPE_SHORT);
+  ASSERT_TRUE(qa.normalized);
+  tinygltf::Model model = original;
+  CompressOptions options;
+  Report report;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, options, report, error)) << error;
+  ASSERT_EQ(report.primitives.size(), 1u);
+  EXPECT_TRUE(report.primitives[0].skipped.empty()) << report.primitives[0].skipped;
+  EXPECT_GT(report.primitives[0].stream_bytes, 0u);
+  Report back;
+  ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
+  const tinygltf::Accessor& pa = model.accessors[size_t(model.meshes[0].primitives[0].attributes.at("POSITION"))];
+  EXPECT_EQ(pa.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  EXPECT_FALSE(pa.normalized);
+  std::vector<double> before = values_of(original, original.meshes[0].primitives[0].attributes.at("POSITION"));
+  for (double& v : before) v = std::max(v / 32767.0, -1.0);
+  const std::vector<double> after = values_of(model, model.meshes[0].primitives[0].attributes.at("POSITION"));
+  ASSERT_EQ(before.size(), after.size());
+  const double step = 2.0 / double((1u << options.encode.bits) - 1);
+  for (size_t j = 0; j < after.size(); j += 3) {
+    double best = 1e300;
+    for (size_t i = 0; i < before.size(); i += 3)
+      best = std::min(best, std::max({std::abs(before[i] - after[j]), std::abs(before[i + 1] - after[j + 1]),
+                                      std::abs(before[i + 2] - after[j + 2])}));
+    EXPECT_LE(best, step) << "decoded vertex " << j / 3;
+  }
+  EXPECT_EQ(model.nodes, original.nodes);  // the quantisation's node scale is kept
+  expect_vertex_data_aligned(model);
+}
+
+// Decoded float attributes stay in the domain glTF gives them (issue 14.3), on every shipped and
+// corpus asset: colours and weights in 0..1, normals and tangents' directions unit length.
+TEST(GltfTranscoder, DecodedValuesStayInTheirDomain) {
+  std::vector<fs::path> roots = {fs::path(GENCODE_TESTDATA_DIR) / "gltf", fs::path(GENCODE_TESTDATA_DIR) / "gltf_encodings"};
+  const fs::path corpus = fs::path(GENCODE_CORPUS_DIR) / "gltf";
+  if (fs::exists(corpus)) roots.push_back(corpus);
+  std::vector<fs::path> files;
+  for (const fs::path& root : roots)
+    for (const auto& entry : fs::recursive_directory_iterator(root))
+      if (entry.path().extension() == ".gltf" || entry.path().extension() == ".glb") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  size_t colours = 0, weights = 0, normals = 0;
+  for (const fs::path& path : files) {
+    SCOPED_TRACE(path.string());
+    tinygltf::Model model;
+    std::string error;
+    std::vector<std::string> warnings;
+    ASSERT_TRUE(gltf_transcoder::load_model(path.string(), model, error, warnings)) << error;
+    Report report, back;
+    ASSERT_TRUE(gltf_transcoder::compress_model(model, CompressOptions{}, report, error)) << error;
+    ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
+    for (const auto& mesh : model.meshes)
+      for (const auto& p : mesh.primitives)
+        for (const auto& kv : p.attributes) {
+          const tinygltf::Accessor& a = model.accessors[size_t(kv.second)];
+          if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) continue;
+          const std::vector<double> v = values_of(model, kv.second);
+          const std::string& name = kv.first;
+          if (name.rfind("COLOR_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0) {
+            for (double x : v) ASSERT_TRUE(x >= 0.0 && x <= 1.0) << name << " " << x;
+            (name[0] == 'C' ? colours : weights) += v.size();
+          } else if ((name == "NORMAL" && a.type == TINYGLTF_TYPE_VEC3) || (name == "TANGENT" && a.type == TINYGLTF_TYPE_VEC4)) {
+            const size_t k = name == "NORMAL" ? 3 : 4;
+            for (size_t i = 0; i + k <= v.size(); i += k) {
+              const double length = std::sqrt(v[i] * v[i] + v[i + 1] * v[i + 1] + v[i + 2] * v[i + 2]);
+              if (length > 0) ASSERT_NEAR(length, 1.0, 1e-6) << name << " " << i / k;  // 0: a degenerate input
+            }
+            normals += v.size() / k;
+          }
+        }
+  }
+  EXPECT_GT(colours + weights + normals, 0u);
+  std::printf("checked %zu colour, %zu weight values and %zu normals and tangents\n", colours, weights, normals);
+}
+
 TEST(GltfTranscoder, RealAssetsRoundTrip) {
   std::vector<fs::path> roots = {fs::path(GENCODE_TESTDATA_DIR) / "gltf"};
   const fs::path corpus = fs::path(GENCODE_CORPUS_DIR) / "gltf";

@@ -405,7 +405,8 @@ void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, 
     manifold = false;
     coded_bytes.clear();
   }
-  if (!manifold) encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, false, coded_bytes, decoded_cells);
+  if (!manifold)
+    encode_pass(grid, grid_coords, vertex_count, cell_size, cells, in, options, false, coded_bytes, decoded_cells);
   connectivity_write_header(cell_size, cell_count, options, manifold, out);
   out.insert(out.end(), coded_bytes.begin(), coded_bytes.end());
 }

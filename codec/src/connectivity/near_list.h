@@ -245,7 +245,7 @@ class NearList {
   }
 
   // the list's length and its last G stay for the Delaunay search. The same face again before the
-  // next attach (the decoder's near_apex after delaunay_context) finds the same list: it is
+  // next attach (the decoder's apex() after delaunay_context) finds the same list: it is
   // copied back, as the callers reorder near_.
   void gather_near(uint32_t face) {
     if (face == gathered_face_) {
@@ -271,7 +271,7 @@ class NearList {
   CircumcentreFace circle(uint32_t face) const {
     const uint32_t* tau = front_.sorted_vertices(face);
     CircumcentreFace c;
-    c.set(coords_ + size_t(tau[0]) * d_, coords_ + size_t(tau[1]) * d_, coords_ + size_t(front_.first_apex(face)) * d_, d_,
+    c.set(front_.point(tau[0]), front_.point(tau[1]), front_.point(front_.first_apex(face)), d_,
           circumcentre_narrow64_);
     return c;
   }

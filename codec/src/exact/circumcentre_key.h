@@ -71,7 +71,7 @@ inline double circumcentre_height(const CircumcentreKey& k, u128 uu) {
 }
 
 // The squared circumradius of the triangle (a, b, w) of key k (not degenerate), uu = |b - a|^2,
-// for prior 4's search bound: R^2 = uu (D + e^2) / (4 D), in binary64 within a factor 1 + 2^-48
+// for the Delaunay prior's search bound: R^2 = uu (D + e^2) / (4 D), in binary64 within a factor 1 + 2^-48
 // (four conversions of two roundings at most, one sum, one product, one division).
 inline double circumcentre_radius2(const CircumcentreKey& k, u128 uu) {
   const double den = u128_to_double(k.den);

@@ -1,5 +1,5 @@
 // The signed-circumsphere prior for cells of any dimension k >= 2 (tetrahedra and beyond; the
-// triangle case has a faster equivalent in circumcentre_prior.h): the Delaunay criterion of
+// triangle case has a faster equivalent in circumcentre_key.h): the Delaunay criterion of
 // Lewiner et al., GEncode, section 5, generalised with Cayley-Menger/Gram algebra and kept exact.
 //
 // For the front face tau (k vertices t0..t_{k-1}, edge vectors u_i = t_i - t0, Gram matrix G,
@@ -121,7 +121,7 @@ class CircumsphereFace {
     if (adjugate_) prepare_adjugate();
   }
 
-  // The squared circumradius of tau + w for the key of w (not degenerate), for prior 4's search
+  // The squared circumradius of tau + w for the key of w (not degenerate), for the Delaunay prior's search
   // bound, as circumcentre_radius2 for triangles. R^2 = rho^2 + h^2 with rho^2 = T / (4 det G),
   // T = -det [[G, b], [b^T, 0]] (tau's own circumradius) and h^2 = Pn^2 / (4 Qn det G), so
   // R^2 = (T Qn + Pn^2) / (4 Qn det G), exact integers; the quotient is taken in binary64 from

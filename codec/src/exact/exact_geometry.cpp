@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <array>
 
+#include "exact/int128.h"
+
 namespace gencode {
 namespace {
-
-using u128 = unsigned __int128;
-using i128 = __int128;
 
 constexpr int64_t kComponentLimit = int64_t(1) << kExactCoordinateBits;
 constexpr uint32_t kMaxEdgeValues = kMaxExactSimplexDimension * kMaxExactDimension;

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 
+#include "exact/int128.h"
+
 namespace gencode {
 namespace wide_int_detail {
 namespace {
-
-using u128 = unsigned __int128;
 
 uint32_t normalise(const uint64_t* a, uint32_t n) {
   while (n != 0 && a[n - 1] == 0) --n;
