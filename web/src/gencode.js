@@ -71,6 +71,12 @@ export async function compileDecoderModule(source) {
   if (source instanceof ArrayBuffer || ArrayBuffer.isView(source)) return WebAssembly.compile(source);
   const url = source ? new URL(source, typeof location === 'object' ? location.href : import.meta.url)
     : new URL('../dist/gencode_decoder.wasm', import.meta.url);
+  // Browsers: compile while downloading (needs the application/wasm type), else the plain way.
+  if (!(isNode && url.protocol === 'file:') && typeof WebAssembly.compileStreaming === 'function') {
+    try {
+      return await WebAssembly.compileStreaming(fetch(url));
+    } catch { /* a server without the wasm MIME type: fall through */ }
+  }
   return WebAssembly.compile(await loadBytes(url));
 }
 
