@@ -31,7 +31,9 @@ void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_sh
   edges_.reserve(edges);
   prev_.reserve(edges * 2);
   next_.reserve(edges * 2);
-  slot_bits_ = bits_for(edges + edges / 2);
+  local_.assign(size_t(1) << bits_for(vertices * 4 + kLocalWindow), LocalSlot{0, 0});
+  local_mask_ = local_.size() - 1;
+  slot_bits_ = 4;
   slots_.assign(size_t(1) << slot_bits_, Slot{0, 0});
   search_shift_ = search_shift;
   bucket_bits_ = bits_for(vertices + 1);
@@ -56,6 +58,12 @@ uint32_t SurfaceFront::add_vertex(const int64_t* p) {
 
 uint32_t SurfaceFront::find_edge(uint32_t a, uint32_t b) const {
   const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+  const size_t start = size_t(lo) * 4 + (hi & 3);
+  for (uint32_t k = 0; k < kLocalWindow; ++k) {
+    const LocalSlot& slot = local_[(start + k) & local_mask_];
+    if (slot.id == 0) return kNoIndex;
+    if (slot.hi == hi && edges_[slot.id - 1].lo == lo) return slot.id - 1;
+  }
   const uint64_t key = uint64_t(lo) << 32 | hi;
   const size_t mask = (size_t(1) << slot_bits_) - 1;
   for (size_t s = size_t(mix(key) >> (64 - slot_bits_));; s = (s + 1) & mask) {
@@ -65,27 +73,43 @@ uint32_t SurfaceFront::find_edge(uint32_t a, uint32_t b) const {
 }
 
 void SurfaceFront::grow_edges() {
+  std::vector<Slot> old(size_t(1) << (slot_bits_ + 1), Slot{0, 0});
+  old.swap(slots_);
   ++slot_bits_;
-  slots_.assign(size_t(1) << slot_bits_, Slot{0, 0});
   const size_t mask = (size_t(1) << slot_bits_) - 1;
-  for (uint32_t id = 0; id < edges_.size(); ++id) {
-    const uint64_t key = uint64_t(edges_[id].lo) << 32 | edges_[id].hi;
-    size_t s = size_t(mix(key) >> (64 - slot_bits_));
+  for (const Slot& o : old) {
+    if (o.id == 0) continue;
+    size_t s = size_t(mix(o.key) >> (64 - slot_bits_));
     while (slots_[s].id != 0) s = (s + 1) & mask;
-    slots_[s] = {key, id + 1};
+    slots_[s] = o;
   }
 }
 
 uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
   const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
-  const uint64_t key = uint64_t(lo) << 32 | hi;
-  if ((edges_.size() + 1) * 4 > (size_t(3) << slot_bits_)) grow_edges();  // load at most 3/4
-  const size_t mask = (size_t(1) << slot_bits_) - 1;
-  size_t s = size_t(mix(key) >> (64 - slot_bits_));
-  for (; slots_[s].id != 0; s = (s + 1) & mask)
-    if (slots_[s].key == key) return slots_[s].id - 1;
   const uint32_t id = uint32_t(edges_.size());
-  slots_[s] = {key, id + 1};
+  const size_t start = size_t(lo) * 4 + (hi & 3);
+  bool placed = false;
+  for (uint32_t k = 0; k < kLocalWindow && !placed; ++k) {
+    LocalSlot& slot = local_[(start + k) & local_mask_];
+    if (slot.id == 0) {
+      slot = {hi, id + 1};
+      placed = true;
+    } else if (slot.hi == hi && edges_[slot.id - 1].lo == lo) {
+      return slot.id - 1;
+    }
+  }
+  if (!placed) {
+    // The window is full: the edge is in the second table, or goes there.
+    const uint64_t key = uint64_t(lo) << 32 | hi;
+    if ((overflow_ + 1) * 4 > (size_t(3) << slot_bits_)) grow_edges();  // load at most 3/4
+    const size_t mask = (size_t(1) << slot_bits_) - 1;
+    size_t s = size_t(mix(key) >> (64 - slot_bits_));
+    for (; slots_[s].id != 0; s = (s + 1) & mask)
+      if (slots_[s].key == key) return slots_[s].id - 1;
+    slots_[s] = {key, id + 1};
+    ++overflow_;
+  }
   edges_.push_back({lo, hi, 0, 0, 0});
   prev_.push_back(kNoIndex), prev_.push_back(kNoIndex);
   next_.push_back(kNoIndex), next_.push_back(kNoIndex);

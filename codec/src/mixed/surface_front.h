@@ -104,13 +104,25 @@ class SurfaceFront {
   std::vector<uint32_t> triangles_, parents_;
   std::vector<Gate> gates_;
   std::vector<uint32_t> triangle_edges_;
-  // Open addressing on (lo, hi); a slot holds the key and edge id + 1 (0 empty).
+  // Edges are found by (lo, hi) in two tables. The first is laid out by vertex: kLocalWindow
+  // slots from 4 lo + (hi mod 4), holding hi and edge id + 1 (0 empty), so that the edges of vertices
+  // decoded close together sit close together in memory (the front touches recent vertices:
+  // a hashed table misses the cache on almost every lookup). An edge whose window is full goes
+  // to the second, an open-addressing table on a mixed hash of (lo, hi) with its key, which
+  // keeps a vertex of any valence at O(1) per lookup. Neither table changes what is decoded.
+  static constexpr uint32_t kLocalWindow = 8;
+  struct LocalSlot {
+    uint32_t hi, id;  // id + 1, 0 empty; a match on hi is confirmed by the edge's lo
+  };
+  std::vector<LocalSlot> local_;
+  size_t local_mask_ = 0;
   struct Slot {
     uint64_t key;
     uint32_t id;
   };
   std::vector<Slot> slots_;
   uint32_t slot_bits_ = 0;
+  size_t overflow_ = 0;  // edges in the second table
   std::vector<EdgeState> edges_;
   // Front lists: entry 2 * edge + side, side 0 in lo's list, 1 in hi's.
   std::vector<uint32_t> heads_, prev_, next_;
