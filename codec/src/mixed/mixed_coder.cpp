@@ -83,40 +83,41 @@ uint32_t length_bin(const int64_t* a, const int64_t* b) {
   return std::min(bit_length(m), kLengthBins - 1);
 }
 
-// The gap at a front vertex v between the gate edge v -> w and its front neighbour u, on the side
-// away from the gate triangle's third vertex c: 0 no neighbour, 1 .. 4 an angle below 75, 105,
-// 135, 180 degrees, 5 a reflex gap.
-uint32_t gap_bin(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
+// The front angle at a vertex v between the gate edge v -> w and its front neighbour u, on the
+// side away from the gate triangle's third vertex c: reflex when u lies on c's side of the edge
+// (the sign of (e x f) . (e x g)); else the angle's cosine is dot / norm.
+struct FrontAngle {
+  bool reflex;
+  double dot, norm;
+};
+
+FrontAngle front_angle(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
   double e[3], f[3], g[3];
   for (int i = 0; i < 3; ++i) e[i] = double(w[i] - v[i]), f[i] = double(u[i] - v[i]), g[i] = double(c[i] - v[i]);
   const double ef[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
   const double eg[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
   const double side = ef[0] * eg[0] + ef[1] * eg[1] + ef[2] * eg[2];
-  if (side > 0.0) return 5;
   const double dot = e[0] * f[0] + e[1] * f[1] + e[2] * f[2];
   const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
-  const double norm = std::sqrt(ee * ff);
-  if (dot > 0.25881904510252074 * norm) return 1;
-  if (dot > -0.25881904510252074 * norm) return 2;
-  if (dot > -0.7071067811865476 * norm) return 3;
+  return {side > 0.0, dot, std::sqrt(ee * ff)};
+}
+
+// For the choice among the predictions: 1 .. 4 an angle below 75, 105, 135, 180 degrees, 5 a
+// reflex gap (0, no neighbour, is the caller's).
+uint32_t gap_bin(const FrontAngle& g) {
+  if (g.reflex) return 5;
+  if (g.dot > 0.25881904510252074 * g.norm) return 1;
+  if (g.dot > -0.25881904510252074 * g.norm) return 2;
+  if (g.dot > -0.7071067811865476 * g.norm) return 3;
   return 4;
 }
 
-// The same gap, finer, for the new-vertex decision: 0 no neighbour, 1 .. 6 below 45, 60, 75, 90,
-// 120, 180 degrees, 7 reflex.
-uint32_t gap_class(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
-  double e[3], f[3], g[3];
-  for (int i = 0; i < 3; ++i) e[i] = double(w[i] - v[i]), f[i] = double(u[i] - v[i]), g[i] = double(c[i] - v[i]);
-  const double ef[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
-  const double eg[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
-  const double side = ef[0] * eg[0] + ef[1] * eg[1] + ef[2] * eg[2];
-  if (side > 0.0) return 7;
-  const double dot = e[0] * f[0] + e[1] * f[1] + e[2] * f[2];
-  const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
-  const double norm = std::sqrt(ee * ff);
+// Finer, for the new-vertex decision: 1 .. 6 below 45, 60, 75, 90, 120, 180 degrees, 7 reflex.
+uint32_t gap_class(const FrontAngle& g) {
+  if (g.reflex) return 7;
   static const double cosines[5] = {0.7071067811865476, 0.5, 0.25881904510252074, 0.0, -0.5};
   for (uint32_t k = 0; k < 5; ++k)
-    if (dot > cosines[k] * norm) return k + 1;
+    if (g.dot > cosines[k] * g.norm) return k + 1;
   return 6;
 }
 
@@ -209,8 +210,10 @@ class PositionCoder {
   PositionCoder(uint32_t blend, bool adaptive) : blend_(blend), adaptive_(adaptive) {}
 
   // p: the encoder's position in; the decoded position out.
+  // ppn, pnn: the front neighbours at a and at b (null: none); bin_a, bin_b their gap_bin (0 when
+  // there is none).
   Status code(Side& side, const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn,
-              const int64_t* pnn, int64_t* p) {
+              const int64_t* pnn, uint32_t bin_a, uint32_t bin_b, int64_t* p) {
     int64_t cand[kPredictors][3], blend[3];
     regular_apex_offset(pa, pb, pc, blend_, blend);
     bool have[kPredictors] = {true, ppn != nullptr, pnn != nullptr, false, false, false, false};
@@ -226,7 +229,7 @@ class PositionCoder {
     have[3] = have[1];
     have[4] = have[2];
     have[5] = have[6] = have[1] && have[2];
-    const uint32_t gctx = (have[1] ? gap_bin(pa, pb, ppn, pc) : 0) * kGapBins + (have[2] ? gap_bin(pb, pa, pnn, pc) : 0);
+    const uint32_t gctx = bin_a * kGapBins + bin_b;
     uint32_t chosen = 0;
     if (adaptive_)
       for (uint32_t k = 1; k < kPredictors; ++k)
@@ -292,7 +295,7 @@ struct EncoderOracle {
   std::vector<uint32_t> decoded_triangle;   // front triangle -> regular triangle
   // Every new vertex the front created, to replay the position coding with other modes.
   struct NewVertex {
-    uint32_t a, b, c, pn, nn;
+    uint32_t a, b, c, pn, nn, bin_a, bin_b;
     int64_t p[3];
   };
   std::vector<NewVertex> new_vertices;
@@ -412,9 +415,15 @@ class FrontPass {
     // The sharper of the two front angles at the gate's ends: a sharp one is usually closed by
     // the next triangle (its apex the front neighbour), a wide one takes a new vertex.
     const uint32_t pn = front_.first_neighbour(a, b), nn = front_.first_neighbour(b, a);
-    uint32_t gap = kGapClasses;
-    if (pn != kNoIndex) gap = gap_class(pa, pb, front_.position(pn), pc);
-    if (nn != kNoIndex) gap = std::min(gap, gap_class(pb, pa, front_.position(nn), pc));
+    uint32_t gap = kGapClasses, bin_a = 0, bin_b = 0;
+    if (pn != kNoIndex) {
+      const FrontAngle g = front_angle(pa, pb, front_.position(pn), pc);
+      gap = gap_class(g), bin_a = gap_bin(g);
+    }
+    if (nn != kNoIndex) {
+      const FrontAngle g = front_angle(pb, pa, front_.position(nn), pc);
+      gap = std::min(gap, gap_class(g)), bin_b = gap_bin(g);
+    }
     if (gap == kGapClasses) gap = 0;
     is_new = side_.bit(models_.is_new[bin * kGapClasses + gap], is_new);
     if (is_new) {
@@ -425,8 +434,8 @@ class FrontPass {
         for (int i = 0; i < 3; ++i) p[i] = oracle_->grid[size_t(apex_welded) * 3 + i];
       const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
       const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
-      if constexpr (Side::encoding) oracle_->new_vertices.push_back({a, b, c, pn, nn, {p[0], p[1], p[2]}});
-      Status st = positions_.code(side_, pa, pb, pc, ppn, pnn, p);
+      if constexpr (Side::encoding) oracle_->new_vertices.push_back({a, b, c, pn, nn, bin_a, bin_b, {p[0], p[1], p[2]}});
+      Status st = positions_.code(side_, pa, pb, pc, ppn, pnn, bin_a, bin_b, p);
       if (!st) return st;
       st = check_position(p);
       if (!st) return st;
@@ -811,7 +820,8 @@ size_t position_cost(const PositionEvents& events, uint32_t mode) {
   for (const EncoderOracle::NewVertex& v : events.new_vertices) {
     int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
     coder.code(side, at + size_t(v.a) * 3, at + size_t(v.b) * 3, at + size_t(v.c) * 3,
-               v.pn == kNoIndex ? nullptr : at + size_t(v.pn) * 3, v.nn == kNoIndex ? nullptr : at + size_t(v.nn) * 3, p);
+               v.pn == kNoIndex ? nullptr : at + size_t(v.pn) * 3, v.nn == kNoIndex ? nullptr : at + size_t(v.nn) * 3,
+               v.bin_a, v.bin_b, p);
   }
   enc.finish();
   return scratch.size();
