@@ -100,29 +100,32 @@ inline void lift_inverse(const PlaneRotation& p, int64_t* w) {
 // parallelogram point a + b - c, rounded per grid axis. Meshes of
 // near-regular triangles (remeshed, scanned) predict better with it; irregular, artist-made ones
 // without: the encoder tries each and keeps the smallest stream.
-inline void regular_apex_offset(const int64_t* a, const int64_t* b, const int64_t* c, uint32_t quarters,
-                                int64_t* offset) {
-  using namespace frame_detail;
-  offset[0] = offset[1] = offset[2] = 0;
-  if (quarters == 0) return;
+// The direction d = regular apex - parallelogram point, in grid units (false: a degenerate gate
+// triangle, no offset); the offset of a blend of `quarters` is round(quarters / 4 * d) per axis.
+inline bool regular_apex_direction(const int64_t* a, const int64_t* b, const int64_t* c, double* d) {
   double u[3], v[3];
   for (int k = 0; k < 3; ++k) {
     u[k] = double(b[k] - a[k]);
     v[k] = double(c[k] - a[k]);
   }
   const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-  if (!(uu > 0.0)) return;
+  if (!(uu > 0.0)) return false;
   const double uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
   const double t = uv / uu;
   double perp[3];
   for (int k = 0; k < 3; ++k) perp[k] = v[k] - t * u[k];
   const double pp = std::sqrt(perp[0] * perp[0] + perp[1] * perp[1] + perp[2] * perp[2]);
-  if (!(pp > 0.0)) return;
+  if (!(pp > 0.0)) return false;
   const double height = std::sqrt(uu) * 0.8660254037844386 / pp;  // sqrt(3) / 2, nearest binary64
-  double d[3];
   for (int k = 0; k < 3; ++k) d[k] = (v[k] - 0.5 * u[k]) - height * perp[k];
+  return true;
+}
+
+inline void regular_apex_offset(const double* d, bool valid, uint32_t quarters, int64_t* offset) {
+  offset[0] = offset[1] = offset[2] = 0;
+  if (quarters == 0 || !valid) return;
   const double alpha = 0.25 * double(quarters);
-  for (int k = 0; k < 3; ++k) offset[k] = round_half_up(alpha * d[k]);
+  for (int k = 0; k < 3; ++k) offset[k] = frame_detail::round_half_up(alpha * d[k]);
 }
 
 // Residual (x, y, z) -> (normal, along, across), and back.

@@ -200,6 +200,37 @@ struct DecodeSide {
   uint32_t bypass(uint32_t, uint32_t bits) { return bits > 0 ? dec.decode_bypass(bits) : 0; }
 };
 
+// What the prediction of a new vertex needs from the front, whatever the prediction mode: the
+// three base predictions (the gate's parallelogram, the parallelograms on the front edges at a
+// and at b, 0 where there is no neighbour), which candidates exist, the regular apex's direction,
+// the gate triangle's frame and the contexts.
+struct PositionSetup {
+  int64_t base[3][3];
+  bool have[kPredictors];
+  double direction[3];
+  bool direction_valid;
+  LocalFrame frame;
+  uint32_t lbin, gctx;
+};
+
+// ppn, pnn: the front neighbours at a and at b (null: none); bin_a, bin_b their gap_bin (0 when
+// there is none).
+void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn, const int64_t* pnn,
+                    uint32_t bin_a, uint32_t bin_b, PositionSetup& s) {
+  for (int i = 0; i < 3; ++i) {
+    s.base[0][i] = pa[i] + pb[i] - pc[i];
+    s.base[1][i] = ppn != nullptr ? pb[i] + ppn[i] - pa[i] : 0;
+    s.base[2][i] = pnn != nullptr ? pa[i] + pnn[i] - pb[i] : 0;
+  }
+  const bool h1 = ppn != nullptr, h2 = pnn != nullptr;
+  const bool have[kPredictors] = {true, h1, h2, h1, h2, h1 && h2, h1 && h2};
+  std::copy(have, have + kPredictors, s.have);
+  s.direction_valid = regular_apex_direction(pa, pb, pc, s.direction);
+  s.frame = local_frame(pa, pb, pc);
+  s.lbin = length_bin(pa, pb);
+  s.gctx = bin_a * kGapBins + bin_b;
+}
+
 // The position of a new vertex: the candidate predictions (the parallelogram across the gate,
 // blended toward the regular apex; the parallelograms on the front edges at a and at b; their
 // means), the one with the smallest recent error in this gap context when adaptive, the
@@ -210,34 +241,28 @@ class PositionCoder {
   PositionCoder(uint32_t blend, bool adaptive) : blend_(blend), adaptive_(adaptive) {}
 
   // p: the encoder's position in; the decoded position out.
-  // ppn, pnn: the front neighbours at a and at b (null: none); bin_a, bin_b their gap_bin (0 when
-  // there is none).
-  Status code(Side& side, const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn,
-              const int64_t* pnn, uint32_t bin_a, uint32_t bin_b, int64_t* p) {
+  // Code the position (p: the encoder's position in, the decoded position out) from its setup.
+  Status code(Side& side, const PositionSetup& s, int64_t* p) {
     int64_t cand[kPredictors][3], blend[3];
-    regular_apex_offset(pa, pb, pc, blend_, blend);
-    bool have[kPredictors] = {true, ppn != nullptr, pnn != nullptr, false, false, false, false};
+    regular_apex_offset(s.direction, s.direction_valid, blend_, blend);
+    const bool* have = s.have;
     for (int i = 0; i < 3; ++i) {
-      cand[0][i] = pa[i] + pb[i] - pc[i] + blend[i];
-      cand[1][i] = have[1] ? pb[i] + ppn[i] - pa[i] : 0;
-      cand[2][i] = have[2] ? pa[i] + pnn[i] - pb[i] : 0;
+      cand[0][i] = s.base[0][i] + blend[i];
+      cand[1][i] = s.base[1][i];
+      cand[2][i] = s.base[2][i];
       cand[3][i] = (cand[0][i] + cand[1][i]) >> 1;
       cand[4][i] = (cand[0][i] + cand[2][i]) >> 1;
       cand[5][i] = (cand[1][i] + cand[2][i]) >> 1;
       cand[6][i] = int64_t(std::floor(double(cand[0][i] + cand[1][i] + cand[2][i]) / 3.0 + 0.5));
     }
-    have[3] = have[1];
-    have[4] = have[2];
-    have[5] = have[6] = have[1] && have[2];
-    const uint32_t gctx = bin_a * kGapBins + bin_b;
+    const uint32_t gctx = s.gctx;
     uint32_t chosen = 0;
     if (adaptive_)
       for (uint32_t k = 1; k < kPredictors; ++k)
         if (have[k] && choice_.error[gctx][k] < choice_.error[gctx][chosen]) chosen = k;
     const int64_t* prediction = cand[chosen];
-    // The residual in the gate triangle's frame: normal, along the edge, across it.
-    const LocalFrame frame = local_frame(pa, pb, pc);
-    const uint32_t lbin = length_bin(pa, pb);
+    const LocalFrame& frame = s.frame;
+    const uint32_t lbin = s.lbin;
     int64_t w[3] = {0, 0, 0};
     if constexpr (Side::encoding) {
       for (int i = 0; i < 3; ++i) w[i] = p[i] - prediction[i];
@@ -295,7 +320,7 @@ struct EncoderOracle {
   std::vector<uint32_t> decoded_triangle;   // front triangle -> regular triangle
   // Every new vertex the front created, to replay the position coding with other modes.
   struct NewVertex {
-    uint32_t a, b, c, pn, nn, bin_a, bin_b;
+    PositionSetup setup;
     int64_t p[3];
   };
   std::vector<NewVertex> new_vertices;
@@ -434,8 +459,10 @@ class FrontPass {
         for (int i = 0; i < 3; ++i) p[i] = oracle_->grid[size_t(apex_welded) * 3 + i];
       const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
       const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
-      if constexpr (Side::encoding) oracle_->new_vertices.push_back({a, b, c, pn, nn, bin_a, bin_b, {p[0], p[1], p[2]}});
-      Status st = positions_.code(side_, pa, pb, pc, ppn, pnn, bin_a, bin_b, p);
+      PositionSetup setup;
+      setup_position(pa, pb, pc, ppn, pnn, bin_a, bin_b, setup);
+      if constexpr (Side::encoding) oracle_->new_vertices.push_back({setup, {p[0], p[1], p[2]}});
+      Status st = positions_.code(side_, setup, p);
       if (!st) return st;
       st = check_position(p);
       if (!st) return st;
@@ -642,10 +669,9 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
 
 namespace {
 
-// What a first pass leaves for choosing the prediction mode: every new vertex and the positions.
+// What a first pass leaves for choosing the prediction mode: every new vertex's setup.
 struct PositionEvents {
   std::vector<EncoderOracle::NewVertex> new_vertices;
-  std::vector<int64_t> positions;
 };
 
 void encode_with_mode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
@@ -707,12 +733,7 @@ void encode_with_mode(const Quantization& grid, const uint32_t* q, size_t vertex
     pass.run();
   }
   const uint32_t front_vertices = front.vertex_count();
-  if (events != nullptr) {
-    events->new_vertices = std::move(oracle.new_vertices);
-    events->positions.resize(size_t(front_vertices) * 3);
-    for (uint32_t v = 0; v < front_vertices; ++v)
-      std::copy(front.position(v), front.position(v) + 3, &events->positions[size_t(v) * 3]);
-  }
+  if (events != nullptr) events->new_vertices = std::move(oracle.new_vertices);
 
   // The rest: welded positions the front did not reach (only in irregular cells), and
   // unreferenced vertices, one point each.
@@ -816,12 +837,9 @@ size_t position_cost(const PositionEvents& events, uint32_t mode) {
   RangeEncoder enc(scratch);
   EncodeSide side{enc};
   PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
-  const int64_t* at = events.positions.data();
   for (const EncoderOracle::NewVertex& v : events.new_vertices) {
     int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
-    coder.code(side, at + size_t(v.a) * 3, at + size_t(v.b) * 3, at + size_t(v.c) * 3,
-               v.pn == kNoIndex ? nullptr : at + size_t(v.pn) * 3, v.nn == kNoIndex ? nullptr : at + size_t(v.nn) * 3,
-               v.bin_a, v.bin_b, p);
+    coder.code(side, v.setup, p);
   }
   enc.finish();
   return scratch.size();
