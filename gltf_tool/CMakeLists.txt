@@ -12,6 +12,7 @@ endif()
 find_package(draco REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(meshoptimizer REQUIRED)  # EXT_meshopt_compression input
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
 # The executables stay at build/gltf_tool/, where the scripts and the documents call them.

@@ -3,7 +3,7 @@
 # Debian 12 (bookworm) package names. Safe to run again: it installs only what is missing.
 set -euo pipefail
 packages=(build-essential cmake pkg-config libtinygltf-dev libdraco-dev draco libgtest-dev
-          nlohmann-json3-dev libstb-dev clang libclang-rt-14-dev)
+          nlohmann-json3-dev libstb-dev libmeshoptimizer-dev clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

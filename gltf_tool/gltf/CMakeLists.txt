@@ -5,6 +5,7 @@ target_include_directories(gencode_tinygltf PUBLIC ${STB_INCLUDE_DIR})
 target_link_libraries(gencode_tinygltf PUBLIC nlohmann_json::nlohmann_json draco::draco)
 
 # The glTF binding (EXT_gencode_compression over tinygltf models) and its commands.
-add_library(gencode_gltf STATIC gltf_transcoder.cpp gltf_commands.cpp)
+add_library(gencode_gltf STATIC gltf_transcoder.cpp gltf_commands.cpp meshopt_input.cpp)
 target_include_directories(gencode_gltf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gencode_gltf PUBLIC gencode_tinygltf gencode_static gencode_io nlohmann_json::nlohmann_json)
+target_link_libraries(gencode_gltf PUBLIC gencode_tinygltf gencode_static gencode_io nlohmann_json::nlohmann_json
+                      meshoptimizer::meshoptimizer)

@@ -21,6 +21,7 @@
 
 #include "atomic_file.h"
 #include "gencode.h"
+#include "meshopt_input.h"
 
 namespace gltf_transcoder {
 
@@ -1163,10 +1164,26 @@ bool load_model(const std::string& path, Model& model, std::string& error, std::
   }
   nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
   if (doc.is_discarded()) return error = path + ": the JSON does not parse", false;
+  const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  // EXT_meshopt_compression views are decoded first: tinygltf refuses their fallback buffers.
+  // A GLB's BIN chunk then grows by the decoded data and is written anew below.
+  std::vector<uint8_t> bin;
+  if (binary && bytes.size() >= bin_at + 8 && le32(bytes.data() + bin_at + 4) == 0x004E4942u) {
+    const size_t length = std::min<size_t>(le32(bytes.data() + bin_at), bytes.size() - bin_at - 8);
+    bin.assign(bytes.begin() + std::ptrdiff_t(bin_at + 8), bytes.begin() + std::ptrdiff_t(bin_at + 8 + length));
+  }
+  bool meshopt = false;
+  if (!decode_meshopt_views(doc, bin, binary, base_dir, meshopt, error)) return error = path + ": " + error, false;
+  if (meshopt && binary) {
+    while (bin.size() % 4) bin.push_back(0);
+    bytes.resize(bin_at);
+    put32(bytes, uint32_t(bin.size()));
+    put32(bytes, 0x004E4942u);
+    bytes.insert(bytes.end(), bin.begin(), bin.end());
+  }
   int placeholder = -1;
   const std::vector<int> patched = patch_dataless_indices(doc, placeholder);
   std::string err, warn;
-  const std::string base_dir = std::filesystem::path(path).parent_path().string();
   bool ok;
   if (binary) {
     std::string text = doc.dump();
@@ -1181,7 +1198,7 @@ bool load_model(const std::string& path, Model& model, std::string& error, std::
     glb.insert(glb.end(), bytes.begin() + std::ptrdiff_t(bin_at), bytes.end());
     ok = loader.LoadBinaryFromMemory(&model, &err, &warn, glb.data(), unsigned(glb.size()), base_dir);
   } else {
-    const std::string text = patched.empty() ? json_text : doc.dump();
+    const std::string text = patched.empty() && !meshopt ? json_text : doc.dump();
     ok = loader.LoadASCIIFromString(&model, &err, &warn, text.c_str(), unsigned(text.size()), base_dir);
   }
   if (!warn.empty()) warnings.push_back(warn);

@@ -681,6 +681,29 @@ TEST(GltfTranscoder, DecodedValuesStayInTheirDomain) {
   std::printf("checked %zu colour, %zu weight values and %zu normals and tangents\n", colours, weights, normals);
 }
 
+// EXT_meshopt_compression input (gltf-transform meshopt: compressed views reading a fallback
+// buffer that has no data) is decoded at load, then compressed like any other.
+TEST(GltfTranscoder, MeshoptInputIsDecodedAndCompressed) {
+  const std::string path = std::string(GENCODE_TESTDATA_DIR) + "/gltf_encodings/Box_meshopt.glb";
+  tinygltf::Model model;
+  std::string error;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(gltf_transcoder::load_model(path, model, error, warnings)) << error;
+  for (const std::string& e : model.extensionsUsed) EXPECT_NE(e, "EXT_meshopt_compression");
+  for (const tinygltf::BufferView& v : model.bufferViews)
+    EXPECT_LE(v.byteOffset + v.byteLength, model.buffers[size_t(v.buffer)].data.size());
+  ASSERT_EQ(model.meshes.size(), 1u);
+  EXPECT_EQ(model.accessors[size_t(model.meshes[0].primitives[0].attributes.at("POSITION"))].count, 24u);
+  CompressOptions options;
+  Report report, back;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, options, report, error)) << error;
+  ASSERT_EQ(report.primitives.size(), 1u);
+  EXPECT_TRUE(report.primitives[0].skipped.empty()) << report.primitives[0].skipped;
+  EXPECT_EQ(report.primitives[0].cells, 12u);
+  ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
+  expect_vertex_data_aligned(model);
+}
+
 TEST(GltfTranscoder, RealAssetsRoundTrip) {
   std::vector<fs::path> roots = {fs::path(GENCODE_TESTDATA_DIR) / "gltf"};
   const fs::path corpus = fs::path(GENCODE_CORPUS_DIR) / "gltf";
