@@ -151,7 +151,7 @@ struct EncodeOptions {
   // entries, bits as above) instead of their own bounding box; see quantize_on_grid.
   std::vector<double> grid_origin;
   double grid_step = 0.0;
-  Method method = Method::Classic;
+  Method method = Method::Auto;
 };
 
 // The range step whose shells have the ratio `base` in distance (base^2 in G): round(2^17 log2

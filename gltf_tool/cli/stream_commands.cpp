@@ -50,6 +50,7 @@ const char* section_name(uint32_t type) {
   return type == uint32_t(gencode::SectionType::Geometry)       ? "geometry"
          : type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
          : type == uint32_t(gencode::SectionType::Attribute)    ? "attribute"
+         : type == uint32_t(gencode::SectionType::Mixed)        ? "mixed"
                                                                  : "unknown";
 }
 
@@ -116,8 +117,12 @@ int run_encode(const Options& args) {
     if (cell_count)
       std::printf("  cells             %zu of dimension %u\n", cell_count, cell_size - 1);
     std::printf("  quantisation      %u bits, step %.9g\n", args.encode.bits, info.grid.step);
-    std::printf("  stream            %zu bytes (geometry %zu, connectivity %zu)\n", result.stream.size(),
-                result.geometry_bytes, result.connectivity_bytes);
+    if (result.method == gencode::Method::Mixed)
+      std::printf("  stream            %zu bytes (mixed method: positions and cells %zu)\n", result.stream.size(),
+                  result.geometry_bytes);
+    else
+      std::printf("  stream            %zu bytes (classic method: geometry %zu, connectivity %zu)\n",
+                  result.stream.size(), result.geometry_bytes, result.connectivity_bytes);
     const double per = n ? 8.0 / n : 0.0;
     std::printf("  bits per vertex   %.3f (geometry %.3f, connectivity %.3f)\n", result.stream.size() * per,
                 result.geometry_bytes * per, result.connectivity_bytes * per);
@@ -191,6 +196,7 @@ int run_info(const Options& args) {
   for (const auto& s : info.sections) {
     if (s.type == uint32_t(gencode::SectionType::Geometry)) geometry = s.size;
     if (s.type == uint32_t(gencode::SectionType::Connectivity)) connectivity = s.size;
+    if (s.type == uint32_t(gencode::SectionType::Mixed)) geometry = s.size;  // positions and cells together
   }
   const auto& g = info.grid;
   const double bpv = info.vertex_count ? bytes.size() * 8.0 / double(info.vertex_count) : 0.0;
@@ -198,6 +204,7 @@ int run_info(const Options& args) {
     nlohmann::ordered_json j;
     j["file"] = args.positional[0];
     j["version"] = std::to_string(info.version_major) + "." + std::to_string(info.version_minor);
+    j["method"] = method_name(info.method);
     j["flags"] = info.flags;
     j["vertices"] = info.vertex_count;
     j["ambient_dimension"] = g.dimension;
@@ -226,6 +233,7 @@ int run_info(const Options& args) {
   }
   std::printf("%s: GEncode stream version %u.%u\n", args.positional[0].c_str(), info.version_major,
               info.version_minor);
+  std::printf("  method            %s\n", method_name(info.method));
   std::printf("  vertices          %" PRIu64 "\n", info.vertex_count);
   if (info.cell_count) std::printf("  cells             %" PRIu64 " of dimension %u\n", info.cell_count, info.cell_size - 1);
   std::printf("  ambient dimension %u\n", g.dimension);

@@ -30,6 +30,7 @@ nlohmann::ordered_json report_json(const Report& report) {
     e["mesh"] = p.mesh;
     e["primitive"] = p.primitive;
     e["mode"] = p.mode;
+    if (!p.method.empty()) e["method"] = p.method;
     e["vertices"] = p.vertices;
     e["cells"] = p.cells;
     if (!p.skipped.empty()) e["skipped"] = p.skipped;
@@ -158,8 +159,8 @@ bool info(const std::string& in, bool json, std::string& error) {
       std::printf(", %s\n", p.skipped.c_str());
       continue;
     }
-    std::printf(", stream %zu bytes (%.2f bits/vertex; decoded %zu bytes)\n", p.stream_bytes,
-                p.vertices ? double(p.stream_bytes) * 8.0 / double(p.vertices) : 0.0, p.raw_bytes);
+    std::printf(", %s method, stream %zu bytes (%.2f bits/vertex; decoded %zu bytes)\n", p.method.c_str(),
+                p.stream_bytes, p.vertices ? double(p.stream_bytes) * 8.0 / double(p.vertices) : 0.0, p.raw_bytes);
     for (const auto& s : p.sections) std::printf("    %-20s %zu bytes\n", s.name.c_str(), s.bytes);
   }
   return true;

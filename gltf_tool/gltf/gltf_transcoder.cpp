@@ -670,8 +670,13 @@ void report_primitive(const Model& model, const Primitive& p, const PrimitiveDat
   r.raw_bytes = accessor_raw_bytes(model, d.position_accessor) + accessor_raw_bytes(model, p.indices);
   for (const CodedAttribute& c : d.coded) r.raw_bytes += accessor_raw_bytes(model, c.accessor);
   r.stream_bytes = result.stream.size();
-  r.sections.push_back({"geometry", result.geometry_bytes});
-  if (d.cell_size) r.sections.push_back({"connectivity", result.connectivity_bytes});
+  r.method = result.method == gencode::Method::Mixed ? "mixed" : "classic";
+  if (result.method == gencode::Method::Mixed) {
+    r.sections.push_back({"mixed", result.geometry_bytes});
+  } else {
+    r.sections.push_back({"geometry", result.geometry_bytes});
+    if (d.cell_size) r.sections.push_back({"connectivity", result.connectivity_bytes});
+  }
   for (size_t k = 0; k < d.coded.size(); ++k)
     r.sections.push_back({(d.coded[k].target >= 0 ? "target" + std::to_string(d.coded[k].target) + "." : std::string()) +
                               d.coded[k].semantic,
@@ -1066,6 +1071,7 @@ bool inspect_model(const Model& model, Report& report, std::string& error) {
       r.vertices = info.vertex_count;
       r.cells = info.cell_count;
       r.stream_bytes = size;
+      r.method = info.method == gencode::Method::Mixed ? "mixed" : "classic";
       for (const auto& kv : p.attributes) r.raw_bytes += accessor_raw_bytes(model, kv.second);
       r.raw_bytes += accessor_raw_bytes(model, p.indices);
       for (const auto& t : p.targets)
@@ -1073,6 +1079,7 @@ bool inspect_model(const Model& model, Report& report, std::string& error) {
       for (const gencode::SectionInfo& s : info.sections) {
         std::string name = s.type == uint32_t(gencode::SectionType::Geometry) ? "geometry"
                            : s.type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
+                           : s.type == uint32_t(gencode::SectionType::Mixed)        ? "mixed"
                                                                                      : "section " + std::to_string(s.type);
         for (const gencode::AttributeInfo& a : info.attributes)
           if (&info.sections[a.section] == &s)

@@ -67,6 +67,20 @@ check decode-mesh-obj 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.obj"
 check decode-mesh-node 0 "$bin" decode "$tmp/tri.gnc" "$tmp/tri_back.node"
 [ -f "$tmp/tri_back.ele" ] || { echo "FAIL decode-mesh-node: no .ele"; failures=$((failures + 1)); }
 check reencode-mesh 0 "$bin" encode "$tmp/tri_back.obj" "$tmp/tri2.gnc" --quiet
+# The coding method: chosen per mesh by default, or forced; info names it.
+check encode-classic 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri_c.gnc" --method classic --verify
+expect_text encode-classic "$tmp/out" "classic method"
+check info-classic 0 "$bin" info "$tmp/tri_c.gnc" --json
+expect_text info-classic "$tmp/out" '"method": "classic"'
+check encode-mixed 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri_m.gnc" --method mixed --verify
+expect_text encode-mixed "$tmp/out" "mixed method"
+expect_text encode-mixed "$tmp/out" "cells and orientations identical"
+check info-mixed 0 "$bin" info "$tmp/tri_m.gnc" --json
+expect_text info-mixed "$tmp/out" '"method": "mixed"'
+expect_text info-mixed "$tmp/out" '"version": "0.5"'
+check decode-mixed 0 "$bin" decode "$tmp/tri_m.gnc" "$tmp/tri_m.obj"
+[ "$(grep -c '^f ' "$tmp/tri_m.obj")" -eq 3 ] || { echo "FAIL decode-mixed: 3 faces expected"; failures=$((failures + 1)); }
+check encode-bad-method 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --method fast
 for opts in "--prior distance" "--prior circumradius --range-precision regular" "--range-precision detailed" \
   "--range circumradius" "--range circumradius --range-precision 1.5" "--range-precision 2.0 --prior distance"; do
   # shellcheck disable=SC2086
@@ -107,7 +121,7 @@ expect_text compress-ranges "$tmp/err" "range step 42196/65536"
 check compress-ranges-decompress 0 "$bin" decompress "$tmp/box_r.glb" "$tmp/box_r_plain.glb" --quiet
 check compress-bad-range 2 "$bin" compress "$data/gltf/Box.glb" "$tmp/x.glb" --range far
 check gltf-info 0 "$bin" info "$tmp/box.glb"
-expect_text gltf-info "$tmp/out" "connectivity"
+expect_text gltf-info "$tmp/out" " method, stream "
 check gltf-info-json 0 "$bin" info "$tmp/box.glb" --json
 expect_text gltf-info-json "$tmp/out" '"stream_bytes":'
 check gltf-dump 0 "$bin" dump "$tmp/box.glb"

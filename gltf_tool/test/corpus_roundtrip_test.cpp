@@ -14,9 +14,11 @@ namespace fs = std::filesystem;
 
 // Decoded vertex i must be input vertex order[i] within half a step, order a permutation, and
 // the decoded cells the input's cells with their orientations.
-// Returns the connectivity section's bits per vertex.
-double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = gencode::ConnectivityOptions{}.prior) {
-  SCOPED_TRACE(path.string() + " at " + std::to_string(bits) + " bits");
+// Returns the connectivity section's bits per vertex (classic), or the whole stream's (other
+// methods); stream_bytes, when given, receives the stream's size.
+double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = gencode::ConnectivityOptions{}.prior,
+                  gencode::Method method = gencode::Method::Classic, size_t* stream_bytes = nullptr) {
+  SCOPED_TRACE(path.string() + " at " + std::to_string(bits) + " bits, method " + std::to_string(int(method)));
   gencode::io::Mesh mesh;
   std::string error;
   EXPECT_TRUE(gencode::io::read_mesh(path.string(), mesh, error)) << error;
@@ -31,6 +33,7 @@ double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = ge
   gencode::EncodeResult enc;
   gencode::EncodeOptions options{bits};
   options.connectivity.prior = prior;
+  options.method = method;
   gencode::Status st = gencode::encode_mesh(mesh.positions.data(), n, d, cell_size, cells.data(), cell_count,
                                             options, enc);
   EXPECT_TRUE(st) << st.message;
@@ -58,7 +61,9 @@ double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = ge
   for (size_t i = 0; i < back.size(); ++i) back[i] = enc.order[out.cells[i]];
   EXPECT_TRUE(gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size)) << "cells differ";
   }();
-  return 8.0 * double(enc.connectivity_bytes) / double(n);
+  if (stream_bytes != nullptr) *stream_bytes = enc.stream.size();
+  if (method == gencode::Method::Mixed) EXPECT_TRUE(cell_size != 3 || d != 3 || enc.method == gencode::Method::Mixed);
+  return 8.0 * double(method == gencode::Method::Classic ? enc.connectivity_bytes : enc.stream.size()) / double(n);
 }
 
 std::vector<fs::path> corpus_files() {
@@ -109,6 +114,29 @@ TEST(CorpusRoundTrip, SharedCorpus) {
   // Geometry alone at another depth (the connectivity is independent of it).
   for (const fs::path& f : files)
     if (f.extension() == ".ply") check_file(f, 16);
+}
+
+// The mixed method on every corpus file (it takes the triangle meshes in 3-D, classic the rest),
+// at two depths; the automatic choice is the smaller stream, so never larger than classic, and
+// on the corpus surfaces it is the mixed method that wins overall.
+TEST(CorpusRoundTrip, SharedCorpusMixedAndAuto) {
+  const auto files = corpus_files();
+  if (files.empty()) return;
+  size_t classic_total = 0, auto_total = 0, surfaces_classic = 0, surfaces_mixed = 0;
+  for (const fs::path& f : files) {
+    size_t classic = 0, automatic = 0, mixed = 0;
+    check_file(f, 12, gencode::ConnectivityOptions{}.prior, gencode::Method::Classic, &classic);
+    check_file(f, 12, gencode::ConnectivityOptions{}.prior, gencode::Method::Auto, &automatic);
+    check_file(f, 12, gencode::ConnectivityOptions{}.prior, gencode::Method::Mixed, &mixed);
+    EXPECT_LE(automatic, classic) << f;
+    classic_total += classic;
+    auto_total += automatic;
+    if (f.parent_path().filename() == "surfaces") surfaces_classic += classic, surfaces_mixed += mixed;
+  }
+  for (const fs::path& f : files)
+    if (f.parent_path().filename() == "surfaces") check_file(f, 16, gencode::ConnectivityOptions{}.prior, gencode::Method::Mixed);
+  EXPECT_LT(auto_total, classic_total);
+  EXPECT_LT(double(surfaces_mixed), 0.8 * double(surfaces_classic));
 }
 
 }  // namespace

@@ -14,15 +14,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "exact/int128.h"
+
 namespace gencode {
 
 constexpr uint32_t kNoIndex = 0xFFFFFFFFu;
 constexpr uint32_t kMaxNeighbours = 16;   // front edges looked at per endpoint of a gate
 constexpr uint32_t kMaxNearVisits = 256;  // positions looked at by one near-vertex search
 constexpr uint32_t kMaxNearCandidates = 32;
-
-using u128 = unsigned __int128;
-using i128 = __int128;
 
 struct EdgeState {
   uint32_t lo, hi;     // vertex indices, lo < hi

@@ -1,0 +1,191 @@
+// PositionCoder: the position of each vertex the mixed method's front creates. Candidate
+// predictions from what is decoded around the gate (the parallelogram across it, after Touma and
+// Gotsman 1998, blended toward the regular triangle's apex; the parallelograms on the front edges
+// at both ends, exact for a front angle of 120 degrees; their means), the one with the smallest
+// recent error in the front angles' context, and the residual in the gate triangle's frame
+// (local_frame.h) with contexts on the gate's length and the normal residual's size.
+// Specified in extension_spec/bitstream.md, "Mixed section".
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "gencode.h"
+#include "mixed/local_frame.h"
+#include "mixed/residual_coder.h"
+
+namespace gencode::mixed {
+
+constexpr uint32_t kLengthBins = 16;   // bit length of the gate edge's largest coordinate difference
+constexpr uint32_t kNormalBins = 3;    // the normal residual's bit length, 0, 1, 2+
+// A frame residual never exceeds a few grid sides (2^30 each): larger ones are corrupt.
+constexpr int64_t kMaxFrameResidual = int64_t(1) << 33;
+
+constexpr uint32_t kGapBins = 6;     // see gap_bin
+constexpr uint32_t kGapClasses = 8;  // see gap_class
+
+inline uint32_t bit_length(uint64_t v) { return v == 0 ? 0 : 64u - uint32_t(__builtin_clzll(v)); }
+
+// A bumpy region (a large normal residual) has large tangential residuals too.
+inline uint32_t normal_bin(int64_t w) { return std::min(bit_length(uint64_t(w < 0 ? -w : w)), kNormalBins - 1); }
+
+inline uint32_t length_bin(const int64_t* a, const int64_t* b) {
+  uint64_t m = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t d = b[i] - a[i];
+    m = std::max(m, uint64_t(d < 0 ? -d : d));
+  }
+  return std::min(bit_length(m), kLengthBins - 1);
+}
+
+// The front angle at a vertex v between the gate edge v -> w and its front neighbour u, on the
+// side away from the gate triangle's third vertex c: reflex when u lies on c's side of the edge
+// (the sign of (e x f) . (e x g)); else the angle's cosine is dot / norm.
+struct FrontAngle {
+  bool reflex;
+  double dot, norm;
+};
+
+inline FrontAngle front_angle(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
+  double e[3], f[3], g[3];
+  for (int i = 0; i < 3; ++i) e[i] = double(w[i] - v[i]), f[i] = double(u[i] - v[i]), g[i] = double(c[i] - v[i]);
+  const double ef[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
+  const double eg[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
+  const double side = ef[0] * eg[0] + ef[1] * eg[1] + ef[2] * eg[2];
+  const double dot = e[0] * f[0] + e[1] * f[1] + e[2] * f[2];
+  const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+  return {side > 0.0, dot, std::sqrt(ee * ff)};
+}
+
+// For the choice among the predictions: 1 .. 4 an angle below 75, 105, 135, 180 degrees, 5 a
+// reflex gap (0, no neighbour, is the caller's).
+inline uint32_t gap_bin(const FrontAngle& g) {
+  if (g.reflex) return 5;
+  if (g.dot > 0.25881904510252074 * g.norm) return 1;
+  if (g.dot > -0.25881904510252074 * g.norm) return 2;
+  if (g.dot > -0.7071067811865476 * g.norm) return 3;
+  return 4;
+}
+
+// Finer, for the new-vertex decision: 1 .. 6 below 45, 60, 75, 90, 120, 180 degrees, 7 reflex.
+inline uint32_t gap_class(const FrontAngle& g) {
+  if (g.reflex) return 7;
+  static const double cosines[5] = {0.7071067811865476, 0.5, 0.25881904510252074, 0.0, -0.5};
+  for (uint32_t k = 0; k < 5; ++k)
+    if (g.dot > cosines[k] * g.norm) return k + 1;
+  return 6;
+}
+
+constexpr uint32_t kPredictors = 7;
+
+// Which prediction of a new vertex has had the smallest squared error in this gap context.
+struct PredictorChoice {
+  uint32_t error[kGapBins * kGapBins][kPredictors] = {};
+  uint32_t count[kGapBins * kGapBins] = {};
+};
+
+// What the prediction of a new vertex needs from the front, whatever the prediction mode: the
+// three base predictions (the gate's parallelogram, the parallelograms on the front edges at a
+// and at b, 0 where there is no neighbour), which candidates exist, the regular apex's direction,
+// the gate triangle's frame and the contexts.
+struct PositionSetup {
+  int64_t base[3][3];
+  bool have[kPredictors];
+  double direction[3];
+  bool direction_valid;
+  LocalFrame frame;
+  uint32_t lbin, gctx;
+};
+
+// ppn, pnn: the front neighbours at a and at b (null: none); bin_a, bin_b their gap_bin (0 when
+// there is none).
+inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn, const int64_t* pnn,
+                    uint32_t bin_a, uint32_t bin_b, PositionSetup& s) {
+  for (int i = 0; i < 3; ++i) {
+    s.base[0][i] = pa[i] + pb[i] - pc[i];
+    s.base[1][i] = ppn != nullptr ? pb[i] + ppn[i] - pa[i] : 0;
+    s.base[2][i] = pnn != nullptr ? pa[i] + pnn[i] - pb[i] : 0;
+  }
+  const bool h1 = ppn != nullptr, h2 = pnn != nullptr;
+  const bool have[kPredictors] = {true, h1, h2, h1, h2, h1 && h2, h1 && h2};
+  std::copy(have, have + kPredictors, s.have);
+  s.direction_valid = regular_apex_direction(pa, pb, pc, s.direction);
+  s.frame = local_frame(pa, pb, pc);
+  s.lbin = length_bin(pa, pb);
+  s.gctx = bin_a * kGapBins + bin_b;
+}
+
+// The position of a new vertex: the candidate predictions (the parallelogram across the gate,
+// blended toward the regular apex; the parallelograms on the front edges at a and at b; their
+// means), the one with the smallest recent error in this gap context when adaptive, the
+// residual in the gate triangle's frame with its contexts, and the update of the errors.
+template <class Side>
+class PositionCoder {
+ public:
+  PositionCoder(uint32_t blend, bool adaptive) : blend_(blend), adaptive_(adaptive) {}
+
+  // p: the encoder's position in; the decoded position out.
+  // Code the position (p: the encoder's position in, the decoded position out) from its setup.
+  Status code(Side& side, const PositionSetup& s, int64_t* p) {
+    int64_t cand[kPredictors][3], blend[3];
+    regular_apex_offset(s.direction, s.direction_valid, blend_, blend);
+    const bool* have = s.have;
+    for (int i = 0; i < 3; ++i) {
+      cand[0][i] = s.base[0][i] + blend[i];
+      cand[1][i] = s.base[1][i];
+      cand[2][i] = s.base[2][i];
+      cand[3][i] = (cand[0][i] + cand[1][i]) >> 1;
+      cand[4][i] = (cand[0][i] + cand[2][i]) >> 1;
+      cand[5][i] = (cand[1][i] + cand[2][i]) >> 1;
+      cand[6][i] = int64_t(std::floor(double(cand[0][i] + cand[1][i] + cand[2][i]) / 3.0 + 0.5));
+    }
+    const uint32_t gctx = s.gctx;
+    uint32_t chosen = 0;
+    if (adaptive_)
+      for (uint32_t k = 1; k < kPredictors; ++k)
+        if (have[k] && choice_.error[gctx][k] < choice_.error[gctx][chosen]) chosen = k;
+    const int64_t* prediction = cand[chosen];
+    const LocalFrame& frame = s.frame;
+    const uint32_t lbin = s.lbin;
+    int64_t w[3] = {0, 0, 0};
+    if constexpr (Side::encoding) {
+      for (int i = 0; i < 3; ++i) w[i] = p[i] - prediction[i];
+      to_frame(frame, w);
+    }
+    for (uint32_t r = 0; r < 3; ++r) {
+      const uint32_t ctx =
+          r == 0 ? lbin : kLengthBins + ((r - 1) * kNormalBins + normal_bin(w[0])) * kLengthBins + lbin;
+      if (!side.residual(residuals_[ctx], w[r])) return Status::failure("mixed section: corrupt residual");
+      if (w[r] > kMaxFrameResidual || w[r] < -kMaxFrameResidual)
+        return Status::failure("mixed section: residual out of range");
+    }
+    from_frame(frame, w);
+    for (int i = 0; i < 3; ++i) p[i] = prediction[i] + w[i];
+    // Each candidate's error, as the bit lengths of its coordinate differences (a cost, not a
+    // squared error: a few outliers must not decide), halved every 64 vertices of the context.
+    for (uint32_t k = 0; k < kPredictors; ++k) {
+      if (!have[k]) continue;
+      uint32_t e = 0;
+      for (int i = 0; i < 3; ++i) {
+        const int64_t d = p[i] - cand[k][i];
+        e += bit_length(std::min(uint64_t(d < 0 ? -d : d), uint64_t(1) << 40));
+      }
+      choice_.error[gctx][k] += e;
+    }
+    if (++choice_.count[gctx] == 64) {
+      choice_.count[gctx] = 32;
+      for (uint32_t& e : choice_.error[gctx]) e >>= 1;
+    }
+    return Status::success();
+  }
+
+ private:
+  const uint32_t blend_;
+  const bool adaptive_;
+  PredictorChoice choice_;
+  // [normal: length bin] [along, across: normal residual's bin, length bin]
+  ResidualModels residuals_{kLengthBins + 2 * kNormalBins * kLengthBins};
+};
+
+}  // namespace gencode::mixed
