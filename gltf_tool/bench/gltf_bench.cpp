@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
     for (const auto& p : report.primitives) {
       row.vertices += p.vertices;
       for (const auto& s : p.sections) {
-        const std::string k = s.name == "geometry" || s.name == "connectivity" ? "positions+connectivity"
+        const std::string k = s.name == "geometry" || s.name == "connectivity" || s.name == "mixed" ? "positions+connectivity"
                               : s.name.rfind("target", 0) == 0                 ? "other"
                                                                                : kind_of(s.name);
         row.ours[k] += long(s.bytes);
