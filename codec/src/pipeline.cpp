@@ -144,13 +144,21 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   // the mixed method (one front for both), or both and the smaller.
   const bool mixed_possible = cell_count > 0 && mixed_supports(dimension, cell_size);
   const bool try_mixed = mixed_possible && options.method != Method::Classic;
-  const bool try_classic = !mixed_possible || options.method != Method::Mixed;
+  bool try_classic = !mixed_possible || options.method != Method::Mixed;
   std::vector<SectionPayload> sections, mixed_sections;
   std::vector<uint32_t> decoded, decoded_cells, mixed_order, mixed_cells;
   const bool want_cells = !mesh.attributes.empty();
   if (try_mixed) {
     mixed_sections.push_back({uint32_t(SectionType::Mixed), {}});
     mixed_encode(grid, q.data(), vertex_count, cells, cell_count, mixed_sections[0].bytes, mixed_order, mixed_cells);
+  }
+  if (try_classic && try_mixed) {
+    // The classic stream is at least its geometry section: when that alone is no smaller than
+    // the mixed section, the classic connectivity (its costly part) need not be coded at all.
+    std::vector<uint32_t> kd_order;
+    std::vector<uint8_t> kd_bytes(1, kGeometryKdTree);
+    kdtree_encode(grid, q.data(), vertex_count, options.context_levels, kd_order, kd_bytes);
+    if (kd_bytes.size() >= mixed_sections[0].bytes.size()) try_classic = false;
   }
   if (try_classic) {
     encode_classic(grid, q, vertex_count, cell_size, cells, cell_count, options, want_cells, sections, result,
