@@ -2,7 +2,7 @@
 # Installs, with apt-get, whatever the build and the test suite need and this machine lacks.
 # Debian 12 (bookworm) package names. Safe to run again: it installs only what is missing.
 set -euo pipefail
-packages=(build-essential cmake pkg-config libtinygltf-dev libdraco-dev draco libgtest-dev
+packages=(build-essential cmake pkg-config clang-format libtinygltf-dev libdraco-dev draco libgtest-dev
           nlohmann-json3-dev libstb-dev libmeshoptimizer-dev clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do

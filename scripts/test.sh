@@ -9,6 +9,10 @@ jobs=$(nproc)
 fuzz_seconds=${GENCODE_FUZZ_SECONDS:-60}
 scripts/install_deps.sh
 
+echo "== the sources follow .clang-format"
+clang-format --dry-run --Werror $(git ls-files 'codec/*.cpp' 'codec/*.h' 'gltf_tool/*.cpp' 'gltf_tool/*.h' \
+  'conformance/*.cpp' 'web/src/cpp/*.cpp')
+
 echo "== Release build and tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
@@ -27,6 +31,17 @@ echo "== clang Release build and tests (the conformance streams decode bit for b
 CC=clang CXX=clang++ cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build-clang -j"$jobs"
 ctest --test-dir build-clang --output-on-failure -j"$jobs"
+echo "-- g++ and clang encoders write the same streams (both methods)"
+same_work=$(mktemp -d)
+for f in testdata/surfaces/*.obj testdata/reconstructable/*.obj ../shared/corpus/surfaces/horse.obj; do
+  [ -f "$f" ] || continue
+  for method in classic mixed; do
+    build/gltf_tool/gencode encode "$f" "$same_work/gcc.gnc" --method "$method" --quiet
+    build-clang/gltf_tool/gencode encode "$f" "$same_work/clang.gnc" --method "$method" --quiet
+    cmp "$same_work/gcc.gnc" "$same_work/clang.gnc" || { echo "g++ and clang streams differ: $f ($method)"; exit 1; }
+  done
+done
+rm -rf "$same_work"
 
 echo "== ASan + UBSan build and tests"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DGENCODE_SANITIZE=ON >/dev/null

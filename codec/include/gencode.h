@@ -70,15 +70,15 @@ struct Limits {
 struct Quantization {
   uint32_t dimension = 0;
   uint32_t bits = 0;
-  std::vector<double> origin;     // dimension entries
-  double step = 1.0;              // > 0 and finite
-  std::vector<uint32_t> extent;   // per axis, the largest grid coordinate used (<= 2^bits - 1)
+  std::vector<double> origin;    // dimension entries
+  double step = 1.0;             // > 0 and finite
+  std::vector<uint32_t> extent;  // per axis, the largest grid coordinate used (<= 2^bits - 1)
 };
 
 // Computes the grid of a point set (row-major, vertex_count * dimension values) and its grid
 // coordinates. Refuses NaN or infinite coordinates, naming the first bad vertex.
-Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t bits,
-                Quantization& grid, std::vector<uint32_t>& grid_coords);
+Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t bits, Quantization& grid,
+                std::vector<uint32_t>& grid_coords);
 
 double dequantize(const Quantization& grid, uint32_t axis, uint32_t q);
 
@@ -206,8 +206,8 @@ struct MeshInput {
   const double* coords = nullptr;  // vertex_count * dimension, row-major
   size_t vertex_count = 0;
   uint32_t dimension = 3;
-  uint32_t cell_size = 0;          // 0 (point set), 2 edges, 3 triangles, ... dimension + 1
-  const uint32_t* cells = nullptr; // cell_count * cell_size indices into the input vertices
+  uint32_t cell_size = 0;           // 0 (point set), 2 edges, 3 triangles, ... dimension + 1
+  const uint32_t* cells = nullptr;  // cell_count * cell_size indices into the input vertices
   size_t cell_count = 0;
   std::vector<AttributeInput> attributes;
 };
@@ -217,9 +217,9 @@ struct EncodeResult {
   // order[i] is the input index of the i-th decoded vertex. The decoded order is the kd-tree
   // order (deterministic); later stages and callers use it to carry per-vertex data along.
   std::vector<uint32_t> order;
-  Method method = Method::Classic;  // the method used (never Auto)
-  size_t geometry_bytes = 0;       // Mixed: the whole mixed section
-  size_t connectivity_bytes = 0;   // Mixed: 0
+  Method method = Method::Classic;      // the method used (never Auto)
+  size_t geometry_bytes = 0;            // Mixed: the whole mixed section
+  size_t connectivity_bytes = 0;        // Mixed: 0
   std::vector<size_t> attribute_bytes;  // per MeshInput::attributes entry, its section's size
 };
 
@@ -228,16 +228,15 @@ struct EncodeResult {
 Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult& result);
 
 // Codes a point set given as vertex_count * dimension row-major float64 coordinates.
-Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension,
-                     const EncodeOptions& options, EncodeResult& result);
+Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension, const EncodeOptions& options,
+                     EncodeResult& result);
 
 // Codes a pure simplicial complex: the points as above, and cell_count cells of cell_size
 // vertices each (2 edges, 3 triangles, 4 tetrahedra, ... up to dimension + 1), as indices into
 // the input vertices. Any topology; orientation (the parity of each cell's vertex order) is
 // kept; cells with a repeated vertex are kept as they are. cell_count = 0 is a point set.
 Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t cell_size,
-                   const uint32_t* cells, size_t cell_count, const EncodeOptions& options,
-                   EncodeResult& result);
+                   const uint32_t* cells, size_t cell_count, const EncodeOptions& options, EncodeResult& result);
 
 // ---------------------------------------------------------------------------------------------
 // Decoding
@@ -286,8 +285,7 @@ struct StreamInfo {
 
 // Reads and validates the header and the section table. Cheap: no section is decoded. A caller
 // that decodes into its own buffers reads the output sizes from here first.
-Status read_stream_info(const uint8_t* data, size_t size, StreamInfo& info,
-                        const Limits& limits = {});
+Status read_stream_info(const uint8_t* data, size_t size, StreamInfo& info, const Limits& limits = {});
 
 // Decodes into caller buffers of info.vertex_count * dimension entries each; either pointer may
 // be null when that output is not wanted. positions are dequantised as documented above.
@@ -315,15 +313,14 @@ struct DecodedMesh {
 // then point each wanted output at a buffer of that size (null = not wanted). Reentrant; the
 // only memory it allocates is working memory bounded by the limits.
 struct DecodeTargets {
-  float* positions = nullptr;      // vertex_count * dimension
-  uint32_t* grid_coords = nullptr; // vertex_count * dimension
-  uint32_t* cells = nullptr;       // cell_count * cell_size
+  float* positions = nullptr;       // vertex_count * dimension
+  uint32_t* grid_coords = nullptr;  // vertex_count * dimension
+  uint32_t* cells = nullptr;        // cell_count * cell_size
   // attribute_outputs[i] receives StreamInfo::attributes[i] (output_bytes bytes); the vector
   // may be shorter than the attribute list, or hold nulls.
   std::vector<void*> attribute_outputs;
 };
-Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& targets,
-                   const Limits& limits = {});
+Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& targets, const Limits& limits = {});
 
 // Convenience: reads the info, allocates and decodes every section.
 Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits = {});

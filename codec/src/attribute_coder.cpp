@@ -6,9 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "byte_io.h"
@@ -51,10 +51,8 @@ void store_float(uint8_t* p, double x) {
 
 void store_integer(uint8_t* out, size_t index, ComponentType t, int64_t v) {
   const size_t size = component_type_size(t);
-  if (t == ComponentType::Float32)
-    store_float(out + index * size, double(v));
-  else
-    store_le(out + index * size, uint64_t(v), size);
+  if (t == ComponentType::Float32) store_float(out + index * size, double(v));
+  else store_le(out + index * size, uint64_t(v), size);
 }
 
 // A lossy value x (binary64) written as type t: Float32 rounds to nearest; a normalised
@@ -181,7 +179,13 @@ const char* const kOverrun = "coded data overrun (truncated section)";
 class AttributeLoop {
  public:
   AttributeLoop(const AttributeContext& ctx, const AttributeHeader& h, const Params& p, std::vector<int64_t>& vals)
-      : topo_(*ctx.topology), grid_(*ctx.grid), coords_(ctx.grid_coords), h_(h), a_(h.info), p_(p), vals_(vals),
+      : topo_(*ctx.topology),
+        grid_(*ctx.grid),
+        coords_(ctx.grid_coords),
+        h_(h),
+        a_(h.info),
+        p_(p),
+        vals_(vals),
         stride_(stride_of(h.info)) {}
 
   // Returns an empty string on success, else what is wrong.
@@ -319,8 +323,8 @@ class AttributeLoop {
   }
 
   void remember_side(uint32_t v, uint32_t a, uint32_t b) {
-    const __int128 cross = __int128(at(b)[0] - at(a)[0]) * (at(v)[1] - at(a)[1]) -
-                           __int128(at(b)[1] - at(a)[1]) * (at(v)[0] - at(a)[0]);
+    const __int128 cross =
+        __int128(at(b)[0] - at(a)[0]) * (at(v)[1] - at(a)[1]) - __int128(at(b)[1] - at(a)[1]) * (at(v)[0] - at(a)[0]);
     if (cross > 0) side_memory_ = 1.0;
     if (cross < 0) side_memory_ = -1.0;
   }
@@ -426,10 +430,8 @@ class AttributeLoop {
         oct_decode(g, at(v)[0], at(v)[1], units_.data() + size_t(v) * 3);
         continue;
       }
-      if (h_.method != kPredictNeighbours)
-        predict_unit_geometry(v, h_.method == kPredictWelded, g, pred[0], pred[1]);
-      else
-        predict_unit_neighbours(v, g, pred[0], pred[1]);
+      if (h_.method != kPredictNeighbours) predict_unit_geometry(v, h_.method == kPredictWelded, g, pred[0], pred[1]);
+      else predict_unit_neighbours(v, g, pred[0], pred[1]);
       uint64_t previous = previous0;
       for (uint32_t j = 0; j < 2; ++j) {
         int64_t r = at(v)[j] - pred[j];  // wrapped into [-C, C]
@@ -573,7 +575,8 @@ bool geometry_method_applies(const AttributeInfo& a, uint32_t cell_size, uint32_
 bool method_applies(uint32_t method, const AttributeInfo& a, uint32_t cell_size, uint32_t dimension) {
   if (method == kPredictNeighbours) return true;
   if (method == kPredictGeometry) return geometry_method_applies(a, cell_size, dimension);
-  return method == kPredictWelded && a.kind == AttributeKind::Normal && geometry_method_applies(a, cell_size, dimension);
+  return method == kPredictWelded && a.kind == AttributeKind::Normal &&
+         geometry_method_applies(a, cell_size, dimension);
 }
 
 std::string vertex_message(const char* what, size_t vertex) {
@@ -760,7 +763,8 @@ Status parse_attribute_header(const uint8_t* data, size_t size, uint32_t cell_si
   } else {
     const uint32_t min_bits = (a.kind == AttributeKind::Normal || a.kind == AttributeKind::Tangent) ? 2 : 1;
     if (bits < min_bits || bits > 30)
-      return Status::failure(where + "bits " + std::to_string(bits) + " is outside " + std::to_string(min_bits) + "..30");
+      return Status::failure(where + "bits " + std::to_string(bits) + " is outside " + std::to_string(min_bits) +
+                             "..30");
     if (a.kind != AttributeKind::Generic && a.type != ComponentType::Float32 && !a.normalized)
       return Status::failure(where + "Normal, Tangent and Weights are Float32 or normalized integers");
   }
@@ -782,8 +786,8 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
   a.normalized = input.normalized;
   a.bits = input.kind == AttributeKind::Integer ? 0 : input.bits;
   const std::string where = "attribute " + std::to_string(input.id) + ": ";
-  if (uint32_t(input.kind) > uint32_t(AttributeKind::Integer) || uint32_t(input.type) > uint32_t(ComponentType::UInt32) ||
-      input.components > 255 || input.bits > 255)
+  if (uint32_t(input.kind) > uint32_t(AttributeKind::Integer) ||
+      uint32_t(input.type) > uint32_t(ComponentType::UInt32) || input.components > 255 || input.bits > 255)
     return Status::failure(where + "invalid description");
   Status st = validate_input_description(a);
   if (!st) return st;
@@ -796,7 +800,8 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
   section.clear();
   for (uint32_t method = kPredictNeighbours; method <= kPredictWelded; ++method) {
     if (!method_applies(method, a, ctx.topology->cell_size(), ctx.grid->dimension)) continue;
-    for (uint32_t flip = 0; flip < (method != kPredictNeighbours && a.kind == AttributeKind::Normal ? 2u : 1u); ++flip) {
+    for (uint32_t flip = 0; flip < (method != kPredictNeighbours && a.kind == AttributeKind::Normal ? 2u : 1u);
+         ++flip) {
       AttributeHeader h;
       h.info = a;
       h.method = method;
@@ -885,7 +890,8 @@ Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t
         double xyz[3];
         oct_decode(g, vals[i * stride], vals[i * stride + 1], xyz);
         for (uint32_t x = 0; x < 3; ++x) store_lossy(out, i * m + x, a.type, a.normalized, xyz[x]);
-        if (a.kind == AttributeKind::Tangent) store_lossy(out, i * m + 3, a.type, a.normalized, vals[i * stride + 2] ? -1.0 : 1.0);
+        if (a.kind == AttributeKind::Tangent)
+          store_lossy(out, i * m + 3, a.type, a.normalized, vals[i * stride + 2] ? -1.0 : 1.0);
       }
       break;
     }

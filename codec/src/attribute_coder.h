@@ -33,8 +33,8 @@ enum AttributeMethod : uint8_t {
 
 struct AttributeHeader {
   uint32_t method = 0;
-  AttributeInfo info;           // section and output_bytes are left to the caller
-  size_t header_bytes = 0;      // the common fields' length; kind parameters follow
+  AttributeInfo info;       // section and output_bytes are left to the caller
+  size_t header_bytes = 0;  // the common fields' length; kind parameters follow
 };
 
 // Reads and validates the common header of an attribute section. cell_size (0 for a point set)

@@ -13,9 +13,15 @@ class ByteWriter {
  public:
   explicit ByteWriter(std::vector<uint8_t>& out) : out_(out) {}
   void u8(uint32_t v) { out_.push_back(uint8_t(v)); }
-  void u16(uint32_t v) { for (int i = 0; i < 2; ++i) out_.push_back(uint8_t(v >> (8 * i))); }
-  void u32(uint32_t v) { for (int i = 0; i < 4; ++i) out_.push_back(uint8_t(v >> (8 * i))); }
-  void u64(uint64_t v) { for (int i = 0; i < 8; ++i) out_.push_back(uint8_t(v >> (8 * i))); }
+  void u16(uint32_t v) {
+    for (int i = 0; i < 2; ++i) out_.push_back(uint8_t(v >> (8 * i)));
+  }
+  void u32(uint32_t v) {
+    for (int i = 0; i < 4; ++i) out_.push_back(uint8_t(v >> (8 * i)));
+  }
+  void u64(uint64_t v) {
+    for (int i = 0; i < 8; ++i) out_.push_back(uint8_t(v >> (8 * i)));
+  }
   void f64(double v) {
     uint64_t bits;
     std::memcpy(&bits, &v, 8);
@@ -76,7 +82,10 @@ class ByteReader {
     pos_ += n;
     return v;
   }
-  void fail() { failed_ = true; pos_ = size_; }
+  void fail() {
+    failed_ = true;
+    pos_ = size_;
+  }
   const uint8_t* data_;
   size_t size_;
   size_t pos_ = 0;

@@ -37,11 +37,10 @@ enum Kind : uint8_t { kEmpty = 0, kLone = 1, kMany = 2 };
 
 // All adaptive models of the geometry section, laid out exactly as the spec's context table.
 struct KdModels {
-  explicit KdModels(uint32_t levels)
-      : one_empty(levels * 3), low_lone(levels * 3), high_lone(levels * 6) {}
-  std::vector<BitModel> one_empty;    // [level][sibling kind]: is one half empty?
-  std::vector<BitModel> low_lone;     // [level][sibling kind]: low half lone (1) or many (0)
-  std::vector<BitModel> high_lone;    // [level][sibling kind][low half lone]
+  explicit KdModels(uint32_t levels) : one_empty(levels * 3), low_lone(levels * 3), high_lone(levels * 6) {}
+  std::vector<BitModel> one_empty;  // [level][sibling kind]: is one half empty?
+  std::vector<BitModel> low_lone;   // [level][sibling kind]: low half lone (1) or many (0)
+  std::vector<BitModel> high_lone;  // [level][sibling kind][low half lone]
   BitModel multiplicity[kExpGolombContexts];
   // [levels since the node became lone, in passes over the axes (0, 1, 2, 3+)]
   // [where the previously decoded point lies on this axis, relative to the cell: 7 classes]
@@ -123,8 +122,8 @@ inline Kind kind_of(uint32_t count) { return count == 0 ? kEmpty : count == 1 ? 
 
 }  // namespace
 
-void kdtree_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
-                   uint32_t context_levels, std::vector<uint32_t>& order, std::vector<uint8_t>& out) {
+void kdtree_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count, uint32_t context_levels,
+                   std::vector<uint32_t>& order, std::vector<uint8_t>& out) {
   const uint32_t d = grid.dimension;
   const Schedule sched{d, grid.bits, d * grid.bits};
   order.resize(vertex_count);
@@ -200,10 +199,8 @@ void kdtree_encode(const Quantization& grid, const uint32_t* grid_coords, size_t
     uint32_t lo_n = node.begin, hi_n = node.end;
     while (lo_n < hi_n) {
       const uint32_t mid = lo_n + (hi_n - lo_n) / 2;
-      if ((coord(mid, a) >> b) & 1)
-        hi_n = mid;
-      else
-        lo_n = mid + 1;
+      if ((coord(mid, a) >> b) & 1) hi_n = mid;
+      else lo_n = mid + 1;
     }
     const uint32_t split = lo_n;
     const Kind low = kind_of(split - node.begin), high = kind_of(node.end - split);
@@ -245,8 +242,8 @@ inline void copy_point(const uint32_t* from, uint32_t d, uint32_t* to) {
 
 }  // namespace
 
-Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_t* data,
-                     size_t size, uint32_t* grid_coords) {
+Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_t* data, size_t size,
+                     uint32_t* grid_coords) {
   const uint32_t d = grid.dimension;
   const Schedule sched{d, grid.bits, d * grid.bits};
   const uint32_t* extent = grid.extent.data();
@@ -282,8 +279,7 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
     committed = vertex_count == 1 ? 1 : 2;
   }
   auto emit = [&](const uint32_t* p, uint64_t copies) {
-    for (uint64_t c = 0; c < copies; ++c, ++written)
-      copy_point(p, d, grid_coords + written * d);
+    for (uint64_t c = 0; c < copies; ++c, ++written) copy_point(p, d, grid_coords + written * d);
   };
 
   while (top > 0) {
@@ -350,8 +346,8 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
     return Status::failure("geometry section: " + std::to_string(raw.size() - raw.bytes_used()) +
                            " unused bytes after the raw bits");
   if (written != vertex_count)
-    return Status::failure("geometry section holds " + std::to_string(written) +
-                           " vertices, the header declares " + std::to_string(vertex_count));
+    return Status::failure("geometry section holds " + std::to_string(written) + " vertices, the header declares " +
+                           std::to_string(vertex_count));
   return Status::success();
 }
 

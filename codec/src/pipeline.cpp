@@ -29,14 +29,13 @@ uint32_t range_step_for_base(double base) {
   return s >= 1.0 && s <= double(1u << 20) ? uint32_t(s) : 0;
 }
 
-Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension,
-                     const EncodeOptions& options, EncodeResult& result) {
+Status encode_points(const double* coords, size_t vertex_count, uint32_t dimension, const EncodeOptions& options,
+                     EncodeResult& result) {
   return encode_mesh(coords, vertex_count, dimension, 0, nullptr, 0, options, result);
 }
 
 Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t cell_size,
-                   const uint32_t* cells, size_t cell_count, const EncodeOptions& options,
-                   EncodeResult& result) {
+                   const uint32_t* cells, size_t cell_count, const EncodeOptions& options, EncodeResult& result) {
   MeshInput mesh;
   mesh.coords = coords;
   mesh.vertex_count = vertex_count;
@@ -80,9 +79,8 @@ void encode_classic(const Quantization& grid, const std::vector<uint32_t>& q, si
     sections.push_back({uint32_t(SectionType::Connectivity), {}});
     // The attributes are predicted in the traversal of the cells in DECODING order: the
     // connectivity encoder reports it (what the decoder will output), when there are attributes.
-    connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count,
-                        connectivity, sections[1].bytes,
-                        !want_cells ? nullptr : &decoded_cells);
+    connectivity_encode(grid, decoded.data(), vertex_count, cell_size, renumbered.data(), cell_count, connectivity,
+                        sections[1].bytes, !want_cells ? nullptr : &decoded_cells);
     result.connectivity_bytes = sections[1].bytes.size();
   }
   result.method = Method::Classic;
@@ -117,7 +115,8 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   if (connectivity.range_step > (1u << 20))
     return Status::failure("range step " + std::to_string(connectivity.range_step) + " exceeds 2^20");
   if (uint32_t(connectivity.prior) > 4)
-    return Status::failure("prior must be 0 (distance), 1 (circumradius), 2 (aspect ratio), 3 (volume) or 4 (Delaunay)");
+    return Status::failure(
+        "prior must be 0 (distance), 1 (circumradius), 2 (aspect ratio), 3 (volume) or 4 (Delaunay)");
   if (uint32_t(options.method) > uint32_t(Method::Mixed))
     return Status::failure("method must be auto, classic or mixed");
   if (options.context_levels > 255)
@@ -161,8 +160,8 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     if (kd_bytes.size() >= mixed_sections[0].bytes.size()) try_classic = false;
   }
   if (try_classic) {
-    encode_classic(grid, q, vertex_count, cell_size, cells, cell_count, options, want_cells, sections, result,
-                   decoded, decoded_cells);
+    encode_classic(grid, q, vertex_count, cell_size, cells, cell_count, options, want_cells, sections, result, decoded,
+                   decoded_cells);
   }
   size_t classic_bytes = 0;
   for (const SectionPayload& s : sections) classic_bytes += s.bytes.size();
@@ -233,7 +232,8 @@ Status read_stage_headers(const uint8_t* data, const Limits& limits, StreamInfo&
     Status st = parse_attribute_header(data + s.offset, size_t(s.size), info.cell_size, info.grid.dimension, h);
     if (!st) return Status::failure("section " + std::to_string(i) + ": " + st.message);
     for (const AttributeInfo& other : info.attributes)
-      if (other.id == h.info.id) return Status::failure("two attribute sections have the id " + std::to_string(h.info.id));
+      if (other.id == h.info.id)
+        return Status::failure("two attribute sections have the id " + std::to_string(h.info.id));
     h.info.section = i;
     // < 2^32 vertices x 16 components x 4 bytes: no overflow.
     h.info.output_bytes = info.vertex_count * h.info.components * component_type_size(h.info.type);
@@ -286,8 +286,7 @@ Status decode_geometry(const StreamInfo& info, const uint8_t* data, const Limits
   const SectionInfo* geometry = find_section(info, SectionType::Geometry);
   const uint8_t* payload = data + geometry->offset;
   if (geometry->size < 1) return Status::failure("empty geometry section");
-  if (payload[0] != kGeometryKdTree)
-    return Status::failure("unknown geometry method " + std::to_string(payload[0]));
+  if (payload[0] != kGeometryKdTree) return Status::failure("unknown geometry method " + std::to_string(payload[0]));
   Status st = kdtree_decode(info.grid, info.vertex_count, payload + 1, size_t(geometry->size - 1), q);
   if (!st) return st;
   dequantize_all(info, q, positions);
@@ -366,8 +365,7 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
           cells = cells_target;
         } else {
           std::vector<uint32_t>& into = cells_out != nullptr ? *cells_out : own_cells;
-          st = connectivity_decode(info.grid, q, info.vertex_count, section, size_t(s.size), limits, cell_size,
-                                   into);
+          st = connectivity_decode(info.grid, q, info.vertex_count, section, size_t(s.size), limits, cell_size, into);
           cells = into.data();
         }
         if (!st) return st;
@@ -379,8 +377,7 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
 
 }  // namespace
 
-Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, float* positions,
-                     const Limits& limits) {
+Status decode_points(const uint8_t* data, size_t size, uint32_t* grid_coords, float* positions, const Limits& limits) {
   StreamInfo info;
   Status st = read_stream_info(data, size, info, limits);
   if (!st) return st;

@@ -8,25 +8,23 @@
 
 namespace gencode {
 
-Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t bits,
-                Quantization& grid, std::vector<uint32_t>& grid_coords) {
+Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t bits, Quantization& grid,
+                std::vector<uint32_t>& grid_coords) {
   if (dimension < 1 || dimension > kMaxDimension)
-    return Status::failure("ambient dimension " + std::to_string(dimension) +
-                           " is outside 1.." + std::to_string(kMaxDimension));
+    return Status::failure("ambient dimension " + std::to_string(dimension) + " is outside 1.." +
+                           std::to_string(kMaxDimension));
   if (bits < kMinBits || bits > kMaxBits)
-    return Status::failure("quantisation bits " + std::to_string(bits) + " is outside " +
-                           std::to_string(kMinBits) + ".." + std::to_string(kMaxBits));
-  if (vertex_count > 0xFFFFFFFFull)
-    return Status::failure("more than 2^32 - 1 vertices");
+    return Status::failure("quantisation bits " + std::to_string(bits) + " is outside " + std::to_string(kMinBits) +
+                           ".." + std::to_string(kMaxBits));
+  if (vertex_count > 0xFFFFFFFFull) return Status::failure("more than 2^32 - 1 vertices");
 
   std::vector<double> lo(dimension, 0.0), hi(dimension, 0.0);
   for (size_t i = 0; i < vertex_count; ++i) {
     for (uint32_t a = 0; a < dimension; ++a) {
       const double x = coords[i * dimension + a];
       if (!std::isfinite(x))
-        return Status::failure("vertex " + std::to_string(i) + " has a " +
-                               (std::isnan(x) ? "NaN" : "infinite") + " coordinate (axis " +
-                               std::to_string(a) + ")");
+        return Status::failure("vertex " + std::to_string(i) + " has a " + (std::isnan(x) ? "NaN" : "infinite") +
+                               " coordinate (axis " + std::to_string(a) + ")");
       if (i == 0 || x < lo[a]) lo[a] = x;
       if (i == 0 || x > hi[a]) hi[a] = x;
     }
@@ -35,8 +33,7 @@ Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, u
   for (uint32_t a = 0; a < dimension; ++a) {
     const double s = hi[a] - lo[a];
     if (!std::isfinite(s))
-      return Status::failure("the bounding box is too large for float64 (axis " +
-                             std::to_string(a) + ")");
+      return Status::failure("the bounding box is too large for float64 (axis " + std::to_string(a) + ")");
     if (s > side) side = s;
   }
   const uint32_t max_q = uint32_t((uint64_t(1) << bits) - 1);

@@ -13,10 +13,8 @@ void RangeEncoder::shift_low() {
     const uint8_t carry = uint8_t(low_ >> 32);
     uint8_t byte = cache_;
     do {
-      if (first_byte_)
-        first_byte_ = false;
-      else
-        out_.push_back(uint8_t(byte + carry));
+      if (first_byte_) first_byte_ = false;
+      else out_.push_back(uint8_t(byte + carry));
       byte = 0xFF;
     } while (--cache_size_ != 0);
     cache_ = uint8_t(low_ >> 24);
@@ -99,14 +97,12 @@ void encode_exp_golomb(RangeEncoder& enc, BitModel* prefix_models, uint32_t valu
   const uint64_t v = uint64_t(value) + 1;
   uint32_t k = 0;
   while ((v >> (k + 1)) != 0) ++k;
-  for (uint32_t i = 0; i < k; ++i)
-    enc.encode(prefix_models[i < kExpGolombContexts ? i : kExpGolombContexts - 1], 1);
+  for (uint32_t i = 0; i < k; ++i) enc.encode(prefix_models[i < kExpGolombContexts ? i : kExpGolombContexts - 1], 1);
   enc.encode(prefix_models[k < kExpGolombContexts ? k : kExpGolombContexts - 1], 0);
   if (k > 0) enc.encode_bypass(uint32_t(v - (uint64_t(1) << k)), k);
 }
 
-bool decode_exp_golomb(RangeDecoder& dec, BitModel* prefix_models, uint32_t max_value,
-                       uint32_t& value) {
+bool decode_exp_golomb(RangeDecoder& dec, BitModel* prefix_models, uint32_t max_value, uint32_t& value) {
   const uint64_t limit = uint64_t(max_value) + 1;
   uint32_t k = 0;
   while (dec.decode(prefix_models[k < kExpGolombContexts ? k : kExpGolombContexts - 1])) {

@@ -116,7 +116,6 @@ class RangeDecoder {
 constexpr uint32_t kExpGolombContexts = 16;
 void encode_exp_golomb(RangeEncoder& enc, BitModel* prefix_models, uint32_t value);
 // Returns false (value untouched) when the coded value would exceed max_value.
-bool decode_exp_golomb(RangeDecoder& dec, BitModel* prefix_models, uint32_t max_value,
-                       uint32_t& value);
+bool decode_exp_golomb(RangeDecoder& dec, BitModel* prefix_models, uint32_t max_value, uint32_t& value);
 
 }  // namespace gencode

@@ -8,8 +8,8 @@
 
 namespace gencode {
 
-void write_stream(const Quantization& grid, uint64_t vertex_count,
-                  const std::vector<SectionPayload>& sections, std::vector<uint8_t>& out) {
+void write_stream(const Quantization& grid, uint64_t vertex_count, const std::vector<SectionPayload>& sections,
+                  std::vector<uint8_t>& out) {
   ByteWriter w(out);
   w.bytes(kMagic, 4);
   // The lowest minor version with every feature the stream uses.
@@ -36,16 +36,17 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
   info = StreamInfo{};
   if (data == nullptr && size > 0) return Status::failure("null stream");
   ByteReader r(data, size);
-  if (size < 8) return Status::failure("not a GEncode stream: " + std::to_string(size) + " bytes is shorter than the fixed header");
+  if (size < 8)
+    return Status::failure("not a GEncode stream: " + std::to_string(size) + " bytes is shorter than the fixed header");
   for (uint8_t m : kMagic)
     if (r.u8() != m) return Status::failure("not a GEncode stream: bad magic");
   info.version_major = r.u8();
   info.version_minor = r.u8();
   if (info.version_major != kVersionMajor || info.version_minor > kVersionMinor)
-    return Status::failure("unsupported stream version " + std::to_string(info.version_major) +
-                           "." + std::to_string(info.version_minor) + " (this decoder reads " +
-                           std::to_string(kVersionMajor) + ".0 to " + std::to_string(kVersionMajor) +
-                           "." + std::to_string(kVersionMinor) + ")");
+    return Status::failure("unsupported stream version " + std::to_string(info.version_major) + "." +
+                           std::to_string(info.version_minor) + " (this decoder reads " +
+                           std::to_string(kVersionMajor) + ".0 to " + std::to_string(kVersionMajor) + "." +
+                           std::to_string(kVersionMinor) + ")");
   info.flags = r.u16();
   if (info.flags != 0) return Status::failure("unknown stream flags " + std::to_string(info.flags));
 
@@ -60,18 +61,17 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
   g.bits = r.u8();
   if (r.failed()) return Status::failure("truncated header (bits)");
   if (g.bits < kMinBits || g.bits > kMaxBits)
-    return Status::failure("quantisation bits " + std::to_string(g.bits) + " is outside " +
-                           std::to_string(kMinBits) + ".." + std::to_string(kMaxBits));
+    return Status::failure("quantisation bits " + std::to_string(g.bits) + " is outside " + std::to_string(kMinBits) +
+                           ".." + std::to_string(kMaxBits));
   info.vertex_count = r.varint();
   if (r.failed()) return Status::failure("truncated header (vertex count)");
   if (info.vertex_count > limits.max_vertices || info.vertex_count > 0xFFFFFFFFull)
-    return Status::failure("vertex count " + std::to_string(info.vertex_count) +
-                           " exceeds the decoder limit of " + std::to_string(limits.max_vertices));
+    return Status::failure("vertex count " + std::to_string(info.vertex_count) + " exceeds the decoder limit of " +
+                           std::to_string(limits.max_vertices));
   // Fixed-size fields next: check the bytes are there before reading d of them.
   if (r.remaining() < 8 * (size_t(d) + 1)) return Status::failure("truncated header (grid)");
   g.step = r.f64();
-  if (!std::isfinite(g.step) || !(g.step > 0))
-    return Status::failure("quantisation step must be positive and finite");
+  if (!std::isfinite(g.step) || !(g.step > 0)) return Status::failure("quantisation step must be positive and finite");
   g.origin.resize(d);
   for (double& o : g.origin) {
     o = r.f64();

@@ -22,8 +22,8 @@ struct SectionPayload {
   std::vector<uint8_t> bytes;
 };
 
-void write_stream(const Quantization& grid, uint64_t vertex_count,
-                  const std::vector<SectionPayload>& sections, std::vector<uint8_t>& out);
+void write_stream(const Quantization& grid, uint64_t vertex_count, const std::vector<SectionPayload>& sections,
+                  std::vector<uint8_t>& out);
 
 // Reads and validates the header and the section table (each section's type, size and offset):
 // the container only frames the sections. Each stage reads its own sections' headers (the

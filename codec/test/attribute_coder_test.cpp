@@ -36,13 +36,12 @@ TestMesh uv_sphere(uint32_t rings, uint32_t segments) {
       m.uvs.push_back(double(s) / segments);
       m.uvs.push_back(double(r) / rings);
       m.tangents.insert(m.tangents.end(), {-std::sin(ph), 0.0, std::cos(ph), s % 7 == 3 ? -1.0 : 1.0});
-      m.colours.insert(m.colours.end(), {double(r * 255 / rings) / 255.0, double(s * 255 / segments) / 255.0, 1.0, 0.0});
+      m.colours.insert(m.colours.end(),
+                       {double(r * 255 / rings) / 255.0, double(s * 255 / segments) / 255.0, 1.0, 0.0});
       // Two bones blending with height; some vertices with one bone only (exact zeros).
       const double t = double(r) / rings;
-      if (r < rings / 4)
-        m.weights.insert(m.weights.end(), {1.0, 0.0, 0.0, 0.0});
-      else
-        m.weights.insert(m.weights.end(), {1.0 - t, t * 0.7, t * 0.3, 0.0});
+      if (r < rings / 4) m.weights.insert(m.weights.end(), {1.0, 0.0, 0.0, 0.0});
+      else m.weights.insert(m.weights.end(), {1.0 - t, t * 0.7, t * 0.3, 0.0});
       m.joints.insert(m.joints.end(), {double(r / 4), double(r / 4 + 1), 65535.0, 0.0});
       m.ints.insert(m.ints.end(), {-32768.0 + r, 32767.0 - double(rng() % 3), -1.0});
       ++m.n;
@@ -140,7 +139,8 @@ TEST(AttributeCoder, SphereEveryKindWithinItsBounds) {
 
   // Positions are untouched by the attributes.
   EncodeResult plain;
-  ASSERT_TRUE(encode_mesh(m.coords.data(), m.n, 3, 3, m.triangles.data(), m.triangles.size() / 3, EncodeOptions{12}, plain));
+  ASSERT_TRUE(
+      encode_mesh(m.coords.data(), m.n, 3, 3, m.triangles.data(), m.triangles.size() / 3, EncodeOptions{12}, plain));
   DecodedMesh plain_out;
   ASSERT_TRUE(decode(plain.stream.data(), plain.stream.size(), plain_out));
   EXPECT_EQ(plain_out.positions, out.positions);
@@ -163,7 +163,8 @@ TEST(AttributeCoder, SphereEveryKindWithinItsBounds) {
     EXPECT_EQ(w, m.tangents[4 * src + 3] < 0 ? -127 : 127);
     double t[3];
     float tf[3];
-    for (int x = 0; x < 3; ++x) t[x] = m.tangents[4 * src + x], tf[x] = read_as<int8_t>(out.attributes[2], 4 * i + x) / 127.f;
+    for (int x = 0; x < 3; ++x)
+      t[x] = m.tangents[4 * src + x], tf[x] = read_as<int8_t>(out.attributes[2], 4 * i + x) / 127.f;
     EXPECT_LT(angle(t, tf), 0.05);
     // Colours: ubyte at 8 bits, lossless.
     for (int j = 0; j < 4; ++j)
@@ -278,7 +279,8 @@ TEST(AttributeCoder, PointSetAndCurve) {
       float nrm[3];
       for (int x = 0; x < 3; ++x) nrm[x] = read_float(out.attributes[0], 3 * i + x);
       EXPECT_LT(angle(&p[3 * src], nrm), 1.5 / 2047);
-      for (int j = 0; j < 3; ++j) EXPECT_NEAR(read_float(out.attributes[1], 3 * i + j), generic[3 * src + j], 0.5 * step + 1e-5);
+      for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(read_float(out.attributes[1], 3 * i + j), generic[3 * src + j], 0.5 * step + 1e-5);
       EXPECT_EQ(out.attributes[2][i], ids[src]);
     }
   }
@@ -326,7 +328,8 @@ TEST(AttributeCoder, EmptyAndSingleVertex) {
     in.coords = p.data();
     in.vertex_count = n;
     in.attributes = {attribute(0, AttributeKind::Generic, 2, g, 12), attribute(1, AttributeKind::Normal, 3, p, 10),
-                     attribute(2, AttributeKind::Weights, 2, w, 8), attribute(3, AttributeKind::Integer, 1, k, 0, ComponentType::Int8)};
+                     attribute(2, AttributeKind::Weights, 2, w, 8),
+                     attribute(3, AttributeKind::Integer, 1, k, 0, ComponentType::Int8)};
     EncodeResult enc;
     Status st = encode(in, EncodeOptions{10}, enc);
     ASSERT_TRUE(st) << st.message;
@@ -397,7 +400,8 @@ TEST(AttributeCoder, TruncatedAndCorruptSectionsAreRefusedCleanly) {
       Status st = decode(t.data(), t.size(), out);
       if (st) {
         ++decoded;
-        for (size_t k = 0; k < out.attributes.size(); ++k) EXPECT_EQ(out.attributes[k].size(), out.info.attributes[k].output_bytes);
+        for (size_t k = 0; k < out.attributes.size(); ++k)
+          EXPECT_EQ(out.attributes[k].size(), out.info.attributes[k].output_bytes);
       } else {
         ++refused;
         EXPECT_FALSE(st.message.empty());
@@ -449,8 +453,8 @@ TEST(AttributeCoder, GeometricNormalsAndShapeTexcoordsPayOff) {
   for (size_t k = 0; k < info.attributes.size(); ++k) {
     const SectionInfo& sec = info.sections[info.attributes[k].section];
     printf("attribute %u kind %u: %zu bytes, %.3f bits per vertex, method %u\n", info.attributes[k].id,
-           uint32_t(info.attributes[k].kind), c.enc.attribute_bytes[k], 8.0 * c.enc.attribute_bytes[k] / info.vertex_count,
-           c.enc.stream[sec.offset]);
+           uint32_t(info.attributes[k].kind), c.enc.attribute_bytes[k],
+           8.0 * c.enc.attribute_bytes[k] / info.vertex_count, c.enc.stream[sec.offset]);
   }
   EXPECT_NE(c.enc.stream[info.sections[info.attributes[0].section].offset], kPredictNeighbours);
   // Smooth analytic normals on a fine sphere: far below the 20 raw bits.

@@ -88,11 +88,11 @@ TEST(CandidateQuery, NarrowArithmeticOnlyWhenEveryDistanceFits) {
   CandidateQuery query;
   query.build(pts.grid_coords.data(), pts.info.vertex_count, 3, 30);
   const int64_t small[3] = {1, 2, 3};
-  EXPECT_TRUE(query.narrow_enough(small, 2));    // 3 * (2 * 2^30)^2 = 0.75 * 2^64
-  EXPECT_FALSE(query.narrow_enough(small, 3));   // 3 * (3 * 2^30)^2 > 2^64
+  EXPECT_TRUE(query.narrow_enough(small, 2));   // 3 * (2 * 2^30)^2 = 0.75 * 2^64
+  EXPECT_FALSE(query.narrow_enough(small, 3));  // 3 * (3 * 2^30)^2 > 2^64
   EXPECT_FALSE(query.narrow_enough(small, 4));
   const int64_t big[3] = {int64_t(1) << 32, 0, -(int64_t(1) << 32)};
-  EXPECT_FALSE(query.narrow_enough(big, 1));     // |centre| rules: 3 * 2^64
+  EXPECT_FALSE(query.narrow_enough(big, 1));  // |centre| rules: 3 * 2^64
   const int64_t negative[3] = {0, -(int64_t(1) << 31), 5};
   EXPECT_FALSE(query.narrow_enough(negative, 1));  // x - centre reaches 2^30 + 2^31
   const auto fine_pts = decoded_points(testing::uniform_points(50, 3, 9), 3, 12);
@@ -121,8 +121,9 @@ void for_random_centres(const DecodedMesh& pts, uint32_t seed, int queries, Body
 void check_nearest(const DecodedMesh& pts, uint32_t seed, int queries, size_t* grid_answers) {
   const uint32_t d = pts.info.grid.dimension;
   const size_t n = pts.info.vertex_count;
-  for_random_centres(pts, seed, queries, [&](CandidateQuery& query, int q, int64_t k, const std::vector<int64_t>& centre,
-                                             std::mt19937_64& rng) {
+  for_random_centres(
+      pts, seed, queries,
+      [&](CandidateQuery& query, int q, int64_t k, const std::vector<int64_t>& centre, std::mt19937_64& rng) {
     // Small balls (the grid's) and large ones (the kd-tree's).
     u128 hi = scaled_distance(pts.grid_coords.data() + (rng() % n) * d, centre.data(), k, d);
     if (q % 2) hi /= 64 * (1 + rng() % 64);
@@ -166,7 +167,7 @@ void check_nearest(const DecodedMesh& pts, uint32_t seed, int queries, size_t* g
     ASSERT_EQ(excluded_kept, want.size()) << "query " << q << " with an Exclusion";
     for (uint32_t j = 0; j < excluded_kept; ++j)
       ASSERT_TRUE(got[j] == want[j]) << "query " << q << " place " << j << " with an Exclusion";
-  });
+      });
 }
 
 TEST(CandidateQuery, NearestMatchesBruteForceOnBothPaths) {
@@ -185,8 +186,9 @@ TEST(CandidateQuery, NearestMatchesBruteForceOnBothPaths) {
 void check_annulus_order(const DecodedMesh& pts, uint32_t seed, int queries, size_t& grid_answers) {
   const uint32_t d = pts.info.grid.dimension;
   const size_t n = pts.info.vertex_count;
-  for_random_centres(pts, seed, queries, [&](CandidateQuery& query, int q, int64_t k, const std::vector<int64_t>& centre,
-                                             std::mt19937_64& rng) {
+  for_random_centres(
+      pts, seed, queries,
+      [&](CandidateQuery& query, int q, int64_t k, const std::vector<int64_t>& centre, std::mt19937_64& rng) {
     u128 lo = scaled_distance(pts.grid_coords.data() + (rng() % n) * d, centre.data(), k, d) / (1 + rng() % 256);
     u128 hi = lo * (1 + rng() % 4) + rng() % 3;
     if (q % 7 == 0) lo = 0;
@@ -202,8 +204,9 @@ void check_annulus_order(const DecodedMesh& pts, uint32_t seed, int queries, siz
     ++grid_answers;
     std::sort(from_grid.begin(), from_grid.end());
     ASSERT_EQ(walked.size(), from_grid.size()) << "query " << q;
-    for (size_t j = 0; j < walked.size(); ++j) ASSERT_TRUE(walked[j] == from_grid[j]) << "query " << q << " place " << j;
-  });
+    for (size_t j = 0; j < walked.size(); ++j)
+      ASSERT_TRUE(walked[j] == from_grid[j]) << "query " << q << " place " << j;
+      });
 }
 
 TEST(CandidateQuery, GridAnnulusSortedIsTheWalkOrder) {
@@ -310,8 +313,8 @@ TEST(FaceTable, LocalHomesFindEveryFaceOnce) {
     for (uint32_t i = 0; i < 20000; ++i) {
       const uint32_t a = rng() % 5000, b = rng() % 5000;
       if (a != b) add(a, b);
-      if (i % 3 == 0) add(0, 1 + i % 4999);     // the fan around vertex 0
-      if (i % 5 == 0) add(4999, i % 4999);      // and around the last vertex
+      if (i % 3 == 0) add(0, 1 + i % 4999);  // the fan around vertex 0
+      if (i % 5 == 0) add(4999, i % 4999);   // and around the last vertex
     }
     for (const auto& [key, id] : ids) {
       const uint32_t sorted[2] = {key.first, key.second};

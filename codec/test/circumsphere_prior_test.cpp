@@ -67,7 +67,9 @@ TEST(CircumcentrePrior, NarrowKeysEqualTheWideOnes) {
     ASSERT_EQ(x.h_sign, y.h_sign) << "trial " << trial;
     ASSERT_EQ(x.e, y.e) << "trial " << trial;
     ASSERT_TRUE(x.num == y.num && x.den == y.den) << "trial " << trial;
-    if (!y.degenerate) ASSERT_NEAR(y.approx, x.approx, std::abs(x.approx) * 0x1p-49) << "trial " << trial;
+    if (!y.degenerate) {
+      ASSERT_NEAR(y.approx, x.approx, std::abs(x.approx) * 0x1p-49) << "trial " << trial;
+    }
     ASSERT_FALSE(circumcentre_less(x, y) || circumcentre_less(y, x)) << "trial " << trial;
   }
 }
@@ -112,8 +114,8 @@ TEST(CircumcentrePrior, RatioFilterLeavesNearTiesToExactArithmetic) {
     return k;
   };
   const u128 big = (u128(1) << 120) + 12345, den = (u128(1) << 100) + 777;
-  EXPECT_EQ(key(big, den, 1, 0).approx, key(big + 1, den, 1, 1).approx);  // indistinguishable in binary64
-  EXPECT_TRUE(circumcentre_less(key(big, den, 1, 1), key(big + 1, den, 1, 0)));   // smaller h first
+  EXPECT_EQ(key(big, den, 1, 0).approx, key(big + 1, den, 1, 1).approx);         // indistinguishable in binary64
+  EXPECT_TRUE(circumcentre_less(key(big, den, 1, 1), key(big + 1, den, 1, 0)));  // smaller h first
   EXPECT_FALSE(circumcentre_less(key(big + 1, den, 1, 0), key(big, den, 1, 1)));
   EXPECT_TRUE(circumcentre_less(key(big + 1, den, -1, 1), key(big, den, -1, 0)));  // negative: larger |h| first
   EXPECT_TRUE(circumcentre_less(key(big, den + 1, 1, 1), key(big, den, 1, 0)));
@@ -154,7 +156,10 @@ TEST(CircumspherePrior, ExactDeterminant) {
   WideInt z[4] = {0, 1, 1, 0};  // needs a row swap: det = -1
   EXPECT_EQ(exact_determinant(z, 2), WideInt(-1));
   WideInt big[4] = {WideInt::from_i128(__int128(1) << 100), 3, 5, WideInt::from_i128(__int128(1) << 100)};
-  EXPECT_EQ(exact_determinant(big, 2).to_string(), (mul_wide(WideInt::from_i128(__int128(1) << 100), WideInt::from_i128(__int128(1) << 100)) - BasicWideInt<38>(15)).to_string());
+  EXPECT_EQ(
+      exact_determinant(big, 2).to_string(),
+      (mul_wide(WideInt::from_i128(__int128(1) << 100), WideInt::from_i128(__int128(1) << 100)) - BasicWideInt<38>(15))
+          .to_string());
 }
 
 // u128_to_double (the ratio filter's conversion) is within a factor (1 + 2^-53)^2 of x: checked

@@ -51,7 +51,8 @@ Prepared prepare(const Complex& x, uint32_t bits) {
 // Quantises and kd-orders the points like the geometry stage, renumbers the cells to the decoded
 // order, codes them, decodes them, and checks the multiset of oriented cells. Returns the bytes.
 size_t check_round_trip_with(const Complex& x, uint32_t bits, const ConnectivityOptions& options);
-size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision = 1, Prior prior = Prior::Circumradius) {
+size_t check_round_trip(const Complex& x, uint32_t bits = 12, uint32_t precision = 1,
+                        Prior prior = Prior::Circumradius) {
   ConnectivityOptions options;
   options.prior = prior;
   options.range_precision = precision;
@@ -66,8 +67,8 @@ size_t check_round_trip_with(const Complex& x, uint32_t bits, const Connectivity
   const size_t n = p.n;
   std::vector<uint8_t> stream;
   std::vector<uint32_t> reported;  // what the encoder says the decoder will output
-  connectivity_encode(grid, decoded.data(), n, x.cell_size, cells.data(), cells.size() / x.cell_size,
-                      options, stream, &reported);
+  connectivity_encode(grid, decoded.data(), n, x.cell_size, cells.data(), cells.size() / x.cell_size, options, stream,
+                      &reported);
   uint32_t cell_size = 0;
   std::vector<uint32_t> back;
   Status st = connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size(), Limits{}, cell_size, back);
@@ -115,7 +116,8 @@ size_t check_round_trip_with(const Complex& x, uint32_t bits, const Connectivity
   for (size_t cut = 1; cut <= kVirtualZeros && cut <= stream.size(); ++cut) {
     std::vector<uint32_t> junk;
     uint32_t cs;
-    const Status st = connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size() - cut, Limits{}, cs, junk);
+    const Status st =
+        connectivity_decode(grid, decoded.data(), n, stream.data(), stream.size() - cut, Limits{}, cs, junk);
     if (st) {
       EXPECT_EQ(junk.size(), cells.size()) << cut;
     }
@@ -294,7 +296,8 @@ TEST(ConnectivityCoder, VolumesAndHigherDimensions) {
   Complex in4 = icosphere(2);  // a surface in R^4 (codimension 2)
   std::vector<double> p;
   for (size_t i = 0; i < in4.vertex_count(); ++i)
-    p.insert(p.end(), {in4.points[i * 3], in4.points[i * 3 + 1], in4.points[i * 3 + 2], in4.points[i * 3] * in4.points[i * 3 + 1]});
+    p.insert(p.end(), {in4.points[i * 3], in4.points[i * 3 + 1], in4.points[i * 3 + 2],
+                       in4.points[i * 3] * in4.points[i * 3 + 1]});
   in4.points = p;
   in4.dimension = 4;
   check_round_trip(in4);
@@ -303,7 +306,8 @@ TEST(ConnectivityCoder, VolumesAndHigherDimensions) {
 TEST(ConnectivityCoder, CurvesAndGraphs) {
   Complex curve;
   curve.cell_size = 2;
-  for (int i = 0; i < 200; ++i) curve.points.insert(curve.points.end(), {std::cos(i * 0.1), std::sin(i * 0.1), i * 0.01});
+  for (int i = 0; i < 200; ++i)
+    curve.points.insert(curve.points.end(), {std::cos(i * 0.1), std::sin(i * 0.1), i * 0.01});
   for (uint32_t i = 0; i + 1 < 200; ++i) curve.cells.insert(curve.cells.end(), {i, i + 1});
   curve.cells.insert(curve.cells.end(), {199, 0});
   curve.cells.insert(curve.cells.end(), {50, 150});  // a chord: vertices of degree 3
@@ -327,7 +331,8 @@ TEST(ConnectivityCoder, AnyTopology) {
   const uint32_t offset = uint32_t(pinched.vertex_count());
   const size_t cells = pinched.cells.size();
   for (size_t i = 0; i < offset; ++i)
-    pinched.points.insert(pinched.points.end(), {pinched.points[i * 3] + 2, pinched.points[i * 3 + 1], pinched.points[i * 3 + 2]});
+    pinched.points.insert(pinched.points.end(),
+                          {pinched.points[i * 3] + 2, pinched.points[i * 3 + 1], pinched.points[i * 3 + 2]});
   for (size_t i = 0; i < cells; ++i) pinched.cells.push_back(pinched.cells[i] + offset);
   // Glue: the second sphere's vertex (-1,0,0)+2 = (1,0,0) is the first sphere's vertex 0.
   for (size_t i = cells; i < pinched.cells.size(); ++i)
@@ -339,7 +344,8 @@ TEST(ConnectivityCoder, AnyTopology) {
   for (uint32_t i = 0; i < segments; ++i)
     for (int s = -1; s <= 1; s += 2) {
       const double t = 2 * M_PI * i / segments, w = 0.3 * s;
-      mobius.points.insert(mobius.points.end(), {(1 + w * std::cos(t / 2)) * std::cos(t), (1 + w * std::cos(t / 2)) * std::sin(t), w * std::sin(t / 2)});
+      mobius.points.insert(mobius.points.end(), {(1 + w * std::cos(t / 2)) * std::cos(t),
+                                                 (1 + w * std::cos(t / 2)) * std::sin(t), w * std::sin(t / 2)});
     }
   for (uint32_t i = 0; i < segments; ++i) {
     const uint32_t a = 2 * i, b = 2 * i + 1;
@@ -442,9 +448,10 @@ std::vector<std::pair<const char*, Complex>> range_test_complexes() {
   all.push_back({"kuhn2", kuhn_grid(2, 5)});
   Complex curve;
   curve.cell_size = 2;
-  for (int i = 0; i < 80; ++i) curve.points.insert(curve.points.end(), {std::cos(i * 0.3), std::sin(i * 0.3), i * 0.05});
+  for (int i = 0; i < 80; ++i)
+    curve.points.insert(curve.points.end(), {std::cos(i * 0.3), std::sin(i * 0.3), i * 0.05});
   for (uint32_t i = 0; i + 1 < 80; ++i) curve.cells.insert(curve.cells.end(), {i, i + 1});
-  curve.cells.insert(curve.cells.end(), {10, 70, 3, 3});  // a chord; a repeated-vertex cell
+  curve.cells.insert(curve.cells.end(), {10, 70, 3, 3});     // a chord; a repeated-vertex cell
   curve.points.insert(curve.points.end(), {0.5, 0.5, 0.5});  // unused
   all.push_back({"curve", curve});
   Complex messy = grid_surface(6, 6);
@@ -463,14 +470,14 @@ std::vector<std::pair<const char*, Complex>> range_test_complexes() {
 TEST(RangeKinds, EveryComplexRoundTripsWithEveryRangeKindAndStep) {
   // Steps: rough, regular, detailed (the m fraction bits), ratios 1.5, 1.05 and 3 in distance,
   // the finest (1) and the coarsest (2^20) steps.
-  const uint32_t steps[] = {0, 32768, 16384, range_step_for_base(1.5), range_step_for_base(1.05),
-                            range_step_for_base(3.0), 1, 1u << 20};
+  const uint32_t steps[] = {
+      0, 32768, 16384, range_step_for_base(1.5), range_step_for_base(1.05), range_step_for_base(3.0), 1, 1u << 20};
   for (const auto& [name, complex] : range_test_complexes())
     for (RangeKind kind : {RangeKind::Distance, RangeKind::Circumradius})
       for (uint32_t step : steps)
         for (Prior prior : {Prior::Distance, Prior::Delaunay}) {
-          SCOPED_TRACE(std::string(name) + " kind " + std::to_string(uint32_t(kind)) + " step " +
-                       std::to_string(step) + " prior " + std::to_string(uint32_t(prior)));
+          SCOPED_TRACE(std::string(name) + " kind " + std::to_string(uint32_t(kind)) + " step " + std::to_string(step) +
+                       " prior " + std::to_string(uint32_t(prior)));
           ConnectivityOptions options{prior, kind, 0, step};
           check_round_trip_with(complex, 12, options);
         }
@@ -481,9 +488,11 @@ TEST(RangeKinds, EveryComplexRoundTripsWithEveryRangeKindAndStep) {
         SCOPED_TRACE(name);
         check_round_trip_with(complex, 30, ConnectivityOptions{Prior::Circumradius, RangeKind::Circumradius, 0, 0});
         check_round_trip_with(complex, 30, ConnectivityOptions{Prior::Distance, RangeKind::Circumradius, 2, 0});
-        check_round_trip_with(complex, 30, ConnectivityOptions{Prior::Distance, RangeKind::Distance, 0, range_step_for_base(1.5)});
+        check_round_trip_with(complex, 30,
+                              ConnectivityOptions{Prior::Distance, RangeKind::Distance, 0, range_step_for_base(1.5)});
       }
-  check_round_trip_with(kuhn_grid(5, 1), 8, ConnectivityOptions{Prior::Circumradius, RangeKind::Circumradius, 0, 0});  // 5-simplices
+  check_round_trip_with(kuhn_grid(5, 1), 8,
+                        ConnectivityOptions{Prior::Circumradius, RangeKind::Circumradius, 0, 0});  // 5-simplices
 }
 
 TEST(RangeKinds, LegacyStepsWriteTheLegacyStream) {
@@ -613,8 +622,8 @@ TEST(RangeKinds, CircumradiusShellsEqualBruteForce) {
             const long double mant = std::frexp(y, &e);
             return std::floor(((e - 1) + (2 * mant - 1)) * 65536.0L);
           };
-          const long double expect = std::max(0.0L, std::floor(l16(x[v]) / step) - std::floor(l16(norm) / step) -
-                                                        std::ceil(65536.0L / step));
+          const long double expect =
+              std::max(0.0L, std::floor(l16(x[v]) / step) - std::floor(l16(norm) / step) - std::ceil(65536.0L / step));
           EXPECT_NEAR(double(ranges[v]), double(expect), 1.0) << test.name << " v " << v;
         }
         for (int64_t r = 0; r <= top + 1; ++r) {
@@ -640,7 +649,8 @@ TEST(RangeKinds, BadRangeHeadersAreRefused) {
   const Prepared p = prepare(grid_surface(6, 5), 12);
   std::vector<uint8_t> stream;
   connectivity_encode(p.grid, p.decoded.data(), p.n, 3, p.cells.data(), p.cells.size() / 3,
-                      ConnectivityOptions{Prior::Delaunay, RangeKind::Circumradius, 0, range_step_for_base(1.5)}, stream);
+                      ConnectivityOptions{Prior::Delaunay, RangeKind::Circumradius, 0, range_step_for_base(1.5)},
+                      stream);
   // The flags: manifold, prior 4, explicit step (3 in bits 4-5), circumradius (bit 7).
   ASSERT_EQ(stream[3], 0x01 | (4 << 1) | (3 << 4) | 0x80);
   auto decode = [&](const std::vector<uint8_t>& s) {

@@ -142,10 +142,10 @@ std::vector<uint32_t> random_simplex(std::mt19937_64& rng, uint32_t k, uint32_t 
   std::vector<uint32_t> c((k + 1) * d);
   for (uint32_t& x : c) {
     switch (kind) {
-      case 0: x = uint32_t(rng() % 2) * kTop; break;            // grid corners
-      case 1: x = uint32_t(rng()) & kTop; break;                 // anywhere
-      case 2: x = uint32_t(rng() % 65536); break;                // 16-bit grid
-      default: x = kTop - uint32_t(rng() % 4); break;            // a tiny cluster near 2^30
+      case 0: x = uint32_t(rng() % 2) * kTop; break;   // grid corners
+      case 1: x = uint32_t(rng()) & kTop; break;       // anywhere
+      case 2: x = uint32_t(rng() % 65536); break;      // 16-bit grid
+      default: x = kTop - uint32_t(rng() % 4); break;  // a tiny cluster near 2^30
     }
   }
   return c;
@@ -179,11 +179,9 @@ TEST(WideInt, ConstructsAndPrints) {
   EXPECT_EQ(WideInt(INT64_MAX).to_string(), "9223372036854775807");
   EXPECT_EQ(WideInt(UINT64_MAX).to_string(), "18446744073709551615");
   EXPECT_EQ(WideInt::from_u128(~u128(0)).to_string(), "340282366920938463463374607431768211455");
-  EXPECT_EQ(WideInt::from_i128(i128(u128(1) << 127)).to_string(),
-            "-170141183460469231731687303715884105728");
+  EXPECT_EQ(WideInt::from_i128(i128(u128(1) << 127)).to_string(), "-170141183460469231731687303715884105728");
   EXPECT_EQ(two_to(64).to_string(), "18446744073709551616");
-  EXPECT_EQ(two_to(200).to_string(),
-            "1606938044258990275541962092341162602522202993782792835301376");
+  EXPECT_EQ(two_to(200).to_string(), "1606938044258990275541962092341162602522202993782792835301376");
   EXPECT_EQ(power(WideInt(10), 19).to_string(), "1" + std::string(19, '0'));
   EXPECT_EQ((power(WideInt(10), 19) - 1).to_string(), std::string(19, '9'));
   EXPECT_EQ(power(WideInt(10), 57).to_string(), "1" + std::string(57, '0'));
@@ -314,9 +312,9 @@ TEST(ExactGeometry, SquaredDistanceToBarycentre) {
 // Volumes
 
 TEST(ExactGeometry, VolumeKnownValues) {
-  EXPECT_EQ(volume({0, 0, 3, 4}, 2), WideInt(25));                 // segment: |e|^2
-  EXPECT_EQ(volume({0, 0, 1, 0, 0, 1}, 2), WideInt(1));             // (2! area)^2 = 1
-  EXPECT_EQ(volume({0, 0, 5, 0, 5, 5}, 2), WideInt(625));           // half a square of side 5
+  EXPECT_EQ(volume({0, 0, 3, 4}, 2), WideInt(25));         // segment: |e|^2
+  EXPECT_EQ(volume({0, 0, 1, 0, 0, 1}, 2), WideInt(1));    // (2! area)^2 = 1
+  EXPECT_EQ(volume({0, 0, 5, 0, 5, 5}, 2), WideInt(625));  // half a square of side 5
   for (uint32_t s : {1u, 1000u, 1u << 29, kTop}) {
     const WideInt s2 = WideInt(s) * WideInt(s);
     // Equilateral triangle of squared side 2 s^2: 4 area^2 = 3 s^4.
@@ -338,12 +336,12 @@ TEST(ExactGeometry, VolumeKnownValues) {
 }
 
 TEST(ExactGeometry, VolumeDegenerate) {
-  EXPECT_EQ(volume({7, 7, 7, 7}, 2), WideInt(0));                    // coincident
-  EXPECT_EQ(volume({1, 2, 3, 1, 2, 3, 1, 2, 3}, 3), WideInt(0));      // three times the same point
-  EXPECT_EQ(volume({0, 0, 0, 1, 1, 1, 3, 3, 3}, 3), WideInt(0));      // collinear
+  EXPECT_EQ(volume({7, 7, 7, 7}, 2), WideInt(0));                            // coincident
+  EXPECT_EQ(volume({1, 2, 3, 1, 2, 3, 1, 2, 3}, 3), WideInt(0));             // three times the same point
+  EXPECT_EQ(volume({0, 0, 0, 1, 1, 1, 3, 3, 3}, 3), WideInt(0));             // collinear
   EXPECT_EQ(volume({0, 0, kTop, kTop, kTop / 3, kTop / 3}, 2), WideInt(0));  // kTop = 3 * 357913941
-  EXPECT_EQ(volume({0, 0, 0, 4, 0, 0, 0, 4, 0, 4, 4, 0}, 3), WideInt(0));  // coplanar (k = d)
-  EXPECT_EQ(volume({0, 0, 1, 0, 0, 1, 1, 1}, 2), WideInt(0));        // k > d: a square in 2-D
+  EXPECT_EQ(volume({0, 0, 0, 4, 0, 0, 0, 4, 0, 4, 4, 0}, 3), WideInt(0));    // coplanar (k = d)
+  EXPECT_EQ(volume({0, 0, 1, 0, 0, 1, 1, 1}, 2), WideInt(0));                // k > d: a square in 2-D
   // Coplanar tetrahedron in 16-D (general elimination).
   std::vector<uint32_t> c(4 * 16, 5);
   c[16 + 3] = kTop;
@@ -363,8 +361,7 @@ TEST(ExactGeometry, VolumeDegenerate) {
 TEST(ExactGeometry, NearlyCollinearTriangleAtTheGridLimit) {
   // p2 is within a few units of the midpoint of p0 p1, 2^30 apart. |e1 x e2|^2 is the exact
   // Gram determinant; the double evaluation of p r - q^2 cancels 2^120-sized terms.
-  const std::vector<uint32_t> c = {1,         2,         3,         1073741823, 1073741822,
-                                   1073741820, 536870909, 536870909, 536870909};
+  const std::vector<uint32_t> c = {1, 2, 3, 1073741823, 1073741822, 1073741820, 536870909, 536870909, 536870909};
   const std::vector<int64_t> e = edges_of(c, 3);
   const i128 x = i128(e[1]) * e[5] - i128(e[2]) * e[4], y = i128(e[2]) * e[3] - i128(e[0]) * e[5],
              z = i128(e[0]) * e[4] - i128(e[1]) * e[3];
@@ -392,9 +389,8 @@ TEST(ExactGeometry, VolumeMatchesCauchyBinet) {
   struct Shape {
     uint32_t k, d;
   };
-  const Shape shapes[] = {{1, 1}, {1, 16}, {2, 2},  {2, 3},   {2, 16},  {3, 3},   {3, 4},
-                          {3, 16}, {4, 5}, {5, 5},  {6, 8},   {15, 16}, {16, 16}, {12, 13},
-                          {8, 9},  {4, 16}, {14, 15}};
+  const Shape shapes[] = {{1, 1}, {1, 16}, {2, 2},   {2, 3},   {2, 16},  {3, 3}, {3, 4},  {3, 16}, {4, 5},
+                          {5, 5}, {6, 8},  {15, 16}, {16, 16}, {12, 13}, {8, 9}, {4, 16}, {14, 15}};
   for (const Shape& s : shapes) {
     for (int kind = 0; kind < 4; ++kind) {
       for (int it = 0; it < 3; ++it) {
@@ -429,17 +425,14 @@ TEST(ExactGeometry, CircumradiusKnownValues) {
   // Right triangle 3-4-5 (times t): R = hypotenuse / 2.
   for (uint32_t t : {1u, 7u, 1u << 27}) {
     const WideInt t2 = WideInt(t) * WideInt(t);
-    EXPECT_EQ(compare(circumradius({0, 0, 0, 3 * t, 0, 0, 0, 4 * t, 0}, 3),
-                      rational(WideInt(25) * t2, 4)), 0);
+    EXPECT_EQ(compare(circumradius({0, 0, 0, 3 * t, 0, 0, 0, 4 * t, 0}, 3), rational(WideInt(25) * t2, 4)), 0);
   }
   for (uint32_t s : {1u, 3u, 1000u, kTop}) {
     const WideInt s2 = WideInt(s) * WideInt(s);
     // Equilateral triangle of squared side a^2 = 2 s^2: R^2 = a^2 / 3.
-    EXPECT_EQ(compare(circumradius({s, 0, 0, 0, s, 0, 0, 0, s}, 3), rational(WideInt(2) * s2, 3)),
-              0);
+    EXPECT_EQ(compare(circumradius({s, 0, 0, 0, s, 0, 0, 0, s}, 3), rational(WideInt(2) * s2, 3)), 0);
     // Regular tetrahedron, a^2 = 2 s^2: R^2 = 3 a^2 / 8.
-    EXPECT_EQ(compare(circumradius({0, 0, 0, s, s, 0, s, 0, s, 0, s, s}, 3),
-                      rational(WideInt(6) * s2, 8)), 0);
+    EXPECT_EQ(compare(circumradius({0, 0, 0, s, s, 0, s, 0, s, 0, s, s}, 3), rational(WideInt(6) * s2, 8)), 0);
     // Half square: R = diagonal / 2.
     EXPECT_EQ(compare(circumradius({0, 0, s, 0, s, s}, 2), rational(s2, 2)), 0);
   }
@@ -466,7 +459,7 @@ TEST(ExactGeometry, CircumradiusDegenerateIsInfinite) {
   EXPECT_TRUE(is_infinite(circumradius({0, 0, 0, 1, 1, 1, 3, 3, 3}, 3)));
   EXPECT_TRUE(is_infinite(circumradius({0, 0, 0, 4, 0, 0, 0, 4, 0, 4, 4, 0}, 3)));  // coplanar
   EXPECT_TRUE(is_infinite(circumradius({0, 0, 0, 4, 0, 0, 0, 4, 0, 4, 4, 0}, 3)));
-  EXPECT_TRUE(is_infinite(circumradius({0, 0, 1, 0, 0, 1, 1, 1}, 2)));               // k > d
+  EXPECT_TRUE(is_infinite(circumradius({0, 0, 1, 0, 0, 1, 1, 1}, 2)));  // k > d
   EXPECT_TRUE(is_infinite(circumradius_general({0, 0, 0, 1, 1, 1, 3, 3, 3}, 3)));
   EXPECT_EQ(compare(circumradius({0, 0, 3, 3, 7, 7}, 2), infinite_rational()), 0);
   EXPECT_EQ(compare(circumradius({0, 0, 3, 3, 7, 8}, 2), infinite_rational()), -1);
@@ -478,7 +471,7 @@ TEST(ExactGeometry, CircumradiusMatchesCayleyMenger) {
   struct Shape {
     uint32_t k, d;
   };
-  const Shape shapes[] = {{1, 1}, {1, 5}, {2, 2}, {2, 3},  {2, 16}, {3, 3},   {3, 7},
+  const Shape shapes[] = {{1, 1}, {1, 5}, {2, 2}, {2, 3},  {2, 16},  {3, 3},  {3, 7},
                           {4, 4}, {5, 9}, {7, 7}, {8, 16}, {15, 16}, {16, 16}};
   for (const Shape& s : shapes) {
     for (int kind = 0; kind < 4; ++kind) {
@@ -509,8 +502,7 @@ TEST(ExactGeometry, CircumradiusMatchesCayleyMenger) {
       }
       ASSERT_GT(r2.den.sign(), 0);
       // num / den == -det(D) / (2 det(CM)), and both fields equal the general path's.
-      ASSERT_EQ(mul_wide(W40::resized(r2.num), det_cm.shifted_left(1)),
-                mul_wide(-det_d, W40::resized(r2.den)));
+      ASSERT_EQ(mul_wide(W40::resized(r2.num), det_cm.shifted_left(1)), mul_wide(-det_d, W40::resized(r2.den)));
       const ExactRational general = circumradius_general(c, s.d);
       ASSERT_EQ(r2.num, general.num);
       ASSERT_EQ(r2.den, general.den);
@@ -546,8 +538,7 @@ TEST(ExactGeometry, AspectRatioKnownValues) {
   // Regular k-simplex: (k (k + 1))^k / (k + 1), whatever the scale.
   for (uint32_t k = 1; k < 16; ++k) {
     const WideInt expected_num = power(WideInt(k * (k + 1)), k);
-    EXPECT_EQ(compare(aspect(regular_simplex(k, 16, kTop), 16), rational(expected_num, k + 1)), 0)
-        << k;
+    EXPECT_EQ(compare(aspect(regular_simplex(k, 16, kTop), 16), rational(expected_num, k + 1)), 0) << k;
   }
   // Scale invariance, and the ordering of shapes.
   EXPECT_EQ(compare(aspect({0, 0, 3, 0, 1, 2}, 2), aspect({0, 0, 300, 0, 100, 200}, 2)), 0);
@@ -580,8 +571,7 @@ TEST(ExactGeometry, CompareTiesAndInfinity) {
   EXPECT_EQ(compare(rational(huge, huge - 1), rational(huge + 1, huge)), 1);
   EXPECT_EQ(compare(rational(huge * 3, huge * 6), rational(1, 2)), 0);
   // Equal values from different shapes: two congruent triangles placed differently.
-  EXPECT_EQ(compare(circumradius({0, 0, 4, 0, 0, 3}, 2), circumradius({10, 10, 10, 14, 7, 10}, 2)),
-            0);
+  EXPECT_EQ(compare(circumradius({0, 0, 4, 0, 0, 3}, 2), circumradius({10, 10, 10, 14, 7, 10}, 2)), 0);
 }
 
 // 2^L <= q^(2^f) < 2^(L + 1), checked directly.
@@ -606,14 +596,27 @@ TEST(ExactGeometry, Log2FloorScaledHandComputed) {
   };
   // floor(2^f log2 q), e.g. log2 3 = 1.58496: 1, 3, 6; log2(1/3): -2, -4, -7.
   const Case cases[] = {
-      {1, 1, 0, 0, 0},       {2, 1, 1, 2, 4},      {3, 1, 1, 3, 6},     {1, 3, -2, -4, -7},
-      {3, 4, -1, -1, -2},    {4, 3, 0, 0, 1},      {1, 2, -1, -2, -4},  {5, 2, 1, 2, 5},
-      {1024, 1, 10, 20, 40}, {1023, 1, 9, 19, 39}, {7, 7, 0, 0, 0},     {1, 1000000, -20, -40, -80},
+      {1, 1, 0, 0, 0},
+      {2, 1, 1, 2, 4},
+      {3, 1, 1, 3, 6},
+      {1, 3, -2, -4, -7},
+      {3, 4, -1, -1, -2},
+      {4, 3, 0, 0, 1},
+      {1, 2, -1, -2, -4},
+      {5, 2, 1, 2, 5},
+      {1024, 1, 10, 20, 40},
+      {1023, 1, 9, 19, 39},
+      {7, 7, 0, 0, 0},
+      {1, 1000000, -20, -40, -80},
       // Just below and above 2^(1/4), 2^(1/2), 2^(3/4) = 1.189207115, 1.414213562, 1.681792830.
-      {1189207115, 1000000000, 0, 0, 0}, {1189207116, 1000000000, 0, 0, 1},
-      {1414213562, 1000000000, 0, 0, 1}, {1414213563, 1000000000, 0, 1, 2},
-      {1681792830, 1000000000, 0, 1, 2}, {1681792831, 1000000000, 0, 1, 3},
-      {1000000000, 1189207116, -1, -1, -2}, {1000000000, 1189207115, -1, -1, -1},
+      {1189207115, 1000000000, 0, 0, 0},
+      {1189207116, 1000000000, 0, 0, 1},
+      {1414213562, 1000000000, 0, 0, 1},
+      {1414213563, 1000000000, 0, 1, 2},
+      {1681792830, 1000000000, 0, 1, 2},
+      {1681792831, 1000000000, 0, 1, 3},
+      {1000000000, 1189207116, -1, -1, -2},
+      {1000000000, 1189207115, -1, -1, -1},
   };
   for (const Case& c : cases) {
     const ExactRational q = rational(c.num, c.den);
@@ -660,8 +663,7 @@ TEST(ExactGeometry, Log2FloorScaledIsMonotoneAndExact) {
   }
   qs.push_back(infinite_rational());
   qs.push_back(rational(0, 1));
-  std::sort(qs.begin(), qs.end(),
-            [](const ExactRational& a, const ExactRational& b) { return compare(a, b) < 0; });
+  std::sort(qs.begin(), qs.end(), [](const ExactRational& a, const ExactRational& b) { return compare(a, b) < 0; });
   for (uint32_t f = 0; f <= 2; ++f) {
     int32_t last = INT32_MIN;
     for (const ExactRational& q : qs) {

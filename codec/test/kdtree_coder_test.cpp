@@ -38,8 +38,7 @@ size_t check_round_trip(const std::vector<double>& p, uint32_t d, uint32_t bits,
       EXPECT_EQ(out.positions[i * d + a], float(dequantize(g, a, q[src * d + a])));
     }
   }
-  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](uint32_t c) { return c == 1; }))
-      << "order is a permutation";
+  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](uint32_t c) { return c == 1; })) << "order is a permutation";
   return enc.stream.size();
 }
 
@@ -51,8 +50,7 @@ TEST(KdTreeCoder, EmptyAndSinglePoint) {
 
 TEST(KdTreeCoder, UniformPointsInManyDimensions) {
   for (uint32_t d : {1u, 2u, 3u, 4u, 5u, 8u, 16u})
-    for (uint32_t bits : {1u, 3u, 12u, 16u})
-      check_round_trip(testing::uniform_points(700, d, d * 100 + bits), d, bits);
+    for (uint32_t bits : {1u, 3u, 12u, 16u}) check_round_trip(testing::uniform_points(700, d, d * 100 + bits), d, bits);
 }
 
 TEST(KdTreeCoder, ClusteredAndSurfacePoints) {
@@ -65,7 +63,7 @@ TEST(KdTreeCoder, ClusteredAndSurfacePoints) {
 
 TEST(KdTreeCoder, CoincidentPointsAreKept) {
   std::vector<double> p;
-  for (int i = 0; i < 50; ++i) p.insert(p.end(), {1.0, 2.0, 3.0});          // 50 copies
+  for (int i = 0; i < 50; ++i) p.insert(p.end(), {1.0, 2.0, 3.0});  // 50 copies
   for (int i = 0; i < 300; ++i) p.insert(p.end(), {double(i % 7), 0.0, double(i % 3)});
   p.insert(p.end(), {100.0, 100.0, 100.0});
   check_round_trip(p, 3, 12);

@@ -52,8 +52,10 @@ Mesh sphere_mesh(uint32_t rings, uint32_t segments) {
   for (uint32_t s = 0; s < segments; ++s) m.cells.insert(m.cells.end(), {0, at(1, s), at(1, s + 1)});
   for (uint32_t r = 1; r + 1 < rings; ++r)
     for (uint32_t s = 0; s < segments; ++s)
-      m.cells.insert(m.cells.end(), {at(r, s), at(r + 1, s), at(r + 1, s + 1), at(r, s), at(r + 1, s + 1), at(r, s + 1)});
-  for (uint32_t s = 0; s < segments; ++s) m.cells.insert(m.cells.end(), {south, at(rings - 1, s + 1), at(rings - 1, s)});
+      m.cells.insert(m.cells.end(),
+                     {at(r, s), at(r + 1, s), at(r + 1, s + 1), at(r, s), at(r + 1, s + 1), at(r, s + 1)});
+  for (uint32_t s = 0; s < segments; ++s)
+    m.cells.insert(m.cells.end(), {south, at(rings - 1, s + 1), at(rings - 1, s)});
   return m;
 }
 
@@ -84,7 +86,8 @@ size_t round_trip(const Mesh& m, uint32_t bits = 12) {
   EXPECT_TRUE(mixed_read_header(stream.data(), stream.size(), n, Limits{}, header));
   EXPECT_EQ(header.cell_count, cells);
   std::vector<uint32_t> decoded_q(n * 3), decoded_cells(cells * 3);
-  const Status st = mixed_decode(grid, n, stream.data(), stream.size(), Limits{}, decoded_q.data(), decoded_cells.data());
+  const Status st =
+      mixed_decode(grid, n, stream.data(), stream.size(), Limits{}, decoded_q.data(), decoded_cells.data());
   EXPECT_TRUE(st) << st.message;
   EXPECT_EQ(decoded_cells, reported);
   std::vector<uint32_t> seen(n, 0);
@@ -120,8 +123,11 @@ TEST(LocalFrame, LiftingIsABijectionAndCloseToTheRotation) {
     double u[3], len = 0, along = 0, norm2 = 0, framed2 = 0;
     for (int i = 0; i < 3; ++i) u[i] = double(b[i] - a[i]), len += u[i] * u[i];
     len = std::sqrt(len);
-    for (int i = 0; i < 3; ++i) along += u[i] / len * double(w[i]), norm2 += double(w[i] * w[i]), framed2 += double(back[i] * back[i]);
-    if (len > 0) EXPECT_NEAR(double(back[1]), along, 3.0);
+    for (int i = 0; i < 3; ++i)
+      along += u[i] / len * double(w[i]), norm2 += double(w[i] * w[i]), framed2 += double(back[i] * back[i]);
+    if (len > 0) {
+      EXPECT_NEAR(double(back[1]), along, 3.0);
+    }
     EXPECT_NEAR(std::sqrt(framed2), std::sqrt(norm2), 4.0);
     from_frame(f, back);
     for (int i = 0; i < 3; ++i) EXPECT_EQ(back[i], w[i]);
@@ -289,7 +295,9 @@ TEST(MixedMethod, ThroughThePublicApiWithAttributes) {
     options.method = method;
     EncodeResult enc;
     ASSERT_TRUE(encode(in, options, enc));
-    if (method != Method::Auto) EXPECT_EQ(enc.method, method);
+    if (method != Method::Auto) {
+      EXPECT_EQ(enc.method, method);
+    }
     StreamInfo info;
     ASSERT_TRUE(read_stream_info(enc.stream.data(), enc.stream.size(), info));
     EXPECT_EQ(info.method, enc.method);
@@ -306,7 +314,8 @@ TEST(MixedMethod, ThroughThePublicApiWithAttributes) {
     for (size_t i = 0; i < n; ++i) {
       double dot = 0;
       for (int a = 0; a < 3; ++a) {
-        EXPECT_NEAR(out.positions[i * 3 + a], m.coords[size_t(enc.order[i]) * 3 + a], 1.0 / 4095 + 1e-6);  // half a step of a 2-wide box
+        EXPECT_NEAR(out.positions[i * 3 + a], m.coords[size_t(enc.order[i]) * 3 + a],
+                    1.0 / 4095 + 1e-6);  // half a step of a 2-wide box
         dot += decoded_normals[i * 3 + a] * normals[size_t(enc.order[i]) * 3 + a];
       }
       EXPECT_GT(dot, 0.999);

@@ -46,10 +46,8 @@ std::vector<uint8_t> encode_all(const std::vector<Symbol>& symbols, uint32_t con
   RangeEncoder enc(out);
   std::vector<BitModel> models(contexts);
   for (const Symbol& s : symbols) {
-    if (s.bypass)
-      enc.encode_bypass(s.value, s.bits);
-    else
-      enc.encode(models[s.context], s.value);
+    if (s.bypass) enc.encode_bypass(s.value, s.bits);
+    else enc.encode(models[s.context], s.value);
   }
   enc.finish();
   return out;

@@ -67,12 +67,40 @@ bool read_accessor(const tinygltf::Model& model, int index, std::vector<double>&
       const uint8_t* p = buffer.data.data() + start + i * stride + size_t(j) * csize;
       double v = 0, max = 1;
       switch (acc.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); v = f; break; }
-        case TINYGLTF_COMPONENT_TYPE_BYTE: v = int8_t(p[0]); max = 127; break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = p[0]; max = 255; break;
-        case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t s; std::memcpy(&s, p, 2); v = s; max = 32767; break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); v = s; max = 65535; break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t s; std::memcpy(&s, p, 4); v = s; break; }
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+          float f;
+          std::memcpy(&f, p, 4);
+          v = f;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+          v = int8_t(p[0]);
+          max = 127;
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+          v = p[0];
+          max = 255;
+          break;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+          int16_t s;
+          std::memcpy(&s, p, 2);
+          v = s;
+          max = 32767;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t s;
+          std::memcpy(&s, p, 2);
+          v = s;
+          max = 65535;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+          uint32_t s;
+          std::memcpy(&s, p, 4);
+          v = s;
+          break;
+        }
         default: return false;
       }
       out[i * components + j] = acc.normalized ? std::max(-1.0, v / max) : v;
@@ -104,7 +132,8 @@ size_t draco_bytes(const std::vector<double>& xyz, const std::vector<uint32_t>& 
   mesh.SetNumFaces(nt);
   for (size_t t = 0; t < nt; ++t) {
     const uint32_t c = uint32_t(3 * t);
-    mesh.SetFace(draco::FaceIndex(uint32_t(t)), {{draco::PointIndex(c), draco::PointIndex(c + 1), draco::PointIndex(c + 2)}});
+    mesh.SetFace(draco::FaceIndex(uint32_t(t)),
+                 {{draco::PointIndex(c), draco::PointIndex(c + 1), draco::PointIndex(c + 2)}});
   }
   if (!mesh.DeduplicateAttributeValues()) return 0;
   mesh.DeduplicatePointIds();
@@ -149,9 +178,11 @@ void bench_primitive(const std::string& label, const tinygltf::Model& model, con
   for (Channel& c : channels) {
     if (!prim.attributes.count(c.name)) continue;
     const tinygltf::Accessor& acc = model.accessors[prim.attributes.at(c.name)];
-    if (!read_accessor(model, prim.attributes.at(c.name), c.values, c.components) || c.values.size() != n * c.components)
+    if (!read_accessor(model, prim.attributes.at(c.name), c.values, c.components) ||
+        c.values.size() != n * c.components)
       continue;
-    c.type = c.kind == gencode::AttributeKind::Normal ? gencode::ComponentType::Float32 : component_type(acc.componentType);
+    c.type =
+        c.kind == gencode::AttributeKind::Normal ? gencode::ComponentType::Float32 : component_type(acc.componentType);
     c.normalized = acc.normalized;
     present.push_back(&c);
   }
@@ -199,7 +230,8 @@ void bench_primitive(const std::string& label, const tinygltf::Model& model, con
   if (!gencode::decode(enc.stream.data(), enc.stream.size(), out)) std::exit(1);
   const auto t2 = std::chrono::steady_clock::now();
   const double attribute_ms = std::chrono::duration<double, std::milli>((t2 - t1) - (t1 - t0)).count();
-  printf("%-40s %7zu %-10s decode %.2f ms for %zu attributes\n", label.c_str(), n, "(time)", attribute_ms, present.size());
+  printf("%-40s %7zu %-10s decode %.2f ms for %zu attributes\n", label.c_str(), n, "(time)", attribute_ms,
+         present.size());
   const size_t base = draco_bytes(xyz, tris, {}, position_bits, cl);
   std::vector<const Channel*> all;
   for (size_t k = 0; k < present.size(); ++k) {
@@ -251,7 +283,7 @@ int main(int argc, char** argv) {
     tinygltf::Model model;
     std::string err, warn;
     const bool ok = f.size() > 4 && f.substr(f.size() - 4) == ".glb" ? io.LoadBinaryFromFile(&model, &err, &warn, f)
-                                                                    : io.LoadASCIIFromFile(&model, &err, &warn, f);
+                                                                     : io.LoadASCIIFromFile(&model, &err, &warn, f);
     if (!ok) {
       fprintf(stderr, "%s: %s\n", f.c_str(), err.c_str());
       continue;
@@ -260,7 +292,8 @@ int main(int argc, char** argv) {
       for (size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
         const tinygltf::Primitive& prim = model.meshes[m].primitives[p];
         if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;
-        const std::string label = std::filesystem::path(f).stem().string() + "/" + std::to_string(m) + "." + std::to_string(p);
+        const std::string label =
+            std::filesystem::path(f).stem().string() + "/" + std::to_string(m) + "." + std::to_string(p);
         bench_primitive(label, model, prim, position_bits, cl, totals);
       }
   }

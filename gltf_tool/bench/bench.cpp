@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <random>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -51,8 +51,8 @@ bool run_gencode(const gencode::io::Mesh& mesh, const gencode::EncodeOptions& op
   gencode::EncodeResult result;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    gencode::Status st = gencode::encode_points(mesh.positions.data(), mesh.vertex_count(), mesh.dimension,
-                                                options, result);
+    gencode::Status st =
+        gencode::encode_points(mesh.positions.data(), mesh.vertex_count(), mesh.dimension, options, result);
     enc_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if (!st) return row.error = "gencode: " + st.message, false;
   }
@@ -71,9 +71,10 @@ bool run_gencode(const gencode::io::Mesh& mesh, const gencode::EncodeOptions& op
   const uint32_t d = mesh.dimension;
   for (size_t i = 0; i < mesh.vertex_count(); ++i)
     for (uint32_t a = 0; a < d; ++a) {
-      const double e = std::abs(gencode::dequantize(info.grid, a, q[i * d + a]) -
-                                mesh.positions[size_t(result.order[i]) * d + a]);
-      if (e > 0.5 * info.grid.step * (1 + 1e-9)) return row.error = "gencode round trip off by " + std::to_string(e), false;
+      const double e =
+          std::abs(gencode::dequantize(info.grid, a, q[i * d + a]) - mesh.positions[size_t(result.order[i]) * d + a]);
+      if (e > 0.5 * info.grid.step * (1 + 1e-9))
+        return row.error = "gencode round trip off by " + std::to_string(e), false;
     }
   row.gencode_bytes = result.stream.size();
   row.gencode_encode_ms = median(enc_ms);
@@ -120,7 +121,11 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     std::vector<std::string> notes;
     if (input < files.size()) {
       row.name = files[input].filename().string();
-      if (!gencode::io::read_mesh(files[input].string(), mesh, row.error)) { ++failures; rows.push_back(row); continue; }
+      if (!gencode::io::read_mesh(files[input].string(), mesh, row.error)) {
+        ++failures;
+        rows.push_back(row);
+        continue;
+      }
     } else {
       row.name = "grid_" + std::to_string(synthetic[input - files.size()]);
       mesh = grid_mesh(synthetic[input - files.size()]);
@@ -146,17 +151,25 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     if (ok) {
       std::vector<uint32_t> back(decoded.cells.size());
       for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
-      if (back.size() != cells.size() || !gencode::same_oriented_cells(cells.data(), back.data(), row.cells, row.cell_size)) row.error = "decoded cells differ", ok = false;
+      if (back.size() != cells.size() ||
+          !gencode::same_oriented_cells(cells.data(), back.data(), row.cells, row.cell_size))
+        row.error = "decoded cells differ", ok = false;
     }
-    if (!ok) { ++failures; rows.push_back(row); continue; }
+    if (!ok) {
+      ++failures;
+      rows.push_back(row);
+      continue;
+    }
     row.geometry_bytes = result.geometry_bytes;
     row.connectivity_bytes = result.connectivity_bytes;
     row.total_bytes = result.stream.size();
     row.encode_ms = median(enc_ms);
     row.decode_ms = median(dec_ms);
     if (row.cell_size == 3 && mesh.dimension == 3) {
-      row.draco10 = gencode::baseline::draco_mesh(mesh.positions.data(), row.vertices, cells.data(), row.cells, int(bits), 10, repeats);
-      row.draco7 = gencode::baseline::draco_mesh(mesh.positions.data(), row.vertices, cells.data(), row.cells, int(bits), 7, repeats);
+      row.draco10 = gencode::baseline::draco_mesh(mesh.positions.data(), row.vertices, cells.data(), row.cells,
+                                                  int(bits), 10, repeats);
+      row.draco7 = gencode::baseline::draco_mesh(mesh.positions.data(), row.vertices, cells.data(), row.cells,
+                                                 int(bits), 7, repeats);
     }
     rows.push_back(row);
   }
@@ -166,7 +179,9 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     j["repeats"] = repeats;
     j["files"] = nlohmann::ordered_json::array();
     for (const MeshRow& r : rows) {
-      nlohmann::ordered_json f{{"file", r.name}, {"vertices", r.vertices}, {"cells", r.cells},
+      nlohmann::ordered_json f{{"file", r.name},
+                               {"vertices", r.vertices},
+                               {"cells", r.cells},
                                {"cell_dimension", r.cell_size ? r.cell_size - 1 : 0}};
       if (r.error.empty()) {
         const double per = r.vertices ? 8.0 / r.vertices : 0;
@@ -188,15 +203,20 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     std::printf("%s\n", j.dump(2).c_str());
     return failures ? 1 : 0;
   }
-  std::printf("GEncode meshes vs Draco edgebreaker (cl 10 and 7, positions only), %u bits, median of %d runs\n", bits, repeats);
-  std::printf("%-26s %7s %7s %2s | %6s %6s %6s | %6s %6s %5s | %8s %8s %8s %8s\n", "file", "verts", "cells", "k",
-              "geo", "conn", "total", "drc10", "drc7", "ratio", "gnc enc", "drc enc", "gnc dec", "drc dec");
+  std::printf("GEncode meshes vs Draco edgebreaker (cl 10 and 7, positions only), %u bits, median of %d runs\n", bits,
+              repeats);
+  std::printf("%-26s %7s %7s %2s | %6s %6s %6s | %6s %6s %5s | %8s %8s %8s %8s\n", "file", "verts", "cells", "k", "geo",
+              "conn", "total", "drc10", "drc7", "ratio", "gnc enc", "drc enc", "gnc dec", "drc dec");
   size_t sv = 0, sg = 0, sd = 0;
   for (const MeshRow& r : rows) {
-    if (!r.error.empty()) { std::printf("%-26s FAILED: %s\n", r.name.c_str(), r.error.c_str()); continue; }
+    if (!r.error.empty()) {
+      std::printf("%-26s FAILED: %s\n", r.name.c_str(), r.error.c_str());
+      continue;
+    }
     const double per = r.vertices ? 8.0 / r.vertices : 0;
     std::printf("%-26s %7zu %7zu %2u | %6.2f %6.3f %6.2f |", r.name.c_str(), r.vertices, r.cells,
-                r.cell_size ? r.cell_size - 1 : 0, r.geometry_bytes * per, r.connectivity_bytes * per, r.total_bytes * per);
+                r.cell_size ? r.cell_size - 1 : 0, r.geometry_bytes * per, r.connectivity_bytes * per,
+                r.total_bytes * per);
     if (r.draco10.ok) {
       std::printf(" %6.2f %6.2f %5.3f | %7.1fms %7.1fms %7.1fms %7.1fms\n", r.draco10.bytes * per,
                   r.draco7.ok ? r.draco7.bytes * per : 0.0, double(r.total_bytes) / r.draco10.bytes, r.encode_ms,
@@ -208,8 +228,9 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
       std::printf(" %6s %6s %5s | %7.1fms %8s %7.1fms %8s\n", "-", "-", "-", r.encode_ms, "-", r.decode_ms, "-");
     }
   }
-  if (sd) std::printf("%-26s %7zu %7s %2s | %6s %6s %6.2f | %6.2f %6s %5.3f |\n", "TOTAL (triangle meshes)", sv, "", "",
-                      "", "", sg * 8.0 / sv, sd * 8.0 / sv, "", double(sg) / sd);
+  if (sd)
+    std::printf("%-26s %7zu %7s %2s | %6s %6s %6.2f | %6.2f %6s %5.3f |\n", "TOTAL (triangle meshes)", sv, "", "", "",
+                "", sg * 8.0 / sv, sd * 8.0 / sv, "", double(sg) / sd);
   return failures ? 1 : 0;
 }
 
@@ -242,12 +263,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (parsed.help) {
-    std::printf("usage: gencode_bench [--mesh] [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]...\n"
-                "                     [--synthetic-mesh N]... FILE_OR_DIR...\n"
-                "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n"
-                "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n"
-                "  --prior 0..4 (distance, circumradius, aspect, volume, delaunay), --range distance|circumradius,\n"
-                "  --range-precision rough|regular|detailed|0|1|2|RATIO (as gencode encode): connectivity options\n");
+    std::printf(
+        "usage: gencode_bench [--mesh] [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic "
+        "N]...\n"
+        "                     [--synthetic-mesh N]... FILE_OR_DIR...\n"
+        "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n"
+        "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n"
+        "  --prior 0..4 (distance, circumradius, aspect, volume, delaunay), --range distance|circumradius,\n"
+        "  --range-precision rough|regular|detailed|0|1|2|RATIO (as gencode encode): connectivity options\n");
     return 0;
   }
   if (!parsed.note.empty()) std::fprintf(stderr, "gencode_bench: %s\n", parsed.note.c_str());
@@ -256,7 +279,8 @@ int main(int argc, char** argv) {
   const int repeats = parsed.repeats, cl = parsed.cl;
   const bool json = parsed.json, mesh_mode = parsed.mesh;
   const std::vector<size_t>& synthetic = parsed.synthetic;  // --synthetic N: a sphere sample of N points
-  const std::vector<size_t>& synthetic_meshes = parsed.synthetic_meshes;  // --synthetic-mesh N: a grid surface of about N triangles
+  const std::vector<size_t>& synthetic_meshes =
+      parsed.synthetic_meshes;  // --synthetic-mesh N: a grid surface of about N triangles
   std::vector<fs::path> inputs(parsed.positional.begin(), parsed.positional.end());
   std::vector<fs::path> files;
   for (const fs::path& p : inputs) {
@@ -288,16 +312,26 @@ int main(int argc, char** argv) {
     std::string error;
     if (input < files.size()) {
       row.name = files[input].filename().string();
-      if (!gencode::io::read_mesh(files[input].string(), mesh, error)) { row.error = error; ++failures; rows.push_back(row); continue; }
+      if (!gencode::io::read_mesh(files[input].string(), mesh, error)) {
+        row.error = error;
+        ++failures;
+        rows.push_back(row);
+        continue;
+      }
     } else {
       row.name = "sphere_" + std::to_string(synthetic[input - files.size()]);
       mesh = sphere_sample(synthetic[input - files.size()]);
     }
     row.vertices = mesh.vertex_count();
     row.dimension = mesh.dimension;
-    if (!run_gencode(mesh, gencode::EncodeOptions{bits, options.context_levels}, repeats, row)) { ++failures; rows.push_back(row); continue; }
+    if (!run_gencode(mesh, gencode::EncodeOptions{bits, options.context_levels}, repeats, row)) {
+      ++failures;
+      rows.push_back(row);
+      continue;
+    }
     if (mesh.dimension == 3 && mesh.vertex_count() > 0) {
-      const auto dr = gencode::baseline::draco_points(mesh.positions.data(), mesh.vertex_count(), int(bits), cl, repeats);
+      const auto dr =
+          gencode::baseline::draco_points(mesh.positions.data(), mesh.vertex_count(), int(bits), cl, repeats);
       row.draco_ok = dr.ok;
       if (dr.ok) {
         row.draco_bytes = dr.bytes;
@@ -319,7 +353,10 @@ int main(int argc, char** argv) {
       total_vd += r.vertices;
       total_d += r.draco_bytes;
       total_gd += r.gencode_bytes;
-      ge += r.gencode_encode_ms; gd += r.gencode_decode_ms; de += r.draco_encode_ms; dd += r.draco_decode_ms;
+      ge += r.gencode_encode_ms;
+      gd += r.gencode_decode_ms;
+      de += r.draco_encode_ms;
+      dd += r.draco_decode_ms;
     }
   }
   if (json) {
@@ -362,7 +399,10 @@ int main(int argc, char** argv) {
   std::printf("%-28s %9s | %8s %8s %6s | %8s %8s %8s %8s\n", "file", "vertices", "gnc bpv", "drc bpv", "ratio",
               "gnc enc", "drc enc", "gnc dec", "drc dec");
   for (const Row& r : rows) {
-    if (!r.error.empty()) { std::printf("%-28s FAILED: %s\n", r.name.c_str(), r.error.c_str()); continue; }
+    if (!r.error.empty()) {
+      std::printf("%-28s FAILED: %s\n", r.name.c_str(), r.error.c_str());
+      continue;
+    }
     const double g = r.vertices ? r.gencode_bytes * 8.0 / r.vertices : 0.0;
     if (r.draco_ok)
       std::printf("%-28s %9zu | %8.3f %8.3f %6.3f | %7.2fms %7.2fms %7.2fms %7.2fms\n", r.name.c_str(), r.vertices, g,

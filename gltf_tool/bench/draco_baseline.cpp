@@ -47,9 +47,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -165,8 +163,8 @@ using CellMap = std::unordered_map<Key, std::vector<uint32_t>, KeyHash>;
 // Nearest entry (Chebyshev, in steps) of `cells` in the 27 cells around `k` to the point `p`;
 // `dist(idx)` gives the distance of entry idx. Returns false if all those cells are empty.
 template <typename DistFn>
-bool nearest_in_cells(const CellMap& cells, const Key& k, DistFn dist, uint32_t* best_idx,
-                      double* best_d, Key* best_cell, size_t* best_slot) {
+bool nearest_in_cells(const CellMap& cells, const Key& k, DistFn dist, uint32_t* best_idx, double* best_d,
+                      Key* best_cell, size_t* best_slot) {
   bool found = false;
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
@@ -268,8 +266,7 @@ draco::StatusOr<std::unique_ptr<draco::PointCloud>> decode(draco::Decoder* d, dr
                                                            const draco::PointCloud*) {
   return d->DecodePointCloudFromBuffer(b);
 }
-draco::StatusOr<std::unique_ptr<draco::Mesh>> decode(draco::Decoder* d, draco::DecoderBuffer* b,
-                                                     const draco::Mesh*) {
+draco::StatusOr<std::unique_ptr<draco::Mesh>> decode(draco::Decoder* d, draco::DecoderBuffer* b, const draco::Mesh*) {
   return d->DecodeMeshFromBuffer(b);
 }
 
@@ -348,8 +345,7 @@ DracoResult points_impl(const double* xyz, size_t n, int bits, int cl, int repea
   r.decoded_points = decoded->num_points();
 
   std::vector<float> dec;
-  if (!decoded_positions(*decoded, &dec, &err) ||
-      !match_points(grid, xyz, f, n, dec, &r.max_error_steps, &err)) {
+  if (!decoded_positions(*decoded, &dec, &err) || !match_points(grid, xyz, f, n, dec, &r.max_error_steps, &err)) {
     r.error = err;
     return r;
   }
@@ -364,8 +360,7 @@ std::array<Key, 3> canonical(const Key& a, const Key& b, const Key& c) {
   return {a, b, c};
 }
 
-DracoResult mesh_impl(const double* xyz, size_t n, const uint32_t* tris, size_t nt, int bits, int cl,
-                      int repeats) {
+DracoResult mesh_impl(const double* xyz, size_t n, const uint32_t* tris, size_t nt, int bits, int cl, int repeats) {
   std::string err = check_common(xyz, n, bits, cl, repeats);
   if (!err.empty()) return fail(err);
   if (tris == nullptr || nt == 0) return fail("no triangles");
@@ -502,8 +497,8 @@ DracoResult draco_points(const double* xyz, size_t n, int bits, int cl, int repe
   }
 }
 
-DracoResult draco_mesh(const double* xyz, size_t n, const uint32_t* triangles, size_t triangle_count,
-                       int bits, int cl, int repeats) {
+DracoResult draco_mesh(const double* xyz, size_t n, const uint32_t* triangles, size_t triangle_count, int bits, int cl,
+                       int repeats) {
   try {
     return mesh_impl(xyz, n, triangles, triangle_count, bits, cl, repeats);
   } catch (const std::exception& e) {

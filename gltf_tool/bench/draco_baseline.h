@@ -48,7 +48,7 @@ DracoResult draco_points(const double* xyz, size_t n, int bits, int cl, int repe
 // its nearest input vertex and each referenced input vertex to its nearest decoded one) and the
 // decoded triangles must be the input triangles (same winding; triangles with a repeated vertex
 // are ignored on both sides), otherwise ok == false.
-DracoResult draco_mesh(const double* xyz, size_t n, const uint32_t* triangles, size_t triangle_count,
-                       int bits, int cl, int repeats = 5);
+DracoResult draco_mesh(const double* xyz, size_t n, const uint32_t* triangles, size_t triangle_count, int bits, int cl,
+                       int repeats = 5);
 
 }  // namespace gencode::baseline

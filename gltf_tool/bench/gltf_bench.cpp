@@ -9,11 +9,11 @@
 // images or morph targets). Times: our in-process compress against the draco_transcoder run.
 #include <tiny_gltf.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <unistd.h>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -126,9 +126,10 @@ int main(int argc, char** argv) {
     for (const auto& p : report.primitives) {
       row.vertices += p.vertices;
       for (const auto& s : p.sections) {
-        const std::string k = s.name == "geometry" || s.name == "connectivity" || s.name == "mixed" ? "positions+connectivity"
-                              : s.name.rfind("target", 0) == 0                 ? "other"
-                                                                               : kind_of(s.name);
+        const std::string k = s.name == "geometry" || s.name == "connectivity" || s.name == "mixed"
+                                  ? "positions+connectivity"
+                              : s.name.rfind("target", 0) == 0 ? "other"
+                                                               : kind_of(s.name);
         row.ours[k] += long(s.bytes);
       }
       // Header and section table bytes go with the positions.
@@ -196,8 +197,8 @@ int main(int argc, char** argv) {
   const std::vector<std::string> attribute_kinds = {"NORMAL", "TEXCOORD", "COLOR", "TANGENT", "WEIGHTS"};
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   if (!json)
-    std::printf("%-44s %8s  %-26s %-26s %-26s %s\n", "asset", "vertices", "positions+connectivity", "attributes (N,UV,C,T,W)",
-                "JOINTS+other", "time ours/draco");
+    std::printf("%-44s %8s  %-26s %-26s %-26s %s\n", "asset", "vertices", "positions+connectivity",
+                "attributes (N,UV,C,T,W)", "JOINTS+other", "time ours/draco");
   for (const AssetRow& r : rows) {
     long oa = 0, da = 0, oj = 0, dj = 0;
     for (const std::string& k : attribute_kinds) {
@@ -247,7 +248,8 @@ int main(int argc, char** argv) {
       if (std::find(attribute_kinds.begin(), attribute_kinds.end(), kv.first) != attribute_kinds.end())
         oa += o, da += kv.second;
     }
-    std::printf("  %-24s %9ld / %9ld  %.3f\n", "attributes (N,UV,C,T,W)", oa, da, da > 0 ? double(oa) / double(da) : 0.0);
+    std::printf("  %-24s %9ld / %9ld  %.3f\n", "attributes (N,UV,C,T,W)", oa, da,
+                da > 0 ? double(oa) / double(da) : 0.0);
   }
   return failures ? 1 : 0;
 }

@@ -17,21 +17,44 @@ void print_value(const uint8_t* p, gencode::ComponentType type) {
   switch (type) {
     case gencode::ComponentType::Int8: std::printf(" %d", int(int8_t(*p))); break;
     case gencode::ComponentType::UInt8: std::printf(" %u", unsigned(*p)); break;
-    case gencode::ComponentType::Int16: { int16_t v; std::memcpy(&v, p, 2); std::printf(" %d", int(v)); break; }
-    case gencode::ComponentType::UInt16: { uint16_t v; std::memcpy(&v, p, 2); std::printf(" %u", unsigned(v)); break; }
-    case gencode::ComponentType::UInt32: { uint32_t v; std::memcpy(&v, p, 4); std::printf(" %u", v); break; }
-    default: { float v; std::memcpy(&v, p, 4); std::printf(" %a", double(v)); break; }
+    case gencode::ComponentType::Int16: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      std::printf(" %d", int(v));
+      break;
+    }
+    case gencode::ComponentType::UInt16: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      std::printf(" %u", unsigned(v));
+      break;
+    }
+    case gencode::ComponentType::UInt32: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      std::printf(" %u", v);
+      break;
+    }
+    default: {
+      float v;
+      std::memcpy(&v, p, 4);
+      std::printf(" %a", double(v));
+      break;
+    }
   }
 }
-
 
 void dump_accessor(const tinygltf::Model& m, const std::string& label, int index) {
   const tinygltf::Accessor& a = m.accessors[size_t(index)];
   const int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
   const int bytes = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
-  const char* type = a.type == TINYGLTF_TYPE_SCALAR ? "SCALAR" : a.type == TINYGLTF_TYPE_VEC2 ? "VEC2"
-                     : a.type == TINYGLTF_TYPE_VEC3 ? "VEC3" : a.type == TINYGLTF_TYPE_VEC4 ? "VEC4"
-                     : a.type == TINYGLTF_TYPE_MAT2 ? "MAT2" : a.type == TINYGLTF_TYPE_MAT3 ? "MAT3" : "MAT4";
+  const char* type = a.type == TINYGLTF_TYPE_SCALAR ? "SCALAR"
+                     : a.type == TINYGLTF_TYPE_VEC2 ? "VEC2"
+                     : a.type == TINYGLTF_TYPE_VEC3 ? "VEC3"
+                     : a.type == TINYGLTF_TYPE_VEC4 ? "VEC4"
+                     : a.type == TINYGLTF_TYPE_MAT2 ? "MAT2"
+                     : a.type == TINYGLTF_TYPE_MAT3 ? "MAT3"
+                                                    : "MAT4";
   std::printf("accessor %s componentType %d type %s normalized %d count %zu\n", label.c_str(), a.componentType, type,
               a.normalized ? 1 : 0, a.count);
   if (label == "POSITION") {
@@ -61,8 +84,8 @@ void dump_accessor(const tinygltf::Model& m, const std::string& label, int index
 void dump_stream(const gencode::DecodedMesh& decoded) {
   const auto& g = decoded.info.grid;
   std::printf("gencode-dump 1\nversion %u.%u\nvertices %" PRIu64 "\ndimension %u\nbits %u\nstep %a\norigin",
-              decoded.info.version_major, decoded.info.version_minor, decoded.info.vertex_count, g.dimension,
-              g.bits, g.step);
+              decoded.info.version_major, decoded.info.version_minor, decoded.info.vertex_count, g.dimension, g.bits,
+              g.step);
   for (double o : g.origin) std::printf(" %a", o);
   std::printf("\n");
   for (size_t i = 0; i < decoded.info.vertex_count; ++i) {
@@ -83,8 +106,8 @@ void dump_stream(const gencode::DecodedMesh& decoded) {
   // integers in decimal and float32 values as exact hex floats.
   for (size_t k = 0; k < decoded.info.attributes.size(); ++k) {
     const gencode::AttributeInfo& a = decoded.info.attributes[k];
-    std::printf("attribute %u kind %u components %u type %u normalized %d bits %u\n", a.id, uint32_t(a.kind), a.components,
-                uint32_t(a.type), a.normalized ? 1 : 0, a.bits);
+    std::printf("attribute %u kind %u components %u type %u normalized %d bits %u\n", a.id, uint32_t(a.kind),
+                a.components, uint32_t(a.type), a.normalized ? 1 : 0, a.bits);
     const uint8_t* p = decoded.attributes[k].data();
     const size_t size = gencode::component_type_size(a.type);
     for (size_t i = 0; i < decoded.info.vertex_count; ++i) {

@@ -31,7 +31,8 @@ const char* kUsage =
     "  gencode decompress IN OUT [--report out.json] [--quiet]   back to plain glTF 2.0\n"
     "  gencode info FILE.glb|FILE.gltf [--json]   per primitive: vertices, cells, section bytes\n"
     "  gencode dump FILE.glb|FILE.gltf   the canonical text dump of the decoded asset (conformance/)\n"
-    "  gencode encode IN OUT.gnc [--bits N] [--prior P] [--range K] [--range-precision R] [--context-levels K] [--verify] [--quiet]\n"
+    "  gencode encode IN OUT.gnc [--bits N] [--prior P] [--range K] [--range-precision R] [--context-levels K] "
+    "[--verify] [--quiet]\n"
     "      IN: .obj .off (also nOFF) .ply (ascii, binary) .node/.ele .mesh\n"
     "      --bits N   quantisation bits per coordinate, 1..30 (default 12); the same meaning as\n"
     "                 Draco's -qp N: step = largest side of the bounding box / (2^N - 1)\n"
@@ -75,8 +76,8 @@ void keep_freed_memory() {
 
 bool command_of(const std::string& name, cli::Command& command) {
   using cli::Command;
-  for (Command c : {Command::Encode, Command::Decode, Command::Info, Command::Dump, Command::Compress,
-                    Command::Decompress})
+  for (Command c :
+       {Command::Encode, Command::Decode, Command::Info, Command::Dump, Command::Compress, Command::Decompress})
     if (name == cli::command_name(c)) return command = c, true;
   return false;
 }

@@ -11,9 +11,9 @@ namespace {
 constexpr uint32_t bit(Command c) { return uint32_t(1) << uint32_t(c); }
 
 // Which commands take an option.
-constexpr uint32_t kEncode = bit(Command::Encode), kCompress = bit(Command::Compress),
-                   kBench = bit(Command::Bench), kInfo = bit(Command::Info),
-                   kGltfBench = bit(Command::GltfBench), kAttributeBench = bit(Command::AttributeBench);
+constexpr uint32_t kEncode = bit(Command::Encode), kCompress = bit(Command::Compress), kBench = bit(Command::Bench),
+                   kInfo = bit(Command::Info), kGltfBench = bit(Command::GltfBench),
+                   kAttributeBench = bit(Command::AttributeBench);
 constexpr uint32_t kConnectivity = kEncode | kCompress | kBench;  // the connectivity options
 constexpr uint32_t kAll = ~uint32_t(0);
 
@@ -21,8 +21,9 @@ bool whole_number(const std::string& name, const std::string& v, long lo, long h
   char* end = nullptr;
   const long n = std::strtol(v.c_str(), &end, 10);
   if (v.empty() || *end != '\0' || n < lo || n > hi)
-    return error = name + " wants a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
-                   ", not '" + v + "'", false;
+    return error = name + " wants a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", not '" +
+                   v + "'",
+           false;
   out = n;
   return true;
 }
@@ -59,44 +60,55 @@ struct OptionRow {
   bool (*apply)(Context&);
 };
 
-const OptionRow kOptions[] = {
-    // The codec's options.
-    {{"--bits", "--position-bits", "-qp"}, kConnectivity | kAttributeBench, true,
-     [](Context& c) { return bits_value(c.name, c.value, 1, c.encode().bits, c.error); }},
-    {{"--context-levels"}, kEncode | kBench, true,
-     [](Context& c) {
-       long n;
-       if (!whole_number(c.name, c.value, 0, 255, n, c.error)) return false;
-       c.encode().context_levels = uint32_t(n);
-       return true;
-     }},
-    {{"--method"}, kConnectivity, true,
-     [](Context& c) { return parse_method(c.value, c.encode().method, c.error); }},
-    {{"--prior"}, kConnectivity, true,
-     [](Context& c) { return parse_prior(c.value, c.encode().connectivity.prior, c.error); }},
-    {{"--range"}, kConnectivity, true,
-     [](Context& c) { return parse_range_kind(c.value, c.encode().connectivity.range_kind, c.error); }},
-    {{"--range-precision"}, kConnectivity, true,
-     [](Context& c) {
-       gencode::ConnectivityOptions& k = c.encode().connectivity;
-       return parse_range_precision(c.value, k.range_precision, k.range_step, c.error, &c.o.note);
-     }},
+const OptionRow kOptions[] =
+    {
+        // The codec's options.
+        {{"--bits", "--position-bits", "-qp"},
+         kConnectivity | kAttributeBench,
+         true,
+         [](Context& c) {
+  return bits_value(c.name, c.value, 1, c.encode().bits, c.error);
+         }},
+        {{"--context-levels"},
+         kEncode | kBench,
+         true,
+         [](Context& c) {
+  long n;
+  if (!whole_number(c.name, c.value, 0, 255, n, c.error)) return false;
+  c.encode().context_levels = uint32_t(n);
+  return true;
+         }},
+                {{"--method"},
+                 kConnectivity,
+                 true,
+                 [](Context& c) { return parse_method(c.value, c.encode().method, c.error); }},
+                {{"--prior"},
+                 kConnectivity,
+                 true,
+                 [](Context& c) { return parse_prior(c.value, c.encode().connectivity.prior, c.error); }},
+                {{"--range"},
+                 kConnectivity,
+                 true,
+                 [](Context& c) { return parse_range_kind(c.value, c.encode().connectivity.range_kind, c.error); }},
+                {{"--range-precision"},
+                 kConnectivity,
+                 true,
+                 [](Context& c) {
+  gencode::ConnectivityOptions& k = c.encode().connectivity;
+  return parse_range_precision(c.value, k.range_precision, k.range_step, c.error, &c.o.note);
+                 }},
     // glTF: the attributes' bits, with Draco's meanings and spellings.
-    {{"--normal-bits", "-qn"}, kCompress, true,
-     attribute_bits<&CompressOptions::normal_bits, 2>},
-    {{"--texcoord-bits", "-qt"}, kCompress, true,
-     attribute_bits<&CompressOptions::texcoord_bits, 1>},
-    {{"--color-bits", "-qc"}, kCompress, true,
-     attribute_bits<&CompressOptions::color_bits, 1>},
-    {{"--tangent-bits", "-qtg"}, kCompress, true,
-     attribute_bits<&CompressOptions::tangent_bits, 2>},
-    {{"--weight-bits", "-qw"}, kCompress, true,
-     attribute_bits<&CompressOptions::weight_bits, 1>},
-    {{"--generic-bits", "-qg"}, kCompress, true,
-     attribute_bits<&CompressOptions::generic_bits, 1>},
+    {{"--normal-bits", "-qn"}, kCompress, true, attribute_bits<&CompressOptions::normal_bits, 2>},
+    {{"--texcoord-bits", "-qt"}, kCompress, true, attribute_bits<&CompressOptions::texcoord_bits, 1>},
+    {{"--color-bits", "-qc"}, kCompress, true, attribute_bits<&CompressOptions::color_bits, 1>},
+    {{"--tangent-bits", "-qtg"}, kCompress, true, attribute_bits<&CompressOptions::tangent_bits, 2>},
+    {{"--weight-bits", "-qw"}, kCompress, true, attribute_bits<&CompressOptions::weight_bits, 1>},
+    {{"--generic-bits", "-qg"}, kCompress, true, attribute_bits<&CompressOptions::generic_bits, 1>},
     {{"--per-primitive-grid"}, kCompress, false, [](Context& c) { return c.o.compress.per_primitive_grid = true; }},
     {{"--fallback"}, kCompress, false, [](Context& c) { return c.o.compress.fallback = true; }},
-    {{"--report"}, kCompress | bit(Command::Decompress), true,
+    {{"--report"},
+     kCompress | bit(Command::Decompress),
+     true,
      [](Context& c) { return c.o.report_path = c.value, true; }},
     // Output and checking.
     {{"--verify"}, kEncode, false, [](Context& c) { return c.o.verify = true; }},
@@ -104,31 +116,39 @@ const OptionRow kOptions[] = {
     {{"--quiet", "-q"}, kAll, false, [](Context& c) { return c.o.quiet = true; }},
     {{"--help", "-h"}, kBench | kGltfBench | kAttributeBench, false, [](Context& c) { return c.o.help = true; }},
     // The benches.
-    {{"--repeats"}, kBench, true,
+    {{"--repeats"},
+     kBench,
+     true,
      [](Context& c) {
-       long n;
-       return whole_number(c.name, c.value, 1, 1000, n, c.error) && (c.o.repeats = int(n), true);
+  long n;
+  return whole_number(c.name, c.value, 1, 1000, n, c.error) && (c.o.repeats = int(n), true);
      }},
-    {{"--cl"}, kBench | kAttributeBench, true,
+    {{"--cl"},
+     kBench | kAttributeBench,
+     true,
      [](Context& c) {
-       long n;
-       return whole_number(c.name, c.value, 0, 10, n, c.error) && (c.o.cl = int(n), true);
+  long n;
+  return whole_number(c.name, c.value, 0, 10, n, c.error) && (c.o.cl = int(n), true);
      }},
     {{"--mesh"}, kBench, false, [](Context& c) { return c.o.mesh = true; }},
-    {{"--synthetic"}, kBench, true,
+    {{"--synthetic"},
+     kBench,
+     true,
      [](Context& c) {
-       long n;
-       return whole_number(c.name, c.value, 1, 100000000, n, c.error) && (c.o.synthetic.push_back(size_t(n)), true);
+  long n;
+  return whole_number(c.name, c.value, 1, 100000000, n, c.error) && (c.o.synthetic.push_back(size_t(n)), true);
      }},
-    {{"--synthetic-mesh"}, kBench, true,  // implies --mesh
+    {{"--synthetic-mesh"},
+     kBench,
+     true,  // implies --mesh
      [](Context& c) {
-       long n;
-       if (!whole_number(c.name, c.value, 2, 100000000, n, c.error)) return false;
-       c.o.synthetic_meshes.push_back(size_t(n));
-       return c.o.mesh = true;
+  long n;
+  if (!whole_number(c.name, c.value, 2, 100000000, n, c.error)) return false;
+  c.o.synthetic_meshes.push_back(size_t(n));
+  return c.o.mesh = true;
      }},
     {{"--draco-transcoder"}, kGltfBench, true, [](Context& c) { return c.o.draco_transcoder = c.value, true; }},
-};
+    };
 
 const OptionRow* find_option(const std::string& name) {
   for (const OptionRow& row : kOptions)
@@ -155,8 +175,7 @@ const char* command_name(Command command) {
 }
 
 gencode::EncodeOptions& encode_options(Options& options, Command command) {
-  return command == Command::Compress || command == Command::AttributeBench ? options.compress.encode
-                                                                            : options.encode;
+  return command == Command::Compress || command == Command::AttributeBench ? options.compress.encode : options.encode;
 }
 
 bool parse_options(int argc, char** argv, int first, Command command, Options& options, std::string& error) {
@@ -168,8 +187,7 @@ bool parse_options(int argc, char** argv, int first, Command command, Options& o
       options.positional.push_back(a);
       continue;
     }
-    if (!(row->commands & bit(command)))
-      return error = a + " is not an option of " + command_name(command), false;
+    if (!(row->commands & bit(command))) return error = a + " is not an option of " + command_name(command), false;
     if (row->takes_value && i + 1 >= argc) return error = a + " needs a value", false;
     const std::string value = row->takes_value ? argv[++i] : std::string();
     Context context{options, command, a, value, error};
@@ -201,7 +219,8 @@ bool parse_prior(const std::string& v, gencode::Prior& prior, std::string& error
   else if (v == "distance" || v == "0") prior = gencode::Prior::Distance;
   else if (v == "aspect" || v == "2") prior = gencode::Prior::AspectRatio;
   else if (v == "volume" || v == "3") prior = gencode::Prior::Volume;
-  else return error = "--prior wants delaunay, circumradius, distance, aspect or volume (or 0..4), not '" + v + "'", false;
+  else
+    return error = "--prior wants delaunay, circumradius, distance, aspect or volume (or 0..4), not '" + v + "'", false;
   return true;
 }
 
@@ -215,8 +234,9 @@ bool parse_range_precision(const std::string& v, uint32_t& precision, uint32_t& 
     char* end = nullptr;
     const double base = std::strtod(v.c_str(), &end);
     if (v.empty() || *end != '\0' || (step = gencode::range_step_for_base(base)) == 0)
-      return error = "--range-precision wants rough, regular, detailed or a ratio above 1 (at most 256), not '" + v +
-                     "'", false;
+      return error =
+                 "--range-precision wants rough, regular, detailed or a ratio above 1 (at most 256), not '" + v + "'",
+             false;
     precision = 0;
     if (note) {
       char text[200];

@@ -15,9 +15,15 @@
 namespace cli {
 
 enum class Command : uint32_t {
-  Encode, Decode, Info, Dump,  // raw streams and mesh files (info and dump also take glTF)
-  Compress, Decompress,        // glTF
-  Bench, GltfBench, AttributeBench,
+  Encode,
+  Decode,
+  Info,
+  Dump,  // raw streams and mesh files (info and dump also take glTF)
+  Compress,
+  Decompress,  // glTF
+  Bench,
+  GltfBench,
+  AttributeBench,
 };
 
 const char* command_name(Command command);

@@ -29,7 +29,6 @@ bool read_file(const std::string& path, std::vector<uint8_t>& bytes, std::string
   return true;
 }
 
-
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -51,7 +50,7 @@ const char* section_name(uint32_t type) {
          : type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
          : type == uint32_t(gencode::SectionType::Attribute)    ? "attribute"
          : type == uint32_t(gencode::SectionType::Mixed)        ? "mixed"
-                                                                 : "unknown";
+                                                                : "unknown";
 }
 
 }  // namespace
@@ -77,8 +76,7 @@ int run_encode(const Options& args) {
   gencode::EncodeResult result;
   t0 = std::chrono::steady_clock::now();
   gencode::Status st = gencode::encode_mesh(mesh.positions.data(), mesh.vertex_count(), mesh.dimension, cell_size,
-                                            cells.data(), cell_count,
-                                            args.encode, result);
+                                            cells.data(), cell_count, args.encode, result);
   const double encode_ms = ms_since(t0);
   if (!st) return fail(in + ": " + st.message);
   if (!gencode::io::write_file_atomically(out, result.stream.data(), result.stream.size(), error)) return fail(error);
@@ -114,8 +112,7 @@ int run_encode(const Options& args) {
     const double raw = double(n) * d * 4;
     std::printf("%s -> %s\n", in.c_str(), out.c_str());
     std::printf("  vertices          %zu (dimension %u)\n", n, d);
-    if (cell_count)
-      std::printf("  cells             %zu of dimension %u\n", cell_count, cell_size - 1);
+    if (cell_count) std::printf("  cells             %zu of dimension %u\n", cell_count, cell_size - 1);
     std::printf("  quantisation      %u bits, step %.9g\n", args.encode.bits, info.grid.step);
     if (result.method == gencode::Method::Mixed)
       std::printf("  stream            %zu bytes (mixed method: positions and cells %zu)\n", result.stream.size(),
@@ -170,8 +167,8 @@ int run_decode(const Options& args) {
   if (!gencode::io::write_mesh(args.positional[1], mesh, error, info.grid.bits > 24)) return fail(error);
   if (!args.quiet)
     std::printf("%s -> %s: %" PRIu64 " vertices, dimension %u, %zu cells, decoded in %.1f ms\n",
-                args.positional[0].c_str(), args.positional[1].c_str(), info.vertex_count,
-                mesh.dimension, cell_count, decode_ms);
+                args.positional[0].c_str(), args.positional[1].c_str(), info.vertex_count, mesh.dimension, cell_count,
+                decode_ms);
   return 0;
 }
 
@@ -221,21 +218,25 @@ int run_info(const Options& args) {
     j["bits_per_vertex"] = bpv;
     j["sections"] = nlohmann::ordered_json::array();
     for (const auto& sec : info.sections)
-      j["sections"].push_back({{"type", sec.type}, {"name", section_name(sec.type)}, {"offset", sec.offset},
-                               {"bytes", sec.size}});
+      j["sections"].push_back(
+          {{"type", sec.type}, {"name", section_name(sec.type)}, {"offset", sec.offset}, {"bytes", sec.size}});
     j["attributes"] = nlohmann::ordered_json::array();
     for (const auto& a : info.attributes)
-      j["attributes"].push_back({{"id", a.id}, {"kind", uint32_t(a.kind)}, {"components", a.components},
-                                 {"type", uint32_t(a.type)}, {"normalized", a.normalized}, {"bits", a.bits},
+      j["attributes"].push_back({{"id", a.id},
+                                 {"kind", uint32_t(a.kind)},
+                                 {"components", a.components},
+                                 {"type", uint32_t(a.type)},
+                                 {"normalized", a.normalized},
+                                 {"bits", a.bits},
                                  {"bytes", info.sections[a.section].size}});
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("%s: GEncode stream version %u.%u\n", args.positional[0].c_str(), info.version_major,
-              info.version_minor);
+  std::printf("%s: GEncode stream version %u.%u\n", args.positional[0].c_str(), info.version_major, info.version_minor);
   std::printf("  method            %s\n", method_name(info.method));
   std::printf("  vertices          %" PRIu64 "\n", info.vertex_count);
-  if (info.cell_count) std::printf("  cells             %" PRIu64 " of dimension %u\n", info.cell_count, info.cell_size - 1);
+  if (info.cell_count)
+    std::printf("  cells             %" PRIu64 " of dimension %u\n", info.cell_count, info.cell_size - 1);
   std::printf("  ambient dimension %u\n", g.dimension);
   std::printf("  quantisation      %u bits, step %.17g\n", g.bits, g.step);
   std::printf("  origin           ");

@@ -40,9 +40,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   p.attributes["NORMAL"] = accessor(pick(data[4], {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC2}),
                                     pick(data[4] >> 1, {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE}),
                                     vertices, data[4] & 0x80);
-  p.attributes["TEXCOORD_0"] = accessor(TINYGLTF_TYPE_VEC2,
-                                        pick(data[5], {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}),
-                                        vertices + (data[5] >> 7), (data[5] >> 1) & 1);
+  p.attributes["TEXCOORD_0"] = accessor(
+      TINYGLTF_TYPE_VEC2, pick(data[5], {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}),
+      vertices + (data[5] >> 7), (data[5] >> 1) & 1);
   if (p.mode != 0 || (data[1] & 0x80))
     p.indices = accessor(TINYGLTF_TYPE_SCALAR,
                          pick(data[1], {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,

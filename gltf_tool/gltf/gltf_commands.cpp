@@ -153,8 +153,8 @@ bool info(const std::string& in, bool json, std::string& error) {
   }
   std::printf("%s: %zu bytes, %zu primitive(s)\n", in.c_str(), report.input_bytes, report.primitives.size());
   for (const auto& p : report.primitives) {
-    std::printf("  mesh %d primitive %d: %s, %zu vertices, %zu cells", p.mesh, p.primitive, p.mode.c_str(),
-                p.vertices, p.cells);
+    std::printf("  mesh %d primitive %d: %s, %zu vertices, %zu cells", p.mesh, p.primitive, p.mode.c_str(), p.vertices,
+                p.cells);
     if (!p.skipped.empty()) {
       std::printf(", %s\n", p.skipped.c_str());
       continue;

@@ -69,7 +69,6 @@ int component_bytes(int component_type) {
   }
 }
 
-
 double integer_max(int component_type) {
   switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_BYTE: return 127.0;
@@ -85,17 +84,33 @@ double read_component(const uint8_t* p, int component_type) {
   switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_BYTE: return double(int8_t(p[0]));
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return double(p[0]);
-    case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return double(v); }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return double(v); }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p, 4); return double(v); }
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, p, 4); return double(v); }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return double(v);
+    }
     default: return 0.0;
   }
 }
 
 // Bytes [offset, offset + length) of a buffer view, checked.
-bool view_bytes(const Model& model, int view_index, size_t offset, size_t length, const uint8_t*& out,
-                size_t& stride, std::string& error) {
+bool view_bytes(const Model& model, int view_index, size_t offset, size_t length, const uint8_t*& out, size_t& stride,
+                std::string& error) {
   if (view_index < 0 || size_t(view_index) >= model.bufferViews.size())
     return error = "buffer view " + std::to_string(view_index) + " does not exist", false;
   const tinygltf::BufferView& view = model.bufferViews[size_t(view_index)];
@@ -104,7 +119,9 @@ bool view_bytes(const Model& model, int view_index, size_t offset, size_t length
   const tinygltf::Buffer& buffer = model.buffers[size_t(view.buffer)];
   if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset ||
       offset > view.byteLength || length > view.byteLength - offset)
-    return error = "buffer view " + std::to_string(view_index) + " reaches past its buffer (" + std::to_string(offset) + "+" + std::to_string(length) + " of " + std::to_string(view.byteLength) + ")", false;
+    return error = "buffer view " + std::to_string(view_index) + " reaches past its buffer (" + std::to_string(offset) +
+                   "+" + std::to_string(length) + " of " + std::to_string(view.byteLength) + ")",
+           false;
   out = buffer.data.data() + view.byteOffset + offset;
   stride = view.byteStride;
   return true;
@@ -154,7 +171,8 @@ bool read_accessor(const Model& model, int index, bool as_stored, std::vector<do
       return false;
     for (size_t k = 0; k < n; ++k) {
       const double target = read_component(idx + k * size_t(ibytes), a.sparse.indices.componentType);
-      if (!(target < double(count))) return error = "accessor " + std::to_string(index) + ": sparse index out of range", false;
+      if (!(target < double(count)))
+        return error = "accessor " + std::to_string(index) + ": sparse index out of range", false;
       store(size_t(target), val + k * element);
     }
   }
@@ -211,8 +229,7 @@ bool primitive_cells(const Model& model, const Primitive& p, size_t vertex_count
         cells.insert(cells.end(), t, t + 3);
       }
       return true;
-    default:
-      return error = "unknown primitive mode " + std::to_string(p.mode), false;
+    default: return error = "unknown primitive mode " + std::to_string(p.mode), false;
   }
 }
 
@@ -229,16 +246,22 @@ AttributePlan plan_attribute(const std::string& semantic, const Accessor& a, boo
   const bool is_float = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
   if (morph) {
     // Morph targets hold displacements, not unit vectors: a uniform grid for all of them.
-    const uint32_t bits = semantic == "POSITION" ? o.encode.bits : semantic == "NORMAL" ? o.normal_bits
-                          : semantic == "TANGENT" ? o.tangent_bits : o.generic_bits;
+    const uint32_t bits = semantic == "POSITION"  ? o.encode.bits
+                          : semantic == "NORMAL"  ? o.normal_bits
+                          : semantic == "TANGENT" ? o.tangent_bits
+                                                  : o.generic_bits;
     return {gencode::AttributeKind::Generic, bits, false};
   }
-  if (semantic == "NORMAL" && is_float && a.type == TINYGLTF_TYPE_VEC3) return {gencode::AttributeKind::Normal, o.normal_bits, false};
-  if (semantic == "TANGENT" && is_float && a.type == TINYGLTF_TYPE_VEC4) return {gencode::AttributeKind::Tangent, o.tangent_bits, false};
+  if (semantic == "NORMAL" && is_float && a.type == TINYGLTF_TYPE_VEC3)
+    return {gencode::AttributeKind::Normal, o.normal_bits, false};
+  if (semantic == "TANGENT" && is_float && a.type == TINYGLTF_TYPE_VEC4)
+    return {gencode::AttributeKind::Tangent, o.tangent_bits, false};
   if (starts_with(semantic, "WEIGHTS_")) return {gencode::AttributeKind::Weights, o.weight_bits, false};
-  if (starts_with(semantic, "JOINTS_") || (!is_float && !a.normalized)) return {gencode::AttributeKind::Integer, 0, true};
+  if (starts_with(semantic, "JOINTS_") || (!is_float && !a.normalized))
+    return {gencode::AttributeKind::Integer, 0, true};
   const uint32_t bits = starts_with(semantic, "TEXCOORD_") ? o.texcoord_bits
-                        : starts_with(semantic, "COLOR_") ? o.color_bits : o.generic_bits;
+                        : starts_with(semantic, "COLOR_")  ? o.color_bits
+                                                           : o.generic_bits;
   // Normalised integers asked for at least their own precision decode exactly as stored (the
   // codec puts them on the type's own grid). Feature ids are integers whatever their type.
   if (starts_with(semantic, "_FEATURE_ID_")) return {gencode::AttributeKind::Integer, 0, true};
@@ -302,9 +325,21 @@ void append_typed(std::vector<uint8_t>& out, const std::vector<double>& values, 
   for (double v : values) {
     switch (component_type) {
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: *p = uint8_t(v); break;
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { const uint16_t x = uint16_t(v); std::memcpy(p, &x, 2); break; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { const uint32_t x = uint32_t(v); std::memcpy(p, &x, 4); break; }
-      default: { const float x = float(v); std::memcpy(p, &x, 4); break; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        const uint16_t x = uint16_t(v);
+        std::memcpy(p, &x, 2);
+        break;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        const uint32_t x = uint32_t(v);
+        std::memcpy(p, &x, 4);
+        break;
+      }
+      default: {
+        const float x = float(v);
+        std::memcpy(p, &x, 4);
+        break;
+      }
     }
     p += bytes;
   }
@@ -335,13 +370,15 @@ bool rebuild_buffers(Model& model, std::vector<std::vector<uint8_t>> extra, std:
   for (const tinygltf::Mesh& m : model.meshes)
     for (const Primitive& p : m.primitives) {
       auto it = p.extensions.find(kExtensionName);
-      if (it != p.extensions.end() && it->second.Get("bufferView").IsInt()) mark(it->second.Get("bufferView").Get<int>());
+      if (it != p.extensions.end() && it->second.Get("bufferView").IsInt())
+        mark(it->second.Get("bufferView").Get<int>());
     }
   for (size_t v = 0; v < model.bufferViews.size(); ++v) {
     if (remap[v] < 0) continue;
     const uint8_t* unused_bytes;
     size_t unused_stride;
-    if (!view_bytes(model, int(v), 0, model.bufferViews[v].byteLength, unused_bytes, unused_stride, error)) return false;
+    if (!view_bytes(model, int(v), 0, model.bufferViews[v].byteLength, unused_bytes, unused_stride, error))
+      return false;
   }
   tinygltf::Buffer merged;
   std::vector<tinygltf::BufferView> views;
@@ -414,8 +451,8 @@ size_t accessor_raw_bytes(const Model& model, int index) {
 
 struct CodedAttribute {
   std::string semantic;
-  int target = -1;      // morph target index, -1 for the base attributes
-  int accessor = -1;    // the accessor the decoder fills
+  int target = -1;    // morph target index, -1 for the base attributes
+  int accessor = -1;  // the accessor the decoder fills
   uint32_t id = 0;
 };
 
@@ -481,12 +518,14 @@ bool decode_primitive(const Model& model, const uint8_t* data, size_t size, cons
   index_bytes.clear();
   if (indices_accessor >= 0) {
     const Accessor& ia = model.accessors[size_t(indices_accessor)];
-    if (ia.type != TINYGLTF_TYPE_SCALAR ||
-        (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-         ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+    if (ia.type != TINYGLTF_TYPE_SCALAR || (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                                            ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                                            ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
       return error = "the indices accessor is not an unsigned integer SCALAR", false;
     if (decoded.info.vertex_count > 0 && double(decoded.info.vertex_count - 1) > integer_max(ia.componentType))
-      return error = "the indices accessor's type cannot index " + std::to_string(decoded.info.vertex_count) + " vertices", false;
+      return error =
+                 "the indices accessor's type cannot index " + std::to_string(decoded.info.vertex_count) + " vertices",
+             false;
     if (decoded.cells.size() != ia.count)
       return error = "the stream holds " + std::to_string(decoded.cells.size()) + " corner indices, the accessor " +
                      std::to_string(ia.count),
@@ -509,7 +548,8 @@ bool check_references(const Model& model, std::string& error) {
         if (!accessor_ok(kv.second)) return error = where + kv.first + " names a missing accessor", false;
       for (const auto& t : p.targets)
         for (const auto& kv : t)
-          if (!accessor_ok(kv.second)) return error = where + "morph target " + kv.first + " names a missing accessor", false;
+          if (!accessor_ok(kv.second))
+            return error = where + "morph target " + kv.first + " names a missing accessor", false;
     }
   for (size_t i = 0; i < model.accessors.size(); ++i) {
     const Accessor& a = model.accessors[i];
@@ -574,7 +614,8 @@ bool scene_grid(const Model& model, uint32_t position_bits, SceneGrid& grid, std
       if (it == p.attributes.end()) continue;
       std::vector<double> v;
       if (!read_accessor(model, it->second, false, v, error)) return false;
-      for (size_t i = 0; i < v.size(); ++i) lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
+      for (size_t i = 0; i < v.size(); ++i)
+        lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
     }
   double side = 0;
   for (int a = 0; a < 3; ++a) side = std::max(side, hi[size_t(a)] - lo[size_t(a)]);
@@ -678,9 +719,10 @@ void report_primitive(const Model& model, const Primitive& p, const PrimitiveDat
     if (d.cell_size) r.sections.push_back({"connectivity", result.connectivity_bytes});
   }
   for (size_t k = 0; k < d.coded.size(); ++k)
-    r.sections.push_back({(d.coded[k].target >= 0 ? "target" + std::to_string(d.coded[k].target) + "." : std::string()) +
-                              d.coded[k].semantic,
-                          k < result.attribute_bytes.size() ? result.attribute_bytes[k] : 0});
+    r.sections.push_back(
+        {(d.coded[k].target >= 0 ? "target" + std::to_string(d.coded[k].target) + "." : std::string()) +
+             d.coded[k].semantic,
+         k < result.attribute_bytes.size() ? result.attribute_bytes[k] : 0});
 }
 
 // The accessors a coded primitive's decoder fills.
@@ -714,7 +756,8 @@ Rewired rewire_accessors(Model& model, std::vector<int>& uses, Primitive& p, Pri
     Accessor& ia = model.accessors[size_t(w.indices_accessor)];
     ia.type = TINYGLTF_TYPE_SCALAR;
     ia.normalized = false;
-    if (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT &&
+    if (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT &&
         ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
       ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
     if (n > 65535) ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
@@ -860,7 +903,8 @@ void add_fallback_buffer(Model& model, const FallbackCopy& fallback) {
 bool compress_model(Model& model, const CompressOptions& options, Report& report, std::string& error,
                     const Progress& progress) {
   for (const std::string& e : model.extensionsRequired)
-    if (e == kExtensionName) return error = "the asset is already compressed with " + std::string(kExtensionName), false;
+    if (e == kExtensionName)
+      return error = "the asset is already compressed with " + std::string(kExtensionName), false;
   if (!check_references(model, error)) return false;
   drop_draco_extension(model);
   SceneGrid grid;
@@ -920,10 +964,12 @@ bool primitive_extension(const Primitive& p, int& view, std::vector<CodedAttribu
   view = ext.Get("bufferView").Get<int>();
   const Value& attrs = ext.Get("attributes");
   if (!attrs.IsObject()) return error = std::string(kExtensionName) + " has no attributes object", false;
-  if (!attrs.Has("POSITION")) return error = std::string(kExtensionName) + ": attributes must name POSITION (id 0)", false;
+  if (!attrs.Has("POSITION"))
+    return error = std::string(kExtensionName) + ": attributes must name POSITION (id 0)", false;
   for (const auto& kv : p.attributes)
     if (!attrs.Has(kv.first))
-      return error = "the primitive's " + kv.first + " is not in " + kExtensionName + " (every attribute is coded)", false;
+      return error = "the primitive's " + kv.first + " is not in " + kExtensionName + " (every attribute is coded)",
+             false;
   for (const std::string& key : attrs.Keys()) {
     if (!attrs.Get(key).IsInt()) return error = "attribute id of " + key + " is not an integer", false;
     const int id = attrs.Get(key).Get<int>();
@@ -932,12 +978,14 @@ bool primitive_extension(const Primitive& p, int& view, std::vector<CodedAttribu
       continue;
     }
     auto a = p.attributes.find(key);
-    if (a == p.attributes.end()) return error = "the extension names " + key + ", the primitive has no such attribute", false;
+    if (a == p.attributes.end())
+      return error = "the extension names " + key + ", the primitive has no such attribute", false;
     coded.push_back({key, -1, a->second, uint32_t(id)});
   }
   const Value& targets = ext.Get("targets");
   if (targets.IsArray()) {
-    if (targets.ArrayLen() != p.targets.size()) return error = "the extension's targets do not match the primitive's", false;
+    if (targets.ArrayLen() != p.targets.size())
+      return error = "the extension's targets do not match the primitive's", false;
     for (size_t t = 0; t < targets.ArrayLen(); ++t)
       for (const std::string& key : targets.Get(int(t)).Keys()) {
         auto a = p.targets[t].find(key);
@@ -977,14 +1025,18 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
         gencode::StreamInfo info;
         gencode::Status st = gencode::read_stream_info(bytes, model.bufferViews[size_t(view)].byteLength, info);
         if (!st) return error = where + st.message, false;
-        const uint32_t want = p.mode == TINYGLTF_MODE_POINTS ? 0 : p.mode == TINYGLTF_MODE_LINE ? 2
-                              : p.mode == TINYGLTF_MODE_TRIANGLES ? 3 : 99;
+        const uint32_t want = p.mode == TINYGLTF_MODE_POINTS      ? 0
+                              : p.mode == TINYGLTF_MODE_LINE      ? 2
+                              : p.mode == TINYGLTF_MODE_TRIANGLES ? 3
+                                                                  : 99;
         if (info.cell_size != want)
           return error = where + "mode " + std::to_string(p.mode) + " does not match the stream's cells of " +
                          std::to_string(info.cell_size) + " vertices (POINTS 0, LINES 2, TRIANGLES 3)",
                  false;
         if ((want == 0) != (p.indices < 0))
-          return error = where + (want == 0 ? "POINTS must have no indices" : "LINES and TRIANGLES need an indices accessor"), false;
+          return error = where +
+                         (want == 0 ? "POINTS must have no indices" : "LINES and TRIANGLES need an indices accessor"),
+                 false;
         for (const gencode::AttributeInfo& a : info.attributes) {
           size_t named = 0;
           for (const CodedAttribute& c : coded) named += c.id == a.id;
@@ -1031,7 +1083,8 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
   if (!rebuild_buffers(model, std::move(extra), views, error)) return false;
   for (size_t k = 0; k < accessor_of_extra.size(); ++k) {
     model.accessors[size_t(accessor_of_extra[k])].bufferView = views[k];
-    if (k < stride_of_extra.size() && stride_of_extra[k]) model.bufferViews[size_t(views[k])].byteStride = stride_of_extra[k];
+    if (k < stride_of_extra.size() && stride_of_extra[k])
+      model.bufferViews[size_t(views[k])].byteStride = stride_of_extra[k];
   }
   for (size_t k = 0; k < image_of_extra.size(); ++k) {
     model.images[size_t(image_of_extra[k])].bufferView = views[first_image + k];
@@ -1077,14 +1130,15 @@ bool inspect_model(const Model& model, Report& report, std::string& error) {
       for (const auto& t : p.targets)
         for (const auto& kv : t) r.raw_bytes += accessor_raw_bytes(model, kv.second);
       for (const gencode::SectionInfo& s : info.sections) {
-        std::string name = s.type == uint32_t(gencode::SectionType::Geometry) ? "geometry"
+        std::string name = s.type == uint32_t(gencode::SectionType::Geometry)       ? "geometry"
                            : s.type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
                            : s.type == uint32_t(gencode::SectionType::Mixed)        ? "mixed"
-                                                                                     : "section " + std::to_string(s.type);
+                                                                             : "section " + std::to_string(s.type);
         for (const gencode::AttributeInfo& a : info.attributes)
           if (&info.sections[a.section] == &s)
             for (const CodedAttribute& c : coded)
-              if (c.id == a.id) name = (c.target >= 0 ? "target" + std::to_string(c.target) + "." : std::string()) + c.semantic;
+              if (c.id == a.id)
+                name = (c.target >= 0 ? "target" + std::to_string(c.target) + "." : std::string()) + c.semantic;
         r.sections.push_back({name, size_t(s.size)});
       }
       report.primitives.push_back(r);
@@ -1094,8 +1148,8 @@ bool inspect_model(const Model& model, Report& report, std::string& error) {
 
 namespace {
 // Images are kept as the bytes they were (no decoding, no re-encoding).
-bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
-                      int size, void*) {
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
   image->image.assign(bytes, bytes + size);
   image->as_is = true;
   return true;
@@ -1105,7 +1159,7 @@ bool leave_image_files(const std::string*, const std::string*, const tinygltf::I
 }
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-                                                  [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+                                                 [](char a, char b) { return std::tolower(a) == std::tolower(b); });
 }
 }  // namespace
 
@@ -1144,7 +1198,9 @@ bool read_bytes(const std::string& path, std::vector<uint8_t>& bytes) {
   return !f.bad();
 }
 
-uint32_t le32(const uint8_t* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
+uint32_t le32(const uint8_t* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
 void put32(std::vector<uint8_t>& v, uint32_t x) {
   for (int i = 0; i < 4; ++i) v.push_back(uint8_t(x >> (8 * i)));
 }
@@ -1285,7 +1341,8 @@ bool save_model(const Model& model, const std::string& path, const std::string& 
       out.buffers[b].uri = fs::path(path).stem().string() + "_" + std::to_string(b) + ".bin";
   // External images move with the asset when it is written elsewhere.
   std::error_code ec;
-  const fs::path in_dir = fs::absolute(fs::path(input_path)).parent_path(), out_dir = fs::absolute(fs::path(path)).parent_path();
+  const fs::path in_dir = fs::absolute(fs::path(input_path)).parent_path(),
+                 out_dir = fs::absolute(fs::path(path)).parent_path();
   if (fs::weakly_canonical(in_dir, ec) != fs::weakly_canonical(out_dir, ec))
     for (const tinygltf::Image& im : out.images) {
       if (im.uri.empty() || im.uri.rfind("data:", 0) == 0) continue;

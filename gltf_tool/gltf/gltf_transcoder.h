@@ -45,13 +45,13 @@ struct SectionBytes {
 
 struct PrimitiveReport {
   int mesh = 0, primitive = 0;
-  std::string mode;          // "triangles", "lines", "points"
-  std::string method;        // how positions and cells were coded: "classic" or "mixed"
+  std::string mode;    // "triangles", "lines", "points"
+  std::string method;  // how positions and cells were coded: "classic" or "mixed"
   size_t vertices = 0, cells = 0;
-  size_t raw_bytes = 0;      // the primitive's accessor data before compression
-  size_t stream_bytes = 0;   // its GEncode stream
+  size_t raw_bytes = 0;     // the primitive's accessor data before compression
+  size_t stream_bytes = 0;  // its GEncode stream
   std::vector<SectionBytes> sections;
-  std::string skipped;       // why it was left uncompressed, when it was
+  std::string skipped;  // why it was left uncompressed, when it was
 };
 
 struct Report {

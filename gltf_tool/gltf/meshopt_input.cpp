@@ -14,7 +14,8 @@ const char* const kNames[] = {"EXT_meshopt_compression", "KHR_meshopt_compressio
 const nlohmann::json* meshopt_extension(const nlohmann::json& object) {
   if (!object.is_object() || !object.contains("extensions") || !object["extensions"].is_object()) return nullptr;
   for (const char* name : kNames)
-    if (object["extensions"].contains(name) && object["extensions"][name].is_object()) return &object["extensions"][name];
+    if (object["extensions"].contains(name) && object["extensions"][name].is_object())
+      return &object["extensions"][name];
   return nullptr;
 }
 
@@ -52,7 +53,8 @@ bool source_bytes(const nlohmann::json& doc, size_t index, const std::vector<uin
                   const std::vector<uint8_t>*& out, std::string& error) {
   const nlohmann::json& b = doc["buffers"][index];
   if (!b.contains("uri")) {
-    if (!binary || index != 0) return error = "EXT_meshopt_compression: buffer " + std::to_string(index) + " has no data", false;
+    if (!binary || index != 0)
+      return error = "EXT_meshopt_compression: buffer " + std::to_string(index) + " has no data", false;
     out = &bin;
     return true;
   }
@@ -103,7 +105,7 @@ bool decode_meshopt_views(nlohmann::json& doc, std::vector<uint8_t>& bin, bool b
   nlohmann::json& views = doc["bufferViews"];
   nlohmann::json& buffers = doc["buffers"];
   std::map<size_t, std::vector<uint8_t>> files;
-  std::vector<uint8_t> decoded;  // every decoded view, each 4-byte aligned
+  std::vector<uint8_t> decoded;                   // every decoded view, each 4-byte aligned
   std::vector<std::pair<size_t, size_t>> placed;  // view, offset in `decoded`
   for (size_t v = 0; v < views.size(); ++v) {
     const nlohmann::json* ext = meshopt_extension(views[v]);
@@ -144,8 +146,8 @@ bool decode_meshopt_views(nlohmann::json& doc, std::vector<uint8_t>& bin, bool b
     kept[0]["byteLength"] = bin.size();
   } else {
     target = kept.size();
-    kept.push_back({{"byteLength", decoded.size()},
-                    {"uri", "data:application/octet-stream;base64," + base64(decoded)}});
+    kept.push_back(
+        {{"byteLength", decoded.size()}, {"uri", "data:application/octet-stream;base64," + base64(decoded)}});
   }
   for (size_t v = 0; v < views.size(); ++v) {
     const int b = views[v].value("buffer", 0);

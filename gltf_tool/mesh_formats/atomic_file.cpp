@@ -59,7 +59,8 @@ bool AtomicFile::write(const void* data, size_t size) {
 
 bool AtomicFile::commit(std::string& error) {
   write(nullptr, 0);  // an empty output is still a file
-  if (ok_ && std::fclose(file_.release()) != 0) ok_ = false, reason_ = std::string("cannot write: ") + std::strerror(errno);
+  if (ok_ && std::fclose(file_.release()) != 0)
+    ok_ = false, reason_ = std::string("cannot write: ") + std::strerror(errno);
   if (ok_ && std::rename(temp_.c_str(), path_.c_str()) != 0)
     ok_ = false, reason_ = std::string("cannot replace it: ") + std::strerror(errno);
   if (!ok_) return error = path_ + ": " + reason_, false;

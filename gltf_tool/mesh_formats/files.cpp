@@ -57,8 +57,7 @@ std::string_view extension_of(std::string_view path) {
 std::string sibling(const std::string& path, const char* ext) {
   std::string_view old = extension_of(path);
   std::string result = path.substr(0, path.size() - old.size());
-  bool upper =
-      !old.empty() && std::all_of(old.begin(), old.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
+  bool upper = !old.empty() && std::all_of(old.begin(), old.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
   for (const char* e = ext; *e; ++e) result += upper ? char(*e - 'a' + 'A') : *e;
   return result;
 }

@@ -13,7 +13,6 @@ struct FileCloser {
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
 
-
 // Reads the whole file into `data`; false with a message naming the file otherwise.
 bool read_file(const std::string& path, std::string& data, std::string& error);
 

@@ -36,8 +36,7 @@ bool read_medit(std::string_view data, Reader& r, Mesh& m) {
     } else if (iequals(keyword, "Dimension")) {
       Parse s = next_int(c, value);
       if (s != Parse::ok) return parse_failure(r, c, s, "dimension");
-      if (value != 2 && value != 3)
-        return r.fail(c.line, "dimension " + std::to_string(value) + " is not 2 or 3");
+      if (value != 2 && value != 3) return r.fail(c.line, "dimension " + std::to_string(value) + " is not 2 or 3");
       if (have_vertices && uint32_t(value) != dimension) return r.fail(line, "Dimension after Vertices");
       dimension = uint32_t(value);
     } else if (iequals(keyword, "Vertices")) {
@@ -61,8 +60,7 @@ bool read_medit(std::string_view data, Reader& r, Mesh& m) {
       // Checking indices as they come needs the vertex count; Medit writers put Vertices first.
       if (!have_vertices) return r.fail(line, std::string(section->keyword) + " before Vertices");
       uint64_t count;
-      if (!parse_count(r, c, next_int(c, value), value, std::string(section->keyword) + " count", count))
-        return false;
+      if (!parse_count(r, c, next_int(c, value), value, std::string(section->keyword) + " count", count)) return false;
       if (!check_room(r, c, count, section->size + 1, section->keyword)) return false;
       std::vector<uint32_t>& out = section->quad ? m.polygon_vertices : cells[section->size];
       out.reserve(out.size() + count * section->size);
@@ -83,11 +81,10 @@ bool read_medit(std::string_view data, Reader& r, Mesh& m) {
       ended = true;
     } else {
       // Every Medit value is a number, so an unknown section ends at the next word.
-      if (!(keyword.size() && ((keyword[0] >= '0' && keyword[0] <= '9') || keyword[0] == '-' ||
-                               keyword[0] == '+' || keyword[0] == '.')))
+      if (!(keyword.size() &&
+            ((keyword[0] >= '0' && keyword[0] <= '9') || keyword[0] == '-' || keyword[0] == '+' || keyword[0] == '.')))
         r.warn_ignored(line, keyword, "section");
-      else
-        return r.fail(line, "number '" + std::string(keyword) + "' outside any section");
+      else return r.fail(line, "number '" + std::string(keyword) + "' outside any section");
       while (c.next_token()) {
         char ch = *c.p;
         if (!((ch >= '0' && ch <= '9') || ch == '-' || ch == '+' || ch == '.')) break;
@@ -121,8 +118,8 @@ bool write_medit(const Mesh& m, ChunkedWriter& o, std::string& why) {
   for (size_t i = 0; i < m.polygon_count(); ++i) {
     uint32_t n = m.polygon_offsets[i + 1] - m.polygon_offsets[i];
     if (n != 3 && n != 4)
-      return refuse(why, "Medit holds triangles and quadrilaterals only; polygon " + std::to_string(i) +
-                             " has " + std::to_string(n) + " vertices");
+      return refuse(why, "Medit holds triangles and quadrilaterals only; polygon " + std::to_string(i) + " has " +
+                             std::to_string(n) + " vertices");
     by_size[n].insert(by_size[n].end(), m.polygon_vertices.begin() + m.polygon_offsets[i],
                       m.polygon_vertices.begin() + m.polygon_offsets[i + 1]);
   }

@@ -29,16 +29,11 @@ bool write_impl(const std::string& path, const Mesh& m, std::string& error, bool
   ChunkedWriter out(path);
   std::string why;
   bool ok;
-  if (iequals(ext, "obj"))
-    ok = write_obj(m, out, why);
-  else if (iequals(ext, "off"))
-    ok = write_off(m, out, why);
-  else if (iequals(ext, "ply"))
-    ok = write_ply(m, out, why, double_precision);
-  else if (iequals(ext, "mesh"))
-    ok = write_medit(m, out, why);
-  else
-    return refuse(error, path + ": unknown mesh format '" + std::string(ext) + "'");
+  if (iequals(ext, "obj")) ok = write_obj(m, out, why);
+  else if (iequals(ext, "off")) ok = write_off(m, out, why);
+  else if (iequals(ext, "ply")) ok = write_ply(m, out, why, double_precision);
+  else if (iequals(ext, "mesh")) ok = write_medit(m, out, why);
+  else return refuse(error, path + ": unknown mesh format '" + std::string(ext) + "'");
   if (!ok) return refuse(error, path + ": " + why);
   return out.finish(error);
 }
@@ -62,8 +57,7 @@ bool read_impl(const std::string& path, Mesh& mesh, std::string& error, std::vec
   } else {
     Reader r{path, error, warnings, {}};
     if (!iequals(ext, "obj") && !iequals(ext, "off") && !iequals(ext, "ply") && !iequals(ext, "mesh"))
-      return r.fail("unknown mesh format '" + std::string(ext) +
-                    "' (expected .obj .off .ply .node .ele .mesh)");
+      return r.fail("unknown mesh format '" + std::string(ext) + "' (expected .obj .off .ply .node .ele .mesh)");
     if (!read_file(path, data, error)) return false;
     if (!read_by_format(data, ext, r, m)) return false;
   }
@@ -92,8 +86,8 @@ bool read_mesh(const std::string& path, Mesh& mesh, std::string& error, std::vec
   return without_throwing(path, error, [&] { return read_impl(path, mesh, error, warnings); });
 }
 
-bool read_mesh_from_memory(std::string_view data, std::string_view format, const std::string& name,
-                           Mesh& mesh, std::string& error, std::vector<std::string>* warnings) {
+bool read_mesh_from_memory(std::string_view data, std::string_view format, const std::string& name, Mesh& mesh,
+                           std::string& error, std::vector<std::string>* warnings) {
   return without_throwing(name, error, [&] {
     Reader r{name, error, warnings, {}};
     Mesh m;

@@ -52,13 +52,12 @@ struct Mesh {
 //   .node/.ele  ids 0- or 1-based (the first .node id decides); cells -> simplices.
 //   .mesh  the highest-dimensional of Tetrahedra/Triangles/Edges -> simplices (the others are
 //        dropped with a warning), Quadrilaterals -> polygons.
-bool read_mesh(const std::string& path, Mesh& mesh, std::string& error,
-               std::vector<std::string>* warnings = nullptr);
+bool read_mesh(const std::string& path, Mesh& mesh, std::string& error, std::vector<std::string>* warnings = nullptr);
 
 // Same readers on a buffer (for fuzzers and tests). `format` is an extension without the dot:
 // obj off ply node mesh; "node" reads the points only. `name` only labels messages.
-bool read_mesh_from_memory(std::string_view data, std::string_view format, const std::string& name,
-                           Mesh& mesh, std::string& error, std::vector<std::string>* warnings = nullptr);
+bool read_mesh_from_memory(std::string_view data, std::string_view format, const std::string& name, Mesh& mesh,
+                           std::string& error, std::vector<std::string>* warnings = nullptr);
 
 // Writes by extension:
 //   .obj  3-D only; polygons and 3-simplices as `f`, edges and 2-simplices as `l` (chains merged).

@@ -37,8 +37,7 @@ bool read_obj(std::string_view data, Reader& r, Mesh& m) {
       }
     } else if (value < 0) {
       if (uint64_t(-(value + 1)) >= count)  // -(value+1) avoids negating INT64_MIN
-        return r.fail(c.line,
-                      "relative vertex index " + std::to_string(value) + " points before the first vertex");
+        return r.fail(c.line, "relative vertex index " + std::to_string(value) + " points before the first vertex");
       v = count - uint64_t(-(value + 1)) - 1;
     } else {
       return r.fail(c.line, "vertex index 0 (OBJ indices start at 1)");
@@ -93,8 +92,8 @@ bool read_obj(std::string_view data, Reader& r, Mesh& m) {
   }
   uint64_t count = m.positions.size() / 3;
   if (forward_line && forward_max >= count)
-    return r.fail(forward_line, "vertex index " + std::to_string(forward_max + 1) +
-                                    " is out of range: the file has " + std::to_string(count) + " vertices");
+    return r.fail(forward_line, "vertex index " + std::to_string(forward_max + 1) + " is out of range: the file has " +
+                                    std::to_string(count) + " vertices");
   return true;
 }
 

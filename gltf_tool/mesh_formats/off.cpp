@@ -40,14 +40,13 @@ bool read_off(std::string_view data, Reader& r, Mesh& m) {
       Parse s = next_int(c, d);
       if (s != Parse::ok) return parse_failure(r, c, s, "dimension");
       if (d < 1 || d > int64_t(kMaxDimension))
-        return r.fail(c.line,
-                      "dimension " + std::to_string(d) + " is not in 1.." + std::to_string(kMaxDimension));
+        return r.fail(c.line, "dimension " + std::to_string(d) + " is not in 1.." + std::to_string(kMaxDimension));
       dimension = uint32_t(d);
     }
     if (homogeneous) ++dimension;
     if (dimension > kMaxDimension)
-      return r.fail(c.line, "dimension " + std::to_string(dimension) + " is more than " +
-                                std::to_string(kMaxDimension));
+      return r.fail(c.line,
+                    "dimension " + std::to_string(dimension) + " is more than " + std::to_string(kMaxDimension));
   }
   int64_t value;
   uint64_t vertex_count, face_count;
@@ -58,14 +57,13 @@ bool read_off(std::string_view data, Reader& r, Mesh& m) {
     if (s != Parse::ok) return parse_failure(r, c, s, "edge count");
   }
   c.next_line();
-  if (!check_room(r, c, vertex_count, dimension, "vertices") || !check_room(r, c, face_count, 4, "faces"))
-    return false;
+  if (!check_room(r, c, vertex_count, dimension, "vertices") || !check_room(r, c, face_count, 4, "faces")) return false;
   m.dimension = dimension;
   m.positions.reserve(vertex_count * dimension);
   for (uint64_t i = 0; i < vertex_count; ++i, c.next_line()) {
     if (!c.next_record())
-      return r.fail(c.line, "file ends after " + std::to_string(i) + " of " + std::to_string(vertex_count) +
-                                " vertices");
+      return r.fail(c.line,
+                    "file ends after " + std::to_string(i) + " of " + std::to_string(vertex_count) + " vertices");
     for (uint32_t k = 0; k < dimension; ++k) {
       double x;
       Parse s = parse_double(c, x);
@@ -79,8 +77,7 @@ bool read_off(std::string_view data, Reader& r, Mesh& m) {
   }
   for (uint64_t i = 0; i < face_count; ++i, c.next_line()) {
     if (!c.next_record())
-      return r.fail(c.line,
-                    "file ends after " + std::to_string(i) + " of " + std::to_string(face_count) + " faces");
+      return r.fail(c.line, "file ends after " + std::to_string(i) + " of " + std::to_string(face_count) + " faces");
     uint64_t n;
     if (!parse_count(r, c, parse_int(c, value), value, "face size", n)) return false;
     if (n < 3) return r.fail(c.line, "face has " + std::to_string(n) + " vertices; at least 3 are needed");

@@ -253,14 +253,10 @@ bool read_ply(std::string_view data, Reader& r, Mesh& m) {
     std::string_view key = words[0];
     if (key == "format") {
       if (words.size() < 2) return r.fail(line, "format line without a format");
-      if (words[1] == "ascii")
-        format = ascii;
-      else if (words[1] == "binary_little_endian")
-        format = little;
-      else if (words[1] == "binary_big_endian")
-        format = big;
-      else
-        return r.fail(line, "unknown format '" + std::string(words[1]) + "'");
+      if (words[1] == "ascii") format = ascii;
+      else if (words[1] == "binary_little_endian") format = little;
+      else if (words[1] == "binary_big_endian") format = big;
+      else return r.fail(line, "unknown format '" + std::string(words[1]) + "'");
     } else if (key == "comment" || key == "obj_info") {
     } else if (key == "element") {
       if (words.size() != 3) return r.fail(line, "expected 'element <name> <count>'");
@@ -286,8 +282,7 @@ bool read_ply(std::string_view data, Reader& r, Mesh& m) {
         prop.name = std::string(words[2]);
         if (prop.type == PlyType::none) return r.fail(line, "unknown type '" + std::string(words[1]) + "'");
       } else {
-        return r.fail(line,
-                      "expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
+        return r.fail(line, "expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
       }
       elements.back().properties.push_back(std::move(prop));
     } else if (key == "end_header") {
@@ -359,12 +354,11 @@ bool read_ply(std::string_view data, Reader& r, Mesh& m) {
     for (const PlyProperty& p : e.properties)
       per_record += format == ascii ? 2 : ply_size(p.count_type == PlyType::none ? p.type : p.count_type);
     if (per_record && e.count > (remaining + 1) / per_record)
-      return r.fail(e.line, "header declares " + std::to_string(e.count) + " " + e.name +
-                                " records but only " + std::to_string(remaining) + " bytes follow");
+      return r.fail(e.line, "header declares " + std::to_string(e.count) + " " + e.name + " records but only " +
+                                std::to_string(remaining) + " bytes follow");
     needed += e.count * per_record;
     if (needed > remaining + 1)
-      return r.fail(e.line,
-                    "header declares more data than the " + std::to_string(remaining) + " bytes that follow");
+      return r.fail(e.line, "header declares more data than the " + std::to_string(remaining) + " bytes that follow");
   }
 
   m.dimension = 3;
@@ -374,8 +368,7 @@ bool read_ply(std::string_view data, Reader& r, Mesh& m) {
     ok = read_ply_body(src, elements, r, m);
   } else {
     const auto* base = reinterpret_cast<const unsigned char*>(data.data());
-    BinarySource src{base + (c.p - data.data()), base, base + data.size(),
-                     (format == big) != host_is_big_endian()};
+    BinarySource src{base + (c.p - data.data()), base, base + data.size(), (format == big) != host_is_big_endian()};
     ok = read_ply_body(src, elements, r, m);
   }
   if (!ok) return false;
@@ -385,9 +378,8 @@ bool read_ply(std::string_view data, Reader& r, Mesh& m) {
   for (size_t f = 0; f + 1 < m.polygon_offsets.size(); ++f)
     for (uint32_t k = m.polygon_offsets[f]; k < m.polygon_offsets[f + 1]; ++k)
       if (m.polygon_vertices[k] >= count)
-        return r.fail("face " + std::to_string(f) + ": vertex index " +
-                      std::to_string(m.polygon_vertices[k]) + " is out of range: the file has " +
-                      std::to_string(count) + " vertices");
+        return r.fail("face " + std::to_string(f) + ": vertex index " + std::to_string(m.polygon_vertices[k]) +
+                      " is out of range: the file has " + std::to_string(count) + " vertices");
   for (size_t k = 0; k < m.edges.size(); ++k)
     if (m.edges[k] >= count)
       return r.fail("edge " + std::to_string(k / 2) + ": vertex index " + std::to_string(m.edges[k]) +
@@ -402,8 +394,7 @@ bool write_ply(const Mesh& m, ChunkedWriter& o, std::string& why, bool double_pr
   if (!double_precision)
     for (size_t i = 0; i < m.positions.size(); ++i)
       if (std::fabs(m.positions[i]) > double(std::numeric_limits<float>::max()))
-        return refuse(why,
-                      "coordinate " + std::to_string(i) + " does not fit a float32 (write double precision)");
+        return refuse(why, "coordinate " + std::to_string(i) + " does not fit a float32 (write double precision)");
   size_t faces = face_count(m);
   size_t largest = 0;
   for_each_face(m, [&](const uint32_t*, size_t n) { largest = std::max(largest, n); });
@@ -419,8 +410,7 @@ bool write_ply(const Mesh& m, ChunkedWriter& o, std::string& why, bool double_pr
   if (faces) {
     out += "\nelement face ";
     put(out, uint64_t(faces));
-    out += std::string("\nproperty list ") + (largest > 255 ? "uint " : "uchar ") + index_type +
-           " vertex_indices";
+    out += std::string("\nproperty list ") + (largest > 255 ? "uint " : "uchar ") + index_type + " vertex_indices";
   }
   if (!pairs.empty()) {
     out += "\nelement edge ";

@@ -49,8 +49,7 @@ struct Reader {
     for (const std::string& k : ignored)
       if (k == keyword) return;
     ignored.emplace_back(keyword);
-    warnings->push_back(name + ":" + std::to_string(line) + ": ignored " + what + " '" +
-                        std::string(keyword) + "'");
+    warnings->push_back(name + ":" + std::to_string(line) + ": ignored " + what + " '" + std::string(keyword) + "'");
   }
 };
 
@@ -67,11 +66,10 @@ inline bool parse_failure(Reader& r, const Cursor& c, Parse status, const std::s
 // `value` is a reference because callers parse in the same call's arguments, whose order of
 // evaluation is unspecified: only the body is sure to see the parsed value.
 inline bool parse_count(Reader& r, Cursor& c, Parse status, const int64_t& value, const std::string& what,
-                 uint64_t& count) {
+                        uint64_t& count) {
   if (status != Parse::ok) return parse_failure(r, c, status, what);
   if (value < 0) return r.fail(c.line, what + " " + std::to_string(value) + " is negative");
-  if (uint64_t(value) > kMaxCount)
-    return r.fail(c.line, what + " " + std::to_string(value) + " is too large");
+  if (uint64_t(value) > kMaxCount) return r.fail(c.line, what + " " + std::to_string(value) + " is too large");
   count = uint64_t(value);
   return true;
 }
@@ -79,7 +77,7 @@ inline bool parse_count(Reader& r, Cursor& c, Parse status, const int64_t& value
 // Text records need at least two bytes per number ("0 "), so a header may not promise more
 // records than the bytes left can hold; this is what keeps reserve() honest.
 inline bool check_room(Reader& r, const Cursor& c, uint64_t records, uint64_t numbers_per_record,
-                const std::string& what) {
+                       const std::string& what) {
   uint64_t room = uint64_t(c.remaining()) / 2 + 1;
   if (numbers_per_record && records > room / numbers_per_record)
     return r.fail(c.line, "header declares " + std::to_string(records) + " " + what + " but only " +

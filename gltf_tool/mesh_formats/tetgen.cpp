@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "files.h"
 #include "chunked_writer.h"
+#include "files.h"
 #include "reader.h"
 #include "write_helpers.h"
 
@@ -17,16 +17,14 @@ namespace gencode::io {
 // `base` receives the first point id (0 or 1), which the .ele indices are relative to.
 bool read_node(std::string_view data, Reader& r, Mesh& m, int64_t& base) {
   Cursor c(data);
-  if (!c.next_record())
-    return r.fail(c.line, "empty file (expected '<points> <dimension> <attributes> <markers>')");
+  if (!c.next_record()) return r.fail(c.line, "empty file (expected '<points> <dimension> <attributes> <markers>')");
   int64_t value;
   uint64_t count;
   if (!parse_count(r, c, parse_int(c, value), value, "point count", count)) return false;
   Parse s = parse_int(c, value);
   if (s != Parse::ok) return parse_failure(r, c, s, "dimension");
   if (value < 1 || value > int64_t(kMaxDimension))
-    return r.fail(c.line,
-                  "dimension " + std::to_string(value) + " is not in 1.." + std::to_string(kMaxDimension));
+    return r.fail(c.line, "dimension " + std::to_string(value) + " is not in 1.." + std::to_string(kMaxDimension));
   uint32_t dimension = uint32_t(value);
   // Attribute and marker counts are optional here; their values sit at the end of each point
   // line, which is ignored anyway.
@@ -42,8 +40,7 @@ bool read_node(std::string_view data, Reader& r, Mesh& m, int64_t& base) {
   base = 0;
   for (uint64_t i = 0; i < count; ++i, c.next_line()) {
     if (!c.next_record())
-      return r.fail(c.line,
-                    "file ends after " + std::to_string(i) + " of " + std::to_string(count) + " points");
+      return r.fail(c.line, "file ends after " + std::to_string(i) + " of " + std::to_string(count) + " points");
     s = parse_int(c, value);
     if (s != Parse::ok) return parse_failure(r, c, s, "point id");
     if (i == 0) {
@@ -52,8 +49,7 @@ bool read_node(std::string_view data, Reader& r, Mesh& m, int64_t& base) {
       base = value;
     } else if (uint64_t(value) != uint64_t(base) + i) {
       // Ids are positions in the list for the .ele; a gap would silently shift every index.
-      return r.fail(c.line,
-                    "point id " + std::to_string(value) + "; expected " + std::to_string(uint64_t(base) + i));
+      return r.fail(c.line, "point id " + std::to_string(value) + "; expected " + std::to_string(uint64_t(base) + i));
     }
     for (uint32_t k = 0; k < dimension; ++k) {
       double x;
@@ -67,16 +63,15 @@ bool read_node(std::string_view data, Reader& r, Mesh& m, int64_t& base) {
 
 bool read_ele(std::string_view data, Reader& r, Mesh& m, int64_t base) {
   Cursor c(data);
-  if (!c.next_record())
-    return r.fail(c.line, "empty file (expected '<cells> <nodes per cell> <attributes>')");
+  if (!c.next_record()) return r.fail(c.line, "empty file (expected '<cells> <nodes per cell> <attributes>')");
   int64_t value;
   uint64_t count;
   if (!parse_count(r, c, parse_int(c, value), value, "cell count", count)) return false;
   Parse s = parse_int(c, value);
   if (s != Parse::ok) return parse_failure(r, c, s, "nodes per cell");
   if (value < 1 || value > int64_t(kMaxSimplexSize))
-    return r.fail(c.line, "nodes per cell " + std::to_string(value) + " is not in 1.." +
-                              std::to_string(kMaxSimplexSize));
+    return r.fail(c.line,
+                  "nodes per cell " + std::to_string(value) + " is not in 1.." + std::to_string(kMaxSimplexSize));
   uint32_t size = uint32_t(value);
   c.next_line();
   if (!check_room(r, c, count, 1 + size, "cells")) return false;
@@ -85,8 +80,7 @@ bool read_ele(std::string_view data, Reader& r, Mesh& m, int64_t base) {
   m.simplices.reserve(count * size);
   for (uint64_t i = 0; i < count; ++i, c.next_line()) {
     if (!c.next_record())
-      return r.fail(c.line,
-                    "file ends after " + std::to_string(i) + " of " + std::to_string(count) + " cells");
+      return r.fail(c.line, "file ends after " + std::to_string(i) + " of " + std::to_string(count) + " cells");
     s = parse_int(c, value);  // the cell id: cells are taken in file order
     if (s != Parse::ok) return parse_failure(r, c, s, "cell id");
     for (uint32_t k = 0; k < size; ++k) {
@@ -94,9 +88,8 @@ bool read_ele(std::string_view data, Reader& r, Mesh& m, int64_t base) {
       if (s != Parse::ok) return parse_failure(r, c, s, "vertex index");
       // Compare before subtracting: value - base could overflow for hostile values.
       if (value < base || uint64_t(value - base) >= vertex_count)
-        return r.fail(c.line, "vertex index " + std::to_string(value) +
-                                  " is out of range: the points have ids " + std::to_string(base) + ".." +
-                                  std::to_string(int64_t(vertex_count) + base - 1));
+        return r.fail(c.line, "vertex index " + std::to_string(value) + " is out of range: the points have ids " +
+                                  std::to_string(base) + ".." + std::to_string(int64_t(vertex_count) + base - 1));
       m.simplices.push_back(uint32_t(value - base));
     }
   }
@@ -108,8 +101,7 @@ namespace {
 // The cells a .ele can hold: one fixed size, one kind.
 bool ele_cells(const Mesh& m, std::vector<uint32_t>& cells, uint32_t& size, std::string& why) {
   int kinds = !m.simplices.empty() + (m.polygon_count() > 0) + !m.edges.empty();
-  if (kinds > 1)
-    return refuse(why, ".ele holds one kind of cell; the mesh has several (simplices, polygons, edges)");
+  if (kinds > 1) return refuse(why, ".ele holds one kind of cell; the mesh has several (simplices, polygons, edges)");
   size = 0;
   if (!m.simplices.empty()) {
     size = m.simplex_size;
@@ -126,8 +118,7 @@ bool ele_cells(const Mesh& m, std::vector<uint32_t>& cells, uint32_t& size, std:
     size = 2;
     cells = m.edges;
   }
-  if (size > kMaxSimplexSize)
-    return refuse(why, ".ele cells of " + std::to_string(size) + " vertices are too large");
+  if (size > kMaxSimplexSize) return refuse(why, ".ele cells of " + std::to_string(size) + " vertices are too large");
   return true;
 }
 

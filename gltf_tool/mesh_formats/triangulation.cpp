@@ -37,8 +37,7 @@ size_t fan_triangulate(Mesh& m, size_t split) {
 
 size_t triangulate_polygons(Mesh& m) {
   // Inconsistent offsets would make the fan walk out of bounds: such a mesh is left alone.
-  if (m.polygon_offsets.empty() || m.polygon_offsets[0] != 0 ||
-      m.polygon_offsets.back() != m.polygon_vertices.size())
+  if (m.polygon_offsets.empty() || m.polygon_offsets[0] != 0 || m.polygon_offsets.back() != m.polygon_vertices.size())
     return 0;
   size_t split = 0;
   for (size_t i = 0; i < m.polygon_count(); ++i) {
@@ -61,12 +60,12 @@ void simplicial_cells(const Mesh& mesh, uint32_t& cell_size, std::vector<uint32_
   if (mesh.simplex_size > 0 && !mesh.simplices.empty()) {
     cell_size = mesh.simplex_size;
     cells = mesh.simplices;
-    if (mesh.polygon_count() > 0) notes.push_back(std::to_string(mesh.polygon_count()) + " polygons dropped beside the simplices");
+    if (mesh.polygon_count() > 0)
+      notes.push_back(std::to_string(mesh.polygon_count()) + " polygons dropped beside the simplices");
   } else if (mesh.polygon_count() > 0) {
     Mesh tri = mesh;
     const size_t split = triangulate_polygons(tri);
-    if (split > 0)
-      notes.push_back(std::to_string(split) + " polygons with more than 3 vertices triangulated (fans)");
+    if (split > 0) notes.push_back(std::to_string(split) + " polygons with more than 3 vertices triangulated (fans)");
     cell_size = 3;
     cells = tri.polygon_vertices;
   } else if (edge_count > 0) {

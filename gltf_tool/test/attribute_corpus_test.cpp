@@ -51,8 +51,7 @@ TEST(AttributeCorpus, SurfacesWithNormalsTexcoordsColours) {
       const double len = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
       if (len > 0)
         for (int j = 0; j < 3; ++j) m[j] /= len;
-      else
-        m[0] = m[1] = 0, m[2] = 1;
+      else m[0] = m[1] = 0, m[2] = 1;
       uvs[2 * i] = p[3 * i];
       uvs[2 * i + 1] = p[3 * i + 2];
       for (int j = 0; j < 3; ++j) colours[3 * i + j] = std::floor((m[j] + 1) * 127.5) / 255.0;
@@ -104,8 +103,8 @@ TEST(AttributeCorpus, SurfacesWithNormalsTexcoordsColours) {
     normal_bytes += enc.attribute_bytes[0];
   }
   EXPECT_GT(files, 0u);
-  std::printf("%zu surfaces, %zu vertices: normals at 10 bits cost %.3f bits per vertex, worst error %.5f rad\n",
-              files, vertices, 8.0 * normal_bytes / double(vertices), worst_angle);
+  std::printf("%zu surfaces, %zu vertices: normals at 10 bits cost %.3f bits per vertex, worst error %.5f rad\n", files,
+              vertices, 8.0 * normal_bytes / double(vertices), worst_angle);
 }
 
 }  // namespace

@@ -34,35 +34,37 @@ double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = ge
   gencode::EncodeOptions options{bits};
   options.connectivity.prior = prior;
   options.method = method;
-  gencode::Status st = gencode::encode_mesh(mesh.positions.data(), n, d, cell_size, cells.data(), cell_count,
-                                            options, enc);
+  gencode::Status st =
+      gencode::encode_mesh(mesh.positions.data(), n, d, cell_size, cells.data(), cell_count, options, enc);
   EXPECT_TRUE(st) << st.message;
   if (!st) return 0;
   [&] {
-  gencode::DecodedMesh out;
-  st = gencode::decode(enc.stream.data(), enc.stream.size(), out);
-  ASSERT_TRUE(st) << st.message;
-  ASSERT_EQ(out.info.vertex_count, n);
-  std::vector<bool> seen(n, false);
-  double worst = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const uint32_t src = enc.order[i];
-    ASSERT_LT(src, n);
-    ASSERT_FALSE(seen[src]);
-    seen[src] = true;
-    for (uint32_t a = 0; a < d; ++a)
-      worst = std::max(worst, std::abs(gencode::dequantize(out.info.grid, a, out.grid_coords[i * d + a]) -
-                                       mesh.positions[size_t(src) * d + a]));
-  }
-  EXPECT_LE(worst, 0.5 * out.info.grid.step * (1 + 1e-9));
-  // The cells, renumbered to input vertices: the same oriented cells.
-  ASSERT_EQ(out.cell_count(), cell_count);
-  std::vector<uint32_t> back(out.cells.size());
-  for (size_t i = 0; i < back.size(); ++i) back[i] = enc.order[out.cells[i]];
-  EXPECT_TRUE(gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size)) << "cells differ";
-  }();
+    gencode::DecodedMesh out;
+    st = gencode::decode(enc.stream.data(), enc.stream.size(), out);
+    ASSERT_TRUE(st) << st.message;
+    ASSERT_EQ(out.info.vertex_count, n);
+    std::vector<bool> seen(n, false);
+    double worst = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t src = enc.order[i];
+      ASSERT_LT(src, n);
+      ASSERT_FALSE(seen[src]);
+      seen[src] = true;
+      for (uint32_t a = 0; a < d; ++a)
+        worst = std::max(worst, std::abs(gencode::dequantize(out.info.grid, a, out.grid_coords[i * d + a]) -
+                                         mesh.positions[size_t(src) * d + a]));
+    }
+    EXPECT_LE(worst, 0.5 * out.info.grid.step * (1 + 1e-9));
+    // The cells, renumbered to input vertices: the same oriented cells.
+    ASSERT_EQ(out.cell_count(), cell_count);
+    std::vector<uint32_t> back(out.cells.size());
+    for (size_t i = 0; i < back.size(); ++i) back[i] = enc.order[out.cells[i]];
+    EXPECT_TRUE(gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size)) << "cells differ";
+      }();
   if (stream_bytes != nullptr) *stream_bytes = enc.stream.size();
-  if (method == gencode::Method::Mixed) EXPECT_TRUE(cell_size != 3 || d != 3 || enc.method == gencode::Method::Mixed);
+  if (method == gencode::Method::Mixed) {
+    EXPECT_TRUE(cell_size != 3 || d != 3 || enc.method == gencode::Method::Mixed);
+  }
   return 8.0 * double(method == gencode::Method::Classic ? enc.connectivity_bytes : enc.stream.size()) / double(n);
 }
 
@@ -134,7 +136,8 @@ TEST(CorpusRoundTrip, SharedCorpusMixedAndAuto) {
     if (f.parent_path().filename() == "surfaces") surfaces_classic += classic, surfaces_mixed += mixed;
   }
   for (const fs::path& f : files)
-    if (f.parent_path().filename() == "surfaces") check_file(f, 16, gencode::ConnectivityOptions{}.prior, gencode::Method::Mixed);
+    if (f.parent_path().filename() == "surfaces")
+      check_file(f, 16, gencode::ConnectivityOptions{}.prior, gencode::Method::Mixed);
   EXPECT_LT(auto_total, classic_total);
   EXPECT_LT(double(surfaces_mixed), 0.8 * double(surfaces_classic));
 }

@@ -87,8 +87,8 @@ TestMesh uv_sphere(int rings, int segments, double radius) {
     const double th = pi * r / rings;
     for (int s = 0; s < segments; ++s) {
       const double ph = 2 * pi * s / segments;
-      m.xyz.insert(m.xyz.end(), {radius * std::sin(th) * std::cos(ph), radius * std::sin(th) * std::sin(ph),
-                                 radius * std::cos(th)});
+      m.xyz.insert(m.xyz.end(),
+                   {radius * std::sin(th) * std::cos(ph), radius * std::sin(th) * std::sin(ph), radius * std::cos(th)});
     }
   }
   m.xyz.insert(m.xyz.end(), {0, 0, -radius});
@@ -198,7 +198,7 @@ TEST(DracoPoints, BadInputIsReportedNotFatal) {
 
 TEST(DracoMesh, ExactGridRoundTrips) {
   const TestMesh m = exact_grid(45, 6);  // 46 x 46 vertices, spacing 91
-  for (int cl : {0, 1, 5, 10}) {  // cl 0 is Draco's sequential mesh coder, the rest edgebreaker
+  for (int cl : {0, 1, 5, 10}) {         // cl 0 is Draco's sequential mesh coder, the rest edgebreaker
     SCOPED_TRACE(cl);
     const DracoResult r = draco_mesh(m.xyz.data(), m.n(), m.tris.data(), m.nt(), 12, cl, 3);
     expect_ok(r);
@@ -237,7 +237,7 @@ TEST(DracoMesh, WeldsDuplicatesAndDropsUnreferencedVertices) {
       }
   };
   add_grid(0);
-  add_grid(4);  // its i = 0 column duplicates the first grid's i = 4 column
+  add_grid(4);                                 // its i = 0 column duplicates the first grid's i = 4 column
   m.xyz.insert(m.xyz.end(), {3.0, 2.0, 1.0});  // unreferenced
   ASSERT_EQ(m.n(), 51u);
   for (int cl : {0, 10}) {

@@ -32,18 +32,35 @@ int comps_of(int type) {
 }
 
 int bytes_of(int ct) {
-  return ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || ct == TINYGLTF_COMPONENT_TYPE_BYTE ? 1
-         : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT || ct == TINYGLTF_COMPONENT_TYPE_SHORT ? 2 : 4;
+  return ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || ct == TINYGLTF_COMPONENT_TYPE_BYTE     ? 1
+         : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT || ct == TINYGLTF_COMPONENT_TYPE_SHORT ? 2
+                                                                                               : 4;
 }
 
 double get(const uint8_t* p, int ct) {
   switch (ct) {
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[0];
     case TINYGLTF_COMPONENT_TYPE_BYTE: return int8_t(p[0]);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return v; }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p, 4); return v; }
-    default: { float v; std::memcpy(&v, p, 4); return v; }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    default: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
   }
 }
 
@@ -58,7 +75,8 @@ std::vector<double> values_of(const tinygltf::Model& m, int index) {
     const uint8_t* base = m.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset;
     const size_t stride = v.byteStride ? v.byteStride : size_t(c * b);
     for (size_t i = 0; i < a.count; ++i)
-      for (int k = 0; k < c; ++k) out[i * size_t(c) + size_t(k)] = get(base + i * stride + size_t(k * b), a.componentType);
+      for (int k = 0; k < c; ++k)
+        out[i * size_t(c) + size_t(k)] = get(base + i * stride + size_t(k * b), a.componentType);
   }
   if (a.sparse.isSparse) {
     const auto& iv = m.bufferViews[size_t(a.sparse.indices.bufferView)];
@@ -66,7 +84,8 @@ std::vector<double> values_of(const tinygltf::Model& m, int index) {
     const uint8_t* ip = m.buffers[size_t(iv.buffer)].data.data() + iv.byteOffset + size_t(a.sparse.indices.byteOffset);
     const uint8_t* vp = m.buffers[size_t(vv.buffer)].data.data() + vv.byteOffset + size_t(a.sparse.values.byteOffset);
     for (int s = 0; s < a.sparse.count; ++s) {
-      const size_t i = size_t(get(ip + size_t(s * bytes_of(a.sparse.indices.componentType)), a.sparse.indices.componentType));
+      const size_t i =
+          size_t(get(ip + size_t(s * bytes_of(a.sparse.indices.componentType)), a.sparse.indices.componentType));
       for (int k = 0; k < c; ++k) out[i * size_t(c) + size_t(k)] = get(vp + size_t((s * c + k) * b), a.componentType);
     }
   }
@@ -107,10 +126,26 @@ struct Builder {
       uint8_t b[4];
       switch (ct) {
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: b[0] = uint8_t(x); break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v = uint16_t(x); std::memcpy(b, &v, 2); break; }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v = int16_t(x); std::memcpy(b, &v, 2); break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v = uint32_t(x); std::memcpy(b, &v, 4); break; }
-        default: { float v = float(x); std::memcpy(b, &v, 4); break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t v = uint16_t(x);
+          std::memcpy(b, &v, 2);
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+          int16_t v = int16_t(x);
+          std::memcpy(b, &v, 2);
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+          uint32_t v = uint32_t(x);
+          std::memcpy(b, &v, 4);
+          break;
+        }
+        default: {
+          float v = float(x);
+          std::memcpy(b, &v, 4);
+          break;
+        }
       }
       bytes.insert(bytes.end(), b, b + bytes_of(ct));
     }
@@ -123,7 +158,8 @@ struct Builder {
     if (type == TINYGLTF_TYPE_VEC3 && ct == TINYGLTF_COMPONENT_TYPE_FLOAT) {
       a.minValues = {1e30, 1e30, 1e30}, a.maxValues = {-1e30, -1e30, -1e30};
       for (size_t i = 0; i < values.size(); ++i)
-        a.minValues[i % 3] = std::min(a.minValues[i % 3], values[i]), a.maxValues[i % 3] = std::max(a.maxValues[i % 3], values[i]);
+        a.minValues[i % 3] = std::min(a.minValues[i % 3], values[i]),
+                        a.maxValues[i % 3] = std::max(a.maxValues[i % 3], values[i]);
     }
     m.accessors.push_back(a);
     return int(m.accessors.size() - 1);
@@ -180,7 +216,7 @@ tinygltf::Model test_model() {
   tinygltf::Primitive p;
   p.mode = TINYGLTF_MODE_TRIANGLES;
   p.indices = idx;
-  p.attributes = {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}, {"TANGENT", tan},
+  p.attributes = {{"POSITION", pos}, {"NORMAL", nrm},      {"TEXCOORD_0", uv},    {"TANGENT", tan},
                   {"COLOR_0", col},  {"JOINTS_0", joints}, {"WEIGHTS_0", weights}};
   p.targets = {{{"POSITION", delta}}};
   p.material = 0;
@@ -270,8 +306,7 @@ std::vector<uint32_t> cells_of(const tinygltf::Model& m, const tinygltf::Primiti
     for (size_t i = 0; i + 1 < idx.size(); ++i) out.insert(out.end(), {idx[i], idx[i + 1]});
   else if (p.mode == TINYGLTF_MODE_TRIANGLE_FAN)
     for (size_t i = 1; i + 1 < idx.size(); ++i) out.insert(out.end(), {idx[0], idx[i], idx[i + 1]});
-  else if (p.mode != TINYGLTF_MODE_POINTS)
-    out = idx;
+  else if (p.mode != TINYGLTF_MODE_POINTS) out = idx;
   return out;
 }
 
@@ -284,7 +319,8 @@ double scene_side(const tinygltf::Model& m) {
   for (const auto& mesh : m.meshes)
     for (const auto& p : mesh.primitives) {
       const std::vector<double> v = values_of(m, p.attributes.at("POSITION"));
-      for (size_t i = 0; i < v.size(); ++i) lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
+      for (size_t i = 0; i < v.size(); ++i)
+        lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
     }
   return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
 }
@@ -292,7 +328,8 @@ double scene_side(const tinygltf::Model& m) {
 void expect_same_primitive(const tinygltf::Model& a, const tinygltf::Primitive& pa, const tinygltf::Model& b,
                            const tinygltf::Primitive& pb, const CompressOptions& o, const std::string& where) {
   SCOPED_TRACE(where);
-  const std::vector<double> P = values_of(a, pa.attributes.at("POSITION")), Q = values_of(b, pb.attributes.at("POSITION"));
+  const std::vector<double> P = values_of(a, pa.attributes.at("POSITION")),
+                            Q = values_of(b, pb.attributes.at("POSITION"));
   ASSERT_EQ(P.size(), Q.size());
   const size_t n = P.size() / 3;
   // Tolerances per semantic, in stored units.
@@ -338,11 +375,13 @@ void expect_same_primitive(const tinygltf::Model& a, const tinygltf::Primitive& 
             if (used[i]) continue;
             double d = 0;
             // In units of quantisation steps, roughly, for positions and attributes alike.
-            for (int c = 0; c < 3; ++c) d += std::pow((P[i * 3 + size_t(c)] - Q[j * 3 + size_t(c)]) / (step + 1e-30), 2);
+            for (int c = 0; c < 3; ++c)
+              d += std::pow((P[i * 3 + size_t(c)] - Q[j * 3 + size_t(c)]) / (step + 1e-30), 2);
             for (size_t t = 0; t < attrs.size(); ++t) {
               const auto& at = attrs[t];
               const size_t k = at.first.size() / n;
-              for (size_t c = 0; c < k; ++c) d += std::pow((at.first[i * k + c] - at.second[j * k + c]) / attr_unit[t], 2);
+              for (size_t c = 0; c < k; ++c)
+                d += std::pow((at.first[i * k + c] - at.second[j * k + c]) / attr_unit[t], 2);
             }
             if (d < best) best = d, bi = i;
           }
@@ -387,7 +426,8 @@ void expect_same_primitive(const tinygltf::Model& a, const tinygltf::Primitive& 
     double err = 0;
     for (size_t j = 0; j < n; ++j)
       for (size_t c = 0; c < k; ++c) err = std::max(err, std::abs(X[match[j] * k + c] - Y[j * k + c]));
-    if (kv.first.rfind("JOINTS_", 0) == 0 || (kv.first.rfind("COLOR_", 0) == 0 && acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)) {
+    if (kv.first.rfind("JOINTS_", 0) == 0 ||
+        (kv.first.rfind("COLOR_", 0) == 0 && acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)) {
       EXPECT_EQ(err, 0.0) << kv.first << " must be exact";
     } else if (kv.first == "NORMAL" || kv.first == "TANGENT") {
       EXPECT_LE(err, 4.0 / double(1u << o.normal_bits) * 4) << kv.first;
@@ -447,8 +487,9 @@ TEST(GltfTranscoder, CompressDecompressKeepsEveryPrimitive) {
   ASSERT_TRUE(gltf_transcoder::compress_model(model, options, report, error)) << error;
   ASSERT_EQ(report.primitives.size(), 4u) << error;
   for (const auto& p : report.primitives) EXPECT_TRUE(p.skipped.empty()) << p.skipped;
-  EXPECT_NE(std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), gltf_transcoder::kExtensionName),
-            model.extensionsRequired.end());
+  EXPECT_NE(
+      std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), gltf_transcoder::kExtensionName),
+      model.extensionsRequired.end());
   // Coded accessors carry no data; the animation's keep theirs.
   for (const auto& m : model.meshes)
     for (const auto& p : m.primitives) {
@@ -479,8 +520,8 @@ TEST(GltfTranscoder, CompressDecompressKeepsEveryPrimitive) {
   ASSERT_EQ(plain.meshes.size(), original.meshes.size());
   for (size_t mi = 0; mi < original.meshes.size(); ++mi)
     for (size_t pi = 0; pi < original.meshes[mi].primitives.size(); ++pi)
-      expect_same_primitive(original, original.meshes[mi].primitives[pi], plain, plain.meshes[mi].primitives[pi], options,
-                            "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi));
+      expect_same_primitive(original, original.meshes[mi].primitives[pi], plain, plain.meshes[mi].primitives[pi],
+                            options, "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi));
   // Morph target displacements come back within their grid.
   {
     const auto& p = plain.meshes[0].primitives[0];
@@ -563,8 +604,10 @@ TEST(GltfTranscoder, RefusesCorruptStreamsWithAMessage) {
       model.buffers[0].data[view.byteOffset + view.byteLength / 2] ^= 0x5A;
     }
   tinygltf::Model truncated = model;
-  truncated.bufferViews[size_t(truncated.meshes[0].primitives[0].extensions[gltf_transcoder::kExtensionName]
-                                   .Get("bufferView").Get<int>())].byteLength -= 3;
+  truncated
+      .bufferViews[size_t(
+          truncated.meshes[0].primitives[0].extensions[gltf_transcoder::kExtensionName].Get("bufferView").Get<int>())]
+      .byteLength -= 3;
   for (tinygltf::Model* m : {&model, &truncated}) {
     Report back;
     std::string e;
@@ -639,7 +682,8 @@ TEST(GltfTranscoder, QuantizedInputIsCompressed) {
 // Decoded float attributes stay in the domain glTF gives them (issue 14.3), on every shipped and
 // corpus asset: colours and weights in 0..1, normals and tangents' directions unit length.
 TEST(GltfTranscoder, DecodedValuesStayInTheirDomain) {
-  std::vector<fs::path> roots = {fs::path(GENCODE_TESTDATA_DIR) / "gltf", fs::path(GENCODE_TESTDATA_DIR) / "gltf_encodings"};
+  std::vector<fs::path> roots = {fs::path(GENCODE_TESTDATA_DIR) / "gltf",
+                                 fs::path(GENCODE_TESTDATA_DIR) / "gltf_encodings"};
   const fs::path corpus = fs::path(GENCODE_CORPUS_DIR) / "gltf";
   if (fs::exists(corpus)) roots.push_back(corpus);
   std::vector<fs::path> files;
@@ -667,11 +711,14 @@ TEST(GltfTranscoder, DecodedValuesStayInTheirDomain) {
           if (name.rfind("COLOR_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0) {
             for (double x : v) ASSERT_TRUE(x >= 0.0 && x <= 1.0) << name << " " << x;
             (name[0] == 'C' ? colours : weights) += v.size();
-          } else if ((name == "NORMAL" && a.type == TINYGLTF_TYPE_VEC3) || (name == "TANGENT" && a.type == TINYGLTF_TYPE_VEC4)) {
+          } else if ((name == "NORMAL" && a.type == TINYGLTF_TYPE_VEC3) ||
+                     (name == "TANGENT" && a.type == TINYGLTF_TYPE_VEC4)) {
             const size_t k = name == "NORMAL" ? 3 : 4;
             for (size_t i = 0; i + k <= v.size(); i += k) {
               const double length = std::sqrt(v[i] * v[i] + v[i + 1] * v[i + 1] + v[i + 2] * v[i + 2]);
-              if (length > 0) ASSERT_NEAR(length, 1.0, 1e-6) << name << " " << i / k;  // 0: a degenerate input
+              if (length > 0) {  // 0: a degenerate input
+                ASSERT_NEAR(length, 1.0, 1e-6) << name << " " << i / k;
+              }
             }
             normals += v.size() / k;
           }
@@ -744,18 +791,22 @@ TEST(GltfTranscoder, RealAssetsRoundTrip) {
     }
     // Images keep their bytes; animations and skins their data.
     ASSERT_EQ(model.images.size(), original.images.size());
-    for (size_t i = 0; i < model.images.size(); ++i) EXPECT_EQ(image_bytes(model, i), image_bytes(original, i)) << "image " << i;
+    for (size_t i = 0; i < model.images.size(); ++i)
+      EXPECT_EQ(image_bytes(model, i), image_bytes(original, i)) << "image " << i;
     ASSERT_EQ(model.animations.size(), original.animations.size());
     for (size_t a = 0; a < model.animations.size(); ++a)
       for (size_t k = 0; k < model.animations[a].samplers.size(); ++k) {
-        EXPECT_EQ(values_of(model, model.animations[a].samplers[k].input), values_of(original, original.animations[a].samplers[k].input));
-        EXPECT_EQ(values_of(model, model.animations[a].samplers[k].output), values_of(original, original.animations[a].samplers[k].output));
+        EXPECT_EQ(values_of(model, model.animations[a].samplers[k].input),
+                  values_of(original, original.animations[a].samplers[k].input));
+        EXPECT_EQ(values_of(model, model.animations[a].samplers[k].output),
+                  values_of(original, original.animations[a].samplers[k].output));
       }
     ASSERT_EQ(model.skins.size(), original.skins.size());
     for (size_t k = 0; k < model.skins.size(); ++k) {
       EXPECT_EQ(model.skins[k].joints, original.skins[k].joints);
       if (original.skins[k].inverseBindMatrices >= 0) {
-        EXPECT_EQ(values_of(model, model.skins[k].inverseBindMatrices), values_of(original, original.skins[k].inverseBindMatrices));
+        EXPECT_EQ(values_of(model, model.skins[k].inverseBindMatrices),
+                  values_of(original, original.skins[k].inverseBindMatrices));
       }
     }
     ++assets;

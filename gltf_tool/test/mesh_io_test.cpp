@@ -23,9 +23,7 @@ using gencode::io::Mesh;
 
 namespace {
 
-std::string fixture(const std::string& name) {
-  return std::string(GENCODE_TESTDATA_DIR) + "/formats/" + name;
-}
+std::string fixture(const std::string& name) { return std::string(GENCODE_TESTDATA_DIR) + "/formats/" + name; }
 
 Mesh read_ok(const std::string& path, std::vector<std::string>* warnings = nullptr) {
   Mesh m;
@@ -85,18 +83,9 @@ std::string slurp(const std::string& path) {
 }
 
 // Values whose shortest decimal forms are long, tiny, huge, negative zero and subnormal.
-const std::vector<double> kAwkward = {0.1,
-                                      1.0 / 3.0,
-                                      -2.0 / 3.0,
-                                      3.141592653589793,
-                                      1e-300,
-                                      5e-324,
-                                      -0.0,
-                                      1.7976931348623157e308,
-                                      123456789.123456789,
-                                      -1e22,
-                                      2.5e-8,
-                                      0};
+const std::vector<double> kAwkward = {
+    0.1,   1.0 / 3.0, -2.0 / 3.0, 3.141592653589793, 1e-300, 5e-324, -0.0, 1.7976931348623157e308, 123456789.123456789,
+    -1e22, 2.5e-8,    0};
 
 // Builds binary PLY bodies byte by byte, independently of the writer.
 struct Bytes {
@@ -163,8 +152,7 @@ TEST(MeshIoRead, ObjFixture) {
   Mesh m = read_ok(fixture("cube.obj"), &warnings);
   EXPECT_EQ(m.dimension, 3u);
   EXPECT_EQ(m.vertex_count(), 9u);
-  expect_positions(m,
-                   {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1, 0.5, -1e-3, 250});
+  expect_positions(m, {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1, 0.5, -1e-3, 250});
   EXPECT_EQ(m.polygon_offsets, (std::vector<uint32_t>{0, 4, 8, 12, 16, 19, 22}));
   EXPECT_EQ(m.polygon_vertices,
             (std::vector<uint32_t>{0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 1, 2, 6, 5, 2, 3, 7, 2, 7, 6}));
@@ -177,14 +165,13 @@ TEST(MeshIoRead, ObjFixture) {
 TEST(MeshIoRead, ObjCrlfAndForwardReferences) {
   Mesh m;
   std::string error;
-  ASSERT_TRUE(gencode::io::read_mesh_from_memory("f 1 2 3\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\n", "obj",
-                                                 "crlf", m, error))
+  ASSERT_TRUE(
+      gencode::io::read_mesh_from_memory("f 1 2 3\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\n", "obj", "crlf", m, error))
       << error;
   EXPECT_EQ(m.vertex_count(), 3u);
   EXPECT_EQ(m.polygon_vertices, (std::vector<uint32_t>{0, 1, 2}));
   // No trailing newline, tabs, a comment right after a number.
-  ASSERT_TRUE(
-      gencode::io::read_mesh_from_memory("v\t1 2 3#c\nv 4 5 6\nv 7 8 9\nf 1 2 3", "obj", "x", m, error))
+  ASSERT_TRUE(gencode::io::read_mesh_from_memory("v\t1 2 3#c\nv 4 5 6\nv 7 8 9\nf 1 2 3", "obj", "x", m, error))
       << error;
   expect_positions(m, {1, 2, 3, 4, 5, 6, 7, 8, 9});
   EXPECT_EQ(m.polygon_count(), 1u);
@@ -617,8 +604,7 @@ TEST(MeshIoTriangulate, FansInPlace) {
   Mesh m = awkward_mesh(3);  // a triangle, a quad, a pentagon
   EXPECT_EQ(gencode::io::triangulate_polygons(m), 2u);
   EXPECT_EQ(m.polygon_offsets, (std::vector<uint32_t>{0, 3, 6, 9, 12, 15, 18}));
-  EXPECT_EQ(m.polygon_vertices,
-            (std::vector<uint32_t>{0, 1, 2, 2, 1, 3, 2, 3, 4, 0, 1, 2, 0, 2, 3, 0, 3, 5}));
+  EXPECT_EQ(m.polygon_vertices, (std::vector<uint32_t>{0, 1, 2, 2, 1, 3, 2, 3, 4, 0, 1, 2, 0, 2, 3, 0, 3, 5}));
   EXPECT_EQ(gencode::io::triangulate_polygons(m), 0u);
   Mesh empty;
   EXPECT_EQ(gencode::io::triangulate_polygons(empty), 0u);
@@ -692,13 +678,11 @@ TEST(MeshIoHostile, TextInputsAreRefusedWithAReason) {
        "too many vertices"},
       {"ply", "ply\nformat ascii 1.0\nelement vertex 99999999999999999999999\nend_header\n",
        "not a valid element count"},
-      {"ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n",
-       "unknown type 'float128'"},
+      {"ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n", "unknown type 'float128'"},
       {"ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty list float int x\nend_header\n",
        "not an integer type"},
       {"ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n", "property before any element"},
-      {"ply",
-       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
+      {"ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
        "no scalar property 'z'"},
       {"ply", "ply\nformat utf8 1.0\nend_header\n", "unknown format"},
       {"ply", "ply\nformat ascii 1.0\nend_header\n", "no vertex element"},
@@ -722,8 +706,7 @@ TEST(MeshIoHostile, TextInputsAreRefusedWithAReason) {
       {"node", "1 3 -1 0\n0 0 0 0\n", "attribute count -1 is negative"},
       {"node", "1 3 0 0\n0 0 0 1e400\n", "not a valid coordinate"},
       {"mesh", "", "no Dimension"},
-      {"mesh", "MeshVersionFormatted 1\nDimension 3\nVertices\n99999999\n0 0 0 0\n",
-       "header declares 99999999"},
+      {"mesh", "MeshVersionFormatted 1\nDimension 3\nVertices\n99999999\n0 0 0 0\n", "header declares 99999999"},
       {"mesh", "Vertices\n1\n0 0 0 0\n", "Vertices before Dimension"},
       {"mesh", medit + "Triangles\n1\n1 2 0 0\nEnd\n", "vertex index 0 is out of range 1..3"},
       {"mesh", medit + "Tetrahedra\n1\n1 2 3 4 0\nEnd\n", "vertex index 4 is out of range"},
@@ -741,8 +724,7 @@ TEST(MeshIoHostile, TextInputsAreRefusedWithAReason) {
   };
   for (const Bad& c : cases) {
     std::string error = read_error(c.data, c.format);
-    EXPECT_NE(error.find(c.message), std::string::npos) << c.format << " input:\n"
-                                                        << c.data << "\ngave: " << error;
+    EXPECT_NE(error.find(c.message), std::string::npos) << c.format << " input:\n" << c.data << "\ngave: " << error;
     EXPECT_EQ(error.rfind("input", 0), 0u) << error;  // names the input
   }
 }
@@ -754,8 +736,7 @@ TEST(MeshIoHostile, BinaryPlyIsRefusedWithAReason) {
   Bytes vertices;
   for (int i = 0; i < 9; ++i) vertices.put<float>(float(i));
   auto with_face = [&](const char* list, const Bytes& face) {
-    return head + "element face 1\nproperty list " + list + " vertex_indices\nend_header\n" + vertices.data +
-           face.data;
+    return head + "element face 1\nproperty list " + list + " vertex_indices\nend_header\n" + vertices.data + face.data;
   };
   Bytes huge;
   huge.put<uint32_t>(0xFFFFFFFFu);
@@ -788,14 +769,12 @@ TEST(MeshIoHostile, BinaryPlyIsRefusedWithAReason) {
       {"ply", with_face("uchar int", out_of_range), "face 0: vertex index 3 is out of range"},
       {"ply", with_face("uchar int", negative_index), "vertex index -1 is out of range"},
       {"ply",
-       big_head + "element face 1\nproperty list uchar uint vertex_indices\nend_header\n" +
-           big_vertices.data + big_index.data,
+       big_head + "element face 1\nproperty list uchar uint vertex_indices\nend_header\n" + big_vertices.data +
+           big_index.data,
        "vertex index 7 is out of range"},
-      {"ply",
-       head + "element face 4294967295\nproperty list uchar int vertex_indices\nend_header\n" + vertices.data,
+      {"ply", head + "element face 4294967295\nproperty list uchar int vertex_indices\nend_header\n" + vertices.data,
        "header declares 4294967295 face records"},
-      {"ply", head + "element junk 4294967296\nproperty double j\nend_header\n" + vertices.data,
-       "header declares"},
+      {"ply", head + "element junk 4294967296\nproperty double j\nend_header\n" + vertices.data, "header declares"},
   };
   for (const Bad& c : cases) {
     std::string error = read_error(c.data, c.format);
@@ -840,8 +819,7 @@ TEST_F(MeshIoFiles, EleIsCheckedAgainstItsNode) {
   Mesh m;
   std::string error;
   EXPECT_FALSE(gencode::io::read_mesh(path("one.ele"), m, error));
-  EXPECT_NE(error.find("vertex index 0 is out of range: the points have ids 1..3"), std::string::npos)
-      << error;
+  EXPECT_NE(error.find("vertex index 0 is out of range: the points have ids 1..3"), std::string::npos) << error;
   put("lonely.ele", "1 3 0\n0 0 1 2\n");
   EXPECT_FALSE(gencode::io::read_mesh(path("lonely.ele"), m, error));
   EXPECT_NE(error.find("lonely.node: cannot open"), std::string::npos) << error;
@@ -854,9 +832,8 @@ TEST_F(MeshIoFiles, EleIsCheckedAgainstItsNode) {
 // consistent mesh or fails with a message (the sanitizer build checks the "never a crash").
 TEST(MeshIoHostile, TruncationsAndMutations) {
   std::vector<std::pair<std::string, std::string>> inputs;  // format, data
-  for (const char* name :
-       {"cube.obj", "square.off", "coloured.off", "simplex4d.off", "homogeneous.off", "skip.ply", "order.ply",
-        "tet.node", "square1.node", "points4d.node", "tet.mesh", "quads2d.mesh"}) {
+  for (const char* name : {"cube.obj", "square.off", "coloured.off", "simplex4d.off", "homogeneous.off", "skip.ply",
+                           "order.ply", "tet.node", "square1.node", "points4d.node", "tet.mesh", "quads2d.mesh"}) {
     std::string n = name;
     inputs.emplace_back(n.substr(n.rfind('.') + 1), slurp(fixture(n)));
     ASSERT_FALSE(inputs.back().second.empty()) << name;
@@ -997,8 +974,8 @@ TEST(MeshIoCorpus, EveryMeshMatchesTheManifest) {
       EXPECT_EQ(m.simplex_size, 4u);
       // The .mesh and the .node/.ele hold the same vertices and tetrahedra in the same order.
       Mesh tetgen;
-      ASSERT_TRUE(gencode::io::read_mesh((corpus / (name.substr(0, name.size() - 5) + ".node")).string(),
-                                         tetgen, error))
+      ASSERT_TRUE(
+          gencode::io::read_mesh((corpus / (name.substr(0, name.size() - 5) + ".node")).string(), tetgen, error))
           << error;
       expect_same(m, tetgen);
     }
@@ -1012,10 +989,16 @@ TEST_F(MeshIoFiles, CorpusRoundTrips) {
   const bool have_corpus = fs::is_regular_file(fs::path(GENCODE_CORPUS_DIR) / "MANIFEST.tsv");
   const fs::path corpus = have_corpus ? fs::path(GENCODE_CORPUS_DIR) : fs::path(GENCODE_TESTDATA_DIR);
   const std::vector<const char*> names =
-      have_corpus ? std::vector<const char*>{"surfaces/sphere642.obj", "polygons/suzanne.obj", "synthetic/degenerate.obj",
-                                             "points/stanford-bunny_points.ply", "points/horse_points_binary.ply",
-                                             "volumes/gear.mesh", "volumes/gear.node", "higher/delaunay4d_300.node",
-                                             "higher/trefoil_knot.node", "higher/clifford_torus.node"}
+      have_corpus ? std::vector<const char*>{"surfaces/sphere642.obj",
+                                             "polygons/suzanne.obj",
+                                             "synthetic/degenerate.obj",
+                                             "points/stanford-bunny_points.ply",
+                                             "points/horse_points_binary.ply",
+                                             "volumes/gear.mesh",
+                                             "volumes/gear.node",
+                                             "higher/delaunay4d_300.node",
+                                             "higher/trefoil_knot.node",
+                                             "higher/clifford_torus.node"}
                   : std::vector<const char*>{"samples/fandisk_points.ply", "formats/tet.mesh", "formats/tet.node",
                                              "formats/cube.obj", "formats/points4d.node"};
   size_t trips = 0;
@@ -1025,8 +1008,7 @@ TEST_F(MeshIoFiles, CorpusRoundTrips) {
     Mesh m = read_ok((corpus / name).string());
     bool flat = m.simplices.empty();
     bool quads_only = true;
-    for (size_t i = 0; i < m.polygon_count(); ++i)
-      quads_only &= m.polygon_offsets[i + 1] - m.polygon_offsets[i] == 4;
+    for (size_t i = 0; i < m.polygon_count(); ++i) quads_only &= m.polygon_offsets[i + 1] - m.polygon_offsets[i] == 4;
     std::vector<std::pair<std::string, bool>> targets;  // extension, double precision
     if (m.dimension == 3 && flat) targets.insert(targets.end(), {{"obj", false}, {"ply", true}});
     if (flat && m.edges.empty()) targets.push_back({"off", false});

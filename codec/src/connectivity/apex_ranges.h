@@ -57,7 +57,6 @@ class ApexRanges {
     return r <= 0 ? 0 : r <= kMaxRangeDelta ? r : kRawApex;
   }
 
-
   // The candidate of range r and rank `rank` (valid vertices in the range by (G, index)), or
   // UINT32_MAX when the range holds fewer.
   uint32_t ranked_candidate(uint32_t face, int64_t r, uint32_t rank) {
@@ -95,9 +94,8 @@ class ApexRanges {
     if (!circumradius_ranges_) {
       const u128 lo = r == 0 ? 0 : threshold_ceil(v_lo);
       if (lo >= hi) return;
-      front_.query().nearest_first(centre, int64_t(k_), lo, hi, [&](u128, uint32_t v) {
-        return front_.excluded(face, v) ? true : visit(v);
-      });
+      front_.query().nearest_first(centre, int64_t(k_), lo, hi,
+                                   [&](u128, uint32_t v) { return front_.excluded(face, v) ? true : visit(v); });
       return;
     }
     radius_setup(face);

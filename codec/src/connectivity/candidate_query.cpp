@@ -119,10 +119,8 @@ uint32_t CandidateQuery::build_node(uint32_t begin, uint32_t end) {
   uint32_t lo = begin, hi = end;
   while (lo < hi) {
     const uint32_t mid = lo + (hi - lo) / 2;
-    if ((coords_[size_t(mid) * d_ + axis] >> bit) & 1)
-      hi = mid;
-    else
-      lo = mid + 1;
+    if ((coords_[size_t(mid) * d_ + axis] >> bit) & 1) hi = mid;
+    else lo = mid + 1;
   }
   const uint32_t left = build_node(begin, lo);
   const uint32_t right = build_node(lo, end);

@@ -10,9 +10,9 @@
 // answers.
 #pragma once
 
-#include <cstddef>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -42,9 +42,11 @@ class CandidateQuery {
     if (nodes_.empty() || lo >= hi) return;
     const bool narrow = narrow_enough(centre, scale);
     if (d_ == 3)
-      narrow ? annulus_in<uint64_t, 3>(centre, scale, lo, hi, visit) : annulus_in<u128, 3>(centre, scale, lo, hi, visit);
+      narrow ? annulus_in<uint64_t, 3>(centre, scale, lo, hi, visit)
+             : annulus_in<u128, 3>(centre, scale, lo, hi, visit);
     else
-      narrow ? annulus_in<uint64_t, 0>(centre, scale, lo, hi, visit) : annulus_in<u128, 0>(centre, scale, lo, hi, visit);
+      narrow ? annulus_in<uint64_t, 0>(centre, scale, lo, hi, visit)
+             : annulus_in<u128, 0>(centre, scale, lo, hi, visit);
   }
 
   // Whether d * M^2 < 2^64 for M >= |scale * x - centre[a]| over every grid coordinate
@@ -82,7 +84,10 @@ class CandidateQuery {
     }
     // Bit j set: point i + j is rejected (j < 8).
     uint32_t block(uint32_t i) const {
-      auto bit = [i](uint32_t v) { const uint32_t o = v - i; return uint32_t(o < 8) << (o & 7); };
+      auto bit = [i](uint32_t v) {
+        const uint32_t o = v - i;
+        return uint32_t(o < 8) << (o & 7);
+      };
       uint32_t m = bit(extra);
       for (uint32_t j = 0; j < count; ++j) m |= bit(vertices[j]);
       if (closed != nullptr) {
@@ -443,8 +448,8 @@ bool CandidateQuery::ball_in_grid(const int64_t* centre, int64_t scale, u128 hi,
 }
 
 template <uint32_t D, int64_t S, class Visit, class Bound, class Filter>
-bool CandidateQuery::ball_in_grid_in(const int64_t* centre, int64_t scale_arg, uint64_t h, Visit& visit,
-                                     Bound& bound, const Filter& filter) const {
+bool CandidateQuery::ball_in_grid_in(const int64_t* centre, int64_t scale_arg, uint64_t h, Visit& visit, Bound& bound,
+                                     const Filter& filter) const {
   const uint32_t d = D ? D : d_;  // D, S: the dimension and scale when known at compile time
   const int64_t scale = S ? S : scale_arg;
   // r >= sqrt(h): a point of the ball has |scale * p[a] - centre[a]| < r on every axis. (The
@@ -513,8 +518,8 @@ bool CandidateQuery::ball_in_grid_in(const int64_t* centre, int64_t scale_arg, u
       continue;
     }
     for (uint32_t i = cell->begin; i < cell->end; ++i) {
-      const uint64_t g = d == 3 ? point_distance<uint64_t, 3>(i, centre, scale)
-                               : point_distance<uint64_t, D>(i, centre, scale);
+      const uint64_t g =
+          d == 3 ? point_distance<uint64_t, 3>(i, centre, scale) : point_distance<uint64_t, D>(i, centre, scale);
       if (g < h && !filter(i)) visit(u128(g), i);
     }
   }

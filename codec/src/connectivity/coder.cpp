@@ -56,7 +56,8 @@ struct State {
   NearList near;
   State(const Quantization& grid, const uint32_t* coords, size_t n, uint32_t cell_size,
         const ConnectivityOptions& options, bool manifold, size_t expected_cells)
-      : front(grid, coords, n, cell_size, manifold, expected_cells), ranges(front, options),
+      : front(grid, coords, n, cell_size, manifold, expected_cells),
+        ranges(front, options),
         near(front, ranges, options.prior) {}
   void attach(const uint32_t* cell) {
     front.attach(cell);
@@ -165,8 +166,7 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
           const uint32_t rank = state.ranges.rank_of(f, range, apex);
           if (rank >= kMaxRank)  // a crowded range: the raw index instead
             pending.push_back({kNearCount, kRawApex, 0, r, apex});
-          else
-            pending.push_back({kNearCount, range, rank, r, apex});
+          else pending.push_back({kNearCount, range, rank, r, apex});
         }
         std::sort(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) {
           if (a.near != b.near) return a.near < b.near;
@@ -185,10 +185,8 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
         }
         if (p.near == kNearCount) {
           encode_range(enc, models, p.range);
-          if (p.range == kRawApex)
-            put_index(p.apex);
-          else
-            encode_exp_golomb(enc, models.rank, p.rank);
+          if (p.range == kRawApex) put_index(p.apex);
+          else encode_exp_golomb(enc, models.rank, p.rank);
         }
         front.base_tuple(f, p.apex, tuple);
         const uint32_t flip = permutation_parity(cells + size_t(in.regular[p.cell]) * cell_size, tuple, cell_size);
@@ -203,7 +201,8 @@ bool encode_pass(const Quantization& grid, const uint32_t* grid_coords, size_t v
       }
       // The end marker; with the manifold prior a face takes one cell at most, and the marker
       // only follows an empty face: it is the paper's boundary flag.
-      if (remaining > 0 && !(manifold && count == 1)) enc.encode(models.another[another_row(f)][std::min(count, 2u)], 0);
+      if (remaining > 0 && !(manifold && count == 1))
+        enc.encode(models.another[another_row(f)][std::min(count, 2u)], 0);
     }
   }
   enc.finish_short();
@@ -241,7 +240,8 @@ Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_
   uint32_t tuple[kMaxCellSize];
   while (remaining > 0) {
     if (const char* error = indices.read_seed(tuple, cell_size, state.ranges)) return Status::failure(error);
-    if (has_repeated_vertex(tuple, cell_size)) return Status::failure("connectivity section: seed cell repeats a vertex");
+    if (has_repeated_vertex(tuple, cell_size))
+      return Status::failure("connectivity section: seed cell repeats a vertex");
     cells.append(tuple, cell_size);
     --remaining;
     state.attach(tuple);
@@ -295,7 +295,9 @@ Status decode_cells(const Quantization& grid, const uint32_t* grid_coords, size_
 class PackedIndices {
  public:
   PackedIndices(RangeDecoder& dec, Models& models, size_t vertex_count)
-      : dec_(dec), models_(models), vertex_count_(vertex_count),
+      : dec_(dec),
+        models_(models),
+        vertex_count_(vertex_count),
         index_bits_(bit_length(vertex_count > 0 ? vertex_count - 1 : 0)) {}
 
   static constexpr uint32_t kVirtualZeros = gencode::kVirtualZeros;  // the short flush
@@ -392,10 +394,9 @@ Status decode_section(const Quantization& grid, const uint32_t* grid_coords, siz
 
 using namespace connectivity;
 
-void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
-                         uint32_t cell_size, const uint32_t* cells, size_t cell_count,
-                         const ConnectivityOptions& options, std::vector<uint8_t>& out,
-                         std::vector<uint32_t>* decoded_cells) {
+void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count, uint32_t cell_size,
+                         const uint32_t* cells, size_t cell_count, const ConnectivityOptions& options,
+                         std::vector<uint8_t>& out, std::vector<uint32_t>* decoded_cells) {
   Incidence in;
   build_incidence(cells, cell_count, cell_size, in);
   std::vector<uint8_t> coded_bytes;
@@ -422,8 +423,8 @@ Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords
 }
 
 Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
-                           const uint8_t* data, size_t size, const Limits& limits, uint32_t& cell_size,
-                           uint32_t* cells, size_t capacity) {
+                           const uint8_t* data, size_t size, const Limits& limits, uint32_t& cell_size, uint32_t* cells,
+                           size_t capacity) {
   BufferCells into{cells, capacity};
   return decode_section(grid, grid_coords, vertex_count, data, size, limits, cell_size, into);
 }

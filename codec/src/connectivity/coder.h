@@ -30,22 +30,21 @@ namespace gencode {
 // cell_size = cell dimension + 1, 2..17. decoded_cells, when given, receives exactly what
 // connectivity_decode will return for this section (the cells in decoding order, each tuple as
 // the decoder writes it), without decoding it.
-void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
-                         uint32_t cell_size, const uint32_t* cells, size_t cell_count,
-                         const ConnectivityOptions& options, std::vector<uint8_t>& out,
-                         std::vector<uint32_t>* decoded_cells = nullptr);
+void connectivity_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count, uint32_t cell_size,
+                         const uint32_t* cells, size_t cell_count, const ConnectivityOptions& options,
+                         std::vector<uint8_t>& out, std::vector<uint32_t>* decoded_cells = nullptr);
 
 // Decodes a connectivity section: cells receives cell_count * cell_size vertex indices; each
 // decoded cell is an input cell with the same orientation (an even permutation of its tuple);
 // the cells come in decoding order. On failure cells is empty.
 Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
-                           const uint8_t* data, size_t size, const Limits& limits,
-                           uint32_t& cell_size, std::vector<uint32_t>& cells);
+                           const uint8_t* data, size_t size, const Limits& limits, uint32_t& cell_size,
+                           std::vector<uint32_t>& cells);
 // The same into a buffer of `capacity` indices that the caller sized from the section's header
 // (StreamInfo::cell_count * cell_size): a header asking for more fails before decoding.
 Status connectivity_decode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count,
-                           const uint8_t* data, size_t size, const Limits& limits,
-                           uint32_t& cell_size, uint32_t* cells, size_t capacity);
+                           const uint8_t* data, size_t size, const Limits& limits, uint32_t& cell_size, uint32_t* cells,
+                           size_t capacity);
 
 // For tests: a front holding only `cell` (K distinct vertices); for its face without
 // cell[omitted], the candidates of `range` in rank order (circumradius ranges: within the visit

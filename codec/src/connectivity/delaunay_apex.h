@@ -59,7 +59,7 @@ inline u128 delaunay_reach(uint32_t k, double radius2, double spread, u128 cap) 
   const double offset2 = r2 > s2 ? r2 - s2 : 0.0;
   const double root = std::sqrt(r2) + std::sqrt(offset2 * (1.0 + 0x1p-44));
   const double value = double(k) * double(k) * root * root * (1.0 + 0x1p-40);
-  if (!(value < 0x1p125)) return cap;  // also NaN
+  if (!(value < 0x1p125)) return cap;                                        // also NaN
   const u128 r = (value < 0x1p63 ? u128(int64_t(value)) : u128(value)) + 2;  // the same truncation, inline below 2^63
   return r < cap ? r : cap;
 }

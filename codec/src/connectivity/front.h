@@ -49,10 +49,8 @@ class Front {
   // Adds a decoded cell: its faces not met before join the front, in tuple order. For the
   // manifold prior it also counts each face's cells and each vertex's one-sided faces.
   void attach(const uint32_t* cell) {
-    if (k_ == 2)
-      attach_k<2>(cell);  // triangles: constant trip counts
-    else
-      attach_k<0>(cell);
+    if (k_ == 2) attach_k<2>(cell);  // triangles: constant trip counts
+    else attach_k<0>(cell);
   }
   template <uint32_t K>
   void attach_k(const uint32_t* cell) {
@@ -103,7 +101,9 @@ class Front {
 
   // Whether w can never be an apex of face: a vertex of the face, or one the manifold prior
   // filters out. (A raw apex must pass the same test.)
-  bool excluded(uint32_t face, uint32_t w) const { return excluded(faces_.sorted_vertices(face), first_apex_[face], w); }
+  bool excluded(uint32_t face, uint32_t w) const {
+    return excluded(faces_.sorted_vertices(face), first_apex_[face], w);
+  }
   // The same with the face's vertices tau and first apex at hand (the near-list search tests
   // many w against one face).
   bool excluded(const uint32_t* tau, uint32_t first_apex, uint32_t w) const {
@@ -240,7 +240,7 @@ class Front {
   // one cell (used, and open_faces_ 0). Only a cell's vertices change either, so attach updates
   // it for them.
   std::vector<uint8_t> closed_;
-  std::vector<uint32_t> open_faces_;    // manifold prior only, per vertex: faces with one cell
+  std::vector<uint32_t> open_faces_;  // manifold prior only, per vertex: faces with one cell
   // Per face: its vertices in the creating cell's order (not for edges), and that cell's sign
   // (bit 0) and, for edges, whether that order is the sorted one reversed (bit 1).
   std::vector<uint32_t> oriented_;

@@ -89,9 +89,7 @@ class FrontQueue {
     sift_up(wide_, wide_.size() - 1);
   }
   static bool before(uint64_t a, uint64_t b) { return a > b; }
-  static bool before(const Entry& a, const Entry& b) {
-    return a.key != b.key ? a.key > b.key : a.face < b.face;
-  }
+  static bool before(const Entry& a, const Entry& b) { return a.key != b.key ? a.key > b.key : a.face < b.face; }
   void unpack() {
     wide_.reserve(packed_.size() + 1);
     for (uint64_t p : packed_) wide_.push_back({p >> kFaceBits, unpack_face(p)});

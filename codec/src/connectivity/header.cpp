@@ -73,8 +73,8 @@ Status connectivity_read_header(const uint8_t* data, size_t size, uint32_t dimen
   }
   if (r.failed()) return Status::failure("connectivity section: truncated header");
   if (h.cell_size < 2 || h.cell_size > kMaxCellSize || h.cell_size - 1 > dimension)
-    return Status::failure("connectivity section: cells of " + std::to_string(h.cell_size) +
-                           " vertices in dimension " + std::to_string(dimension));
+    return Status::failure("connectivity section: cells of " + std::to_string(h.cell_size) + " vertices in dimension " +
+                           std::to_string(dimension));
   h.options.prior = Prior(prior);  // checked below, before it is used
   const std::string range_error = read_range_header(range_byte, step, h.options);
   if (!range_error.empty()) return Status::failure("connectivity section: " + range_error);
@@ -85,7 +85,8 @@ Status connectivity_read_header(const uint8_t* data, size_t size, uint32_t dimen
     return Status::failure("connectivity section: " + std::to_string(h.cell_count) +
                            " cells exceed the decoder's limits");
   if (h.cell_count > 0 && vertex_count == 0) return Status::failure("connectivity section: cells without vertices");
-  if (coded_size > r.remaining()) return Status::failure("connectivity section: the coded part is larger than the section");
+  if (coded_size > r.remaining())
+    return Status::failure("connectivity section: the coded part is larger than the section");
   h.coded_offset = r.position();
   h.coded_size = size_t(coded_size);
   return Status::success();

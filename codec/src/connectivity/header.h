@@ -37,9 +37,9 @@ struct ConnectivityHeader {
   uint32_t method = 0;
   uint32_t cell_size = 0;  // 2 .. 17
   uint64_t cell_count = 0;
-  bool manifold = false;   // the topology field: the manifold prior holds
+  bool manifold = false;  // the topology field: the manifold prior holds
   ConnectivityOptions options;
-  uint64_t irregular = 0;  // method 0: the cells with a repeated vertex (method 1 codes the count)
+  uint64_t irregular = 0;                   // method 0: the cells with a repeated vertex (method 1 codes the count)
   size_t coded_offset = 0, coded_size = 0;  // the range-coded part; method 0's raw bits follow it
 };
 

@@ -18,7 +18,7 @@ struct Incidence {
   FaceTable faces;
   std::vector<uint32_t> offsets, incident;
   std::vector<std::pair<uint32_t, uint32_t>> seed_order;  // (smallest vertex, regular cell)
-  bool at_most_two = true;                                 // no face in more than two cells
+  bool at_most_two = true;                                // no face in more than two cells
 };
 
 // cells: cell_count * cell_size vertex indices.

@@ -40,8 +40,13 @@ namespace connectivity {
 class NearList {
  public:
   NearList(Front& front, ApexRanges& ranges, Prior prior)
-      : front_(front), ranges_(ranges), coords_(front.coords()), d_(front.dimension()), k_(front.k()),
-        bits_(front.bits()), prior_(prior) {
+      : front_(front),
+        ranges_(ranges),
+        coords_(front.coords()),
+        d_(front.dimension()),
+        k_(front.k()),
+        bits_(front.bits()),
+        prior_(prior) {
     sphere_order_ = prior == Prior::Circumradius || prior == Prior::Delaunay;
     circumcentre_prior_ = sphere_order_ && 2 * bits_ + bit_length(d_ - 1) <= 62;
     circumcentre_narrow64_ = 2 * bits_ + bit_length(d_) <= 30;
@@ -77,7 +82,8 @@ class NearList {
     // 0's bound (the list holds every valid candidate below it).
     const u128 from = near_kept_ == kNearCount ? near_last_g_ : near_hi_;
     const int64_t* centre = near_centre_;
-    if (k_ >= 2 && sphere_order_ && (near_.size() > 1 || prior_ == Prior::Delaunay) && !(k_ == 2 && circumcentre_prior_)) {
+    if (k_ >= 2 && sphere_order_ && (near_.size() > 1 || prior_ == Prior::Delaunay) &&
+        !(k_ == 2 && circumcentre_prior_)) {
       // Cells above triangles (and triangles on grids too fine for the 128-bit path): the
       // general exact circumsphere key.
       const uint32_t* tau = front_.sorted_vertices(face);
@@ -90,11 +96,12 @@ class NearList {
       for (size_t i = 0; i < near_.size(); ++i) near_[i] = sphere_keys_[i].vertex;
       if (prior_ == Prior::Delaunay) {
         const CircumsphereKey* first = sphere_keys_.empty() ? nullptr : &sphere_keys_[0];
-        delaunay_search(face, centre, from, first,
-                        [&](uint32_t v, CircumsphereKey& key) {
-                          sphere_face_.key_unless_same_side(coords_ + size_t(v) * d_, v, key, true);
-                        },
-                        [&](const CircumsphereKey& x) { return sphere_face_.radius2(x); });
+        delaunay_search(
+            face, centre, from, first,
+            [&](uint32_t v, CircumsphereKey& key) {
+          sphere_face_.key_unless_same_side(coords_ + size_t(v) * d_, v, key, true);
+            },
+            [&](const CircumsphereKey& x) { return sphere_face_.radius2(x); });
         if (near_.size() >= 2) {
           const CircumsphereKey x = sphere_face_.key(coords_ + size_t(near_[0]) * d_, near_[0]);
           const CircumsphereKey y = sphere_face_.key(coords_ + size_t(near_[1]) * d_, near_[1]);
@@ -111,9 +118,10 @@ class NearList {
         const uint32_t* tau = front_.sorted_vertices(face);
         const u128 uu = front_.squared_length(tau[0], tau[1]);
         const CircumcentreKey first = count ? circ.key(coords_ + size_t(near_[0]) * d_, near_[0]) : CircumcentreKey{};
-        delaunay_search(face, centre, from, count ? &first : nullptr,
-                        [&](uint32_t v, CircumcentreKey& key) { key = circ.key(coords_ + size_t(v) * d_, v); },
-                        [&](const CircumcentreKey& x) { return circumcentre_radius2(x, uu); });
+        delaunay_search(
+            face, centre, from, count ? &first : nullptr,
+            [&](uint32_t v, CircumcentreKey& key) { key = circ.key(coords_ + size_t(v) * d_, v); },
+            [&](const CircumcentreKey& x) { return circumcentre_radius2(x, uu); });
         if (near_.size() >= 2) {
           const CircumcentreKey x = circ.key(coords_ + size_t(near_[0]) * d_, near_[0]);
           const CircumcentreKey y = circ.key(coords_ + size_t(near_[1]) * d_, near_[1]);
@@ -175,9 +183,10 @@ class NearList {
     const u128 uu = front_.squared_length(tau[0], tau[1]);
     const u128 from = near_kept_ == kNearCount ? near_last_g_ : near_hi_;
     const uint32_t before = near_.empty() ? UINT32_MAX : near_[0];
-    delaunay_search(face, near_centre_, from, beyond_count ? &best[0] : nullptr,
-                    [&](uint32_t v, CircumcentreKey& key) { key = circ.key(coords_ + size_t(v) * d_, v); },
-                    [&](const CircumcentreKey& x) { return circumcentre_radius2(x, uu); });
+    delaunay_search(
+        face, near_centre_, from, beyond_count ? &best[0] : nullptr,
+        [&](uint32_t v, CircumcentreKey& key) { key = circ.key(coords_ + size_t(v) * d_, v); },
+        [&](const CircumcentreKey& x) { return circumcentre_radius2(x, uu); });
     const bool improved = !near_.empty() && near_[0] != before;  // the search put its apex first
     const CircumcentreKey* x = improved ? nullptr : beyond_count ? &best[0] : nullptr;
     const CircumcentreKey* y = improved ? (beyond_count ? &best[0] : nullptr) : beyond_count > 1 ? &best[1] : nullptr;
@@ -199,7 +208,9 @@ class NearList {
 
  private:
   template <class Key>
-  static bool beyond(const Key& key) { return !key.same_side && !key.degenerate; }
+  static bool beyond(const Key& key) {
+    return !key.same_side && !key.degenerate;
+  }
   void set_tie_row(uint32_t face, double h0, double h1) { tie_row_ = tie_row_of(k_, h0, h1, front_.norm(face)); }
 
   // The Delaunay prior: find_delaunay_apex (delaunay_apex.h) from the list's state, its apex
@@ -281,17 +292,17 @@ class NearList {
   const uint32_t* coords_;
   uint32_t d_, k_, bits_;
   Prior prior_;
-  bool circumcentre_prior_ = false;  // the triangle fast path applies
+  bool circumcentre_prior_ = false;     // the triangle fast path applies
   bool circumcentre_narrow64_ = false;  // and its keys fit 64-bit products (CircumcentreFace::set)
-  bool sphere_order_ = false;        // Circumradius or Delaunay: the list in circumsphere order
+  bool sphere_order_ = false;           // Circumradius or Delaunay: the list in circumsphere order
   std::vector<uint32_t> near_;
   bool delaunay_found_ = false;
   int64_t near_centre_[kMaxDimension];  // gather_near's face centre, range 0 bound, count, last G
   u128 near_hi_ = 0, near_last_g_ = 0;
   uint32_t near_kept_ = 0;
   uint32_t gathered_face_ = UINT32_MAX, gathered_[kNearCount];  // gather_near's last face and list
-  std::pair<u128, uint32_t> near_best_[kNearCount];  // gather_near's query output
-  uint32_t head_face_ = UINT32_MAX, head_first_ = 0;  // delaunay_context's face and first entry
+  std::pair<u128, uint32_t> near_best_[kNearCount];             // gather_near's query output
+  uint32_t head_face_ = UINT32_MAX, head_first_ = 0;            // delaunay_context's face and first entry
   // What delaunay_context (the triangle path) found for its face, until the next attach (its
   // gathered list stays in gathered_): whether the search put a vertex first, which, and the
   // contexts.

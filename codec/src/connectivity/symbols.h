@@ -25,7 +25,7 @@ struct Models {
   // [the face has a Delaunay apex (Prior::Delaunay; always 0 for the others)][cells already coded on
   // this face: 0, 1, 2+]. A face without one has no vertex beyond it nearby: a boundary.
   BitModel another[2][3];
-  BitModel near[kNearCount];  // unary place in the near list, kNearCount = not in it
+  BitModel near[kNearCount];      // unary place in the near list, kNearCount = not in it
   BitModel near_first[kTieRows];  // Prior::Delaunay: the first place's bit, by the tie row
   BitModel range_tree[kRangeSymbols];
   BitModel range_escape[kExpGolombContexts];
@@ -50,7 +50,8 @@ inline void encode_range(RangeEncoder& enc, Models& m, int64_t range) {
     enc.encode(m.range_tree[node], bit);
     node = node * 2 + bit;
   }
-  if (symbol == kRangeSymbols - 1) encode_exp_golomb(enc, m.range_escape, range == kRawApex ? 0 : uint32_t(zigzag(range)));
+  if (symbol == kRangeSymbols - 1)
+    encode_exp_golomb(enc, m.range_escape, range == kRawApex ? 0 : uint32_t(zigzag(range)));
 }
 
 inline bool decode_range(RangeDecoder& dec, Models& m, int64_t& range) {

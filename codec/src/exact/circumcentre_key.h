@@ -23,12 +23,12 @@ namespace gencode {
 // The key of one candidate, compared by circumcentre_less.
 struct CircumcentreKey {
   uint32_t vertex;
-  int8_t same_side;  // 1 when w is on the existing triangle's side of ab (or on its line)
-  int8_t degenerate; // 1 when a, b, w are collinear: h is infinite
-  int8_t h_sign;     // sign of h
-  u128 num, den;     // h^2 = uu * num / (4 den): num = (vv - uv)^2, den = D
-  int64_t e;         // vv - uv
-  double approx;     // circumcentre_approx(num, den): a filter for the exact comparison
+  int8_t same_side;   // 1 when w is on the existing triangle's side of ab (or on its line)
+  int8_t degenerate;  // 1 when a, b, w are collinear: h is infinite
+  int8_t h_sign;      // sign of h
+  u128 num, den;      // h^2 = uu * num / (4 den): num = (vv - uv)^2, den = D
+  int64_t e;          // vv - uv
+  double approx;      // circumcentre_approx(num, den): a filter for the exact comparison
 };
 
 // num / den in binary64: the two conversions (u128_to_double) and the division round, so the
@@ -209,8 +209,8 @@ uint32_t circumcentre_select(const CircumcentreFace& face, const uint32_t* coord
 }
 
 // One key alone (tests): the face's part and the candidate's.
-inline CircumcentreKey circumcentre_key(const uint32_t* a, const uint32_t* b, const uint32_t* w,
-                                        const uint32_t* c, uint32_t d, uint32_t vertex) {
+inline CircumcentreKey circumcentre_key(const uint32_t* a, const uint32_t* b, const uint32_t* w, const uint32_t* c,
+                                        uint32_t d, uint32_t vertex) {
   CircumcentreFace face;
   face.set(a, b, c, d);
   return face.key(w, vertex);

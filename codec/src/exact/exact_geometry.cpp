@@ -52,9 +52,7 @@ WideInt square(u128 x) {
 }
 
 // Row i, column j >= i of a symmetric n x n matrix kept as its upper triangle, row by row.
-inline uint32_t packed(uint32_t i, uint32_t j, uint32_t n) {
-  return i * n - i * (i - 1) / 2 + (j - i);
-}
+inline uint32_t packed(uint32_t i, uint32_t j, uint32_t n) { return i * n - i * (i - 1) / 2 + (j - i); }
 
 // Fraction-free Gaussian elimination (Bareiss) of a symmetric matrix, in place: afterwards
 // entry (m, m) is the leading principal minor of size m + 1, for every m. Symmetry is kept by
@@ -83,8 +81,7 @@ bool bareiss_symmetric(WideInt* a, uint32_t n) {
 // Gram matrix of the k rows of v into a (order n >= k, upper triangle).
 void fill_gram(const int64_t* v, uint32_t k, uint32_t d, uint32_t n, WideInt* a) {
   for (uint32_t i = 0; i < k; ++i)
-    for (uint32_t j = i; j < k; ++j)
-      a[packed(i, j, n)] = WideInt::from_i128(dot(v + i * d, v + j * d, d));
+    for (uint32_t j = i; j < k; ++j) a[packed(i, j, n)] = WideInt::from_i128(dot(v + i * d, v + j * d, d));
 }
 
 // The matrices live on the stack, in an array for order N: small orders get a small one, so
@@ -93,15 +90,14 @@ constexpr uint32_t kSmallOrder = 5;
 
 template <uint32_t N>
 WideInt gram_bareiss_order(const int64_t* v, uint32_t k, uint32_t d) {
-  std::array<WideInt, N * (N + 1) / 2> a;
+  std::array<WideInt, N*(N + 1) / 2> a;
   fill_gram(v, k, d, k, a.data());
   if (!bareiss_symmetric(a.data(), k)) return WideInt(0);
   return a[packed(k - 1, k - 1, k)];
 }
 
 WideInt gram_bareiss(const int64_t* v, uint32_t k, uint32_t d) {
-  return k <= kSmallOrder ? gram_bareiss_order<kSmallOrder>(v, k, d)
-                          : gram_bareiss_order<kMaxOrder>(v, k, d);
+  return k <= kSmallOrder ? gram_bareiss_order<kSmallOrder>(v, k, d) : gram_bareiss_order<kMaxOrder>(v, k, d);
 }
 
 // Requires 1 <= k <= d <= 16 and components below 2^30.
@@ -118,8 +114,7 @@ WideInt gram_fast(const int64_t* v, uint32_t k, uint32_t d) {
     const int64_t* e0 = v;
     const int64_t* e1 = v + 3;
     const int64_t* e2 = v + 6;
-    const i128 det = i128(e0[0]) * (e1[1] * e2[2] - e1[2] * e2[1]) -
-                     i128(e0[1]) * (e1[0] * e2[2] - e1[2] * e2[0]) +
+    const i128 det = i128(e0[0]) * (e1[1] * e2[2] - e1[2] * e2[1]) - i128(e0[1]) * (e1[0] * e2[2] - e1[2] * e2[0]) +
                      i128(e0[2]) * (e1[0] * e2[1] - e1[1] * e2[0]);
     return square(magnitude(det));
   }
@@ -130,7 +125,7 @@ template <uint32_t N>
 ExactRational circumradius_bareiss_order(const int64_t* v, uint32_t k, uint32_t d) {
   // B = [[G, b], [b^T, 0]], b_i = G_ii. After elimination: (k-1, k-1) = det G, (k, k) = det B.
   const uint32_t n = k + 1;
-  std::array<WideInt, N * (N + 1) / 2> a;
+  std::array<WideInt, N*(N + 1) / 2> a;
   fill_gram(v, k, d, n, a.data());
   for (uint32_t i = 0; i < k; ++i) a[packed(i, k, n)] = a[packed(i, i, n)];
   a[packed(k, k, n)] = WideInt(0);
@@ -158,8 +153,7 @@ ExactRational circumradius_fast(const int64_t* v, uint32_t k, uint32_t d) {
     const u128 g = p * r - q * q;
     if (g == 0) return infinite_rational();
     const uint64_t third = uint64_t(pi + ri - 2 * qi);  // |e0 - e1|^2 < 2^64
-    return ExactRational{WideInt::from_u128(p * r) * WideInt(third),
-                         WideInt::from_u128(g).shifted_left(2)};
+    return ExactRational{WideInt::from_u128(p * r) * WideInt(third), WideInt::from_u128(g).shifted_left(2)};
   }
   if (k == 3 && d == 3) {
     // G = E E^T, so adj(G) = adj(E)^T adj(E) and b^T adj(G) b = |adj(E) b|^2, where the
@@ -174,15 +168,13 @@ ExactRational circumradius_fast(const int64_t* v, uint32_t k, uint32_t d) {
       cross[i][1] = a[2] * b[0] - a[0] * b[2];
       cross[i][2] = a[0] * b[1] - a[1] * b[0];
     }
-    const i128 det = i128(e[0][0]) * cross[0][0] + i128(e[0][1]) * cross[0][1] +
-                     i128(e[0][2]) * cross[0][2];
+    const i128 det = i128(e[0][0]) * cross[0][0] + i128(e[0][1]) * cross[0][1] + i128(e[0][2]) * cross[0][2];
     if (det == 0) return infinite_rational();
     WideInt num(0);
     int64_t b[3];
     for (uint32_t i = 0; i < 3; ++i) b[i] = int64_t(dot(e[i], e[i], 3));  // < 3 2^60
     for (uint32_t c = 0; c < 3; ++c) {
-      const i128 x =
-          i128(b[0]) * cross[0][c] + i128(b[1]) * cross[1][c] + i128(b[2]) * cross[2][c];
+      const i128 x = i128(b[0]) * cross[0][c] + i128(b[1]) * cross[1][c] + i128(b[2]) * cross[2][c];
       num += square(magnitude(x));
     }
     return ExactRational{num, square(magnitude(det)).shifted_left(2)};
@@ -198,8 +190,8 @@ int compare_finite(const ExactRational& a, const ExactRational& b) {
 
 }  // namespace
 
-unsigned __int128 squared_distance_to_barycentre(const uint32_t* const* face, uint32_t k,
-                                                 const uint32_t* w, uint32_t d) {
+unsigned __int128 squared_distance_to_barycentre(const uint32_t* const* face, uint32_t k, const uint32_t* w,
+                                                 uint32_t d) {
   u128 sum = 0;
   for (uint32_t c = 0; c < d; ++c) {
     int64_t x = 0;
@@ -236,8 +228,7 @@ ExactRational circumradius_squared(const uint32_t* const* simplex, uint32_t k, u
   return circumradius_fast(v.data(), k, d);
 }
 
-ExactRational circumradius_squared_bareiss(const uint32_t* const* simplex, uint32_t k,
-                                           uint32_t d) {
+ExactRational circumradius_squared_bareiss(const uint32_t* const* simplex, uint32_t k, uint32_t d) {
   if (k == 0) return ExactRational{WideInt(0), WideInt(1)};
   EdgeArray v;
   if (!supported(k, d) || !make_edges(simplex, k, d, v.data())) return infinite_rational();

@@ -60,8 +60,8 @@ inline ExactRational infinite_rational() { return ExactRational{WideInt(1), Wide
 // Fits: each component is a sum of k differences of magnitude < 2^32 (any uint32 input), so at
 // most 17 * 2^32 < 2^37 for k <= 17, its square < 2^74, and 16 of those < 2^78 < 2^128.
 // (k up to 2^28 still fits.)
-unsigned __int128 squared_distance_to_barycentre(const uint32_t* const* face, uint32_t k,
-                                                 const uint32_t* w, uint32_t d);
+unsigned __int128 squared_distance_to_barycentre(const uint32_t* const* face, uint32_t k, const uint32_t* w,
+                                                 uint32_t d);
 
 // det(V V^T) for the k x d row-major matrix V (k vectors of d components, each of magnitude
 // < 2^30): (k!)^2 vol^2 of the simplex spanned by the rows from the origin. Exact; 0 for
@@ -106,7 +106,6 @@ int32_t log2_floor_scaled(const ExactRational& q, uint32_t fraction_bits);
 // Both give the very same numbers (the closed forms expand the same determinants); exposed so
 // that the tests can check it.
 WideInt gram_determinant_bareiss(const int64_t* vectors, uint32_t k, uint32_t d);
-ExactRational circumradius_squared_bareiss(const uint32_t* const* simplex, uint32_t k,
-                                           uint32_t d);
+ExactRational circumradius_squared_bareiss(const uint32_t* const* simplex, uint32_t k, uint32_t d);
 
 }  // namespace gencode

@@ -41,8 +41,7 @@ int compare_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32
   return 0;
 }
 
-uint32_t add_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn,
-                        uint64_t* out, uint32_t cap) {
+uint32_t add_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn, uint64_t* out, uint32_t cap) {
   if (an < bn) {
     std::swap(a, b);
     std::swap(an, bn);
@@ -65,8 +64,7 @@ uint32_t add_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint3
   return normalise(out, n);
 }
 
-uint32_t subtract_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn,
-                             uint64_t* out) {
+uint32_t subtract_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn, uint64_t* out) {
   uint64_t borrow = 0;
   for (uint32_t i = 0; i < an; ++i) {
     const uint64_t x = a[i], y = i < bn ? b[i] : 0;
@@ -78,8 +76,8 @@ uint32_t subtract_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, 
   return normalise(out, an);
 }
 
-uint32_t multiply_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn,
-                             uint64_t* out, uint32_t cap) {
+uint32_t multiply_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn, uint64_t* out,
+                             uint32_t cap) {
   if (an == 0 || bn == 0) return 0;
   const uint32_t n = std::min(an + bn, cap);
   std::fill_n(out, n, uint64_t(0));
@@ -98,8 +96,7 @@ uint32_t multiply_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, 
   return normalise(out, n);
 }
 
-uint32_t shift_left_magnitude(const uint64_t* a, uint32_t an, uint32_t bits, uint64_t* out,
-                              uint32_t cap) {
+uint32_t shift_left_magnitude(const uint64_t* a, uint32_t an, uint32_t bits, uint64_t* out, uint32_t cap) {
   const uint32_t s = bits / 64, r = bits % 64;
   if (an == 0 || s >= cap) return 0;
   const uint32_t n = std::min(an + s + 1, cap);
@@ -115,8 +112,7 @@ uint32_t shift_left_magnitude(const uint64_t* a, uint32_t an, uint32_t bits, uin
 // Jebelean's exact division: with b odd, q = a * b^-1 mod 2^(64 qn), found limb by limb from
 // the bottom, is the quotient as soon as 2^(64 qn) exceeds it. Simpler and faster than long
 // division, and exact division is all Bareiss needs.
-uint32_t divide_exact_magnitudes(uint64_t* a, uint32_t an, uint64_t* b, uint32_t bn,
-                                 uint64_t* out, uint32_t cap) {
+uint32_t divide_exact_magnitudes(uint64_t* a, uint32_t an, uint64_t* b, uint32_t bn, uint64_t* out, uint32_t cap) {
   if (an == 0 || bn == 0) return 0;
   // Remove b's factors of two, and as many from a (which b divides).
   uint32_t z = 0;

@@ -27,21 +27,17 @@ namespace wide_int_detail {
 // keep at most `cap` limbs (the low ones) and the returned size is normalised.
 int compare_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn);
 // out may be a or b.
-uint32_t add_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn,
-                        uint64_t* out, uint32_t cap);
+uint32_t add_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn, uint64_t* out, uint32_t cap);
 // Requires |a| >= |b|; out may be a or b.
-uint32_t subtract_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn,
-                             uint64_t* out);
+uint32_t subtract_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn, uint64_t* out);
 // out must not overlap a or b.
-uint32_t multiply_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn,
-                             uint64_t* out, uint32_t cap);
+uint32_t multiply_magnitudes(const uint64_t* a, uint32_t an, const uint64_t* b, uint32_t bn, uint64_t* out,
+                             uint32_t cap);
 // out may be a.
-uint32_t shift_left_magnitude(const uint64_t* a, uint32_t an, uint32_t bits, uint64_t* out,
-                              uint32_t cap);
+uint32_t shift_left_magnitude(const uint64_t* a, uint32_t an, uint32_t bits, uint64_t* out, uint32_t cap);
 // Quotient of a by b (b != 0) when b divides a; otherwise some value, never out of bounds.
 // Destroys a and b (they are its working space).
-uint32_t divide_exact_magnitudes(uint64_t* a, uint32_t an, uint64_t* b, uint32_t bn,
-                                 uint64_t* out, uint32_t cap);
+uint32_t divide_exact_magnitudes(uint64_t* a, uint32_t an, uint64_t* b, uint32_t bn, uint64_t* out, uint32_t cap);
 uint32_t bit_length(const uint64_t* a, uint32_t an);
 // Decimal digits of the magnitude; destroys a.
 std::string magnitude_to_decimal(uint64_t* a, uint32_t an);
@@ -126,17 +122,13 @@ class BasicWideInt {
     return r;
   }
 
-  friend BasicWideInt operator+(const BasicWideInt& a, const BasicWideInt& b) {
-    return signed_sum(a, b, b.negative_);
-  }
+  friend BasicWideInt operator+(const BasicWideInt& a, const BasicWideInt& b) { return signed_sum(a, b, b.negative_); }
   friend BasicWideInt operator-(const BasicWideInt& a, const BasicWideInt& b) {
     return signed_sum(a, b, !b.negative_ && b.size_ != 0);
   }
   // Same capacity: the product must fit (bit lengths adding up to at most kBits); mul_wide
   // never overflows.
-  friend BasicWideInt operator*(const BasicWideInt& a, const BasicWideInt& b) {
-    return product(a, b);
-  }
+  friend BasicWideInt operator*(const BasicWideInt& a, const BasicWideInt& b) { return product(a, b); }
   BasicWideInt& operator+=(const BasicWideInt& b) { return *this = *this + b; }
   BasicWideInt& operator-=(const BasicWideInt& b) { return *this = *this - b; }
   BasicWideInt& operator*=(const BasicWideInt& b) { return *this = *this * b; }
@@ -144,8 +136,7 @@ class BasicWideInt {
   // -1, 0 or 1 as a <, == or > b.
   friend int compare(const BasicWideInt& a, const BasicWideInt& b) {
     if (a.negative_ != b.negative_) return a.negative_ ? -1 : 1;
-    const int m =
-        wide_int_detail::compare_magnitudes(a.mag_.data(), a.size_, b.mag_.data(), b.size_);
+    const int m = wide_int_detail::compare_magnitudes(a.mag_.data(), a.size_, b.mag_.data(), b.size_);
     return a.negative_ ? -m : m;
   }
   friend bool operator==(const BasicWideInt& a, const BasicWideInt& b) { return compare(a, b) == 0; }
@@ -166,8 +157,7 @@ class BasicWideInt {
   template <uint32_t A, uint32_t B>
   static BasicWideInt product(const BasicWideInt<A>& a, const BasicWideInt<B>& b) {
     BasicWideInt r;
-    r.size_ = wide_int_detail::multiply_magnitudes(a.mag_.data(), a.size_, b.mag_.data(), b.size_,
-                                                   r.mag_.data(), L);
+    r.size_ = wide_int_detail::multiply_magnitudes(a.mag_.data(), a.size_, b.mag_.data(), b.size_, r.mag_.data(), L);
     r.negative_ = r.size_ != 0 && a.negative_ != b.negative_;
     return r;
   }
@@ -179,8 +169,7 @@ class BasicWideInt {
     std::array<uint64_t, B> y;
     std::copy_n(a.mag_.data(), a.size_, x.data());
     std::copy_n(b.mag_.data(), b.size_, y.data());
-    r.size_ = wide_int_detail::divide_exact_magnitudes(x.data(), a.size_, y.data(), b.size_,
-                                                       r.mag_.data(), L);
+    r.size_ = wide_int_detail::divide_exact_magnitudes(x.data(), a.size_, y.data(), b.size_, r.mag_.data(), L);
     r.negative_ = r.size_ != 0 && a.negative_ != b.negative_;
     return r;
   }
@@ -211,8 +200,8 @@ class BasicWideInt {
     return r;
   }
 
-  uint32_t size_;   // used limbs of mag_; 0 for zero
-  bool negative_;   // never set for zero
+  uint32_t size_;                // used limbs of mag_; 0 for zero
+  bool negative_;                // never set for zero
   std::array<uint64_t, L> mag_;  // limbs at and above size_ are not initialised
 };
 

@@ -15,9 +15,9 @@
 namespace gencode {
 
 struct PlaneRotation {
-  uint32_t i, j;       // the axes it mixes
-  bool flip;           // rotate by pi first (negate both): keeps the lifting steps' cosine >= 0
-  double t, s;         // tan(theta / 2) and sin(theta), theta the rotation once flipped
+  uint32_t i, j;  // the axes it mixes
+  bool flip;      // rotate by pi first (negate both): keeps the lifting steps' cosine >= 0
+  double t, s;    // tan(theta / 2) and sin(theta), theta the rotation once flipped
 };
 
 struct LocalFrame {

@@ -33,15 +33,14 @@ constexpr uint32_t kMaxPredictionMode = 7;
 constexpr uint32_t kScoreBins = 8;     // 0..7, and kScoreBins: no front neighbour
 constexpr uint32_t kSeedContexts = 3;  // seed vertex 0, 1, 2
 
-
-
 // All adaptive models of the front pass, in the order of the spec's context table.
 struct FrontModels {
-  BitModel more[3];                           // [decoded triangles on the edge: 1, 2, 3+]
-  BitModel flipped;                           // the triangle's orientation against the gate's
-  BitModel is_new[(kScoreBins + 1) * kGapClasses];  // [score bin of the first neighbour][sharper gap]  // [score bin of the first neighbour][gap bins]
-  BitModel not_first[kScoreBins * kGapClasses];  // [score bin of the first neighbour][sharper gap]
-  BitModel stop[4];                           // rank r >= 1 among the neighbours: unary
+  BitModel more[3];                                 // [decoded triangles on the edge: 1, 2, 3+]
+  BitModel flipped;                                 // the triangle's orientation against the gate's
+  BitModel is_new[(kScoreBins + 1) * kGapClasses];  // [score bin of the first neighbour][sharper gap]  // [score bin of
+                                                    // the first neighbour][gap bins]
+  BitModel not_first[kScoreBins * kGapClasses];     // [score bin of the first neighbour][sharper gap]
+  BitModel stop[4];                                 // rank r >= 1 among the neighbours: unary
   BitModel near_rank[kExpGolombContexts];
   BitModel seed_existing;
   ResidualModels seed_residuals{kSeedContexts};  // [seed vertex]
@@ -75,17 +74,17 @@ struct Candidate {
 // What the encoder knows: the welded regular triangles, each edge's triangles, and which
 // triangles and positions the front has reached.
 struct EncoderOracle {
-  const uint32_t* grid = nullptr;          // welded positions' grid coordinates
-  std::vector<uint32_t> triangles;          // welded ids, 3 per regular triangle
-  std::vector<uint32_t> input_triangle;     // regular triangle -> input cell index
+  const uint32_t* grid = nullptr;        // welded positions' grid coordinates
+  std::vector<uint32_t> triangles;       // welded ids, 3 per regular triangle
+  std::vector<uint32_t> input_triangle;  // regular triangle -> input cell index
   // Each welded edge's triangles: sorted (key, triangle) pairs, a cursor per first occurrence.
   std::vector<uint64_t> edge_keys;
   std::vector<uint32_t> edge_triangles;
   std::vector<uint32_t> edge_cursor;
   std::vector<uint8_t> decoded;
-  std::vector<uint32_t> front_index;        // welded id -> front vertex (kNoIndex: not reached)
-  std::vector<uint32_t> welded_of_front;    // front vertex -> welded id
-  std::vector<uint32_t> decoded_triangle;   // front triangle -> regular triangle
+  std::vector<uint32_t> front_index;       // welded id -> front vertex (kNoIndex: not reached)
+  std::vector<uint32_t> welded_of_front;   // front vertex -> welded id
+  std::vector<uint32_t> decoded_triangle;  // front triangle -> regular triangle
   // Every new vertex the front created, to replay the position coding with other modes.
   struct NewVertex {
     PositionSetup setup;
@@ -101,8 +100,7 @@ struct EncoderOracle {
     std::vector<std::pair<uint64_t, uint32_t>> pairs;
     pairs.reserve(n * 3);
     for (uint32_t t = 0; t < n; ++t)
-      for (uint32_t s = 0; s < 3; ++s)
-        pairs.push_back({key(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3]), t});
+      for (uint32_t s = 0; s < 3; ++s) pairs.push_back({key(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3]), t});
     std::sort(pairs.begin(), pairs.end());
     edge_keys.resize(pairs.size());
     edge_triangles.resize(pairs.size());
@@ -132,10 +130,14 @@ struct EncoderOracle {
 template <class Side>
 class FrontPass {
  public:
-  FrontPass(Side side, SurfaceFront& front, const Quantization& grid, uint64_t front_vertices,
-            uint64_t front_triangles, uint32_t prediction_mode, EncoderOracle* oracle)
-      : side_(side), front_(front), grid_(grid), front_vertices_(front_vertices),
-        front_triangles_(front_triangles), oracle_(oracle),
+  FrontPass(Side side, SurfaceFront& front, const Quantization& grid, uint64_t front_vertices, uint64_t front_triangles,
+            uint32_t prediction_mode, EncoderOracle* oracle)
+      : side_(side),
+        front_(front),
+        grid_(grid),
+        front_vertices_(front_vertices),
+        front_triangles_(front_triangles),
+        oracle_(oracle),
         positions_(prediction_mode & kBlendMask, (prediction_mode & kAdaptivePrediction) != 0) {}
 
   Status run() {
@@ -251,8 +253,7 @@ class FrontPass {
 
   // An apex already decoded: its rank among the front neighbours (by distance to the
   // prediction), else among the front vertices near the prediction, else its index.
-  Status existing_apex(uint32_t a, uint32_t b, const int64_t* prediction, uint32_t bin, uint32_t gap,
-                       uint32_t& apex) {
+  Status existing_apex(uint32_t a, uint32_t b, const int64_t* prediction, uint32_t bin, uint32_t gap, uint32_t& apex) {
     const uint32_t f = uint32_t(ranked_.size());
     uint32_t r = f;
     if constexpr (Side::encoding)
@@ -407,7 +408,8 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
   h.kdtree_bytes = r.varint();
   if (r.failed()) return Status::failure("mixed section: truncated header");
   if (method != kMixedMethodSurface) return Status::failure("mixed section: unknown method " + std::to_string(method));
-  if (h.cell_size != 3) return Status::failure("mixed section: cells of " + std::to_string(h.cell_size) + " vertices (3 expected)");
+  if (h.cell_size != 3)
+    return Status::failure("mixed section: cells of " + std::to_string(h.cell_size) + " vertices (3 expected)");
   if (h.flags > kMixedHasCopies) return Status::failure("mixed section: unknown flags");
   if (h.search_shift > 30) return Status::failure("mixed section: search shift above 30");
   if (h.prediction_mode > kMaxPredictionMode) return Status::failure("mixed section: unknown prediction mode");
@@ -590,7 +592,6 @@ void encode_with_mode(const Quantization& grid, const uint32_t* q, size_t vertex
   w.bytes(coded.data(), coded.size());
 }
 
-
 // The bytes the positions of the new vertices cost in prediction mode `mode` (the traversal
 // does not depend on the mode: only the residuals change).
 size_t position_cost(const PositionEvents& events, uint32_t mode) {
@@ -623,7 +624,8 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
     const size_t cost = position_cost(events, mode);
     if (cost < best_cost) best = mode, best_cost = cost;
   }
-  if (best != first) encode_with_mode(grid, q, vertex_count, cells, cell_count, best, out, order, decoded_cells, nullptr);
+  if (best != first)
+    encode_with_mode(grid, q, vertex_count, cells, cell_count, best, out, order, decoded_cells, nullptr);
 }
 
 Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8_t* data, size_t size,
@@ -689,12 +691,12 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
       uint32_t xyz[3];
       if (p < h.front_vertices)
         for (int i = 0; i < 3; ++i) xyz[i] = uint32_t(front.position(uint32_t(p))[i]);
-      else
-        std::copy(&rest[(p - h.front_vertices) * 3], &rest[(p - h.front_vertices) * 3] + 3, xyz);
+      else std::copy(&rest[(p - h.front_vertices) * 3], &rest[(p - h.front_vertices) * 3] + 3, xyz);
       for (uint64_t v = base[p]; v < base[p + 1]; ++v) std::copy(xyz, xyz + 3, grid_coords + v * 3);
     }
   if (cells != nullptr)
-    for (size_t i = 0; i < corners.position.size(); ++i) cells[i] = uint32_t(base[corners.position[i]] + corner_copy[i]);
+    for (size_t i = 0; i < corners.position.size(); ++i)
+      cells[i] = uint32_t(base[corners.position[i]] + corner_copy[i]);
   return Status::success();
 }
 

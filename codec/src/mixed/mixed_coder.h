@@ -35,7 +35,7 @@ struct MixedHeader {
   uint32_t prediction_mode = 0;  // bits 0-1: quarters of the way from the parallelogram to the
                                  // regular apex; bit 2: adaptive choice among the predictions
   uint64_t kdtree_bytes = 0;
-  size_t kdtree_offset = 0;      // from the start of the section
+  size_t kdtree_offset = 0;  // from the start of the section
   size_t front_offset = 0;
 };
 

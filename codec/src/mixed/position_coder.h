@@ -17,8 +17,8 @@
 
 namespace gencode::mixed {
 
-constexpr uint32_t kLengthBins = 16;   // bit length of the gate edge's largest coordinate difference
-constexpr uint32_t kNormalBins = 3;    // the normal residual's bit length, 0, 1, 2+
+constexpr uint32_t kLengthBins = 16;  // bit length of the gate edge's largest coordinate difference
+constexpr uint32_t kNormalBins = 3;   // the normal residual's bit length, 0, 1, 2+
 // A frame residual never exceeds a few grid sides (2^30 each): larger ones are corrupt.
 constexpr int64_t kMaxFrameResidual = int64_t(1) << 33;
 
@@ -100,8 +100,8 @@ struct PositionSetup {
 
 // ppn, pnn: the front neighbours at a and at b (null: none); bin_a, bin_b their gap_bin (0 when
 // there is none).
-inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn, const int64_t* pnn,
-                    uint32_t bin_a, uint32_t bin_b, PositionSetup& s) {
+inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn,
+                           const int64_t* pnn, uint32_t bin_a, uint32_t bin_b, PositionSetup& s) {
   for (int i = 0; i < 3; ++i) {
     s.base[0][i] = pa[i] + pb[i] - pc[i];
     s.base[1][i] = ppn != nullptr ? pb[i] + ppn[i] - pa[i] : 0;

@@ -49,7 +49,8 @@ inline void encode_residual(RangeEncoder& enc, ResidualContext& m, int64_t v) {
   enc.encode(m.suffix[k][1 + b1], b2);
   const uint32_t low = k - 2;
   if (low > 32) enc.encode_bypass(uint32_t(rest >> 32) & ((1u << (low - 32)) - 1), low - 32);
-  if (low > 0) enc.encode_bypass(uint32_t(rest & (low >= 32 ? 0xFFFFFFFFull : ((uint64_t(1) << low) - 1))), low > 32 ? 32 : low);
+  if (low > 0)
+    enc.encode_bypass(uint32_t(rest & (low >= 32 ? 0xFFFFFFFFull : ((uint64_t(1) << low) - 1))), low > 32 ? 32 : low);
 }
 
 // False when the prefix is longer than kResidualMaxPrefix (a corrupt stream).

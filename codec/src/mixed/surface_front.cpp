@@ -184,8 +184,8 @@ void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t
   }
 }
 
-void SurfaceFront::near_front_vertices(const int64_t* p, uint32_t a, uint32_t b,
-                                       const std::vector<uint32_t>& exclude, std::vector<uint32_t>& out) const {
+void SurfaceFront::near_front_vertices(const int64_t* p, uint32_t a, uint32_t b, const std::vector<uint32_t>& exclude,
+                                       std::vector<uint32_t>& out) const {
   out.clear();
   int64_t centre[3];
   for (int i = 0; i < 3; ++i) {
@@ -201,8 +201,7 @@ void SurfaceFront::near_front_vertices(const int64_t* p, uint32_t a, uint32_t b,
         for (uint32_t v = bucket_heads_[bucket(cx, cy, cz)]; v != kNoIndex; v = bucket_next_[v]) {
           if (visits++ >= kMaxNearVisits) return;
           const int64_t* q = position(v);
-          if ((q[0] >> search_shift_) != cx || (q[1] >> search_shift_) != cy || (q[2] >> search_shift_) != cz)
-            continue;
+          if ((q[0] >> search_shift_) != cx || (q[1] >> search_shift_) != cy || (q[2] >> search_shift_) != cz) continue;
           if (v == a || v == b || heads_[v] == kNoIndex) continue;
           if (std::find(exclude.begin(), exclude.end(), v) != exclude.end()) continue;
           out.push_back(v);

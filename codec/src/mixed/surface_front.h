@@ -24,10 +24,10 @@ constexpr uint32_t kMaxNearVisits = 256;  // positions looked at by one near-ver
 constexpr uint32_t kMaxNearCandidates = 32;
 
 struct EdgeState {
-  uint32_t lo, hi;     // vertex indices, lo < hi
-  uint32_t count;      // decoded triangles on the edge
+  uint32_t lo, hi;  // vertex indices, lo < hi
+  uint32_t count;   // decoded triangles on the edge
   uint8_t closed;
-  uint8_t linked;      // on the front lists (count == 1 and not closed)
+  uint8_t linked;  // on the front lists (count == 1 and not closed)
 };
 
 struct Gate {

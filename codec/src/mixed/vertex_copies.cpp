@@ -10,8 +10,8 @@ namespace {
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 struct CopyModels {
-  BitModel same[8];  // [position has 2+ copies][reference from the parent][previous corner differed]
-  BitModel fresh[3]; // [copies - 2, at most 2]
+  BitModel same[8];   // [position has 2+ copies][reference from the parent][previous corner differed]
+  BitModel fresh[3];  // [copies - 2, at most 2]
 };
 
 uint32_t bit_length(uint32_t v) { return v == 0 ? 0 : 32u - uint32_t(__builtin_clz(v)); }
@@ -45,7 +45,8 @@ Status code_copies(Coder& coder, const CornerList& corners, std::vector<uint32_t
         uint32_t ref = last[p], from_parent = 0;
         if (parent != kNone)
           for (uint32_t k = 0; k < 3; ++k)
-            if (corners.position[size_t(parent) * 3 + k] == p) ref = corner_copy[size_t(parent) * 3 + k], from_parent = 1;
+            if (corners.position[size_t(parent) * 3 + k] == p)
+              ref = corner_copy[size_t(parent) * 3 + k], from_parent = 1;
         const uint32_t ctx = (copies[p] > 1) + 2 * from_parent + 4 * differed;
         if (coder.bit(m.same[ctx], copy == ref)) {
           copy = ref;
