@@ -16,6 +16,8 @@
 // (or writeUncompressed below), and the asset is written as plain glTF 2.0.
 import { BufferUtils, Extension, GLB_BUFFER, PropertyType } from '@gltf-transform/core';
 
+import { keepInDomain } from '../domain.js';
+
 const NAME = 'EXT_gencode_compression';
 const TYPE_SIZES = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
 const INDEX_ARRAYS = { 5121: Uint8Array, 5123: Uint16Array, 5125: Uint32Array };
@@ -84,7 +86,7 @@ export class EXTGencodeCompression extends Extension {
         if (!(mode in MODE_CELL_SIZE) || info.cellSize !== MODE_CELL_SIZE[mode])
           throw new Error(`${where} mode ${mode} does not match the stream's cells of ${info.cellSize} vertices`);
         if (info.dimension !== 3) throw new Error(`${where} the stream's dimension is ${info.dimension}, not 3`);
-        const setAttribute = (semantic, accessorIndex, id) => {
+        const setAttribute = (semantic, accessorIndex, id, inTarget = false) => {
           const def = json.accessors[accessorIndex];
           if (!def) throw new Error(`${where} ${semantic} names a missing accessor`);
           if (def.count !== info.vertexCount)
@@ -99,7 +101,7 @@ export class EXTGencodeCompression extends Extension {
             if (!a) throw new Error(`${where} the stream has no attribute ${id} (${semantic})`);
             if (a.components !== TYPE_SIZES[def.type] || a.componentType !== def.componentType || a.normalized !== (def.normalized === true))
               throw new Error(`${where} attribute ${semantic}: the stream's layout differs from the accessor's`);
-            array = a.array;
+            array = inTarget ? a.array : keepInDomain(semantic, a.components, a.array);
           }
           context.accessors[accessorIndex].setArray(array).setNormalized(def.normalized === true);
         };
@@ -114,7 +116,7 @@ export class EXTGencodeCompression extends Extension {
         targets.forEach((target, t) => {
           for (const [semantic, id] of Object.entries(ext.targets[t] || {})) {
             if (!(semantic in target) || id === 0) throw new Error(`${where} morph target ${t}: bad entry ${semantic}`);
-            setAttribute(`target ${t} ${semantic}`, target[semantic], id);
+            setAttribute(`target ${t} ${semantic}`, target[semantic], id, true);
           }
         });
         if (primDef.indices !== undefined) {

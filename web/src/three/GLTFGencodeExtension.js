@@ -22,6 +22,8 @@
 // one that requires it fails with a message naming the extension.
 import { BufferAttribute } from 'three';
 
+import { keepInDomain } from '../domain.js';
+
 export const EXTENSION_NAME = 'EXT_gencode_compression';
 
 const TYPE_SIZES = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
@@ -164,7 +166,8 @@ export class GLTFGencodeExtension {
       if (d.components !== itemSize || d.componentType !== a.componentType || d.normalized !== normalized)
         throw new Error(`${where} attribute ${c.semantic}: the stream holds ${d.components} components of type ${d.componentType}` +
           `${d.normalized ? ' normalized' : ''}, the accessor describes something else`);
-      arrays.set(c.accessor, new BufferAttribute(d.array, itemSize, normalized));
+      const values = c.target < 0 ? keepInDomain(c.semantic, itemSize, d.array) : d.array;
+      arrays.set(c.accessor, new BufferAttribute(values, itemSize, normalized));
     }
     const stat = { mesh: mi, primitive: pi, streamBytes: bytes.length, vertices: info.vertexCount, cells: info.cellCount, milliseconds: ms };
     this.stats.push(stat);
