@@ -31,7 +31,8 @@ def encode(name, points, dim, bits, extra=(), cells=None):
             for i, c in enumerate(cells):
                 f.write(f"{i} " + " ".join(str(v) for v in c) + "\n")
     out = os.path.join(tmp, name + ".gnc")
-    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--quiet", *extra], check=True)
+    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--method", "classic", "--quiet", *extra],
+                   check=True)  # these fixtures pin the classic method (the mixed ones: make_mixed_fixtures.py)
     return open(out, "rb").read()
 
 

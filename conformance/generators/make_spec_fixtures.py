@@ -28,7 +28,8 @@ def encode(name, points, dim, bits, extra=(), cells=None):
             for i, c in enumerate(cells):
                 f.write(f"{i} " + " ".join(str(v) for v in c) + "\n")
     out = os.path.join(tmp, name + ".gnc")
-    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--quiet", *extra], check=True)
+    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--method", "classic", "--quiet", *extra],
+                   check=True)  # these fixtures pin the classic method (the mixed ones: make_mixed_fixtures.py)
     return open(out, "rb").read()
 
 
@@ -60,59 +61,8 @@ def committed(name):
     return open(os.path.join(streams, "valid", name + ".gnc"), "rb").read()
 
 
-# --- The container, parsed and rebuilt (bitstream.md, "Stream container") -------------------
-def read_varint(b, pos):
-    value, shift = 0, 0
-    while True:
-        byte = b[pos]
-        pos += 1
-        value |= (byte & 0x7F) << shift
-        shift += 7
-        if not byte & 0x80:
-            return value, pos
-
-
-def varint(v):
-    out = bytearray()
-    while True:
-        byte = v & 0x7F
-        v >>= 7
-        out.append(byte | (0x80 if v else 0))
-        if not v:
-            return bytes(out)
-
-
-def parse(stream):
-    """(header bytes up to the section count, [(type, payload)])."""
-    pos = 8
-    d, pos = read_varint(stream, pos)
-    pos += 1  # bits
-    _, pos = read_varint(stream, pos)  # vertex count
-    pos += 8 + 8 * d  # step, origin
-    for _ in range(d):
-        _, pos = read_varint(stream, pos)
-    head = stream[:pos]
-    count, pos = read_varint(stream, pos)
-    table = []
-    for _ in range(count):
-        t, pos = read_varint(stream, pos)
-        size, pos = read_varint(stream, pos)
-        table.append((t, size))
-    sections = []
-    for t, size in table:
-        sections.append((t, stream[pos:pos + size]))
-        pos += size
-    assert pos == len(stream)
-    return head, sections
-
-
-def build(head, sections):
-    out = bytearray(head) + varint(len(sections))
-    for t, payload in sections:
-        out += varint(t) + varint(len(payload))
-    for _, payload in sections:
-        out += payload
-    return bytes(out)
+# The container, parsed and rebuilt.
+from stream_container import build, parse, read_varint, varint  # noqa: E402
 
 
 def with_unread_coded_bytes(payload, coded_size_at, extra):

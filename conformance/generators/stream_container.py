@@ -1,0 +1,56 @@
+"""The stream container, parsed and rebuilt (extension_spec/bitstream.md, "Stream container"):
+what the generators that edit streams at the byte level share."""
+
+
+def read_varint(b, pos):
+    value, shift = 0, 0
+    while True:
+        byte = b[pos]
+        pos += 1
+        value |= (byte & 0x7F) << shift
+        shift += 7
+        if not byte & 0x80:
+            return value, pos
+
+
+def varint(v):
+    out = bytearray()
+    while True:
+        byte = v & 0x7F
+        v >>= 7
+        out.append(byte | (0x80 if v else 0))
+        if not v:
+            return bytes(out)
+
+
+def parse(stream):
+    """(header bytes up to the section count, [(type, payload)])."""
+    pos = 8
+    d, pos = read_varint(stream, pos)
+    pos += 1  # bits
+    _, pos = read_varint(stream, pos)  # vertex count
+    pos += 8 + 8 * d  # step, origin
+    for _ in range(d):
+        _, pos = read_varint(stream, pos)
+    head = stream[:pos]
+    count, pos = read_varint(stream, pos)
+    table = []
+    for _ in range(count):
+        t, pos = read_varint(stream, pos)
+        size, pos = read_varint(stream, pos)
+        table.append((t, size))
+    sections = []
+    for t, size in table:
+        sections.append((t, stream[pos:pos + size]))
+        pos += size
+    assert pos == len(stream)
+    return head, sections
+
+
+def build(head, sections):
+    out = bytearray(head) + varint(len(sections))
+    for t, payload in sections:
+        out += varint(t) + varint(len(payload))
+    for _, payload in sections:
+        out += payload
+    return bytes(out)
