@@ -14,6 +14,7 @@ set(GENCODE_SOURCES
   src/mixed/mixed_coder.cpp
   src/attribute_traversal.cpp
   src/attribute_coder.cpp
+  src/weld.cpp
   src/pipeline.cpp)
 
 add_library(gencode_objects OBJECT ${GENCODE_SOURCES})
@@ -39,7 +40,8 @@ if(GENCODE_TESTS)
     test/exact_geometry_test.cpp
     test/circumsphere_prior_test.cpp
     test/attribute_coder_test.cpp
-    test/mixed_coder_test.cpp)
+    test/mixed_coder_test.cpp
+    test/weld_test.cpp)
   target_include_directories(codec_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(codec_tests PRIVATE gencode_static GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60)

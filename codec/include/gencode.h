@@ -152,6 +152,12 @@ struct EncodeOptions {
   std::vector<double> grid_origin;
   double grid_step = 0.0;
   Method method = Method::Auto;
+  // Weld (off by default: every input vertex is kept, as glTF primitives need): vertices on the
+  // same grid point whose attribute values are bit-identical are coded once, and, when there
+  // are cells, vertices that no cell uses are dropped (as gltfpack and Draco do). Each kept
+  // vertex decodes to the same values as without the weld; EncodeResult::vertex_map says which
+  // decoded vertex each input vertex became.
+  bool weld = false;
 };
 
 // The range step whose shells have the ratio `base` in distance (base^2 in G): round(2^17 log2
@@ -212,15 +218,22 @@ struct MeshInput {
   std::vector<AttributeInput> attributes;
 };
 
+constexpr uint32_t kDroppedVertex = 0xFFFFFFFFu;
+
 struct EncodeResult {
   std::vector<uint8_t> stream;
   // order[i] is the input index of the i-th decoded vertex. The decoded order is the kd-tree
   // order (deterministic); later stages and callers use it to carry per-vertex data along.
+  // With the weld, the input index of the first input vertex that became it.
   std::vector<uint32_t> order;
   Method method = Method::Classic;      // the method used (never Auto)
   size_t geometry_bytes = 0;            // Mixed: the whole mixed section
   size_t connectivity_bytes = 0;        // Mixed: 0
   std::vector<size_t> attribute_bytes;  // per MeshInput::attributes entry, its section's size
+  // With EncodeOptions::weld: per input vertex, the decoded vertex it became, or kDroppedVertex
+  // when no cell used it. Empty without the weld (the decoded vertices are the input's, in
+  // `order`).
+  std::vector<uint32_t> vertex_map;
 };
 
 // Codes a mesh with its attributes (the general entry point; encode_points and encode_mesh are
@@ -330,5 +343,10 @@ Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& 
 // repeated vertex, which have no orientation, compared as tuples). For checking round trips:
 // map the decoded cells through EncodeResult::order first.
 bool same_oriented_cells(const uint32_t* a, const uint32_t* b, size_t cell_count, uint32_t cell_size);
+
+// The input's cells (index_count indices) as a round trip gives them back through order: each
+// vertex replaced by the input vertex it was welded to (order[vertex_map[v]]; the cells
+// themselves when the encode did not weld).
+std::vector<uint32_t> cells_as_coded(const uint32_t* cells, size_t index_count, const EncodeResult& result);
 
 }  // namespace gencode

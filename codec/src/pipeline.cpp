@@ -15,6 +15,7 @@
 #include "kdtree_coder.h"
 #include "mixed/mixed_coder.h"
 #include "stream_format.h"
+#include "weld.h"
 
 namespace gencode {
 
@@ -139,6 +140,13 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
       if (mesh.attributes[i].id == mesh.attributes[j].id)
         return Status::failure("two attributes have the id " + std::to_string(mesh.attributes[i].id));
   if (mesh.attributes.size() + 2 > kMaxSections) return Status::failure("too many attributes");
+  for (const AttributeInput& in : mesh.attributes) {
+    if (in.components < 1 || in.components > 16)
+      return Status::failure("attribute " + std::to_string(in.id) + ": components must be 1..16");
+    if (in.values == nullptr && vertex_count > 0)
+      return Status::failure("attribute " + std::to_string(in.id) + ": null values");
+  }
+  if (options.weld) return encode_welded(mesh, options, grid, q, result);
   // Positions and cells: by the classic method (kd-tree, then the cells from the geometry),
   // the mixed method (one front for both), or both and the smaller.
   const bool mixed_possible = cell_count > 0 && mixed_supports(dimension, cell_size);
@@ -183,10 +191,6 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     const AttributeContext ctx{&grid, decoded.data(), &topology};
     std::vector<double> permuted;
     for (const AttributeInput& in : mesh.attributes) {
-      if (in.components < 1 || in.components > 16)
-        return Status::failure("attribute " + std::to_string(in.id) + ": components must be 1..16");
-      if (in.values == nullptr && vertex_count > 0)
-        return Status::failure("attribute " + std::to_string(in.id) + ": null values");
       permuted.resize(vertex_count * in.components);
       for (size_t i = 0; i < vertex_count; ++i)
         std::copy(in.values + size_t(result.order[i]) * in.components,

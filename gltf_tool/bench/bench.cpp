@@ -152,7 +152,8 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
       std::vector<uint32_t> back(decoded.cells.size());
       for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
       if (back.size() != cells.size() ||
-          !gencode::same_oriented_cells(cells.data(), back.data(), row.cells, row.cell_size))
+          !gencode::same_oriented_cells(gencode::cells_as_coded(cells.data(), cells.size(), result).data(), back.data(),
+                                        row.cells, row.cell_size))
         row.error = "decoded cells differ", ok = false;
     }
     if (!ok) {

@@ -94,7 +94,7 @@ int run_encode(const Options& args) {
     st = gencode::decode(result.stream.data(), result.stream.size(), decoded);
     decode_ms = ms_since(t0);
     if (!st) return fail("internal error: the stream just written does not decode: " + st.message);
-    for (size_t i = 0; i < mesh.vertex_count(); ++i)
+    for (size_t i = 0; i < decoded.info.vertex_count; ++i)
       for (uint32_t a = 0; a < d; ++a) {
         const double e = std::abs(gencode::dequantize(decoded.info.grid, a, decoded.grid_coords[i * d + a]) -
                                   mesh.positions[size_t(result.order[i]) * d + a]);
@@ -104,7 +104,8 @@ int run_encode(const Options& args) {
     std::vector<uint32_t> back(decoded.cells.size());
     for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
     if (decoded.cell_size != (cell_count ? cell_size : 0) || back.size() != cells.size() ||
-        !gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size))
+        !gencode::same_oriented_cells(gencode::cells_as_coded(cells.data(), cells.size(), result).data(), back.data(),
+                                      cell_count, cell_size))
       return fail("internal error: the decoded cells differ from the input's");
   }
   if (!args.quiet) {
@@ -112,6 +113,7 @@ int run_encode(const Options& args) {
     const double raw = double(n) * d * 4;
     std::printf("%s -> %s\n", in.c_str(), out.c_str());
     std::printf("  vertices          %zu (dimension %u)\n", n, d);
+    if (args.encode.weld) std::printf("  welded            %zu vertices coded\n", info.vertex_count);
     if (cell_count) std::printf("  cells             %zu of dimension %u\n", cell_count, cell_size - 1);
     std::printf("  quantisation      %u bits, step %.9g\n", args.encode.bits, info.grid.step);
     if (result.method == gencode::Method::Mixed)

@@ -732,7 +732,8 @@ struct Rewired {
 
 // Points the primitive at the accessors the decoder fills (claimed: copies where the data is
 // still needed elsewhere), describes the indices the stream decodes to, and strips their data.
-Rewired rewire_accessors(Model& model, std::vector<int>& uses, Primitive& p, PrimitiveData& d) {
+// coded_vertices: the stream's vertex count (the input's, or fewer with --weld).
+Rewired rewire_accessors(Model& model, std::vector<int>& uses, Primitive& p, PrimitiveData& d, size_t coded_vertices) {
   Rewired w;
   w.position_accessor = claim_accessor(model, uses, d.position_accessor);
   p.attributes["POSITION"] = w.position_accessor;
@@ -744,7 +745,9 @@ Rewired rewire_accessors(Model& model, std::vector<int>& uses, Primitive& p, Pri
     if (c.target < 0) p.attributes[c.semantic] = c.accessor;
     else p.targets[size_t(c.target)][c.semantic] = c.accessor;
   }
-  const size_t n = d.input.vertex_count;
+  const size_t n = coded_vertices;
+  model.accessors[size_t(w.position_accessor)].count = n;
+  for (const CodedAttribute& c : d.coded) model.accessors[size_t(c.accessor)].count = n;
   if (d.cell_size) {
     if (p.indices >= 0) {
       w.indices_accessor = claim_accessor(model, uses, p.indices);
@@ -937,7 +940,7 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
       const gencode::Status st = encode_primitive(d, options, grid, result);
       if (!st) return error = where + ": " + st.message, false;
       report_primitive(model, p, d, result, r);
-      const Rewired w = rewire_accessors(model, uses, p, d);
+      const Rewired w = rewire_accessors(model, uses, p, d, result.order.size());
       Decoded decoded;
       if (!self_check(model, result.stream, d, w, decoded, error))
         return error = where + ": self-check: " + error, false;

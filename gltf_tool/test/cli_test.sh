@@ -81,6 +81,15 @@ expect_text info-mixed "$tmp/out" '"version": "0.5"'
 check decode-mixed 0 "$bin" decode "$tmp/tri_m.gnc" "$tmp/tri_m.obj"
 [ "$(grep -c '^f ' "$tmp/tri_m.obj")" -eq 3 ] || { echo "FAIL decode-mixed: 3 faces expected"; failures=$((failures + 1)); }
 check encode-bad-method 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --method fast
+# --weld: a soup of the 3 triangles (9 vertices) and an unused vertex decode to the 5 used points.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 0\nv 0 0 1\nv 1 0 0\nv 9 9 9\nf 1 2 3\nf 4 5 6\nf 7 8 9\n' >"$tmp/soup.obj"
+for method in classic mixed; do
+  check "encode-weld-$method" 0 "$bin" encode "$tmp/soup.obj" "$tmp/soup.gnc" --weld --method "$method" --verify
+  expect_text "encode-weld-$method" "$tmp/out" "welded            5 vertices coded"
+  expect_text "encode-weld-$method" "$tmp/out" "cells and orientations identical"
+  check "info-weld-$method" 0 "$bin" info "$tmp/soup.gnc" --json
+  expect_text "info-weld-$method" "$tmp/out" '"vertices": 5'
+done
 for opts in "--prior distance" "--prior circumradius --range-precision regular" "--range-precision detailed" \
   "--range circumradius" "--range circumradius --range-precision 1.5" "--range-precision 2.0 --prior distance"; do
   # shellcheck disable=SC2086

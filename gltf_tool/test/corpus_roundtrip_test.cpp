@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 
 #include "gencode.h"
@@ -140,6 +141,64 @@ TEST(CorpusRoundTrip, SharedCorpusMixedAndAuto) {
       check_file(f, 16, gencode::ConnectivityOptions{}.prior, gencode::Method::Mixed);
   EXPECT_LT(auto_total, classic_total);
   EXPECT_LT(double(surfaces_mixed), 0.8 * double(surfaces_classic));
+}
+
+// --weld on real meshes: the mesh, and the same mesh as a triangle soup (three vertices of its
+// own per triangle), both weld to the grid points that triangles use, and the round trip is
+// exact on the representatives.
+void check_weld(const fs::path& path) {
+  SCOPED_TRACE(path.string() + " welded");
+  gencode::io::Mesh mesh;
+  std::string error;
+  ASSERT_TRUE(gencode::io::read_mesh(path.string(), mesh, error)) << error;
+  uint32_t cell_size = 0;
+  std::vector<uint32_t> cells;
+  std::vector<std::string> notes;
+  gencode::io::simplicial_cells(mesh, cell_size, cells, notes);
+  if (cell_size != 3 || mesh.dimension != 3) return;
+  const size_t n = mesh.vertex_count();
+  gencode::Quantization grid;
+  std::vector<uint32_t> q;
+  ASSERT_TRUE(gencode::quantize(mesh.positions.data(), n, 3, 12, grid, q));
+  std::vector<std::array<uint32_t, 3>> used;
+  for (uint32_t v : cells) used.push_back({q[v * 3], q[v * 3 + 1], q[v * 3 + 2]});
+  std::sort(used.begin(), used.end());
+  const size_t distinct = size_t(std::unique(used.begin(), used.end()) - used.begin());
+  std::vector<double> soup;
+  std::vector<uint32_t> soup_cells;
+  for (uint32_t v : cells) {
+    soup_cells.push_back(uint32_t(soup.size() / 3));
+    soup.insert(soup.end(), mesh.positions.begin() + v * 3, mesh.positions.begin() + v * 3 + 3);
+  }
+  gencode::EncodeOptions options{12};
+  options.weld = true;
+  options.grid_origin = grid.origin, options.grid_step = grid.step;  // the mesh's grid for the soup too
+  for (int as_soup = 0; as_soup < 2; ++as_soup) {
+    const std::vector<double>& coords = as_soup ? soup : mesh.positions;
+    const std::vector<uint32_t>& in_cells = as_soup ? soup_cells : cells;
+    gencode::EncodeResult enc;
+    ASSERT_TRUE(gencode::encode_mesh(coords.data(), coords.size() / 3, 3, 3, in_cells.data(), in_cells.size() / 3,
+                                     options, enc));
+    gencode::DecodedMesh out;
+    ASSERT_TRUE(gencode::decode(enc.stream.data(), enc.stream.size(), out));
+    EXPECT_EQ(out.info.vertex_count, distinct);
+    double worst = 0;
+    for (size_t i = 0; i < out.info.vertex_count; ++i)
+      for (uint32_t a = 0; a < 3; ++a)
+        worst = std::max(worst, std::abs(gencode::dequantize(out.info.grid, a, out.grid_coords[i * 3 + a]) -
+                                         coords[size_t(enc.order[i]) * 3 + a]));
+    EXPECT_LE(worst, 0.5 * out.info.grid.step * (1 + 1e-9));
+    std::vector<uint32_t> back(out.cells.size());
+    for (size_t i = 0; i < back.size(); ++i) back[i] = enc.order[out.cells[i]];
+    EXPECT_TRUE(gencode::same_oriented_cells(gencode::cells_as_coded(in_cells.data(), in_cells.size(), enc).data(),
+                                             back.data(), in_cells.size() / 3, 3));
+  }
+}
+
+TEST(CorpusRoundTrip, WeldRealMeshesAndTheirSoups) {
+  check_weld(fs::path(GENCODE_TESTDATA_DIR) / "surfaces" / "beetle.obj");
+  for (const fs::path& f : corpus_files())
+    if (f.parent_path().filename() == "surfaces") check_weld(f);
 }
 
 }  // namespace

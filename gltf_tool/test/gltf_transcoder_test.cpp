@@ -814,4 +814,85 @@ TEST(GltfTranscoder, RealAssetsRoundTrip) {
   EXPECT_GE(assets, fs::exists(corpus) ? 20u : 5u);
 }
 
+// A decoded primitive as what a renderer draws: each cell as the values of its corners (every
+// attribute and target, in name order), rotated to start at its least corner (orientation
+// kept), the cells sorted; point primitives as their distinct vertices.
+std::vector<std::vector<std::vector<double>>> drawn_cells(const tinygltf::Model& m, const tinygltf::Primitive& p) {
+  std::vector<std::vector<double>> columns;
+  std::vector<int> widths;
+  auto add = [&](int accessor) {
+    columns.push_back(values_of(m, accessor));
+    widths.push_back(comps_of(m.accessors[size_t(accessor)].type));
+  };
+  for (const auto& kv : p.attributes) add(kv.second);  // std::map: name order
+  for (const auto& target : p.targets)
+    for (const auto& kv : target) add(kv.second);
+  auto corner = [&](uint32_t v) {
+    std::vector<double> c;
+    for (size_t k = 0; k < columns.size(); ++k)
+      c.insert(c.end(), columns[k].begin() + v * size_t(widths[k]), columns[k].begin() + (v + 1) * size_t(widths[k]));
+    return c;
+  };
+  uint32_t size = 0;
+  const std::vector<uint32_t> cells = cells_of(m, p, size);
+  std::vector<std::vector<std::vector<double>>> out;
+  if (size == 1) {
+    const size_t n = m.accessors[size_t(p.attributes.at("POSITION"))].count;
+    for (uint32_t v = 0; v < n; ++v) out.push_back({corner(v)});
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+  for (size_t i = 0; i + size <= cells.size(); i += size) {
+    std::vector<std::vector<double>> cell;
+    for (uint32_t k = 0; k < size; ++k) cell.push_back(corner(cells[i + k]));
+    std::rotate(cell.begin(), std::min_element(cell.begin(), cell.end()), cell.end());
+    out.push_back(std::move(cell));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// --weld: fewer (or as many) vertices, and the same drawn cells as without it, on every real
+// asset.
+TEST(GltfTranscoder, WeldDrawsTheSameCellsWithFewerVertices) {
+  std::vector<fs::path> files;
+  for (const fs::path& root : {fs::path(GENCODE_TESTDATA_DIR) / "gltf", fs::path(GENCODE_CORPUS_DIR) / "gltf"})
+    if (fs::exists(root))
+      for (const auto& entry : fs::recursive_directory_iterator(root))
+        if (entry.path().extension() == ".gltf" || entry.path().extension() == ".glb") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  size_t fewer = 0;
+  for (const fs::path& path : files) {
+    SCOPED_TRACE(path.string());
+    tinygltf::Model original;
+    std::string error;
+    std::vector<std::string> warnings;
+    ASSERT_TRUE(gltf_transcoder::load_model(path.string(), original, error, warnings)) << error;
+    tinygltf::Model plain = original, welded = original;
+    CompressOptions options;
+    Report report;
+    ASSERT_TRUE(gltf_transcoder::compress_model(plain, options, report, error)) << error;
+    options.encode.weld = true;
+    ASSERT_TRUE(gltf_transcoder::compress_model(welded, options, report, error)) << error;
+    for (tinygltf::Model* m : {&plain, &welded})
+      ASSERT_TRUE(gltf_transcoder::decompress_model(*m, report, error)) << error;
+    for (size_t mi = 0; mi < original.meshes.size(); ++mi)
+      for (size_t pi = 0; pi < original.meshes[mi].primitives.size(); ++pi) {
+        const tinygltf::Primitive& a = plain.meshes[mi].primitives[pi];
+        const tinygltf::Primitive& b = welded.meshes[mi].primitives[pi];
+        if (!a.attributes.count("POSITION")) continue;
+        const size_t na = plain.accessors[size_t(a.attributes.at("POSITION"))].count;
+        const size_t nb = welded.accessors[size_t(b.attributes.at("POSITION"))].count;
+        EXPECT_LE(nb, na);
+        fewer += nb < na;
+        EXPECT_TRUE(drawn_cells(plain, a) == drawn_cells(welded, b)) << "mesh " << mi << " primitive " << pi;
+      }
+  }
+  EXPECT_GE(files.size(), 5u);
+  if (fs::exists(fs::path(GENCODE_CORPUS_DIR) / "gltf")) {
+    EXPECT_GE(fewer, 1u);  // Fox has vertices to weld
+  }
+}
+
 }  // namespace
