@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -41,7 +42,10 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // Bytes of the KHR_draco streams in a .glb written by draco_transcoder; -1 when it failed.
-long draco_bytes(const std::string& transcoder, const std::string& in, const std::string& out, double* ms) {
+// `compressed`, when given, receives the (mesh, primitive) pairs Draco compressed: it leaves
+// point and line primitives as they are, and those are then not compared.
+long draco_bytes(const std::string& transcoder, const std::string& in, const std::string& out, double* ms,
+                 std::set<std::pair<int, int>>* compressed = nullptr) {
   const std::string cmd = "'" + transcoder + "' -i '" + in + "' -o '" + out +
                           "' -qp 14 -qn 10 -qt 12 -qc 8 -qtg 10 -qw 8 -qg 12 >/dev/null 2>&1";
   const auto t0 = std::chrono::steady_clock::now();
@@ -53,10 +57,12 @@ long draco_bytes(const std::string& transcoder, const std::string& in, const std
   if (!gltf_transcoder::load_model(out, m, err, warnings)) return -1;
   long total = 0;
   // The loader decoded the Draco streams and left their views in place; the extension names them.
-  for (const auto& mesh : m.meshes)
-    for (const auto& p : mesh.primitives) {
+  for (size_t mi = 0; mi < m.meshes.size(); ++mi)
+    for (size_t pi = 0; pi < m.meshes[mi].primitives.size(); ++pi) {
+      const tinygltf::Primitive& p = m.meshes[mi].primitives[pi];
       auto it = p.extensions.find("KHR_draco_mesh_compression");
       if (it == p.extensions.end()) continue;
+      if (compressed) compressed->emplace(int(mi), int(pi));
       const int v = it->second.Get("bufferView").Get<int>();
       total += long(m.bufferViews[size_t(v)].byteLength);
     }
@@ -66,6 +72,7 @@ long draco_bytes(const std::string& transcoder, const std::string& in, const std
 struct AssetRow {
   std::string name;
   size_t vertices = 0;
+  size_t not_compared = 0;                  // primitives Draco left uncompressed
   std::map<std::string, long> ours, draco;  // "positions+connectivity", kinds
   double ours_ms = 0, draco_ms = 0;
   bool draco_ok = true;
@@ -123,20 +130,6 @@ int main(int argc, char** argv) {
       continue;
     }
     row.ours_ms = ms_since(t0);
-    for (const auto& p : report.primitives) {
-      row.vertices += p.vertices;
-      for (const auto& s : p.sections) {
-        const std::string k = s.name == "geometry" || s.name == "connectivity" || s.name == "mixed"
-                                  ? "positions+connectivity"
-                              : s.name.rfind("target", 0) == 0 ? "other"
-                                                               : kind_of(s.name);
-        row.ours[k] += long(s.bytes);
-      }
-      // Header and section table bytes go with the positions.
-      long sum = 0;
-      for (const auto& s : p.sections) sum += long(s.bytes);
-      row.ours["positions+connectivity"] += long(p.stream_bytes) - sum;
-    }
     // Draco: the whole asset, then without each kind present, then without any attribute.
     std::vector<std::string> present;
     for (const auto& m : original.meshes)
@@ -172,11 +165,31 @@ int main(int argc, char** argv) {
       return draco_bytes(transcoder, in.string(), (tmp / (tag + "_draco.glb")).string(), nullptr);
     };
     long full = -1;
+    std::set<std::pair<int, int>> compared;
     {
       std::string e;
       const fs::path in = tmp / "full.glb";
       if (gltf_transcoder::save_model(mesh_only, in.string(), file.string(), e))
-        full = draco_bytes(transcoder, in.string(), (tmp / "full_draco.glb").string(), &row.draco_ms);
+        full = draco_bytes(transcoder, in.string(), (tmp / "full_draco.glb").string(), &row.draco_ms, &compared);
+    }
+    // Ours, over the primitives Draco compressed.
+    for (const auto& p : report.primitives) {
+      if (full >= 0 && !compared.count({p.mesh, p.primitive})) {
+        row.not_compared += p.stream_bytes > 0;
+        continue;
+      }
+      row.vertices += p.vertices;
+      for (const auto& s : p.sections) {
+        const std::string k = s.name == "geometry" || s.name == "connectivity" || s.name == "mixed"
+                                  ? "positions+connectivity"
+                              : s.name.rfind("target", 0) == 0 ? "other"
+                                                               : kind_of(s.name);
+        row.ours[k] += long(s.bytes);
+      }
+      // Header and section table bytes go with the positions.
+      long sum = 0;
+      for (const auto& s : p.sections) sum += long(s.bytes);
+      row.ours["positions+connectivity"] += long(p.stream_bytes) - sum;
     }
     const long base = without(kKinds, "base");
     row.draco_ok = full >= 0 && base >= 0;
@@ -197,8 +210,8 @@ int main(int argc, char** argv) {
   const std::vector<std::string> attribute_kinds = {"NORMAL", "TEXCOORD", "COLOR", "TANGENT", "WEIGHTS"};
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   if (!json)
-    std::printf("%-44s %8s  %-26s %-26s %-26s %s\n", "asset", "vertices", "positions+connectivity",
-                "attributes (N,UV,C,T,W)", "JOINTS+other", "time ours/draco");
+    std::printf("%-44s %8s  %-26s %-26s %-26s %-26s %s\n", "asset", "vertices", "positions+connectivity",
+                "attributes (N,UV,C,T,W)", "JOINTS+other", "whole meshes", "time ours/draco");
   for (const AssetRow& r : rows) {
     long oa = 0, da = 0, oj = 0, dj = 0;
     for (const std::string& k : attribute_kinds) {
@@ -209,6 +222,9 @@ int main(int argc, char** argv) {
       oj += r.ours.count(k) ? r.ours.at(k) : 0;
       dj += r.draco.count(k) ? r.draco.at(k) : 0;
     }
+    // Whole meshes: every kind Draco codes (morph targets, which it has not, left out).
+    long ow = 0, dw = 0;
+    for (const auto& kv : r.draco) ow += r.ours.count(kv.first) ? r.ours.at(kv.first) : 0, dw += kv.second;
     const long op = r.ours.count("positions+connectivity") ? r.ours.at("positions+connectivity") : 0;
     const long dp = r.draco.count("positions+connectivity") ? r.draco.at("positions+connectivity") : 0;
     if (r.draco_ok) {
@@ -231,9 +247,12 @@ int main(int argc, char** argv) {
       j["time_ratio"] = r.draco_ms > 0 ? r.ours_ms / r.draco_ms : 0.0;
       out.push_back(j);
     } else {
-      std::printf("%-44s %8zu  %-26s %-26s %-26s %.2f\n", r.name.c_str(), r.vertices, cell(op, dp, r.draco_ok).c_str(),
-                  cell(oa, da, r.draco_ok).c_str(), cell(oj, dj, r.draco_ok).c_str(),
-                  r.draco_ms > 0 ? r.ours_ms / r.draco_ms : 0.0);
+      std::printf("%-44s %8zu  %-26s %-26s %-26s %-26s %.2f\n", r.name.c_str(), r.vertices,
+                  cell(op, dp, r.draco_ok).c_str(), cell(oa, da, r.draco_ok).c_str(), cell(oj, dj, r.draco_ok).c_str(),
+                  cell(ow, dw, r.draco_ok).c_str(), r.draco_ms > 0 ? r.ours_ms / r.draco_ms : 0.0);
+      if (r.not_compared)
+        std::printf("%-44s (%zu point or line primitive(s) Draco leaves uncompressed: not compared)\n", "",
+                    r.not_compared);
     }
   }
   if (json) {
@@ -250,6 +269,9 @@ int main(int argc, char** argv) {
     }
     std::printf("  %-24s %9ld / %9ld  %.3f\n", "attributes (N,UV,C,T,W)", oa, da,
                 da > 0 ? double(oa) / double(da) : 0.0);
+    long ow = 0, dw = 0;  // every kind Draco codes (morph targets, which it has not, left out)
+    for (const auto& kv : total_draco) ow += total_ours.count(kv.first) ? total_ours.at(kv.first) : 0, dw += kv.second;
+    std::printf("  %-24s %9ld / %9ld  %.3f\n", "whole meshes", ow, dw, dw > 0 ? double(ow) / double(dw) : 0.0);
   }
   return failures ? 1 : 0;
 }
