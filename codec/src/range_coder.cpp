@@ -23,21 +23,6 @@ void RangeEncoder::shift_low() {
   low_ = (low_ & 0x00FFFFFFu) << 8;
 }
 
-void RangeEncoder::encode(BitModel& m, uint32_t bit) {
-  const uint32_t bound = (range_ >> kProbBits) * m.p0;
-  if (bit == 0) {
-    range_ = bound;
-  } else {
-    low_ += bound;
-    range_ -= bound;
-  }
-  adapt(m, bit);
-  while (range_ < kTop) {
-    range_ <<= 8;
-    shift_low();
-  }
-}
-
 void RangeEncoder::encode_bypass(uint32_t value, uint32_t bit_count) {
   while (bit_count-- > 0) {
     range_ >>= 1;

@@ -46,7 +46,21 @@ constexpr uint32_t kVirtualZeros = 4;
 class RangeEncoder {
  public:
   explicit RangeEncoder(std::vector<uint8_t>& out) : out_(out) {}
-  void encode(BitModel& m, uint32_t bit);
+  // Inline: it is the encoders' innermost call; the rare byte output stays out of line.
+  inline void encode(BitModel& m, uint32_t bit) {
+    const uint32_t bound = (range_ >> kProbBits) * m.p0;
+    if (bit == 0) {
+      range_ = bound;
+    } else {
+      low_ += bound;
+      range_ -= bound;
+    }
+    adapt(m, bit);
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      shift_low();
+    }
+  }
   // Equiprobable bits, most significant first (up to 32 at a time).
   void encode_bypass(uint32_t value, uint32_t bit_count);
   // Writes the final bytes. Must be called once; the encoder is unusable afterwards.

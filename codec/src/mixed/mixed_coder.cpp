@@ -81,6 +81,7 @@ struct EncoderOracle {
   std::vector<uint64_t> edge_keys;
   std::vector<uint32_t> edge_triangles;
   std::vector<uint32_t> edge_cursor;
+  std::vector<size_t> lo_start;  // the sorted pairs of edges whose lower end is v: lo_start[v] ..
   std::vector<uint8_t> decoded;
   std::vector<uint32_t> front_index;       // welded id -> front vertex (kNoIndex: not reached)
   std::vector<uint32_t> welded_of_front;   // front vertex -> welded id
@@ -106,6 +107,9 @@ struct EncoderOracle {
     edge_triangles.resize(pairs.size());
     for (size_t i = 0; i < pairs.size(); ++i) edge_keys[i] = pairs[i].first, edge_triangles[i] = pairs[i].second;
     edge_cursor.assign(pairs.size(), 0);
+    lo_start.assign(welded_count + 1, 0);
+    for (const auto& pair : pairs) ++lo_start[size_t(pair.first >> 32) + 1];
+    for (size_t v = 0; v < welded_count; ++v) lo_start[v + 1] += lo_start[v];
     decoded.assign(n, 0);
     front_index.assign(welded_count, kNoIndex);
   }
@@ -113,9 +117,14 @@ struct EncoderOracle {
   // The next triangle on edge (a, b) of welded ids that the front has not decoded.
   uint32_t next_triangle(uint32_t a, uint32_t b) {
     const uint64_t k = key(a, b);
-    const size_t first = size_t(std::lower_bound(edge_keys.begin(), edge_keys.end(), k) - edge_keys.begin());
+    // Among the few pairs of the lower end only (a search over all of them missed the cache).
+    const auto begin = edge_keys.begin() + ptrdiff_t(lo_start[k >> 32]);
+    const auto end = edge_keys.begin() + ptrdiff_t(lo_start[(k >> 32) + 1]);
+    const size_t first = size_t(std::lower_bound(begin, end, k) - edge_keys.begin());
+    const size_t last = size_t(end - edge_keys.begin());
+    if (first == last) return kNoIndex;
     uint32_t& cursor = edge_cursor[first];
-    for (size_t i = first + cursor; i < edge_keys.size() && edge_keys[i] == k; ++i, ++cursor)
+    for (size_t i = first + cursor; i < last && edge_keys[i] == k; ++i, ++cursor)
       if (!decoded[edge_triangles[i]]) return edge_triangles[i];
     return kNoIndex;
   }

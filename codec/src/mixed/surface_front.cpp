@@ -48,7 +48,7 @@ size_t SurfaceFront::bucket(int64_t cx, int64_t cy, int64_t cz) const {
 
 uint32_t SurfaceFront::add_vertex(const int64_t* p) {
   const uint32_t v = vertex_count();
-  positions_.insert(positions_.end(), p, p + 3);
+  for (int i = 0; i < 3; ++i) positions_.push_back(p[i]);  // (an insert of 3 calls memmove)
   heads_.push_back(kNoIndex);
   const size_t b = bucket(p[0] >> search_shift_, p[1] >> search_shift_, p[2] >> search_shift_);
   bucket_next_.push_back(bucket_heads_[b]);
@@ -152,8 +152,7 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
     if (edges_[ids[s]].closed) return false;
   }
   const uint32_t index = triangle_count();
-  triangles_.insert(triangles_.end(), t, t + 3);
-  triangle_edges_.insert(triangle_edges_.end(), ids, ids + 3);
+  for (uint32_t s = 0; s < 3; ++s) triangles_.push_back(t[s]), triangle_edges_.push_back(ids[s]);
   parents_.push_back(parent);
   for (uint32_t s = 0; s < 3; ++s) {
     EdgeState& e = edges_[ids[s]];
