@@ -2,10 +2,10 @@
 //   gencode_bench [--bits N] [--context-levels K] [--repeats R] [--cl L] [--json] [--synthetic N]... FILE_OR_DIR...
 // For every input's vertex set: GEncode's kd-tree geometry coder and Draco's kd-tree point-cloud
 // coder (compression level L, default 10), both round trips checked, sizes in bits per vertex
-// and their ratio, encode/decode milliseconds as medians of R in-process repeats. Times are for
-// comparing the two coders side by side on one machine; quote ratios, not absolute times.
+// and their ratio, encode/decode milliseconds (CPU time, bench_clock.h) as medians of R in-process
+// repeats. Times are for comparing the two coders side by side on one machine; quote ratios, not
+// absolute times.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_clock.h"
 #include "draco_baseline.h"
 #include "gencode.h"
 #include "mesh_io.h"
@@ -50,10 +51,10 @@ bool run_gencode(const gencode::io::Mesh& mesh, const gencode::EncodeOptions& op
   std::vector<double> enc_ms, dec_ms;
   gencode::EncodeResult result;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = gencode::bench::cpu_ms();
     gencode::Status st =
         gencode::encode_points(mesh.positions.data(), mesh.vertex_count(), mesh.dimension, options, result);
-    enc_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    enc_ms.push_back(gencode::bench::cpu_ms() - t0);
     if (!st) return row.error = "gencode: " + st.message, false;
   }
   gencode::StreamInfo info;
@@ -62,9 +63,9 @@ bool run_gencode(const gencode::io::Mesh& mesh, const gencode::EncodeOptions& op
   std::vector<uint32_t> q(info.vertex_count * mesh.dimension);
   std::vector<float> pos(q.size());
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = gencode::bench::cpu_ms();
     gencode::Status st = gencode::decode_points(result.stream.data(), result.stream.size(), q.data(), pos.data());
-    dec_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    dec_ms.push_back(gencode::bench::cpu_ms() - t0);
     if (!st) return row.error = "gencode decode: " + st.message, false;
   }
   // Round trip: every decoded vertex within half a step of the input vertex it stands for.
@@ -139,13 +140,13 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     gencode::DecodedMesh decoded;
     bool ok = true;
     for (int r = 0; r < repeats && ok; ++r) {
-      auto t0 = std::chrono::steady_clock::now();
+      double t0 = gencode::bench::cpu_ms();
       gencode::Status st = gencode::encode_mesh(mesh.positions.data(), row.vertices, mesh.dimension, row.cell_size,
                                                 cells.data(), row.cells, options, result);
-      enc_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      t0 = std::chrono::steady_clock::now();
+      enc_ms.push_back(gencode::bench::cpu_ms() - t0);
+      t0 = gencode::bench::cpu_ms();
       if (st) st = gencode::decode(result.stream.data(), result.stream.size(), decoded);
-      dec_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      dec_ms.push_back(gencode::bench::cpu_ms() - t0);
       if (!st) row.error = st.message, ok = false;
     }
     if (ok) {
@@ -209,6 +210,10 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
   std::printf("%-26s %7s %7s %2s | %6s %6s %6s | %6s %6s %5s | %8s %8s %8s %8s\n", "file", "verts", "cells", "k", "geo",
               "conn", "total", "drc10", "drc7", "ratio", "gnc enc", "drc enc", "gnc dec", "drc dec");
   size_t sv = 0, sg = 0, sd = 0;
+  // Time against Draco cl 10: of the sums over the meshes, and the range over meshes of 10^4
+  // vertices or more (below that both take well under a millisecond and fixed costs decide).
+  double enc_sum = 0, dec_sum = 0, drc_enc_sum = 0, drc_dec_sum = 0;
+  double enc_lo = 1e300, enc_hi = 0, dec_lo = 1e300, dec_hi = 0;
   for (const MeshRow& r : rows) {
     if (!r.error.empty()) {
       std::printf("%-26s FAILED: %s\n", r.name.c_str(), r.error.c_str());
@@ -225,6 +230,13 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
       sv += r.vertices;
       sg += r.total_bytes;
       sd += r.draco10.bytes;
+      enc_sum += r.encode_ms, dec_sum += r.decode_ms;
+      drc_enc_sum += r.draco10.encode_ms, drc_dec_sum += r.draco10.decode_ms;
+      if (r.vertices >= 10000 && r.draco10.encode_ms > 0 && r.draco10.decode_ms > 0) {
+        const double e = r.encode_ms / r.draco10.encode_ms, d = r.decode_ms / r.draco10.decode_ms;
+        enc_lo = std::min(enc_lo, e), enc_hi = std::max(enc_hi, e);
+        dec_lo = std::min(dec_lo, d), dec_hi = std::max(dec_hi, d);
+      }
     } else {
       std::printf(" %6s %6s %5s | %7.1fms %8s %7.1fms %8s\n", "-", "-", "-", r.encode_ms, "-", r.decode_ms, "-");
     }
@@ -232,6 +244,13 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
   if (sd)
     std::printf("%-26s %7zu %7s %2s | %6s %6s %6.2f | %6.2f %6s %5.3f |\n", "TOTAL (triangle meshes)", sv, "", "", "",
                 "", sg * 8.0 / sv, sd * 8.0 / sv, "", double(sg) / sd);
+  if (drc_enc_sum > 0 && drc_dec_sum > 0) {
+    std::printf("time against Draco cl 10, of the sums: encode %.2fx, decode %.2fx", enc_sum / drc_enc_sum,
+                dec_sum / drc_dec_sum);
+    if (enc_hi > 0)
+      std::printf("; meshes of 10^4+ vertices: encode %.2f-%.2fx, decode %.2f-%.2fx", enc_lo, enc_hi, dec_lo, dec_hi);
+    std::printf("\n");
+  }
   return failures ? 1 : 0;
 }
 

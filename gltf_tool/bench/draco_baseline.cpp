@@ -16,11 +16,11 @@
 //    "nearest in either direction": each decoded vertex to the nearest input vertex and each
 //    referenced input vertex to the nearest decoded vertex. The triangles are compared as multisets
 //    of cell triples (rotated to a canonical start, winding kept).
+#include "bench_clock.h"
 #include "draco_baseline.h"
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -45,9 +45,7 @@
 namespace gencode::baseline {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(double t0) { return gencode::bench::cpu_ms() - t0; }
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -284,7 +282,7 @@ bool run_codec(const Geometry& geom, int bits, int cl, int method, int repeats, 
     enc.SetSpeedOptions(10 - cl, 10 - cl);
     if (method >= 0) enc.SetEncodingMethod(method);
     draco::EncoderBuffer buf;
-    const auto t0 = Clock::now();
+    const double t0 = gencode::bench::cpu_ms();
     const draco::Status s = encode(&enc, geom, &buf);
     enc_ms.push_back(ms_since(t0));
     if (!s.ok()) {
@@ -303,7 +301,7 @@ bool run_codec(const Geometry& geom, int bits, int cl, int method, int repeats, 
     draco::DecoderBuffer in;
     in.Init(stream.data(), stream.size());
     draco::Decoder dec;
-    const auto t0 = Clock::now();
+    const double t0 = gencode::bench::cpu_ms();
     auto res = decode(&dec, &in, static_cast<const Geometry*>(nullptr));
     dec_ms.push_back(ms_since(t0));
     if (!res.ok()) {

@@ -201,8 +201,9 @@ class FrontPass {
     if (len2 == 0) len2 = 1;
 
     front_.front_neighbours(a, b, neighbours_);
-    ranked_.clear();
-    for (const uint32_t u : neighbours_) ranked_.push_back({squared_distance(front_.position(u), prediction), u});
+    ranked_.resize(neighbours_.size());  // filled by index: a push_back a candidate was not inlined
+    for (size_t i = 0; i < neighbours_.size(); ++i)
+      ranked_[i] = {squared_distance(front_.position(neighbours_[i]), prediction), neighbours_[i]};
     std::sort(ranked_.begin(), ranked_.end());
     const uint32_t bin = ranked_.empty() ? kScoreBins : score_bin(ranked_[0].d2, len2);
 
@@ -237,9 +238,13 @@ class FrontPass {
       PositionSetup setup;
       setup_position(pa, pb, pc, ppn, pnn, bin_a, bin_b, setup);
       if constexpr (Side::encoding) oracle_->new_vertices.push_back({setup, {p[0], p[1], p[2]}});
-      Status st = positions_.code(side_, setup, p);
-      if (!st) return st;
-      st = check_position(p);
+      if constexpr (Side::recording) {
+        side_.position();  // coded when the record is replayed, in the mode chosen then
+      } else {
+        Status st = positions_.code(side_, setup, p);
+        if (!st) return st;
+      }
+      Status st = check_position(p);
       if (!st) return st;
       apex = front_.add_vertex(p);
       if constexpr (Side::encoding) {
@@ -282,8 +287,9 @@ class FrontPass {
       }
     }
     front_.near_front_vertices(prediction, a, b, neighbours_, near_);
-    ranked_.clear();
-    for (const uint32_t u : near_) ranked_.push_back({squared_distance(front_.position(u), prediction), u});
+    ranked_.resize(near_.size());
+    for (size_t i = 0; i < near_.size(); ++i)
+      ranked_[i] = {squared_distance(front_.position(near_[i]), prediction), near_[i]};
     std::sort(ranked_.begin(), ranked_.end());
     if (ranked_.size() > kMaxNearCandidates) ranked_.resize(kMaxNearCandidates);
     const uint32_t g = uint32_t(ranked_.size());
@@ -441,14 +447,69 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
 
 namespace {
 
-// What a first pass leaves for choosing the prediction mode: every new vertex's setup.
-struct PositionEvents {
-  std::vector<EncoderOracle::NewVertex> new_vertices;
-};
+// The bytes the positions of the new vertices cost in prediction mode `mode` (the traversal
+// does not depend on the mode: only the residuals change).
+size_t position_cost(const std::vector<EncoderOracle::NewVertex>& new_vertices, uint32_t mode) {
+  std::vector<uint8_t> scratch;
+  RangeEncoder enc(scratch);
+  EncodeSide side{enc};
+  PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
+  for (const EncoderOracle::NewVertex& v : new_vertices) {
+    int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
+    coder.code(side, v.setup, p);
+  }
+  enc.finish();
+  return scratch.size();
+}
 
-void encode_with_mode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
-                      size_t cell_count, uint32_t mode, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
-                      std::vector<uint32_t>& decoded_cells, PositionEvents* events) {
+// The prediction mode that codes the new vertices smallest (ties: the adaptive mode without
+// blend, then the lowest).
+uint32_t choose_prediction_mode(const std::vector<EncoderOracle::NewVertex>& new_vertices) {
+  const uint32_t first = kAdaptivePrediction;
+  uint32_t best = first;
+  size_t best_cost = position_cost(new_vertices, first);
+  for (uint32_t mode = 0; mode <= kMaxPredictionMode; ++mode) {
+    if (mode == first) continue;
+    const size_t cost = position_cost(new_vertices, mode);
+    if (cost < best_cost) best = mode, best_cost = cost;
+  }
+  return best;
+}
+
+// Codes a front pass's record: every decision as recorded, the new vertices' positions in
+// prediction mode `mode`. The same symbols as a front pass coding directly in that mode.
+void replay_front(const FrontRecord& record, const std::vector<EncoderOracle::NewVertex>& new_vertices, uint32_t mode,
+                  RangeEncoder& enc) {
+  EncodeSide side{enc};
+  PositionCoder<EncodeSide> positions(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
+  size_t other = 0, vertex = 0;
+  for (const uintptr_t entry : record.bits) {
+    if (entry != 0) {
+      enc.encode(*reinterpret_cast<BitModel*>(entry & ~uintptr_t(1)), uint32_t(entry & 1));
+      continue;
+    }
+    const FrontRecord::Other& o = record.others[other++];
+    switch (o.kind) {
+      case FrontRecord::Other::kResidual: encode_residual(enc, *static_cast<ResidualContext*>(o.models), o.value); break;
+      case FrontRecord::Other::kExpGolomb:
+        encode_exp_golomb(enc, static_cast<BitModel*>(o.models), uint32_t(o.value));
+        break;
+      case FrontRecord::Other::kBypass: enc.encode_bypass(uint32_t(o.value), o.width); break;
+      case FrontRecord::Other::kPosition: {
+        const EncoderOracle::NewVertex& v = new_vertices[vertex++];
+        int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
+        positions.code(side, v.setup, p);
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
+                  size_t cell_count, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
+                  std::vector<uint32_t>& decoded_cells) {
   out.clear();
   // Weld the referenced vertices by grid position.
   std::vector<uint8_t> referenced(vertex_count, 0);
@@ -500,12 +561,17 @@ void encode_with_mode(const Quantization& grid, const uint32_t* q, size_t vertex
   front.reserve(reached, front_triangles, shift);
   std::vector<uint8_t> coded;
   RangeEncoder enc(coded);
-  {
-    FrontPass<EncodeSide> pass(EncodeSide{enc}, front, grid, reached, front_triangles, mode, &oracle);
-    pass.run();
-  }
+  // The front runs once, recording its decisions (about two a triangle and one a gate, see
+  // FrontRecord); the prediction mode that codes the new vertices smallest is chosen by
+  // replaying only their positions in each mode; the record is then coded in that mode.
+  FrontRecord record;
+  record.bits.reserve(front_triangles * 5);
+  oracle.new_vertices.reserve(reached);
+  FrontPass<RecordSide> pass(RecordSide{record}, front, grid, reached, front_triangles, 0, &oracle);
+  pass.run();
+  const uint32_t mode = choose_prediction_mode(oracle.new_vertices);
+  replay_front(record, oracle.new_vertices, mode, enc);
   const uint32_t front_vertices = front.vertex_count();
-  if (events != nullptr) events->new_vertices = std::move(oracle.new_vertices);
 
   // The rest: welded positions the front did not reach (only in irregular cells), and
   // unreferenced vertices, one point each.
@@ -599,42 +665,6 @@ void encode_with_mode(const Quantization& grid, const uint32_t* q, size_t vertex
   w.varint(kd.size());
   w.bytes(kd.data(), kd.size());
   w.bytes(coded.data(), coded.size());
-}
-
-// The bytes the positions of the new vertices cost in prediction mode `mode` (the traversal
-// does not depend on the mode: only the residuals change).
-size_t position_cost(const PositionEvents& events, uint32_t mode) {
-  std::vector<uint8_t> scratch;
-  RangeEncoder enc(scratch);
-  EncodeSide side{enc};
-  PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
-  for (const EncoderOracle::NewVertex& v : events.new_vertices) {
-    int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
-    coder.code(side, v.setup, p);
-  }
-  enc.finish();
-  return scratch.size();
-}
-
-}  // namespace
-
-void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
-                  size_t cell_count, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
-                  std::vector<uint32_t>& decoded_cells) {
-  // A first pass records the new vertices; the prediction mode that codes them smallest is
-  // chosen by replaying only their positions, then the stream is coded once more if needed.
-  PositionEvents events;
-  const uint32_t first = kAdaptivePrediction;
-  encode_with_mode(grid, q, vertex_count, cells, cell_count, first, out, order, decoded_cells, &events);
-  uint32_t best = first;
-  size_t best_cost = position_cost(events, first);
-  for (uint32_t mode = 0; mode <= kMaxPredictionMode; ++mode) {
-    if (mode == first) continue;
-    const size_t cost = position_cost(events, mode);
-    if (cost < best_cost) best = mode, best_cost = cost;
-  }
-  if (best != first)
-    encode_with_mode(grid, q, vertex_count, cells, cell_count, best, out, order, decoded_cells, nullptr);
 }
 
 Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8_t* data, size_t size,

@@ -160,10 +160,15 @@ class PositionCoder {
       if (w[r] > kMaxFrameResidual || w[r] < -kMaxFrameResidual)
         return Status::failure("mixed section: residual out of range");
     }
-    from_frame(frame, w);
-    for (int i = 0; i < 3; ++i) p[i] = prediction[i] + w[i];
+    // The frame is a bijection: the encoder's p is already prediction + from_frame(w).
+    if constexpr (!Side::encoding) {
+      from_frame(frame, w);
+      for (int i = 0; i < 3; ++i) p[i] = prediction[i] + w[i];
+    }
     // Each candidate's error, as the bit lengths of its coordinate differences (a cost, not a
     // squared error: a few outliers must not decide), halved every 64 vertices of the context.
+    // Only the adaptive choice reads them.
+    if (!adaptive_) return Status::success();
     for (uint32_t k = 0; k < kPredictors; ++k) {
       if (!have[k]) continue;
       uint32_t e = 0;
