@@ -98,18 +98,28 @@ struct EncoderOracle {
 
   void build(size_t welded_count) {
     const size_t n = triangles.size() / 3;
-    std::vector<std::pair<uint64_t, uint32_t>> pairs;
-    pairs.reserve(n * 3);
+    // The (key, triangle) pairs in sorted order: bucketed by the key's lower end (a counting
+    // sort, linear), then each vertex's few pairs sorted.
+    lo_start.assign(welded_count + 1, 0);
     for (uint32_t t = 0; t < n; ++t)
-      for (uint32_t s = 0; s < 3; ++s) pairs.push_back({key(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3]), t});
-    std::sort(pairs.begin(), pairs.end());
+      for (uint32_t s = 0; s < 3; ++s)
+        ++lo_start[size_t(std::min(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3])) + 1];
+    for (size_t v = 0; v < welded_count; ++v) lo_start[v + 1] += lo_start[v];
+    std::vector<std::pair<uint64_t, uint32_t>> pairs(n * 3);
+    {
+      std::vector<size_t> fill(lo_start.begin(), lo_start.end() - 1);
+      for (uint32_t t = 0; t < n; ++t)
+        for (uint32_t s = 0; s < 3; ++s) {
+          const uint64_t k = key(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3]);
+          pairs[fill[size_t(k >> 32)]++] = {k, t};
+        }
+    }
+    for (size_t v = 0; v < welded_count; ++v)
+      std::sort(pairs.begin() + ptrdiff_t(lo_start[v]), pairs.begin() + ptrdiff_t(lo_start[v + 1]));
     edge_keys.resize(pairs.size());
     edge_triangles.resize(pairs.size());
     for (size_t i = 0; i < pairs.size(); ++i) edge_keys[i] = pairs[i].first, edge_triangles[i] = pairs[i].second;
     edge_cursor.assign(pairs.size(), 0);
-    lo_start.assign(welded_count + 1, 0);
-    for (const auto& pair : pairs) ++lo_start[size_t(pair.first >> 32) + 1];
-    for (size_t v = 0; v < welded_count; ++v) lo_start[v + 1] += lo_start[v];
     decoded.assign(n, 0);
     front_index.assign(welded_count, kNoIndex);
   }
@@ -528,13 +538,15 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   for (size_t i = 0; i < by_position.size(); ++i) {
     const uint32_t v = by_position[i];
     if (i == 0 || !std::equal(q + size_t(v) * 3, q + size_t(v) * 3 + 3, q + size_t(by_position[i - 1]) * 3))
-      welded_grid.insert(welded_grid.end(), q + size_t(v) * 3, q + size_t(v) * 3 + 3);
+      for (int i = 0; i < 3; ++i) welded_grid.push_back(q[size_t(v) * 3 + i]);
     welded_of[v] = uint32_t(welded_grid.size() / 3 - 1);
   }
   const size_t welded_count = welded_grid.size() / 3;
 
   EncoderOracle oracle;
   oracle.grid = welded_grid.data();
+  oracle.triangles.reserve(cell_count * 3);
+  oracle.input_triangle.reserve(cell_count);
   std::vector<uint32_t> irregular;
   for (uint32_t c = 0; c < cell_count; ++c) {
     const uint32_t w0 = welded_of[cells[c * 3]], w1 = welded_of[cells[c * 3 + 1]], w2 = welded_of[cells[c * 3 + 2]];
@@ -542,7 +554,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
       irregular.push_back(c);
       continue;
     }
-    oracle.triangles.insert(oracle.triangles.end(), {w0, w1, w2});
+    oracle.triangles.push_back(w0), oracle.triangles.push_back(w1), oracle.triangles.push_back(w2);
     oracle.input_triangle.push_back(c);
   }
   oracle.build(welded_count);
@@ -695,7 +707,7 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
   corners.positions = uint32_t(positions);
   corners.position.reserve(size_t(h.cell_count) * 3);
   for (uint32_t t = 0; t < front.triangle_count(); ++t) {
-    corners.position.insert(corners.position.end(), front.triangle(t), front.triangle(t) + 3);
+    for (uint32_t j = 0; j < 3; ++j) corners.position.push_back(front.triangle(t)[j]);
     corners.parent.push_back(front.parent(t));
   }
   const uint32_t index_bits = bit_length(positions > 0 ? positions - 1 : 0);
