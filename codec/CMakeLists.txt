@@ -3,6 +3,7 @@ set(GENCODE_SOURCES
   src/quantization.cpp
   src/kdtree_coder.cpp
   src/stream_format.cpp
+  src/crc32c.cpp
   src/connectivity/candidate_query.cpp
   src/connectivity/coder.cpp
   src/connectivity/header.cpp
@@ -35,6 +36,7 @@ if(GENCODE_TESTS)
     test/quantization_test.cpp
     test/kdtree_coder_test.cpp
     test/stream_format_test.cpp
+    test/checksum_test.cpp
     test/candidate_query_test.cpp
     test/connectivity_coder_test.cpp
     test/exact_geometry_test.cpp

@@ -158,6 +158,10 @@ struct EncodeOptions {
   // vertex decodes to the same values as without the weld; EncodeResult::vertex_map says which
   // decoded vertex each input vertex became.
   bool weld = false;
+  // End the stream with a checksum section (CRC-32C of the stream, 6 bytes): a decoder that
+  // knows it refuses a corrupted stream instead of decoding it to other content; older decoders
+  // skip it (an ancillary section), so the version label stays as it was.
+  bool checksum = true;
 };
 
 // The range step whose shells have the ratio `base` in distance (base^2 in G): round(2^17 log2
@@ -259,6 +263,8 @@ enum class SectionType : uint32_t {
   Connectivity = 2,  // advancing-front coded cells
   Attribute = 3,     // one per attribute (format 0.3)
   Mixed = 4,         // positions and triangles together (format 0.5), instead of 1 and 2
+  // Ancillary (>= 64, skipped by decoders that do not know them):
+  Checksum = 65,  // the CRC-32C of every stream byte before its value; last; checked when present
 };
 
 // An attribute's description, from its section's header.
@@ -294,6 +300,7 @@ struct StreamInfo {
   std::vector<AttributeInfo> attributes;  // in section order
   uint64_t header_bytes = 0;
   uint64_t total_bytes = 0;
+  bool checksum = false;  // the stream ends with a checksum section, and it matched
 };
 
 // Reads and validates the header and the section table. Cheap: no section is decoded. A caller

@@ -201,7 +201,7 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
       result.attribute_bytes.push_back(sections.back().bytes.size());
     }
   }
-  write_stream(grid, vertex_count, sections, result.stream);
+  write_stream(grid, vertex_count, sections, result.stream, options.checksum);
   return Status::success();
 }
 

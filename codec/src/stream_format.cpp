@@ -2,14 +2,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "byte_io.h"
+#include "crc32c.h"
 
 namespace gencode {
+namespace {
+
+std::string hex32(uint32_t v) {
+  char text[11];
+  std::snprintf(text, sizeof text, "0x%08X", v);
+  return text;
+}
+
+}  // namespace
 
 void write_stream(const Quantization& grid, uint64_t vertex_count, const std::vector<SectionPayload>& sections,
-                  std::vector<uint8_t>& out) {
+                  std::vector<uint8_t>& out, bool checksum) {
   ByteWriter w(out);
   w.bytes(kMagic, 4);
   // The lowest minor version with every feature the stream uses.
@@ -24,12 +35,17 @@ void write_stream(const Quantization& grid, uint64_t vertex_count, const std::ve
   w.f64(grid.step);
   for (double o : grid.origin) w.f64(o);
   for (uint32_t e : grid.extent) w.varint(e);
-  w.varint(sections.size());
+  w.varint(sections.size() + (checksum ? 1 : 0));
   for (const SectionPayload& s : sections) {
     w.varint(s.type);
     w.varint(s.bytes.size());
   }
+  if (checksum) {
+    w.varint(uint32_t(SectionType::Checksum));
+    w.varint(kChecksumBytes);
+  }
   for (const SectionPayload& s : sections) w.bytes(s.bytes.data(), s.bytes.size());
+  if (checksum) w.u32(crc32c(out.data(), out.size()));
 }
 
 Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, StreamInfo& info) {
@@ -91,7 +107,7 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
     return Status::failure("section count " + std::to_string(section_count) + " exceeds " +
                            std::to_string(kMaxSections));
   uint64_t total = 0;
-  bool geometry = false, connectivity = false, mixed = false;
+  bool geometry = false, connectivity = false, mixed = false, checksum = false;
   for (uint64_t i = 0; i < section_count; ++i) {
     SectionInfo s;
     const uint64_t type = r.varint();
@@ -110,6 +126,12 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
       mixed = true;
     } else if (s.type == uint32_t(SectionType::Attribute)) {
       // Read below, once the connectivity header is known.
+    } else if (s.type == uint32_t(SectionType::Checksum)) {
+      // Last, so that it covers every other byte (the writer appends it after the rest).
+      if (i + 1 != section_count) return Status::failure("the checksum section is not the last section");
+      if (s.size != kChecksumBytes)
+        return Status::failure("the checksum section holds " + std::to_string(s.size) + " bytes, not 4");
+      checksum = true;
     } else if (s.type < kFirstAncillarySection) {
       return Status::failure("unknown critical section type " + std::to_string(s.type) +
                              " (the stream needs a newer decoder)");
@@ -137,6 +159,14 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
                              std::to_string(info.vertex_count) + " vertices within the decoder's limits");
   }
   info.total_bytes = size;
+  if (checksum) {
+    ByteReader stored(data + size - kChecksumBytes, kChecksumBytes);
+    const uint32_t expected = stored.u32(), actual = crc32c(data, size - kChecksumBytes);
+    if (expected != actual)
+      return Status::failure("checksum mismatch: the stream is corrupt (CRC-32C " + hex32(actual) + ", stored " +
+                             hex32(expected) + ")");
+    info.checksum = true;
+  }
   return Status::success();
 }
 

@@ -16,17 +16,21 @@ constexpr uint32_t kMaxSections = 64;
 // Section types below this value are critical: a decoder that does not know one refuses the
 // stream. Types at or above it are ancillary and may be skipped.
 constexpr uint32_t kFirstAncillarySection = 64;
+// The checksum section's payload: a u32, the CRC-32C.
+constexpr uint32_t kChecksumBytes = 4;
 
 struct SectionPayload {
   uint32_t type;
   std::vector<uint8_t> bytes;
 };
 
+// With `checksum`, a checksum section (type 65) ends the stream: the CRC-32C of every byte
+// before its 4-byte value.
 void write_stream(const Quantization& grid, uint64_t vertex_count, const std::vector<SectionPayload>& sections,
-                  std::vector<uint8_t>& out);
+                  std::vector<uint8_t>& out, bool checksum = false);
 
-// Reads and validates the header and the section table (each section's type, size and offset):
-// the container only frames the sections. Each stage reads its own sections' headers (the
+// Reads and validates the header and the section table (each section's type, size and offset),
+// and checks the checksum when the stream has one: the container only frames the sections. Each stage reads its own sections' headers (the
 // cells and the attributes of StreamInfo): read_stream_info, in pipeline.cpp, calls them next.
 Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, StreamInfo& info);
 

@@ -29,9 +29,12 @@ TEST(StreamFormat, HeaderFieldsRoundTrip) {
   EXPECT_EQ(info.vertex_count, 405u);
   EXPECT_EQ(info.grid.dimension, 3u);
   EXPECT_EQ(info.grid.bits, 12u);
-  ASSERT_EQ(info.sections.size(), 1u);
+  ASSERT_EQ(info.sections.size(), 2u);  // the geometry, then the checksum (on by default)
   EXPECT_EQ(info.sections[0].type, uint32_t(SectionType::Geometry));
-  EXPECT_EQ(info.sections[0].offset + info.sections[0].size, s.size());
+  EXPECT_EQ(info.sections[1].type, uint32_t(SectionType::Checksum));
+  EXPECT_EQ(info.sections[0].offset + info.sections[0].size, info.sections[1].offset);
+  EXPECT_EQ(info.sections[1].offset + info.sections[1].size, s.size());
+  EXPECT_TRUE(info.checksum);
   EXPECT_EQ(info.total_bytes, s.size());
   EXPECT_EQ(std::string(s.begin(), s.begin() + 4), "GENC");
 }
@@ -119,7 +122,7 @@ TEST(StreamFormat, UnknownSectionsCriticalOrAncillary) {
   StreamInfo info;
   ASSERT_TRUE(read_stream_info(enc.stream.data(), enc.stream.size(), info));
   const auto& geo = info.sections[0];
-  std::vector<uint8_t> geometry(enc.stream.begin() + geo.offset, enc.stream.end());
+  std::vector<uint8_t> geometry(enc.stream.begin() + geo.offset, enc.stream.begin() + geo.offset + geo.size);
   for (uint32_t type : {7u, 100u}) {
     std::vector<uint8_t> out;
     write_stream(g, 3, {{1, geometry}, {type, {9, 9, 9}}}, out);

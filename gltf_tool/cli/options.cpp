@@ -98,6 +98,8 @@ const OptionRow kOptions[] =
   return parse_range_precision(c.value, k.range_precision, k.range_step, c.error, &c.o.note);
                  }},
     {{"--weld"}, kConnectivity, false, [](Context& c) { return c.encode().weld = true; }},
+    // The stream's integrity check (a checksum section, on by default): 6 bytes per stream.
+    {{"--no-checksum"}, kConnectivity, false, [](Context& c) { return c.encode().checksum = false, true; }},
     // glTF: the attributes' bits, with Draco's meanings and spellings.
     {{"--normal-bits", "-qn"}, kCompress, true, attribute_bits<&CompressOptions::normal_bits, 2>},
     {{"--texcoord-bits", "-qt"}, kCompress, true, attribute_bits<&CompressOptions::texcoord_bits, 1>},

@@ -50,6 +50,7 @@ const char* section_name(uint32_t type) {
          : type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
          : type == uint32_t(gencode::SectionType::Attribute)    ? "attribute"
          : type == uint32_t(gencode::SectionType::Mixed)        ? "mixed"
+         : type == uint32_t(gencode::SectionType::Checksum)     ? "checksum"
                                                                 : "unknown";
 }
 
@@ -205,6 +206,7 @@ int run_info(const Options& args) {
     j["version"] = std::to_string(info.version_major) + "." + std::to_string(info.version_minor);
     j["method"] = method_name(info.method);
     j["flags"] = info.flags;
+    j["checksum"] = info.checksum ? "crc32c ok" : "none";
     j["vertices"] = info.vertex_count;
     j["ambient_dimension"] = g.dimension;
     j["bits"] = g.bits;
@@ -236,6 +238,7 @@ int run_info(const Options& args) {
   }
   std::printf("%s: GEncode stream version %u.%u\n", args.positional[0].c_str(), info.version_major, info.version_minor);
   std::printf("  method            %s\n", method_name(info.method));
+  std::printf("  checksum          %s\n", info.checksum ? "CRC-32C, matches" : "none");
   std::printf("  vertices          %" PRIu64 "\n", info.vertex_count);
   if (info.cell_count)
     std::printf("  cells             %" PRIu64 " of dimension %u\n", info.cell_count, info.cell_size - 1);

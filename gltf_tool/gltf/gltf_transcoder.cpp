@@ -1136,6 +1136,7 @@ bool inspect_model(const Model& model, Report& report, std::string& error) {
         std::string name = s.type == uint32_t(gencode::SectionType::Geometry)       ? "geometry"
                            : s.type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
                            : s.type == uint32_t(gencode::SectionType::Mixed)        ? "mixed"
+                           : s.type == uint32_t(gencode::SectionType::Checksum)     ? "checksum"
                                                                              : "section " + std::to_string(s.type);
         for (const gencode::AttributeInfo& a : info.attributes)
           if (&info.sections[a.section] == &s)
