@@ -28,8 +28,12 @@ def encode(name, points, dim, bits, extra=(), cells=None):
             for i, c in enumerate(cells):
                 f.write(f"{i} " + " ".join(str(v) for v in c) + "\n")
     out = os.path.join(tmp, name + ".gnc")
-    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--method", "classic", "--quiet", *extra],
-                   check=True)  # these fixtures pin the classic method (the mixed ones: make_mixed_fixtures.py)
+    # These fixtures pin the classic method (the mixed ones: make_mixed_fixtures.py), and were
+    # written before the checksum section: without it, unless `extra` asks for it.
+    checksum = [] if "--checksum" in extra else ["--no-checksum"]
+    extra = [e for e in extra if e != "--checksum"]
+    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--method", "classic", "--quiet", *checksum,
+                    *extra], check=True)
     return open(out, "rb").read()
 
 
@@ -62,7 +66,7 @@ def committed(name):
 
 
 # The container, parsed and rebuilt.
-from stream_container import build, parse, read_varint, varint  # noqa: E402
+from stream_container import CHECKSUM, build, crc32c, parse, read_varint, varint, with_checksum  # noqa: E402
 
 
 def with_unread_coded_bytes(payload, coded_size_at, extra):
@@ -95,6 +99,39 @@ valid("version_0_2_label_with_0_4_features", bytes(relabelled), same_as="grid_su
 head, sections = parse(committed("sphere_300"))
 valid("ancillary_sections_skipped",
       build(head, [(64, b"\x01\x02\x03")] + sections + [(300, b"")]), same_as="sphere_300")
+
+# --- The checksum section (type 65, CRC-32C) ---------------------------------------------------
+# Valid: a committed stream with a checksum section appended decodes as before; a stream the
+# encoder wrote with its default checksum (method 1 connectivity, the same content as the
+# fixture without it); a stream of every attribute kind, its checksum after an ancillary section
+# of another type.
+head, sections = parse(committed("sphere_300"))
+valid("checksum_sphere_300", with_checksum(head, sections), same_as="sphere_300")
+valid("checksum_grid_surface_method_1", encode("grid_checked", grid, 3, 12, ("--checksum",), cells=grid_cells),
+      same_as="grid_surface_delaunay_prior_method_1")
+head, sections = parse(committed("attributes_every_kind"))
+valid("checksum_after_ancillary_section_attributes_every_kind",
+      with_checksum(head, sections + [(300, b"\x07")]), same_as="attributes_every_kind")
+# Invalid: the stored value, a payload byte, the header (a version label that is valid without
+# the check) changed; the check section truncated to 3 bytes or grown to 5; the checksum not last,
+# or twice; the stream's last byte dropped.
+head, sections = parse(committed("sphere_300"))
+good = with_checksum(head, sections)
+damaged = bytearray(good)
+damaged[-1] ^= 0x01
+invalid("checksum_mismatch_stored_value", bytes(damaged), "checksum mismatch")
+damaged = bytearray(good)
+damaged[len(good) // 2] ^= 0x20  # a geometry byte
+invalid("checksum_mismatch_geometry_byte", bytes(damaged), "checksum mismatch")
+damaged = bytearray(good)
+damaged[5] = 0  # version 0.0: a valid label, so only the checksum refuses it
+invalid("checksum_mismatch_version_label", bytes(damaged), "checksum mismatch")
+crc = crc32c(build(head, sections + [(CHECKSUM, b"")])).to_bytes(4, "little")
+invalid("checksum_section_truncated_3_bytes", build(head, sections + [(CHECKSUM, crc[:3])]), "not 4")
+invalid("checksum_section_5_bytes", build(head, sections + [(CHECKSUM, crc + b"\0")]), "not 4")
+invalid("checksum_section_not_last", build(head, [(CHECKSUM, crc)] + sections), "not the last section")
+invalid("checksum_section_twice", with_checksum(head, sections + [(CHECKSUM, crc)]), "not the last section")
+invalid("checksum_stream_truncated", good[:-1], "truncated stream")
 
 # --- Entropy coder and trailing bytes (points 9 and 10) ---------------------------------------
 # The range decoder reads its 4 initial bytes even when no coded bit follows: an empty point set

@@ -54,3 +54,22 @@ def build(head, sections):
     for _, payload in sections:
         out += payload
     return bytes(out)
+
+
+def crc32c(data):
+    """CRC-32C (bitstream.md, "Checksum section"), bit by bit as the spec states it."""
+    c = 0xFFFFFFFF
+    for x in data:
+        c ^= x
+        for _ in range(8):
+            c = (c >> 1) ^ (0x82F63B78 if c & 1 else 0)
+    return c ^ 0xFFFFFFFF
+
+
+CHECKSUM = 65  # the checksum section's type
+
+
+def with_checksum(head, sections):
+    """The stream of these sections followed by a checksum section over all of it."""
+    body = build(head, list(sections) + [(CHECKSUM, b"\0\0\0\0")])[:-4]
+    return body + crc32c(body).to_bytes(4, "little")
