@@ -236,6 +236,59 @@ raw_pts += [[5.0 + esc_rng.uniform(-3, 3), esc_rng.uniform(0.5, 3), 0.0] for _ i
 valid("raw_apex_degenerate_cell_circumradius_ranges",
       encode("raw_apex", raw_pts, 3, 12, ("--range", "circumradius"), cells=[[0, 1, 2], [1, 0, 3]]))
 
+# The face key keeps 32 bits after x's leading one (x = the face's largest squared edge, here
+# about 2^40 on a 22-bit grid of step 1): two edges of a seed triangle whose x differ by 9 have
+# equal keys, so the front pops the one pushed first, not the longer. Of the two variants (the
+# longer edge ab or ac), the fixture keeps the one where the edge pushed first is the shorter, so
+# that a decoder that compares whole x pops the other face first and fails.
+def cell_order_in_dump(text, marks):
+    """The positions, in decoded cell order, of the cells holding each vertex of `marks` (grid
+    coordinates)."""
+    lines = text.decode().split("\n")
+    verts = [tuple(int(x) for x in l.split()[1:4]) for l in lines if l.startswith("v ")]
+    cells = [[int(x) for x in l.split()[1:]] for l in lines if l.startswith("c ")]
+    return [next(i for i, c in enumerate(cells) if any(verts[v] == m for v in c)) for m in marks]
+
+
+side = (1 << 22) - 1
+for longer in ("ac", "ab"):
+    a, b, c = (0, 0), (1 << 20, 3 if longer == "ab" else 0), (3 if longer == "ac" else 0, 1 << 20)
+    d, e, f = (1 << 19, -(1 << 19)), (-(1 << 19), 1 << 19), ((1 << 20) + 7, (1 << 20) + 11)
+    base = (1 << 20, 1 << 20)
+    pts = [(x + base[0], y + base[1]) for x, y in (a, b, c, d, e, f)] + [(0, 0), (side, 0)]  # origin 0, step 1
+    stream = encode("key33_" + longer, [[x, y, 0.0] for x, y in pts], 3, 22,
+                    cells=[[0, 1, 2], [1, 0, 3], [2, 4, 0], [2, 1, 5]])
+    path = os.path.join(tmp, "key33.gnc")
+    open(path, "wb").write(stream)
+    head_lines = dump(path)
+    assert b"step 0x1p+0" in head_lines, "a grid of step 1"
+    d_at, e_at = cell_order_in_dump(head_lines, [pts[3] + (0,), pts[4] + (0,)])
+    # The shorter edge's cell (ab: d, ac: e) decoded first means it was pushed first.
+    if (d_at < e_at) == (longer == "ac"):
+        valid("face_key_33_bit_truncation_pops_the_first_pushed", stream)
+        break
+else:
+    raise SystemExit("no variant pops the shorter of two equal-key faces first")
+
+# Prior 4 with the general topology on tetrahedra (faces of k = 3 vertices): three tetrahedra on
+# one triangle, and two more around them.
+tet_pts = [[0, 0, 0], [4, 0, 0], [0, 4, 0], [1, 1, 3], [1, 1, -3], [-3, -2, 1], [3, 3, 3], [0.5, 3, -2]]
+tet_cells = [[0, 1, 2, 3], [1, 0, 2, 4], [0, 1, 2, 5], [1, 2, 3, 6], [0, 2, 4, 7]]
+tet_stream = encode("tets_general", tet_pts, 3, 12, cells=tet_cells)
+conn = dict(parse(tet_stream)[1])[2]
+assert conn[0] == 1 and conn[1] == 4 and not conn[3] & 1 and (conn[3] >> 1) & 7 == 4, "method 1, tets, general, prior 4"
+valid("tetrahedra_on_one_triangle_delaunay_prior_general", tet_stream)
+
+# The tie row's binary64 values of wide integers (their leading 64 bits, then rounded): a
+# bumpy surface on a 26-bit grid, whose keys' Pn exceed 2^64.
+wide = [[x * 1.0, y * 1.0, 0.37 * math.sin(x * 1.3 + y * 0.7)] for y in range(7) for x in range(7)]
+wide_cells = []
+for y in range(6):
+    for x in range(6):
+        q = y * 7 + x
+        wide_cells += [[q, q + 1, q + 8], [q, q + 8, q + 7]]
+valid("grid_surface_26_bits_tie_row_of_wide_keys", encode("wide", wide, 3, 26, cells=wide_cells))
+
 # --- Geometry --------------------------------------------------------------------------------
 # Context-level passes 2 and 3 (K >= 2 d + 1 levels below a lone node).
 sphere = []
