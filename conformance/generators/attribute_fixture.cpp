@@ -18,6 +18,76 @@ bool write(const std::string& path, const std::vector<uint8_t>& bytes) {
   return bool(f);
 }
 
+// The method byte of a stream's attribute section `index`.
+int attribute_method(const std::vector<uint8_t>& stream, size_t index) {
+  gencode::StreamInfo info;
+  if (!gencode::read_stream_info(stream.data(), stream.size(), info) || index >= info.attributes.size()) return -1;
+  return stream[size_t(info.sections[info.attributes[index].section].offset)];
+}
+
+// Fixtures for attribute branches the sphere above does not reach (conformance/README.md,
+// "Decoder coverage"), each checked here to take its branch.
+bool write_branch_fixtures(const std::string& dir) {
+  using K = gencode::AttributeKind;
+  using T = gencode::ComponentType;
+  // A developable surface (a quarter cylinder, 10 x 10 jittered vertices) with texture coordinates that
+  // unroll it without distortion: the shape-preserving prediction (Generic method 1) is exact
+  // but for rounding, and the encoder picks it. Integer values stored as float32, the extremes
+  // +-2^24 among them. Normals by geometry (method 1) on the surface, and 4 vertices that no
+  // cell uses: their N is 0, so their prediction falls back to method 0's.
+  const uint32_t side = 10;
+  std::vector<double> xyz, uv, ints, normal;
+  std::vector<uint32_t> tris;
+  uint64_t jitter = 15;
+  for (uint32_t y = 0; y < side; ++y)
+    for (uint32_t x = 0; x < side; ++x) {
+      // Jittered: the parallelogram (method 0) misses by the jitter, the shape does not.
+      jitter = jitter * 6364136223846793005ull + 1442695040888963407ull;
+      const double ja = double(jitter >> 40) / double(1 << 24) - 0.5, jz = double((jitter >> 16) & 0xFFFFFF) / double(1 << 24) - 0.5;
+      const double a = 1.5707963267948966 * (x + 0.35 * ja) / (side - 1), radius = 3.0, z = 0.4 * (y + 0.35 * jz);
+      xyz.insert(xyz.end(), {radius * std::cos(a), radius * std::sin(a), z});
+      uv.insert(uv.end(), {radius * a / 5.0, z / 5.0});
+      normal.insert(normal.end(), {std::cos(a), std::sin(a), 0.0});
+      const double big = 16777216.0;
+      ints.insert(ints.end(), {(x + y) % 5 == 0 ? big : double(x) * 1000 - 4000.0, y == 3 ? -big : double(y)});
+    }
+  for (uint32_t y = 0; y + 1 < side; ++y)
+    for (uint32_t x = 0; x + 1 < side; ++x) {
+      const uint32_t a = y * side + x;
+      tris.insert(tris.end(), {a, a + 1, a + side + 1, a, a + side + 1, a + side});
+    }
+  const double lone[4][3] = {{5, 5, 5}, {-1, 2, 0.5}, {0.5, -2, 3}, {4, 0, -1}};
+  for (const auto& p : lone) {
+    xyz.insert(xyz.end(), p, p + 3);
+    uv.insert(uv.end(), {0.25, 0.75});
+    normal.insert(normal.end(), {p[0] / 7, p[1] / 7, p[2] / 7});
+    ints.insert(ints.end(), {-7.0, 9.0});
+  }
+  gencode::MeshInput in;
+  in.coords = xyz.data();
+  in.vertex_count = xyz.size() / 3;
+  in.cell_size = 3;
+  in.cells = tris.data();
+  in.cell_count = tris.size() / 3;
+  auto attribute = [](uint32_t id, K kind, uint32_t m, const std::vector<double>& v, uint32_t bits, T type) {
+    gencode::AttributeInput a;
+    a.id = id, a.kind = kind, a.components = m, a.values = v.data(), a.bits = bits, a.type = type;
+    return a;
+  };
+  in.attributes = {attribute(1, K::Generic, 2, uv, 14, T::Float32), attribute(2, K::Integer, 2, ints, 0, T::Float32),
+                   attribute(3, K::Normal, 3, normal, 10, T::Float32)};
+  gencode::EncodeOptions options{12};
+  options.method = gencode::Method::Classic;
+  options.checksum = false;
+  gencode::EncodeResult enc;
+  gencode::Status st = gencode::encode(in, options, enc);
+  if (!st) return std::fprintf(stderr, "%s\n", st.message.c_str()), false;
+  const int uv_method = attribute_method(enc.stream, 0), normal_method = attribute_method(enc.stream, 2);
+  if (uv_method != 1 || (normal_method != 1 && normal_method != 2))
+    return std::fprintf(stderr, "methods %d and %d: want 1 and 1 or 2\n", uv_method, normal_method), false;
+  return write(dir + "/valid/attributes_shape_preserving_uv_float32_integers_normals_without_cells.gnc", enc.stream);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,7 +144,9 @@ int main(int argc, char** argv) {
   add(5, K::Weights, 3, weights, 8, T::UInt8, true);
   add(6, K::Integer, 2, joints, 0, T::UInt16, false);
   gencode::EncodeResult enc;
-  gencode::Status st = gencode::encode(in, gencode::EncodeOptions{10}, enc);
+  gencode::EncodeOptions options{10};
+  options.checksum = false;  // these four were written before the checksum section
+  gencode::Status st = gencode::encode(in, options, enc);
   if (!st) return std::fprintf(stderr, "%s\n", st.message.c_str()), 1;
   gencode::StreamInfo info;
   st = gencode::read_stream_info(enc.stream.data(), enc.stream.size(), info);
@@ -90,5 +162,5 @@ int main(int argc, char** argv) {
   bad = enc.stream;  // a Normal declared with 4 components
   bad[info.sections[info.attributes[0].section].offset + 3] = 4;
   ok = ok && write(dir + "/invalid/attribute_normal_components.gnc", bad);
-  return ok ? 0 : 1;
+  return ok && write_branch_fixtures(dir) ? 0 : 1;
 }
