@@ -13,6 +13,10 @@ option(GENCODE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(GENCODE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(GENCODE_TOOLS "Build gltf_tool (needs tinygltf, Draco)" ON)
 option(GENCODE_TESTS "Build the tests (needs GoogleTest)" ON)
+# The decoder coverage check (conformance/coverage/): the codec library instrumented for gcov
+# (-O0, so that lines map one to one), and the ctest decoder_coverage that runs the conformance
+# fixtures through it and fails on a decoder line no fixture reaches.
+option(GENCODE_COVERAGE "Instrument the codec library for gcov and add the decoder_coverage test" OFF)
 
 # Bit-exactness: no fused multiply-add contraction, no fast-math, anywhere.
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -ffp-contract=off -fno-fast-math)
@@ -25,6 +29,10 @@ endif()
 if(GENCODE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(GENCODE_COVERAGE)
+  add_link_options(--coverage)
 endif()
 
 if(GENCODE_TESTS)

@@ -19,6 +19,9 @@ set(GENCODE_SOURCES
   src/pipeline.cpp)
 
 add_library(gencode_objects OBJECT ${GENCODE_SOURCES})
+if(GENCODE_COVERAGE)
+  target_compile_options(gencode_objects PRIVATE --coverage -O0)
+endif()
 target_include_directories(gencode_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 

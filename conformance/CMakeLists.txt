@@ -5,3 +5,11 @@ foreach(suite streams attributes gltf)
   add_test(NAME conformance_${suite}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh "$<TARGET_FILE:gencode> dump" ${CMAKE_CURRENT_SOURCE_DIR}/${suite})
 endforeach()
+
+# With -DGENCODE_COVERAGE=ON: every fixture through the instrumented decoder, then a check that
+# each decoder line is reached (coverage/README.md).
+if(GENCODE_COVERAGE)
+  add_test(NAME decoder_coverage
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage/check_decoder_coverage.py
+                   --gencode $<TARGET_FILE:gencode> --objects ${PROJECT_BINARY_DIR}/codec/CMakeFiles/gencode_objects.dir)
+endif()

@@ -85,7 +85,28 @@ bool write_branch_fixtures(const std::string& dir) {
   const int uv_method = attribute_method(enc.stream, 0), normal_method = attribute_method(enc.stream, 2);
   if (uv_method != 1 || (normal_method != 1 && normal_method != 2))
     return std::fprintf(stderr, "methods %d and %d: want 1 and 1 or 2\n", uv_method, normal_method), false;
-  return write(dir + "/valid/attributes_shape_preserving_uv_float32_integers_normals_without_cells.gnc", enc.stream);
+  if (!write(dir + "/valid/attributes_shape_preserving_uv_float32_integers_normals_without_cells.gnc", enc.stream))
+    return false;
+  // The same surface with normals pointing inward (geometric prediction with flip = 1) and
+  // integers of the two types not used above: int8 and uint32, their extremes among them.
+  std::vector<double> inward(normal.size()), small, wide;
+  for (size_t i = 0; i < normal.size(); ++i) inward[i] = -normal[i];
+  for (size_t v = 0; v < in.vertex_count; ++v) {
+    small.insert(small.end(), {v % 7 == 0 ? -128.0 : v % 11 == 0 ? 127.0 : double(int(v % 50) - 25)});
+    wide.insert(wide.end(), {v % 5 == 0 ? 4294967295.0 : double(v * 40503u % 65536u) * 65536.0});
+  }
+  in.attributes = {attribute(1, K::Normal, 3, inward, 10, T::Float32), attribute(2, K::Integer, 1, small, 0, T::Int8),
+                   attribute(3, K::Integer, 1, wide, 0, T::UInt32)};
+  st = gencode::encode(in, options, enc);
+  if (!st) return std::fprintf(stderr, "%s\n", st.message.c_str()), false;
+  gencode::StreamInfo info;
+  if (!gencode::read_stream_info(enc.stream.data(), enc.stream.size(), info)) return false;
+  const size_t normal_at = size_t(info.sections[info.attributes[0].section].offset);
+  if (enc.stream[normal_at] == 0 || enc.stream[normal_at + 7] != 1)
+    return std::fprintf(stderr, "normals: method %d, flip %d: want a geometric method, flip 1\n",
+                        enc.stream[normal_at], enc.stream[normal_at + 7]),
+           false;
+  return write(dir + "/valid/attributes_inward_normals_int8_uint32_integers.gnc", enc.stream);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@ Each fixture is named in the spec paragraph it pins. Some are written by the ref
 others are committed streams edited at the byte level (a new label, bytes added to a coded part,
 an appended ancillary section, a shortened coded part), with their section table rebuilt. Like
 every fixture they pin the format: rerun only for a deliberate format change."""
-import math, os, random, subprocess, sys, tempfile
+import math, os, random, struct, subprocess, sys, tempfile
 
 gencode = sys.argv[1]
 conformance = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -297,5 +297,167 @@ for _ in range(200):
     r = math.sqrt(sum(x * x for x in v))
     sphere.append([x / r for x in v])
 valid("sphere_200_context_levels_12", encode("sph12", sphere, 3, 12, ("--context-levels", "12")))
+
+# --- Decoder coverage (conformance/coverage/): branches the fixtures above did not reach ------
+# The circumradius prior (1) on triangles and on tetrahedra (the decoder's near list without the
+# Delaunay search), and circumradius ranges on a 30-bit grid, where triangles take the general
+# circumsphere key (the 128-bit circumcentre key's bound is exceeded), with unused vertices near
+# the surface so that apexes fall outside near lists.
+valid("grid_surface_circumradius_prior", encode("grid_p1", grid, 3, 12, ("--prior", "circumradius"), cells=grid_cells))
+valid("tetrahedra_on_one_triangle_circumradius_prior",
+      encode("tets_p1", tet_pts, 3, 12, ("--prior", "circumradius"), cells=tet_cells))
+# (In 5 dimensions at 30 bits: 2 * 30 + bit_length(5 - 1) > 62.)
+cloud_rng = random.Random(30)
+near_pts = grid + [[cloud_rng.uniform(0, 5), cloud_rng.uniform(0, 5), cloud_rng.uniform(-0.3, 0.8)] for _ in range(60)]
+valid("grid_surface_5d_30_bits_circumradius_ranges_with_unused_vertices",
+      encode("grid30", [p + [0.01 * i % 0.07, 0.0] for i, p in enumerate(near_pts)], 5, 30, ("--range", "circumradius"),
+             cells=grid_cells))
+# Simplices of a Kuhn triangulation (cells of d + 1 vertices: the path from the cube's corner 0
+# along the axes in the order of a permutation): in 4-D under the volume and the aspect priors
+# (the exact Gram determinants of 4 and more points), in 8-D under the Delaunay prior (faces of
+# 8 vertices: the circumsphere key without the adjugate shortcut).
+import itertools  # noqa: E402
+
+
+def kuhn(dim, permutations, jitter_seed):
+    jr = random.Random(jitter_seed)
+    corners = {}
+    cells = []
+    for perm in permutations:
+        corner, cell = [0] * dim, []
+        for axis in (None,) + tuple(perm):
+            if axis is not None:
+                corner[axis] = 1
+            key = tuple(corner)
+            if key not in corners:
+                corners[key] = len(corners)
+            cell.append(corners[key])
+        cells.append(cell)
+    pts = [[10.0 * x + jr.uniform(-1, 1) for x in key] for key in sorted(corners, key=corners.get)]
+    return pts, cells
+
+
+k4_pts, k4_cells = kuhn(4, list(itertools.permutations(range(4))), 4)
+valid("kuhn_4d_volume_prior", encode("k4v", k4_pts, 4, 12, ("--prior", "volume"), cells=k4_cells))
+valid("kuhn_4d_aspect_prior", encode("k4a", k4_pts, 4, 12, ("--prior", "aspect"), cells=k4_cells))
+perms8 = [tuple(range(8))] + [tuple(range(i)) + (i + 1, i) + tuple(range(i + 2, 8)) for i in range(0, 7, 2)]
+k8_pts, k8_cells = kuhn(8, perms8, 8)
+valid("kuhn_8d_delaunay_prior", encode("k8", k8_pts, 8, 12, cells=k8_cells))
+
+
+def replace_varint(payload, at, value):
+    """The payload with the varint at `at` replaced by `value`."""
+    _, end = read_varint(payload, at)
+    return payload[:at] + varint(value) + payload[end:]
+
+
+def header_with_vertex_count(head, n):
+    pos = 8
+    _, pos = read_varint(head, pos)  # dimension
+    return replace_varint(head, pos + 1, n)  # after bits
+
+
+# Container and section headers: the decoder's limits and the coded parts' sizes.
+head, sections = parse(committed("sphere_300"))
+(t, geometry), = sections
+invalid("vertex_count_beyond_the_decoder_limit", build(header_with_vertex_count(head, (1 << 27) + 1), sections),
+        "exceeds the decoder limit")
+invalid("geometry_section_cannot_hold_its_vertices", build(header_with_vertex_count(head, 1 << 26), sections),
+        "cannot hold")
+invalid("dimension_varint_of_10_continued_bytes", bytes(head[:8]) + b"\x80" * 10 + bytes(head[9:]),
+        "truncated header (dimension)")
+invalid("geometry_raw_part_truncated", build(head, [(t, geometry[:-1])]), "geometry section is truncated")
+invalid("section_count_65", bytes(head) + varint(65) + b"\x01\x00" * 65, "section count 65 exceeds 64")
+invalid("geometry_coded_part_larger_than_the_section",
+        build(head, [(t, replace_varint(geometry, 2, len(geometry)))]), "geometry section: the coded part is larger")
+head, sections = parse(committed("grid_surface_with_boundary"))
+conn = dict(sections)[2]
+invalid("format_0_2_connectivity_coded_part_larger_than_the_section",
+        build(head, [(t, replace_varint(p, 7, len(p)) if t == 2 else p) for t, p in sections]),
+        "connectivity section: the coded part is larger")
+invalid("format_0_2_connectivity_unused_raw_byte",
+        build(head, [(t, p + b"\x00" if t == 2 else p) for t, p in sections]), "unused bytes after the raw bits")
+head, sections = parse(committed("grid_surface_delaunay_prior_method_1"))
+invalid("connectivity_cells_beyond_the_decoder_limit",
+        build(head, [(t, replace_varint(p, 2, 1 << 27) if t == 2 else p) for t, p in sections]),
+        "cells exceed the decoder's limits")
+
+# Attribute section headers (method, id, kind, components, type, normalized, bits, parameters),
+# on the committed stream of every kind: 1 Normal, 2 Generic (texture coordinates, grid 0),
+# 3 Tangent, 4 Generic (colours, uint8 normalized: grid 1, the lattice), 5 Weights, 6 Integer.
+head, sections = parse(committed("attributes_every_kind"))
+attrs = [i for i, (t, _) in enumerate(sections) if t == 3]
+
+
+def attribute_edit(name, which, edit, expect):
+    i = attrs[which]
+    edited = list(sections)
+    edited[i] = (3, edit(bytearray(sections[i][1])))
+    invalid(name, build(head, edited), expect)
+
+
+def set_bytes(**at):
+    def edit(p):
+        for k, v in at.items():
+            p[int(k[1:])] = v
+        return bytes(p)
+    return edit
+
+
+assert sections[attrs[1]][1][2] == 0 and sections[attrs[1]][1][7] == 0, "texture coordinates: Generic, grid 0"
+assert sections[attrs[3]][1][7] == 1, "colours: the lattice"
+attribute_edit("attribute_float32_normalized", 1, set_bytes(b5=1), "only 8- and 16-bit integer types can be normalized")
+attribute_edit("attribute_generic_bits_31", 1, set_bytes(b6=31), "bits 31 is outside 1..30")
+attribute_edit("attribute_normal_int8_not_normalized", 0, set_bytes(b4=1, b5=0),
+               "Normal, Tangent and Weights are Float32 or normalized integers")
+attribute_edit("attribute_geometric_method_on_3_components", 3, set_bytes(b0=1),
+               "geometric prediction does not apply")
+attribute_edit("attribute_geometric_method_on_weights", 4, set_bytes(b0=1), "geometric prediction does not apply")
+attribute_edit("attribute_lattice_origin_outside_the_type", 3, lambda p: replace_varint(bytes(p), 8, 2 * 300),
+               "lattice origin outside the type's range")
+attribute_edit("attribute_grid_step_negative", 1,
+               lambda p: bytes(p[:24]) + struct.pack("<d", -1.0) + bytes(p[32:]), "grid step must be positive")
+attribute_edit("attribute_unknown_grid_kind", 1, set_bytes(b7=2), "unknown grid kind 2")
+
+
+# Coded bytes changed, one at a time, until the decoder reports the branch's own error (the
+# first change in a fixed order that does): refusals that need range-coded symbols no encoder
+# writes.
+def corrupted(name, source, section_type, skip, expect, which=0):
+    head, sections = parse(committed(source))
+    index = [i for i, (t, _) in enumerate(sections) if t == section_type][which]
+    payload = sections[index][1]
+    path = os.path.join(tmp, "corrupt.gnc")
+    for at in range(skip, len(payload)):
+        for flip in (0x01, 0x80, 0x10, 0xFF, 0x04, 0x40, 0x02, 0x20, 0x08):
+            edited = list(sections)
+            edited[index] = (section_type, payload[:at] + bytes([payload[at] ^ flip]) + payload[at + 1:])
+            data = build(head, edited)
+            open(path, "wb").write(data)
+            r = subprocess.run([gencode, "dump", path], capture_output=True, text=True)
+            if r.returncode != 0 and expect in r.stderr:
+                invalid(name, data, expect)
+                return
+    print("no single changed byte of", source, "gives", repr(expect))
+
+
+corrupted("connectivity_seed_repeats_a_vertex", "seeds_swapped_in_many_components", 2, 3, "seed cell repeats a vertex")
+corrupted("connectivity_seed_vertex_beyond_the_vertices", "seeds_swapped_in_many_components", 2, 3,
+          "a seed vertex beyond the vertices")
+corrupted("connectivity_seed_rank_beyond_the_vertices", "seeds_swapped_in_many_components", 2, 3,
+          "a seed rank beyond the vertices")
+corrupted("connectivity_seed_rank_out_of_bounds", "seed_escape_rank_4095", 2, 3, "a seed rank out of bounds")
+corrupted("connectivity_apex_rank_beyond_its_candidates", "grid_surface_delaunay_prior_method_1", 2, 3,
+          "an apex rank beyond its candidates")
+corrupted("connectivity_bad_raw_apex", "raw_apex_degenerate_cell_circumradius_ranges", 2, 3, "a bad raw apex")
+corrupted("connectivity_range_index_out_of_bounds", "grid_surface_delaunay_prior_method_1", 2, 3,
+          "range index out of bounds")
+corrupted("connectivity_more_irregular_cells_than_cells", "book_nonmanifold_delaunay_prior_irregular_cells", 2, 3,
+          "more irregular cells than cells")
+corrupted("geometry_grid_point_holds_more_vertices_than_declared", "curve_coincident_candidates_circumradius_ranges",
+          1, 3, "more vertices than the header declares")
+for which, expect in ((1, "residual out of range"), (0, "octahedral residual out of range"),
+                      (4, "weight residual out of range"), (5, "integer residual out of range")):
+    corrupted("attribute_" + expect.replace(" ", "_"), "attributes_every_kind", 3, 8, expect, which)
 
 print("issue-15 fixtures written to", streams)
