@@ -30,8 +30,9 @@ void write_stream(const Quantization& grid, uint64_t vertex_count, const std::ve
                   std::vector<uint8_t>& out, bool checksum = false);
 
 // Reads and validates the header and the section table (each section's type, size and offset),
-// and checks the checksum when the stream has one: the container only frames the sections. Each stage reads its own sections' headers (the
-// cells and the attributes of StreamInfo): read_stream_info, in pipeline.cpp, calls them next.
+// and checks the checksum when the stream has one: the container only frames the sections.
+// Each stage reads its own sections' headers (the cells and the attributes of StreamInfo):
+// read_stream_info, in pipeline.cpp, calls them next.
 Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, StreamInfo& info);
 
 }  // namespace gencode

@@ -232,9 +232,10 @@ TEST(Checksum, CorruptedStreamsAreRefused) {
       }
     }
   }
-  std::printf("of %zu streams with 1-3 bytes changed: %zu decode without the checksum, %zu with it (%zu by the "
-              "checksum's type byte)\n",
-              trials, decoded_plain, decoded_checked, through_type_byte);
+  std::printf(
+      "of %zu streams with 1-3 bytes changed: %zu decode without the checksum, %zu with it (%zu by the "
+      "checksum's type byte)\n",
+      trials, decoded_plain, decoded_checked, through_type_byte);
   EXPECT_GT(decoded_plain, trials / 10);  // what the check is for
   EXPECT_EQ(decoded_checked, through_type_byte);
 }

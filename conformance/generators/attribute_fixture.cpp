@@ -43,7 +43,8 @@ bool write_branch_fixtures(const std::string& dir) {
     for (uint32_t x = 0; x < side; ++x) {
       // Jittered: the parallelogram (method 0) misses by the jitter, the shape does not.
       jitter = jitter * 6364136223846793005ull + 1442695040888963407ull;
-      const double ja = double(jitter >> 40) / double(1 << 24) - 0.5, jz = double((jitter >> 16) & 0xFFFFFF) / double(1 << 24) - 0.5;
+      const double ja = double(jitter >> 40) / double(1 << 24) - 0.5,
+                   jz = double((jitter >> 16) & 0xFFFFFF) / double(1 << 24) - 0.5;
       const double a = 1.5707963267948966 * (x + 0.35 * ja) / (side - 1), radius = 3.0, z = 0.4 * (y + 0.35 * jz);
       xyz.insert(xyz.end(), {radius * std::cos(a), radius * std::sin(a), z});
       uv.insert(uv.end(), {radius * a / 5.0, z / 5.0});
@@ -103,8 +104,8 @@ bool write_branch_fixtures(const std::string& dir) {
   if (!gencode::read_stream_info(enc.stream.data(), enc.stream.size(), info)) return false;
   const size_t normal_at = size_t(info.sections[info.attributes[0].section].offset);
   if (enc.stream[normal_at] == 0 || enc.stream[normal_at + 7] != 1)
-    return std::fprintf(stderr, "normals: method %d, flip %d: want a geometric method, flip 1\n",
-                        enc.stream[normal_at], enc.stream[normal_at + 7]),
+    return std::fprintf(stderr, "normals: method %d, flip %d: want a geometric method, flip 1\n", enc.stream[normal_at],
+                        enc.stream[normal_at + 7]),
            false;
   return write(dir + "/valid/attributes_inward_normals_int8_uint32_integers.gnc", enc.stream);
 }

@@ -1137,7 +1137,7 @@ bool inspect_model(const Model& model, Report& report, std::string& error) {
                            : s.type == uint32_t(gencode::SectionType::Connectivity) ? "connectivity"
                            : s.type == uint32_t(gencode::SectionType::Mixed)        ? "mixed"
                            : s.type == uint32_t(gencode::SectionType::Checksum)     ? "checksum"
-                                                                             : "section " + std::to_string(s.type);
+                                                                                : "section " + std::to_string(s.type);
         for (const gencode::AttributeInfo& a : info.attributes)
           if (&info.sections[a.section] == &s)
             for (const CodedAttribute& c : coded)
