@@ -83,6 +83,16 @@ void make_surface(Surface& s, uint32_t side) {
   s.input.attributes = {normal, uv};
 }
 
+// Both streams decode, to the same positions, cells and attributes.
+void expect_same_content(const std::vector<uint8_t>& x, const std::vector<uint8_t>& y) {
+  DecodedMesh a, b;
+  ASSERT_TRUE(decode(x.data(), x.size(), a));
+  ASSERT_TRUE(decode(y.data(), y.size(), b));
+  EXPECT_EQ(a.grid_coords, b.grid_coords);
+  EXPECT_EQ(a.cells, b.cells);
+  EXPECT_EQ(a.attributes, b.attributes);
+}
+
 std::vector<uint8_t> encoded(const MeshInput& input, bool checksum, Method method = Method::Classic) {
   EncodeOptions options;
   options.checksum = checksum;
@@ -112,12 +122,7 @@ TEST(Checksum, OnByDefaultLastSectionSixBytes) {
     const uint32_t stored = uint32_t(with[with.size() - 4]) | uint32_t(with[with.size() - 3]) << 8 |
                             uint32_t(with[with.size() - 2]) << 16 | uint32_t(with[with.size() - 1]) << 24;
     EXPECT_EQ(stored, bitwise_crc32c(with.data(), with.size() - 4));
-    DecodedMesh a, b;
-    ASSERT_TRUE(decode(with.data(), with.size(), a));
-    ASSERT_TRUE(decode(without.data(), without.size(), b));
-    EXPECT_EQ(a.grid_coords, b.grid_coords);
-    EXPECT_EQ(a.cells, b.cells);
-    EXPECT_EQ(a.attributes, b.attributes);
+    expect_same_content(with, without);
   }
 }
 
@@ -184,12 +189,7 @@ TEST(Checksum, SectionRules) {
   // the stream decodes to the same content.
   auto renamed = good;
   renamed[type_at] = 100;
-  DecodedMesh a, b;
-  ASSERT_TRUE(decode(renamed.data(), renamed.size(), a));
-  ASSERT_TRUE(decode(good.data(), good.size(), b));
-  EXPECT_EQ(a.grid_coords, b.grid_coords);
-  EXPECT_EQ(a.cells, b.cells);
-  EXPECT_EQ(a.attributes, b.attributes);
+  expect_same_content(renamed, good);
 }
 
 // Of 800 streams with 1 to 3 random bytes changed (each to another value), how many still

@@ -18,6 +18,17 @@ bool write(const std::string& path, const std::vector<uint8_t>& bytes) {
   return bool(f);
 }
 
+// A triangle mesh's input, without attributes.
+gencode::MeshInput triangle_mesh(const std::vector<double>& xyz, const std::vector<uint32_t>& tris) {
+  gencode::MeshInput in;
+  in.coords = xyz.data();
+  in.vertex_count = xyz.size() / 3;
+  in.cell_size = 3;
+  in.cells = tris.data();
+  in.cell_count = tris.size() / 3;
+  return in;
+}
+
 // The method byte of a stream's attribute section `index`.
 int attribute_method(const std::vector<uint8_t>& stream, size_t index) {
   gencode::StreamInfo info;
@@ -64,12 +75,7 @@ bool write_branch_fixtures(const std::string& dir) {
     normal.insert(normal.end(), {p[0] / 7, p[1] / 7, p[2] / 7});
     ints.insert(ints.end(), {-7.0, 9.0});
   }
-  gencode::MeshInput in;
-  in.coords = xyz.data();
-  in.vertex_count = xyz.size() / 3;
-  in.cell_size = 3;
-  in.cells = tris.data();
-  in.cell_count = tris.size() / 3;
+  gencode::MeshInput in = triangle_mesh(xyz, tris);
   auto attribute = [](uint32_t id, K kind, uint32_t m, const std::vector<double>& v, uint32_t bits, T type) {
     gencode::AttributeInput a;
     a.id = id, a.kind = kind, a.components = m, a.values = v.data(), a.bits = bits, a.type = type;
@@ -139,12 +145,7 @@ int main(int argc, char** argv) {
       if (r > 0) tris.insert(tris.end(), {a, b, c});
       if (r + 1 < rings) tris.insert(tris.end(), {b, d, c});
     }
-  gencode::MeshInput in;
-  in.coords = xyz.data();
-  in.vertex_count = xyz.size() / 3;
-  in.cell_size = 3;
-  in.cells = tris.data();
-  in.cell_count = tris.size() / 3;
+  gencode::MeshInput in = triangle_mesh(xyz, tris);
   auto add = [&](uint32_t id, gencode::AttributeKind kind, uint32_t m, const std::vector<double>& v, uint32_t bits,
                  gencode::ComponentType type, bool normalized) {
     gencode::AttributeInput a;

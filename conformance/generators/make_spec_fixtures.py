@@ -80,12 +80,18 @@ def with_unread_coded_bytes(payload, coded_size_at, extra):
 # --- Container and versioning ----------------------------------------------------------------
 # Point 16: features are not gated by the version label. A 0.4 stream (connectivity method 1,
 # prior 4) relabelled 0.2 decodes as it is.
+def grid_triangles(side):
+    """Two triangles a square of a side x side grid of vertices (row-major)."""
+    cells = []
+    for y in range(side - 1):
+        for x in range(side - 1):
+            a = y * side + x
+            cells += [[a, a + 1, a + side + 1], [a, a + side + 1, a + side]]
+    return cells
+
+
 grid = [[x, y, 0.1 * ((x * 7 + y * 3) % 5)] for y in range(6) for x in range(6)]
-grid_cells = []
-for y in range(5):
-    for x in range(5):
-        a = y * 6 + x
-        grid_cells += [[a, a + 1, a + 7], [a, a + 7, a + 6]]
+grid_cells = grid_triangles(6)
 packed = encode("grid", grid, 3, 12, cells=grid_cells)
 head, sections = parse(packed)
 assert dict(sections)[2][0] == 1, "the current encoder writes connectivity method 1"
@@ -282,12 +288,7 @@ valid("tetrahedra_on_one_triangle_delaunay_prior_general", tet_stream)
 # The tie row's binary64 values of wide integers (their leading 64 bits, then rounded): a
 # bumpy surface on a 26-bit grid, whose keys' Pn exceed 2^64.
 wide = [[x * 1.0, y * 1.0, 0.37 * math.sin(x * 1.3 + y * 0.7)] for y in range(7) for x in range(7)]
-wide_cells = []
-for y in range(6):
-    for x in range(6):
-        q = y * 7 + x
-        wide_cells += [[q, q + 1, q + 8], [q, q + 8, q + 7]]
-valid("grid_surface_26_bits_tie_row_of_wide_keys", encode("wide", wide, 3, 26, cells=wide_cells))
+valid("grid_surface_26_bits_tie_row_of_wide_keys", encode("wide", wide, 3, 26, cells=grid_triangles(7)))
 
 # --- Geometry --------------------------------------------------------------------------------
 # Context-level passes 2 and 3 (K >= 2 d + 1 levels below a lone node).
