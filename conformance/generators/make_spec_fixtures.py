@@ -243,10 +243,12 @@ valid("raw_apex_degenerate_cell_circumradius_ranges",
       encode("raw_apex", raw_pts, 3, 12, ("--range", "circumradius"), cells=[[0, 1, 2], [1, 0, 3]]))
 
 # The face key keeps 32 bits after x's leading one (x = the face's largest squared edge, here
-# about 2^40 on a 22-bit grid of step 1): two edges of a seed triangle whose x differ by 9 have
-# equal keys, so the front pops the one pushed first, not the longer. Of the two variants (the
-# longer edge ab or ac), the fixture keeps the one where the edge pushed first is the shorter, so
-# that a decoder that compares whole x pops the other face first and fails.
+# about 2^40 on a 22-bit grid of step 1): two edges whose x differ by 9 have equal keys, so the
+# front pops the one pushed first, not the longer. The seed (v, p, q) is the only cell of v, the
+# grid's first decoded vertex but one (so the encoder starts there); across pq the cell
+# T = (q, p, r), whose new faces pr and rq tie, with a cell across each. Of the two variants (pr
+# or rq the longer), the fixture keeps the one where the face T pushes first is the shorter, so
+# that a decoder that compares whole lengths decodes the two cells in the other order and fails.
 def cell_order_in_dump(text, marks):
     """The positions, in decoded cell order, of the cells holding each vertex of `marks` (grid
     coordinates)."""
@@ -256,21 +258,23 @@ def cell_order_in_dump(text, marks):
     return [next(i for i, c in enumerate(cells) if any(verts[v] == m for v in c)) for m in marks]
 
 
-side = (1 << 22) - 1
-for longer in ("ac", "ab"):
-    a, b, c = (0, 0), (1 << 20, 3 if longer == "ab" else 0), (3 if longer == "ac" else 0, 1 << 20)
-    d, e, f = (1 << 19, -(1 << 19)), (-(1 << 19), 1 << 19), ((1 << 20) + 7, (1 << 20) + 11)
-    base = (1 << 20, 1 << 20)
-    pts = [(x + base[0], y + base[1]) for x, y in (a, b, c, d, e, f)] + [(0, 0), (side, 0)]  # origin 0, step 1
+side, half = (1 << 22) - 1, 1 << 19
+for longer in ("rq", "pr"):
+    r = (3 << 20, 1 << 20)
+    p = (r[0] - (1 << 20), r[1] - (3 if longer == "pr" else 0))
+    q = (r[0] - (3 if longer == "rq" else 0), r[1] + (1 << 20))
+    v, u, w = (1000, 1000), (r[0] - half, r[1] - half), (r[0] + half, r[1] + half)
+    pts = [v, p, q, r, u, w, (0, 0), (side, 0)]  # the last two unused: origin 0, step 1
     stream = encode("key33_" + longer, [[x, y, 0.0] for x, y in pts], 3, 22,
-                    cells=[[0, 1, 2], [1, 0, 3], [2, 4, 0], [2, 1, 5]])
+                    cells=[[0, 1, 2], [2, 1, 3], [3, 1, 4], [2, 3, 5]])
     path = os.path.join(tmp, "key33.gnc")
     open(path, "wb").write(stream)
-    head_lines = dump(path)
-    assert b"step 0x1p+0" in head_lines, "a grid of step 1"
-    d_at, e_at = cell_order_in_dump(head_lines, [pts[3] + (0,), pts[4] + (0,)])
-    # The shorter edge's cell (ab: d, ac: e) decoded first means it was pushed first.
-    if (d_at < e_at) == (longer == "ac"):
+    text = dump(path)
+    assert b"step 0x1p+0" in text, "a grid of step 1"
+    seed_at, t_at, u_at, w_at = cell_order_in_dump(text, [v + (0,), r + (0,), u + (0,), w + (0,)])
+    assert (seed_at, t_at) == (0, 1), "the seed, then T"
+    # The shorter edge's cell (pr: u, rq: w) decoded first means its face was pushed first.
+    if (u_at < w_at) == (longer == "rq"):
         valid("face_key_33_bit_truncation_pops_the_first_pushed", stream)
         break
 else:
