@@ -95,7 +95,8 @@ struct Coded {
   EncodeResult enc;
 };
 
-void encode_sphere(Coded& c, uint32_t rings = 24, uint32_t segments = 32, uint32_t normal_bits = 10) {
+void encode_sphere(Coded& c, uint32_t rings = 24, uint32_t segments = 32, uint32_t normal_bits = 10,
+                   bool checksum = true) {
   c.mesh = uv_sphere(rings, segments);
   TestMesh& m = c.mesh;
   c.input.coords = m.coords.data();
@@ -113,7 +114,9 @@ void encode_sphere(Coded& c, uint32_t rings = 24, uint32_t segments = 32, uint32
       attribute(15, AttributeKind::Integer, 4, m.joints, 0, ComponentType::UInt16),
       attribute(16, AttributeKind::Integer, 3, m.ints, 0, ComponentType::Int16),
   };
-  ASSERT_TRUE(encode(c.input, EncodeOptions{12}, c.enc));
+  EncodeOptions options{12};
+  options.checksum = checksum;
+  ASSERT_TRUE(encode(c.input, options, c.enc));
 }
 
 TEST(AttributeCoder, SphereEveryKindWithinItsBounds) {
@@ -379,7 +382,7 @@ TEST(AttributeCoder, EncoderRefusesBadInput) {
 
 TEST(AttributeCoder, TruncatedAndCorruptSectionsAreRefusedCleanly) {
   Coded c;
-  encode_sphere(c, 6, 8);
+  encode_sphere(c, 6, 8, 10, false);  // no checksum: the attribute decoder itself must refuse
   const auto& s = c.enc.stream;
   StreamInfo info;
   ASSERT_TRUE(read_stream_info(s.data(), s.size(), info));

@@ -10,13 +10,15 @@
 namespace gencode {
 namespace {
 
-std::vector<uint8_t> sample_stream(size_t n = 400, uint32_t d = 3) {
+std::vector<uint8_t> sample_stream(size_t n = 400, uint32_t d = 3, bool checksum = true) {
   const auto p = testing::sphere_points(n, 11);
   std::vector<double> q(p.begin(), p.begin() + n * 3);
   if (d != 3) q = testing::uniform_points(n, d, 5);
   q.insert(q.end(), q.begin(), q.begin() + 5 * d);  // a few coincident vertices
   EncodeResult enc;
-  EXPECT_TRUE(encode_points(q.data(), q.size() / d, d, EncodeOptions{12}, enc));
+  EncodeOptions options{12};
+  options.checksum = checksum;
+  EXPECT_TRUE(encode_points(q.data(), q.size() / d, d, options, enc));
   return enc.stream;
 }
 
@@ -52,7 +54,7 @@ TEST(StreamFormat, EveryPrefixIsRefusedCleanly) {
 }
 
 TEST(StreamFormat, FlippedBytesNeverCrashOrHang) {
-  const auto s = sample_stream(800);
+  const auto s = sample_stream(800, 3, false);  // no checksum: the geometry decoder itself is tested
   size_t refused = 0, decoded = 0;
   const auto start = std::chrono::steady_clock::now();
   for (size_t i = 0; i < s.size(); ++i) {
