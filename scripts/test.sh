@@ -43,6 +43,11 @@ for f in testdata/surfaces/*.obj testdata/reconstructable/*.obj ../shared/corpus
 done
 rm -rf "$same_work"
 
+echo "== decoder coverage: every decoder line outside mixed/ is run by some fixture (conformance/coverage/)"
+cmake -S . -B build-cov -DGENCODE_COVERAGE=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build-cov -j"$jobs" --target gencode
+ctest --test-dir build-cov -R decoder_coverage --output-on-failure
+
 echo "== ASan + UBSan build and tests"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DGENCODE_SANITIZE=ON >/dev/null
 cmake --build build-asan -j"$jobs"
