@@ -45,6 +45,7 @@ endif()
 set(GENCODE_CORPUS_DIR "${CMAKE_SOURCE_DIR}/../shared/corpus" CACHE PATH "The shared mesh corpus")
 set(GENCODE_TESTDATA_DIR "${CMAKE_SOURCE_DIR}/testdata")
 
+include(GNUInstallDirs)
 add_subdirectory(codec)
 # The fuzz build (GENCODE_TOOLS=OFF) still takes gltf_tool/ for its fuzz targets, which need
 # neither Draco nor the CLI.
@@ -54,3 +55,28 @@ endif()
 if(GENCODE_TESTS AND GENCODE_TOOLS)
   add_subdirectory(conformance)
 endif()
+
+# The CMake package and the pkg-config files for `cmake --install` (cmake/README.md).
+include(CMakePackageConfigHelpers)
+set(GENCODE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/gencode)
+install(EXPORT gencodeTargets NAMESPACE gencode:: DESTINATION ${GENCODE_CMAKE_DIR})
+if(GENCODE_TOOLS)
+  install(EXPORT gencodeGltfTargets NAMESPACE gencode:: DESTINATION ${GENCODE_CMAKE_DIR})
+endif()
+configure_package_config_file(cmake/gencodeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/gencodeConfig.cmake
+                              INSTALL_DESTINATION ${GENCODE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gencodeConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gencodeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/gencodeConfigVersion.cmake
+        DESTINATION ${GENCODE_CMAKE_DIR})
+# The .pc files find the prefix from where they lie (pkg-config's pcfiledir), so that the tree
+# can be installed anywhere (cmake --install --prefix P) and moved.
+file(RELATIVE_PATH GENCODE_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
+set(GENCODE_PC_FILES gencode.pc)
+if(GENCODE_TOOLS)
+  list(APPEND GENCODE_PC_FILES gencode-gltf.pc)
+endif()
+foreach(pc ${GENCODE_PC_FILES})
+  configure_file(cmake/${pc}.in ${CMAKE_CURRENT_BINARY_DIR}/${pc} @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${pc} DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()

@@ -27,8 +27,14 @@ target_include_directories(gencode_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 
 add_library(gencode_static STATIC $<TARGET_OBJECTS:gencode_objects>)
 set_target_properties(gencode_static PROPERTIES OUTPUT_NAME gencode)
-target_include_directories(gencode_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(gencode_static PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(gencode_static PROPERTIES EXPORT_NAME gencode)
 add_library(gencode::gencode ALIAS gencode_static)
+# cmake --install: the static library and its one header (the top-level CMakeLists.txt writes
+# the package that names them).
+install(TARGETS gencode_static EXPORT gencodeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES include/gencode.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 add_library(gencode_shared SHARED $<TARGET_OBJECTS:gencode_objects>)
 set_target_properties(gencode_shared PROPERTIES OUTPUT_NAME gencode)
 target_include_directories(gencode_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

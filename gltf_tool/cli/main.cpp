@@ -9,18 +9,26 @@
 
 #include <tiny_gltf.h>
 
+#include <memory>
+
+#include "batch.h"
 #include "dump.h"
 #include "exit_status.h"
 #include "gencode.h"
 #include "gltf_commands.h"
 #include "options.h"
 #include "stream_commands.h"
+#include "task_pool.h"
 
 namespace {
 
 const char* kUsage =
     "usage:\n"
     "  gencode compress IN OUT [options]   glTF (.gltf or .glb) to EXT_gencode_compression\n"
+    "  gencode compress IN... OUT_FOLDER/ [options]   a batch: IN files or folders (searched for .gltf\n"
+    "      and .glb, their layout kept below OUT_FOLDER); a summary table at the end, exit 1 if any failed\n"
+    "      -j N, --jobs N   N threads: the files of a batch, and the primitives of each (default 1);\n"
+    "                 the outputs are the same byte for byte whatever N\n"
     "      --position-bits N (-qp, default 14)  --normal-bits N (-qn, 10)  --texcoord-bits N (-qt, 12)\n"
     "      --color-bits N (-qc, 8)  --tangent-bits N (-qtg, 10)  --weight-bits N (-qw, 8)\n"
     "      --generic-bits N (-qg, 12)  --method M  --weld  --prior P  --range K  --range-precision R\n"
@@ -29,9 +37,14 @@ const char* kUsage =
     "      --fallback   keep an uncompressed copy, so loaders without the extension still work\n"
     "      --no-checksum   no integrity check (6 bytes less per primitive): by default each stream\n"
     "                   ends with a CRC-32C of its bytes, and a decoder refuses a corrupted stream\n"
+    "      --keep-quantization   input on an integer grid (KHR_mesh_quantization: 8/16-bit positions,\n"
+    "                 normalised integer attributes) coded losslessly at its own bits, decompressed to\n"
+    "                 its own component types (default: quantized positions requantised at -qp, as FLOAT)\n"
     "      --report out.json  --quiet\n"
-    "      Draco-compressed input (KHR_draco_mesh_compression) is decoded first.\n"
+    "      Draco-, meshopt- and GEncode-compressed input is decoded first (GEncode: coded again at\n"
+    "      these settings). An output larger than its input is reported with its primitives and why.\n"
     "  gencode decompress IN OUT [--report out.json] [--quiet]   back to plain glTF 2.0\n"
+    "  gencode decompress IN... OUT_FOLDER/ [-j N]   a batch, as for compress\n"
     "  gencode info FILE.glb|FILE.gltf [--json]   per primitive: vertices, cells, section bytes\n"
     "  gencode dump FILE.glb|FILE.gltf   the canonical text dump of the decoded asset (conformance/)\n"
     "  gencode encode IN OUT.gnc [--bits N] [--method M] [--weld] [--prior P] [--range K] [--range-precision R]\n"
@@ -96,6 +109,15 @@ int run_gltf(cli::Command command, const cli::Options& options) {
   using cli::Command;
   const bool two = command == Command::Compress || command == Command::Decompress;
   const std::string name = cli::command_name(command);
+  if (two && gltf_commands::is_batch(options.positional)) {
+    std::vector<gltf_commands::BatchFile> files;
+    std::string error;
+    if (!gltf_commands::batch_files(options.positional, files, error)) return cli::usage_error(name + ": " + error);
+    if (!options.note.empty() && !options.quiet) std::fprintf(stderr, "gencode: %s\n", options.note.c_str());
+    const gltf_commands::Output output{options.quiet, options.report_path};
+    return gltf_commands::run_batch(files, command == Command::Decompress, options.compress, options.jobs, output) ? 0
+                                                                                                                   : 1;
+  }
   const size_t want = two ? 2 : 1;
   if (options.positional.size() != want)
     return cli::usage_error(name + (two ? " takes IN and OUT (.gltf or .glb)" : " takes one glTF file"));
@@ -107,7 +129,11 @@ int run_gltf(cli::Command command, const cli::Options& options) {
   std::string error;
   bool ok = false;
   if (command == Command::Compress) {
-    ok = gltf_commands::compress(in, options.positional[1], options.compress, output, error);
+    // -j N: the primitives of the asset on N threads.
+    std::unique_ptr<gltf_transcoder::TaskPool> pool;
+    gltf_transcoder::CompressOptions compress = options.compress;
+    if (options.jobs > 1) pool = std::make_unique<gltf_transcoder::TaskPool>(options.jobs), compress.pool = pool.get();
+    ok = gltf_commands::compress(in, options.positional[1], compress, output, error);
   } else if (command == Command::Decompress) {
     ok = gltf_commands::decompress(in, options.positional[1], output, error);
   } else if (command == Command::Info) {

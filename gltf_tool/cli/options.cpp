@@ -109,10 +109,18 @@ const OptionRow kOptions[] =
     {{"--generic-bits", "-qg"}, kCompress, true, attribute_bits<&CompressOptions::generic_bits, 1>},
     {{"--per-primitive-grid"}, kCompress, false, [](Context& c) { return c.o.compress.per_primitive_grid = true; }},
     {{"--fallback"}, kCompress, false, [](Context& c) { return c.o.compress.fallback = true; }},
+    {{"--keep-quantization"}, kCompress, false, [](Context& c) { return c.o.compress.keep_quantization = true; }},
     {{"--report"},
      kCompress | bit(Command::Decompress),
      true,
      [](Context& c) { return c.o.report_path = c.value, true; }},
+    {{"--jobs", "-j"},
+     kCompress | bit(Command::Decompress),
+     true,
+     [](Context& c) {
+  long n;
+  return whole_number(c.name, c.value, 1, 256, n, c.error) && (c.o.jobs = unsigned(n), true);
+     }},
     // Output and checking.
     {{"--verify"}, kEncode, false, [](Context& c) { return c.o.verify = true; }},
     {{"--json"}, kInfo | kBench | kGltfBench, false, [](Context& c) { return c.o.json = true; }},

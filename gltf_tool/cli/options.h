@@ -34,7 +34,8 @@ struct Options {
   gltf_transcoder::CompressOptions compress;  // compress and the attribute bench: 14 by default
   bool json = false, quiet = false, verify = false, help = false;
   std::string report_path;
-  std::string note;  // which range step a numeric --range-precision took, to print unless quiet
+  unsigned jobs = 1;  // compress and decompress: threads (files of a batch, primitives of a file)
+  std::string note;   // which range step a numeric --range-precision took, to print unless quiet
   // The benches.
   int repeats = 5, cl = 10;  // timing repeats; Draco's compression level
   bool mesh = false;         // gencode_bench: whole meshes against Draco's edgebreaker

@@ -11,7 +11,8 @@ target_link_options(fuzz_mesh_io PRIVATE -fsanitize=fuzzer)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
-add_executable(fuzz_gltf_decompress fuzz_gltf_decompress.cpp ../gltf/gltf_transcoder.cpp ../gltf/meshopt_input.cpp)
+add_executable(fuzz_gltf_decompress fuzz_gltf_decompress.cpp ../gltf/gltf_transcoder.cpp ../gltf/meshopt_input.cpp
+               ../gltf/task_pool.cpp)
 target_include_directories(fuzz_gltf_decompress PRIVATE ../gltf ${STB_INCLUDE_DIR})
 target_link_libraries(fuzz_gltf_decompress PRIVATE gencode_static gencode_io nlohmann_json::nlohmann_json
                       meshoptimizer::meshoptimizer)

@@ -7,6 +7,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -15,8 +16,6 @@
 #include "gltf_transcoder.h"
 
 namespace gltf_commands {
-
-namespace {
 
 using gltf_transcoder::Report;
 
@@ -34,6 +33,10 @@ nlohmann::ordered_json report_json(const Report& report) {
     e["vertices"] = p.vertices;
     e["cells"] = p.cells;
     if (!p.skipped.empty()) e["skipped"] = p.skipped;
+    if (!p.input_compression.empty()) {
+      e["input_compression"] = p.input_compression;
+      e["input_compressed_bytes"] = p.input_compressed_bytes;
+    }
     e["raw_bytes"] = p.raw_bytes;
     e["stream_bytes"] = p.stream_bytes;
     e["bits_per_vertex"] = p.vertices ? double(p.stream_bytes) * 8.0 / double(p.vertices) : 0.0;
@@ -45,6 +48,8 @@ nlohmann::ordered_json report_json(const Report& report) {
   j["warnings"] = report.warnings;
   return j;
 }
+
+namespace {
 
 void print_primitive(const gltf_transcoder::PrimitiveReport& p, bool decoding) {
   std::fprintf(stderr, "mesh %d primitive %d: %s, %zu vertices, %zu cells", p.mesh, p.primitive, p.mode.c_str(),
@@ -81,11 +86,9 @@ gltf_transcoder::Progress progress_bar(bool quiet) {
   };
 }
 
-// Writes OUT, prints what was done unless quiet, and the JSON report when asked for one.
-bool finish(const tinygltf::Model& model, const std::string& in, const std::string& out, bool decoding,
-            const Output& output, Report& report, std::string& error) {
-  if (!gltf_transcoder::save_model(model, out, in, error)) return false;
-  report.output_bytes = gltf_transcoder::asset_bytes(out);
+// Prints what was done unless quiet, and writes the JSON report when asked for one.
+bool print_report(const std::string& in, const std::string& out, bool decoding, const Output& output,
+                  const Report& report, std::string& error) {
   if (!output.quiet) {
     for (const std::string& w : report.warnings) std::fprintf(stderr, "gencode: warning: %s\n", w.c_str());
     for (const auto& p : report.primitives) print_primitive(p, decoding);
@@ -96,9 +99,23 @@ bool finish(const tinygltf::Model& model, const std::string& in, const std::stri
   return output.report_path.empty() || write_report(output.report_path, report, error);
 }
 
+// Writes OUT (its folder made first when asked) and notes its size.
+bool save(const tinygltf::Model& model, const std::string& in, const std::string& out, bool make_folder, Report& report,
+          std::string& error) {
+  if (make_folder) {
+    std::error_code ec;
+    const std::filesystem::path folder = std::filesystem::path(out).parent_path();
+    if (!folder.empty()) std::filesystem::create_directories(folder, ec);
+    if (ec) return error = folder.string() + ": cannot create it: " + ec.message(), false;
+  }
+  if (!gltf_transcoder::save_model(model, out, in, error)) return false;
+  report.output_bytes = gltf_transcoder::asset_bytes(out);
+  return true;
+}
+
 // Loads IN; the report starts with its size and the loader's warnings.
 bool load(const std::string& in, tinygltf::Model& model, Report& report, std::string& error) {
-  if (!gltf_transcoder::load_model(in, model, error, report.warnings)) return false;
+  if (!gltf_transcoder::load_model(in, model, error, report.warnings, &report.decoded_on_load)) return false;
   report.input_bytes = gltf_transcoder::asset_bytes(in);
   return true;
 }
@@ -116,22 +133,36 @@ bool is_gltf_path(const std::string& path) {
   return ends(".gltf") || ends(".glb");
 }
 
+bool compress_file(const std::string& in, const std::string& out, const gltf_transcoder::CompressOptions& options,
+                   Report& report, std::string& error, const gltf_transcoder::Progress& progress, bool make_folder) {
+  tinygltf::Model model;
+  if (!load(in, model, report, error)) return false;
+  if (!gltf_transcoder::compress_model(model, options, report, error, progress))
+    return error = in + ": " + error, false;
+  if (!save(model, in, out, make_folder, report, error)) return false;
+  const std::string larger = gltf_transcoder::larger_output_warning(report);
+  if (!larger.empty()) report.warnings.push_back(larger);
+  return true;
+}
+
+bool decompress_file(const std::string& in, const std::string& out, Report& report, std::string& error,
+                     bool make_folder) {
+  tinygltf::Model model;
+  if (!load(in, model, report, error)) return false;
+  if (!gltf_transcoder::decompress_model(model, report, error)) return error = in + ": " + error, false;
+  return save(model, in, out, make_folder, report, error);
+}
+
 bool compress(const std::string& in, const std::string& out, const gltf_transcoder::CompressOptions& options,
               const Output& output, std::string& error) {
-  tinygltf::Model model;
   Report report;
-  if (!load(in, model, report, error)) return false;
-  if (!gltf_transcoder::compress_model(model, options, report, error, progress_bar(output.quiet)))
-    return error = in + ": " + error, false;
-  return finish(model, in, out, false, output, report, error);
+  return compress_file(in, out, options, report, error, progress_bar(output.quiet)) &&
+         print_report(in, out, false, output, report, error);
 }
 
 bool decompress(const std::string& in, const std::string& out, const Output& output, std::string& error) {
-  tinygltf::Model model;
   Report report;
-  if (!load(in, model, report, error)) return false;
-  if (!gltf_transcoder::decompress_model(model, report, error)) return error = in + ": " + error, false;
-  return finish(model, in, out, true, output, report, error);
+  return decompress_file(in, out, report, error) && print_report(in, out, true, output, report, error);
 }
 
 bool decoded_model(const std::string& in, tinygltf::Model& model, std::string& error) {

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "gltf_transcoder.h"
 
 namespace tinygltf {
@@ -22,6 +24,17 @@ struct Output {
   std::string report_path;  // a JSON report, when not empty
 };
 
+// The work of compress and decompress on one file, nothing printed: load, transcode, save (the
+// output's folder made first when `make_folder`, and only once the output is complete).
+bool compress_file(const std::string& in, const std::string& out, const gltf_transcoder::CompressOptions& options,
+                   gltf_transcoder::Report& report, std::string& error, const gltf_transcoder::Progress& progress = {},
+                   bool make_folder = false);
+bool decompress_file(const std::string& in, const std::string& out, gltf_transcoder::Report& report, std::string& error,
+                     bool make_folder = false);
+// The JSON form of a report (--report).
+nlohmann::ordered_json report_json(const gltf_transcoder::Report& report);
+
+// compress_file / decompress_file, then what was done printed unless quiet, and the report.
 bool compress(const std::string& in, const std::string& out, const gltf_transcoder::CompressOptions& options,
               const Output& output, std::string& error);
 bool decompress(const std::string& in, const std::string& out, const Output& output, std::string& error);

@@ -15,6 +15,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,7 @@
 #include "atomic_file.h"
 #include "gencode.h"
 #include "meshopt_input.h"
+#include "task_pool.h"
 
 namespace gltf_transcoder {
 
@@ -265,6 +267,9 @@ AttributePlan plan_attribute(const std::string& semantic, const Accessor& a, boo
   // Normalised integers asked for at least their own precision decode exactly as stored (the
   // codec puts them on the type's own grid). Feature ids are integers whatever their type.
   if (starts_with(semantic, "_FEATURE_ID_")) return {gencode::AttributeKind::Integer, 0, true};
+  // --keep-quantization: a normalised integer's own grid, at its own bits (lossless).
+  if (o.keep_quantization && !is_float && a.normalized)
+    return {gencode::AttributeKind::Generic, std::max(bits, 8 * uint32_t(component_bytes(a.componentType))), false};
   return {gencode::AttributeKind::Generic, bits, false};
 }
 
@@ -325,6 +330,12 @@ void append_typed(std::vector<uint8_t>& out, const std::vector<double>& values, 
   for (double v : values) {
     switch (component_type) {
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: *p = uint8_t(v); break;
+      case TINYGLTF_COMPONENT_TYPE_BYTE: *p = uint8_t(int8_t(v)); break;
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        const int16_t x = int16_t(v);
+        std::memcpy(p, &x, 2);
+        break;
+      }
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
         const uint16_t x = uint16_t(v);
         std::memcpy(p, &x, 2);
@@ -478,6 +489,31 @@ void keep_in_domain(const std::string& semantic, uint32_t components, std::vecto
   std::memcpy(bytes.data(), v.data(), n * 4);
 }
 
+// Integer positions (KHR_mesh_quantization input under --keep-quantization) are coded on a grid
+// of step 1, so they decode to whole numbers; those must fit the accessor's type, or the stream
+// does not describe it. FLOAT accessors take any decoded value.
+bool is_integer_position_type(int component_type) {
+  return component_type == TINYGLTF_COMPONENT_TYPE_BYTE || component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+         component_type == TINYGLTF_COMPONENT_TYPE_SHORT || component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+}
+
+bool positions_fit_accessor(const Accessor& pa, const std::vector<double>& positions, std::string& error) {
+  if (pa.type != TINYGLTF_TYPE_VEC3) return error = "the POSITION accessor is not a VEC3", false;
+  if (pa.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) return true;
+  if (!is_integer_position_type(pa.componentType))
+    return error = "the POSITION accessor is neither FLOAT nor an 8- or 16-bit integer type", false;
+  const double hi = integer_max(pa.componentType);
+  const double lo = pa.componentType == TINYGLTF_COMPONENT_TYPE_BYTE    ? -128.0
+                    : pa.componentType == TINYGLTF_COMPONENT_TYPE_SHORT ? -32768.0
+                                                                        : 0.0;
+  for (size_t i = 0; i < positions.size(); ++i)
+    if (!(positions[i] >= lo && positions[i] <= hi && positions[i] == std::floor(positions[i])))
+      return error = "decoded position " + std::to_string(i / 3) + " is not a whole number in the range of the " +
+                     "POSITION accessor's integer type",
+             false;
+  return true;
+}
+
 // Decodes one stream and returns each accessor's data (in accessor order of `coded`, then the
 // indices), checking it against the accessors' descriptions.
 bool decode_primitive(const Model& model, const uint8_t* data, size_t size, const std::vector<CodedAttribute>& coded,
@@ -492,6 +528,7 @@ bool decode_primitive(const Model& model, const uint8_t* data, size_t size, cons
                    std::to_string(decoded.info.grid.dimension) + ", POSITION says " + std::to_string(pa.count),
            false;
   positions.assign(decoded.positions.begin(), decoded.positions.end());
+  if (!positions_fit_accessor(pa, positions, error)) return false;
   outputs.clear();
   for (const CodedAttribute& c : coded) {
     size_t k = 0;
@@ -605,13 +642,16 @@ struct SceneGrid {
   size_t primitives = 0;  // in all meshes, for the progress report
 };
 
-bool scene_grid(const Model& model, uint32_t position_bits, SceneGrid& grid, std::string& error) {
+bool scene_grid(const Model& model, uint32_t position_bits, bool keep_quantization, SceneGrid& grid,
+                std::string& error) {
   std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
   for (const tinygltf::Mesh& m : model.meshes)
     for (const Primitive& p : m.primitives) {
       ++grid.primitives;
       auto it = p.attributes.find("POSITION");
       if (it == p.attributes.end()) continue;
+      // Integer positions kept on their own grid (--keep-quantization) are not on this one.
+      if (keep_quantization && is_integer_position_type(model.accessors[size_t(it->second)].componentType)) continue;
       std::vector<double> v;
       if (!read_accessor(model, it->second, false, v, error)) return false;
       for (size_t i = 0; i < v.size(); ++i)
@@ -629,6 +669,7 @@ bool scene_grid(const Model& model, uint32_t position_bits, SceneGrid& grid, std
 struct PrimitiveData {
   int position_accessor = -1;
   std::vector<double> positions;
+  bool integer_positions = false;  // --keep-quantization: the stored integers, on a grid of step 1
   uint32_t cell_size = 0;
   std::vector<uint32_t> cells;
   std::vector<std::vector<double>> values;
@@ -655,7 +696,8 @@ Read read_primitive(const Model& model, const Primitive& p, const CompressOption
     return why = "POSITION is not a VEC3 of float, byte or short", Read::skip;
   d.position_accessor = pos_it->second;
   const size_t n = pos_acc.count;
-  if (!read_accessor(model, pos_it->second, false, d.positions, error)) return Read::fail;
+  d.integer_positions = options.keep_quantization && ct != TINYGLTF_COMPONENT_TYPE_FLOAT;
+  if (!read_accessor(model, pos_it->second, d.integer_positions, d.positions, error)) return Read::fail;
   if (!primitive_cells(model, p, n, d.cell_size, d.cells, mode, why)) return Read::skip;
 
   bool ok = true;
@@ -699,7 +741,25 @@ Read read_primitive(const Model& model, const Primitive& p, const CompressOption
 gencode::Status encode_primitive(const PrimitiveData& d, const CompressOptions& options, const SceneGrid& grid,
                                  gencode::EncodeResult& result) {
   gencode::EncodeOptions eo = options.encode;
-  if (!options.per_primitive_grid) eo.grid_origin = grid.origin, eo.grid_step = grid.step;
+  if (d.integer_positions) {
+    // The input's own grid: step 1 from the smallest stored integer, as many bits as its
+    // extent needs (at most the type's 16): lossless.
+    eo.grid_origin.assign(3, 0.0);
+    double extent = 0;
+    for (int a = 0; a < 3; ++a) {
+      double lo = 0, hi = 0;
+      for (size_t i = size_t(a); i < d.positions.size(); i += 3)
+        lo = i == size_t(a) ? d.positions[i] : std::min(lo, d.positions[i]),
+        hi = i == size_t(a) ? d.positions[i] : std::max(hi, d.positions[i]);
+      eo.grid_origin[size_t(a)] = lo;
+      extent = std::max(extent, hi - lo);
+    }
+    eo.grid_step = 1.0;
+    eo.bits = 1;
+    while (double((uint64_t(1) << eo.bits) - 1) < extent) ++eo.bits;
+  } else if (!options.per_primitive_grid) {
+    eo.grid_origin = grid.origin, eo.grid_step = grid.step;
+  }
   return gencode::encode(d.input, eo, result);
 }
 
@@ -737,9 +797,12 @@ Rewired rewire_accessors(Model& model, std::vector<int>& uses, Primitive& p, Pri
   Rewired w;
   w.position_accessor = claim_accessor(model, uses, d.position_accessor);
   p.attributes["POSITION"] = w.position_accessor;
-  // The stream's positions decode as float32, in the accessor's own (possibly quantised) space.
-  model.accessors[size_t(w.position_accessor)].componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  model.accessors[size_t(w.position_accessor)].normalized = false;
+  // The stream's positions decode as float32, in the accessor's own (possibly quantised) space;
+  // integer ones kept on their grid are written back with their own type.
+  if (!d.integer_positions) {
+    model.accessors[size_t(w.position_accessor)].componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    model.accessors[size_t(w.position_accessor)].normalized = false;
+  }
   for (CodedAttribute& c : d.coded) {
     c.accessor = claim_accessor(model, uses, c.accessor);
     if (c.target < 0) p.attributes[c.semantic] = c.accessor;
@@ -784,13 +847,16 @@ struct Decoded {
   std::vector<double> positions;
 };
 
-// Decodes what was written: the bounds come from the decoded data, and a stream that does not
-// decode to its accessors is caught here rather than by a user.
-bool self_check(Model& model, const std::vector<uint8_t>& stream, const PrimitiveData& d, const Rewired& w,
+// Decodes what was written: the bounds come from the decoded data (set_decoded_bounds), and a
+// stream that does not decode to its accessors is caught here rather than by a user. Reads the
+// model only, so the primitives of an asset are checked in parallel.
+bool self_check(const Model& model, const std::vector<uint8_t>& stream, const PrimitiveData& d, const Rewired& w,
                 Decoded& out, std::string& error) {
-  if (!decode_primitive(model, stream.data(), stream.size(), d.coded, w.position_accessor, w.indices_accessor,
-                        out.outputs, out.index_bytes, out.positions, error))
-    return false;
+  return decode_primitive(model, stream.data(), stream.size(), d.coded, w.position_accessor, w.indices_accessor,
+                          out.outputs, out.index_bytes, out.positions, error);
+}
+
+void set_decoded_bounds(Model& model, const PrimitiveData& d, const Rewired& w, const Decoded& out) {
   set_bounds(model.accessors[size_t(w.position_accessor)], out.positions, 3);
   for (size_t k = 0; k < d.coded.size(); ++k) {
     Accessor& a = model.accessors[size_t(d.coded[k].accessor)];
@@ -802,7 +868,6 @@ bool self_check(Model& model, const std::vector<uint8_t>& stream, const Primitiv
       v.push_back(read_component(out.outputs[k].data() + off, a.componentType));
     set_bounds(a, v, comps);
   }
-  return true;
 }
 
 // The primitive's EXT_gencode_compression object; its bufferView is a placeholder (-1 - the
@@ -839,8 +904,9 @@ struct FallbackCopy {
 void keep_fallback_copy(const Model& model, const PrimitiveData& d, const Rewired& w, Decoded& decoded,
                         FallbackCopy& fallback) {
   std::vector<uint8_t> pos_bytes;
-  append_typed(pos_bytes, decoded.positions, TINYGLTF_COMPONENT_TYPE_FLOAT);
-  fallback.slots.push_back({w.position_accessor, fallback.data.size(), 0});
+  append_typed(pos_bytes, decoded.positions, model.accessors[size_t(w.position_accessor)].componentType);
+  const size_t pos_stride = align_vertex_elements(model, w.position_accessor, pos_bytes);
+  fallback.slots.push_back({w.position_accessor, fallback.data.size(), pos_stride});
   fallback.data.push_back(std::move(pos_bytes));
   for (size_t k = 0; k < d.coded.size(); ++k) {
     const size_t stride = align_vertex_elements(model, d.coded[k].accessor, decoded.outputs[k]);
@@ -903,57 +969,132 @@ void add_fallback_buffer(Model& model, const FallbackCopy& fallback) {
 
 }  // namespace
 
+namespace {
+
+// Per primitive in mesh order: the compression extension it came with and the bytes of its
+// compressed data there (its buffer view), or empty and 0.
+std::vector<std::pair<std::string, size_t>> input_compression(const Model& model) {
+  std::vector<std::pair<std::string, size_t>> forms;
+  for (const tinygltf::Mesh& m : model.meshes)
+    for (const Primitive& p : m.primitives) {
+      forms.emplace_back();
+      for (const char* name : {"KHR_draco_mesh_compression", kExtensionName}) {
+        auto it = p.extensions.find(name);
+        if (it == p.extensions.end()) continue;
+        forms.back().first = name;
+        const Value& view = it->second.Get("bufferView");
+        if (view.IsInt() && view.Get<int>() >= 0 && size_t(view.Get<int>()) < model.bufferViews.size())
+          forms.back().second = model.bufferViews[size_t(view.Get<int>())].byteLength;
+      }
+    }
+  return forms;
+}
+
+// One primitive's way through compress_model.
+struct PrimitiveWork {
+  size_t mesh = 0, primitive = 0;
+  PrimitiveReport report;
+  PrimitiveData data;
+  Read read = Read::ok;
+  std::string why, error;  // why it is skipped; what failed
+  gencode::EncodeResult result;
+  Rewired rewired;
+  Decoded decoded;
+};
+
+// fn(i) for every i < n: on the pool when there is one, else in turn.
+void for_each_index(TaskPool* pool, size_t n, const std::function<void(size_t)>& fn) {
+  if (pool) pool->run(n, fn);
+  else
+    for (size_t i = 0; i < n; ++i) fn(i);
+}
+
+}  // namespace
+
+// The steps that read the model only (reading the accessors and encoding; decoding the streams
+// again) run for every primitive at once, on the pool; those that change it (rewiring the
+// accessors, the bounds, the extension, the buffers) in primitive order, so that the asset is
+// the same byte for byte whatever the number of threads.
 bool compress_model(Model& model, const CompressOptions& options, Report& report, std::string& error,
                     const Progress& progress) {
-  for (const std::string& e : model.extensionsRequired)
-    if (e == kExtensionName)
-      return error = "the asset is already compressed with " + std::string(kExtensionName), false;
   if (!check_references(model, error)) return false;
+  const std::vector<std::pair<std::string, size_t>> came_as = input_compression(model);
+  if (std::any_of(came_as.begin(), came_as.end(), [](const auto& c) { return c.first == kExtensionName; })) {
+    // Already EXT_gencode_compression: decoded first, then coded at these settings.
+    Report decoded;
+    if (!decompress_model(model, decoded, error)) return error = "decoding the compressed input: " + error, false;
+    report.warnings.push_back(std::string("the input was already ") + kExtensionName +
+                              ": decoded, then coded again at the settings given");
+  }
   drop_draco_extension(model);
   SceneGrid grid;
-  if (!scene_grid(model, options.encode.bits, grid, error)) return false;
+  if (!scene_grid(model, options.encode.bits, options.keep_quantization, grid, error)) return false;
 
+  std::vector<PrimitiveWork> work;
+  work.reserve(grid.primitives);
+  for (size_t mi = 0; mi < model.meshes.size(); ++mi)
+    for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+      work.emplace_back();
+      work.back().mesh = mi, work.back().primitive = pi;
+    }
+  auto where = [](const PrimitiveWork& w) {
+    return "mesh " + std::to_string(w.mesh) + " primitive " + std::to_string(w.primitive);
+  };
+  std::mutex progress_mutex;
+  size_t encoded = 0;
+  if (progress) progress(0, work.size());
+  for_each_index(options.pool, work.size(), [&](size_t i) {
+    PrimitiveWork& w = work[i];
+    const Primitive& p = model.meshes[w.mesh].primitives[w.primitive];
+    w.report.mesh = int(w.mesh), w.report.primitive = int(w.primitive), w.report.mode = mode_name(p.mode);
+    w.read = read_primitive(model, p, options, w.data, w.report.mode, w.why, w.error);
+    if (w.read == Read::ok) {
+      const gencode::Status st = encode_primitive(w.data, options, grid, w.result);
+      if (!st) w.read = Read::fail, w.error = st.message;
+    }
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(++encoded, work.size());
+    }
+  });
   std::vector<int> uses = accessor_uses(model);
+  for (PrimitiveWork& w : work) {
+    if (w.read == Read::fail) return error = w.error.empty() ? where(w) : where(w) + ": " + w.error, false;
+    if (w.read == Read::skip) continue;
+    Primitive& p = model.meshes[w.mesh].primitives[w.primitive];
+    report_primitive(model, p, w.data, w.result, w.report);
+    w.rewired = rewire_accessors(model, uses, p, w.data, w.result.order.size());
+  }
+  for_each_index(options.pool, work.size(), [&](size_t i) {
+    PrimitiveWork& w = work[i];
+    if (w.read == Read::ok && !self_check(model, w.result.stream, w.data, w.rewired, w.decoded, w.error))
+      w.read = Read::fail;
+  });
   std::vector<std::vector<uint8_t>> streams;
   std::vector<std::pair<size_t, size_t>> coded_primitives;
   FallbackCopy fallback;
-  size_t done = 0;
-  for (size_t mi = 0; mi < model.meshes.size(); ++mi) {
-    for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
-      if (progress) progress(done, grid.primitives);
-      ++done;
-      Primitive& p = model.meshes[mi].primitives[pi];
-      const std::string where = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi);
-      PrimitiveReport r;
-      r.mesh = int(mi), r.primitive = int(pi), r.mode = mode_name(p.mode);
-      PrimitiveData d;
-      std::string why;
-      const Read read = read_primitive(model, p, options, d, r.mode, why, error);
-      if (read == Read::fail) return false;
-      if (read == Read::skip) {
-        r.skipped = why;
-        report.warnings.push_back(where + " left uncompressed: " + why);
-        report.primitives.push_back(r);
-        continue;
-      }
-      gencode::EncodeResult result;
-      const gencode::Status st = encode_primitive(d, options, grid, result);
-      if (!st) return error = where + ": " + st.message, false;
-      report_primitive(model, p, d, result, r);
-      const Rewired w = rewire_accessors(model, uses, p, d, result.order.size());
-      Decoded decoded;
-      if (!self_check(model, result.stream, d, w, decoded, error))
-        return error = where + ": self-check: " + error, false;
-      extension_json(p, d.coded, streams.size());
-      streams.push_back(std::move(result.stream));
-      coded_primitives.emplace_back(mi, pi);
-      if (options.fallback) keep_fallback_copy(model, d, w, decoded, fallback);
-      report.primitives.push_back(r);
+  for (size_t i = 0; i < work.size(); ++i) {
+    PrimitiveWork& w = work[i];
+    if (w.read == Read::fail) return error = where(w) + ": self-check: " + w.error, false;
+    w.report.input_compression = came_as[i].first, w.report.input_compressed_bytes = came_as[i].second;
+    if (w.read == Read::skip) {
+      w.report.skipped = w.why;
+      report.warnings.push_back(where(w) + " left uncompressed: " + w.why);
+      report.primitives.push_back(w.report);
+      continue;
     }
+    Primitive& p = model.meshes[w.mesh].primitives[w.primitive];
+    set_decoded_bounds(model, w.data, w.rewired, w.decoded);
+    extension_json(p, w.data.coded, streams.size());
+    streams.push_back(std::move(w.result.stream));
+    coded_primitives.emplace_back(w.mesh, w.primitive);
+    if (options.fallback) keep_fallback_copy(model, w.data, w.rewired, w.decoded, fallback);
+    report.primitives.push_back(w.report);
+    w = PrimitiveWork{};  // its arrays are not needed any more
   }
-  if (progress) progress(grid.primitives, grid.primitives);
   if (!place_streams(model, std::move(streams), coded_primitives, options.fallback, error)) return false;
   if (options.fallback && !fallback.data.empty()) add_fallback_buffer(model, fallback);
+  for (const std::vector<uint8_t>& f : fallback.data) report.fallback_bytes += f.size();
   return true;
 }
 
@@ -1053,8 +1194,10 @@ bool decompress_model(Model& model, Report& report, std::string& error) {
                             outputs, index_bytes, positions, error))
         return error = where + error, false;
       std::vector<uint8_t> pos_bytes;
-      append_typed(pos_bytes, positions, TINYGLTF_COMPONENT_TYPE_FLOAT);
+      append_typed(pos_bytes, positions, model.accessors[size_t(pos->second)].componentType);
       const size_t first_output = extra.size();
+      stride_of_extra.resize(extra.size() + 1, 0);
+      stride_of_extra[extra.size()] = align_vertex_elements(model, pos->second, pos_bytes);
       extra.push_back(std::move(pos_bytes));
       accessor_of_extra.push_back(pos->second);
       for (size_t k = 0; k < coded.size(); ++k) {
@@ -1210,7 +1353,8 @@ void put32(std::vector<uint8_t>& v, uint32_t x) {
 }
 }  // namespace
 
-bool load_model(const std::string& path, Model& model, std::string& error, std::vector<std::string>& warnings) {
+bool load_model(const std::string& path, Model& model, std::string& error, std::vector<std::string>& warnings,
+                std::vector<std::string>* decoded) {
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_image_bytes, nullptr);
   std::vector<uint8_t> bytes;
@@ -1241,6 +1385,7 @@ bool load_model(const std::string& path, Model& model, std::string& error, std::
   }
   bool meshopt = false;
   if (!decode_meshopt_views(doc, bin, binary, base_dir, meshopt, error)) return error = path + ": " + error, false;
+  if (meshopt && decoded) decoded->push_back("EXT_meshopt_compression");
   if (meshopt && binary) {
     while (bin.size() % 4) bin.push_back(0);
     bytes.resize(bin_at);
@@ -1357,6 +1502,42 @@ bool save_model(const Model& model, const std::string& path, const std::string& 
       }
     }
   return write_model_files(writer, out, path, binary, error);
+}
+
+std::string larger_output_warning(const Report& report) {
+  if (report.output_bytes <= report.input_bytes) return {};
+  std::vector<std::string> why;
+  for (const PrimitiveReport& p : report.primitives) {
+    const std::string where = "mesh " + std::to_string(p.mesh) + " primitive " + std::to_string(p.primitive);
+    if (!p.skipped.empty()) {
+      why.push_back(where + " is left as it was (" + p.skipped + ")");
+    } else if (!p.input_compression.empty() && p.stream_bytes > p.input_compressed_bytes) {
+      why.push_back(where + " came " + p.input_compression + "-compressed in " +
+                    std::to_string(p.input_compressed_bytes) + " bytes, its stream takes " +
+                    std::to_string(p.stream_bytes));
+    } else if (p.stream_bytes >= p.raw_bytes) {
+      why.push_back(where + " is tiny (" + std::to_string(p.vertices) + " vertices): its stream (" +
+                    std::to_string(p.stream_bytes) + " bytes) is no smaller than its data (" +
+                    std::to_string(p.raw_bytes) + " bytes), the stream's fixed costs dominate");
+    }
+  }
+  for (const std::string& e : report.decoded_on_load) {
+    std::string largest;
+    size_t most = 0;
+    for (const PrimitiveReport& p : report.primitives)
+      if (p.skipped.empty() && p.stream_bytes > most)
+        most = p.stream_bytes, largest = "mesh " + std::to_string(p.mesh) + " primitive " + std::to_string(p.primitive);
+    why.push_back("the input's buffers were " + e + "-compressed (decoded on loading, sizes per primitive unknown)" +
+                  (largest.empty() ? std::string()
+                                   : "; the largest stream is " + largest + "'s, " + std::to_string(most) + " bytes"));
+  }
+  if (report.fallback_bytes)
+    why.push_back("--fallback keeps an uncompressed copy (" + std::to_string(report.fallback_bytes) + " bytes)");
+  if (why.empty()) why.push_back("no primitive grew: the rest of the asset (its JSON, buffer alignment) did");
+  std::string text = "the output (" + std::to_string(report.output_bytes) + " bytes) is larger than the input (" +
+                     std::to_string(report.input_bytes) + " bytes): ";
+  for (size_t k = 0; k < why.size(); ++k) text += (k ? "; " : "") + why[k];
+  return text;
 }
 
 size_t asset_bytes(const std::string& path) {

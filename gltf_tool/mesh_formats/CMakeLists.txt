@@ -12,4 +12,9 @@ add_library(gencode_io STATIC
   medit.cpp
   validation.cpp
   triangulation.cpp)
-target_include_directories(gencode_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gencode_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+# Installed (no headers) for the glTF binding's writes, when the tools are built.
+if(GENCODE_TOOLS)
+  set_target_properties(gencode_io PROPERTIES EXPORT_NAME io)
+  install(TARGETS gencode_io EXPORT gencodeGltfTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()

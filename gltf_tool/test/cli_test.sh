@@ -137,8 +137,21 @@ check gltf-dump 0 "$bin" dump "$tmp/box.glb"
 expect_text gltf-dump "$tmp/out" "gencode-gltf-dump 1"
 check decompress 0 "$bin" decompress "$tmp/box.glb" "$tmp/plain.glb"
 check compress-again 0 "$bin" compress "$tmp/plain.glb" "$tmp/again.glb" --quiet
-check compress-compressed 1 "$bin" compress "$tmp/box.glb" "$tmp/twice.glb"
-expect_text compress-compressed "$tmp/err" "already compressed"
+# Already-compressed input is decoded and coded again at the settings given (issue 14.2); an
+# output larger than its input says which primitive and why.
+check compress-compressed 0 "$bin" compress "$tmp/box.glb" "$tmp/twice.glb" -qp 8
+expect_text compress-compressed "$tmp/err" "already EXT_gencode_compression: decoded, then coded again"
+stream_bytes() { "$bin" info "$1" --json | grep -o '"stream_bytes": [0-9]*' | grep -o '[0-9]*$'; }
+[ "$(stream_bytes "$tmp/twice.glb")" -lt "$(stream_bytes "$tmp/box.glb")" ] ||
+  { echo "FAIL compress-compressed: -qp 8 is not smaller than -qp 14"; failures=$((failures + 1)); }
+check compress-compressed-decodes 0 "$bin" decompress "$tmp/twice.glb" "$tmp/twice_plain.glb"
+check compress-larger 0 "$bin" compress "$tmp/twice.glb" "$tmp/finer.glb" -qp 24
+expect_text compress-larger "$tmp/err" "is larger than the input"
+expect_text compress-larger "$tmp/err" "mesh 0 primitive 0 came EXT_gencode_compression-compressed in"
+check compress-larger-fallback 0 "$bin" compress "$data/gltf/Box.glb" "$tmp/fallback.gltf" --fallback
+expect_text compress-larger-fallback "$tmp/err" "is larger than the input.*--fallback keeps an uncompressed copy"
+check compress-smaller-no-warning 0 "$bin" compress "$data/gltf/Box.glb" "$tmp/small.glb"
+if grep -q "larger than" "$tmp/err"; then echo "FAIL compress-smaller-no-warning"; failures=$((failures + 1)); fi
 check compress-draco 0 "$bin" compress "$data/gltf/Box_draco.glb" "$tmp/from_draco.glb" --quiet
 check compress-bad-bits 2 "$bin" compress "$data/gltf/Box.glb" "$tmp/x.glb" -qn 1
 expect_text compress-bad-bits "$tmp/err" "from 2 to 30"
@@ -160,5 +173,51 @@ check compress-onto-itself-decodes 0 "$bin" decompress "$tmp/self.glb" "$tmp/sel
 "$bin" compress "$data/gltf/Box.glb" "$tmp/selfg.gltf" --quiet && "$bin" decompress "$tmp/selfg.gltf" "$tmp/selfg.gltf" --quiet
 check gltf-onto-itself 0 "$bin" compress "$tmp/selfg.gltf" "$tmp/selfg.gltf" --quiet
 check gltf-onto-itself-decodes 0 "$bin" dump "$tmp/selfg.gltf"
+# --keep-quantization: the int16 positions decompress as the same int16 values (bounds of
+# -32767..32767, where the default path writes floats of -1..1); exactness is the gtest's.
+check keep-quantization 0 "$bin" compress "$data/gltf_encodings/Box_quantized.glb" "$tmp/kq.glb" --keep-quantization
+check keep-quantization-decodes 0 "$bin" decompress "$tmp/kq.glb" "$tmp/kq_plain.gltf" --quiet
+"$bin" compress "$data/gltf_encodings/Box_quantized.glb" "$tmp/dq.glb" --quiet
+"$bin" decompress "$tmp/dq.glb" "$tmp/dq_plain.gltf" --quiet
+grep -q '"min":\[-32767,-32767,-32767\]' <(tr -d ' \n' <"$tmp/kq_plain.gltf") ||
+  { echo "FAIL keep-quantization: the positions are not the int16 grid"; failures=$((failures + 1)); }
+grep -q '"min":\[-32767' <(tr -d ' \n' <"$tmp/dq_plain.gltf") &&
+  { echo "FAIL keep-quantization: the default path kept the int16 grid too"; failures=$((failures + 1)); }
+# Batches (issue 14.5): a folder or several files into a folder, -j N; the outputs are those of
+# one file at a time, byte for byte; a bad file fails alone (exit 1, no output of its own).
+check batch-serial 0 "$bin" compress "$data/gltf" "$tmp/batch1/" -j 1
+expect_text batch-serial "$tmp/out" "^total .*0 failed"
+expect_text batch-serial "$tmp/out" "CesiumMan/CesiumMan.glb "
+check batch-parallel 0 "$bin" compress "$data/gltf" "$tmp/batch2" -j 2 --quiet
+[ -s "$tmp/out" ] && { echo "FAIL batch-parallel: --quiet printed a table"; failures=$((failures + 1)); }
+if diff -r "$tmp/batch1" "$tmp/batch2" >/dev/null && [ "$(find "$tmp/batch1" -name '*.gl*' | wc -l)" -ge 5 ]; then
+  echo "ok   batch-identical"
+else
+  echo "FAIL batch-identical: -j 1 and -j 2 outputs differ (or are missing)"; failures=$((failures + 1))
+fi
+"$bin" compress "$data/gltf/CesiumMan/CesiumMan.glb" "$tmp/cesium_single.glb" --quiet
+cmp -s "$tmp/cesium_single.glb" "$tmp/batch2/CesiumMan/CesiumMan.glb" ||
+  { echo "FAIL batch-equals-single: the batch output differs from compress on the file alone"; failures=$((failures + 1)); }
+check single-parallel 0 "$bin" compress "$data/gltf/CesiumMan/CesiumMan.glb" "$tmp/cesium_j3.glb" -j 3 --quiet
+cmp -s "$tmp/cesium_single.glb" "$tmp/cesium_j3.glb" ||
+  { echo "FAIL single-parallel: -j 3 differs from -j 1"; failures=$((failures + 1)); }
+check batch-files 0 "$bin" compress "$data/gltf/Box.glb" "$data/gltf/Box_draco.glb" "$tmp/several/"
+[ -f "$tmp/several/Box.glb" ] && [ -f "$tmp/several/Box_draco.glb" ] ||
+  { echo "FAIL batch-files: outputs missing"; failures=$((failures + 1)); }
+mkdir -p "$tmp/mixed_in"
+cp "$data/gltf/Box.glb" "$tmp/mixed_in/good.glb"
+head -c 300 "$data/gltf/Box.glb" >"$tmp/mixed_in/bad.glb"
+check batch-one-bad 1 "$bin" compress "$tmp/mixed_in" "$tmp/mixed_out" -j 2
+expect_text batch-one-bad "$tmp/err" "error: .*bad.glb"
+expect_text batch-one-bad "$tmp/out" "bad.glb .*failed"
+[ -f "$tmp/mixed_out/good.glb" ] || { echo "FAIL batch-one-bad: the good file has no output"; failures=$((failures + 1)); }
+[ "$(ls -A "$tmp/mixed_out")" = good.glb ] ||
+  { echo "FAIL batch-one-bad: left behind: $(ls -A "$tmp/mixed_out")"; failures=$((failures + 1)); }
+check batch-decompress 0 "$bin" decompress "$tmp/batch1" "$tmp/batch_plain" -j 2 --quiet
+[ -f "$tmp/batch_plain/CesiumMan/CesiumMan.glb" ] || { echo "FAIL batch-decompress"; failures=$((failures + 1)); }
+check batch-same-output 2 "$bin" compress "$data/gltf/Box.glb" "$tmp/several/Box.glb" "$tmp/clash/"
+expect_text batch-same-output "$tmp/err" "would both be written"
+check batch-out-not-folder 2 "$bin" compress "$data/gltf" "$tmp/small.glb"
+check batch-bad-jobs 2 "$bin" compress "$data/gltf" "$tmp/x/" -j 0
 if ls -A "$tmp" | grep -q 'tmp-'; then echo "FAIL temporaries left behind: $(ls -A "$tmp" | grep tmp-)"; failures=$((failures + 1)); fi
 [ "$failures" -eq 0 ] && echo "all CLI tests passed" || { echo "$failures CLI test(s) failed"; exit 1; }

@@ -14,6 +14,7 @@
 
 #include "gencode.h"
 #include "gltf_transcoder.h"
+#include "task_pool.h"
 
 namespace {
 
@@ -749,6 +750,220 @@ TEST(GltfTranscoder, MeshoptInputIsDecodedAndCompressed) {
   EXPECT_EQ(report.primitives[0].cells, 12u);
   ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
   expect_vertex_data_aligned(model);
+}
+
+// The shipped glTF assets, those of other encodings, and the corpus's when it is there.
+std::vector<fs::path> gltf_files() {
+  std::vector<fs::path> roots = {fs::path(GENCODE_TESTDATA_DIR) / "gltf",
+                                 fs::path(GENCODE_TESTDATA_DIR) / "gltf_encodings"};
+  const fs::path corpus = fs::path(GENCODE_CORPUS_DIR) / "gltf";
+  if (fs::exists(corpus)) roots.push_back(corpus);
+  std::vector<fs::path> files;
+  for (const fs::path& root : roots)
+    for (const auto& entry : fs::recursive_directory_iterator(root))
+      if (entry.path().extension() == ".gltf" || entry.path().extension() == ".glb") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Primitives encoded on a pool of threads (batch transcoding, -j N) give the very model the
+// serial run gives: every accessor, buffer byte and extension object.
+TEST(GltfTranscoder, ParallelCompressionIsIdenticalToSerial) {
+  gltf_transcoder::TaskPool pool(3);
+  size_t primitives = 0;
+  for (const fs::path& path : gltf_files()) {
+    SCOPED_TRACE(path.string());
+    tinygltf::Model serial;
+    std::string error;
+    std::vector<std::string> warnings;
+    ASSERT_TRUE(gltf_transcoder::load_model(path.string(), serial, error, warnings)) << error;
+    tinygltf::Model parallel = serial;
+    CompressOptions options;
+    Report a, b;
+    ASSERT_TRUE(gltf_transcoder::compress_model(serial, options, a, error)) << error;
+    options.pool = &pool;
+    ASSERT_TRUE(gltf_transcoder::compress_model(parallel, options, b, error)) << error;
+    ASSERT_EQ(serial.buffers.size(), parallel.buffers.size());
+    for (size_t i = 0; i < serial.buffers.size(); ++i) EXPECT_TRUE(serial.buffers[i].data == parallel.buffers[i].data);
+    EXPECT_TRUE(serial == parallel);
+    ASSERT_EQ(a.primitives.size(), b.primitives.size());
+    for (size_t i = 0; i < a.primitives.size(); ++i)
+      EXPECT_EQ(a.primitives[i].stream_bytes, b.primitives[i].stream_bytes);
+    EXPECT_EQ(a.warnings, b.warnings);
+    primitives += a.primitives.size();
+  }
+  EXPECT_GE(primitives, 8u);
+}
+
+// The pool runs every index once, nested ranges included, and hands an exception back.
+TEST(GltfTranscoder, TaskPoolRunsNestedRanges) {
+  gltf_transcoder::TaskPool pool(3);
+  std::vector<std::vector<int>> hits(7, std::vector<int>(50, 0));
+  pool.run(hits.size(), [&](size_t i) { pool.run(hits[i].size(), [&](size_t k) { hits[i][k] += 1; }); });
+  for (const auto& row : hits)
+    for (int h : row) EXPECT_EQ(h, 1);
+  EXPECT_THROW(pool.run(
+                   5,
+                   [](size_t i) {
+    if (i == 3) throw std::runtime_error("three");
+                   }),
+               std::runtime_error);
+}
+
+// An asset already in EXT_gencode_compression is decoded and coded again at the settings given.
+TEST(GltfTranscoder, CompressedInputIsRecompressed) {
+  const std::string path = std::string(GENCODE_TESTDATA_DIR) + "/gltf/Box.glb";
+  tinygltf::Model original;
+  std::string error;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(gltf_transcoder::load_model(path, original, error, warnings)) << error;
+  tinygltf::Model model = original;
+  CompressOptions fine, coarse;
+  coarse.encode.bits = 6, coarse.normal_bits = 4;
+  Report first, second, back;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, fine, first, error)) << error;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, coarse, second, error)) << error;
+  ASSERT_EQ(second.primitives.size(), 1u);
+  EXPECT_EQ(second.primitives[0].input_compression, gltf_transcoder::kExtensionName);
+  EXPECT_EQ(second.primitives[0].input_compressed_bytes, first.primitives[0].stream_bytes);
+  EXPECT_LT(second.primitives[0].stream_bytes, first.primitives[0].stream_bytes);
+  EXPECT_EQ(second.primitives[0].vertices, first.primitives[0].vertices);
+  size_t said = 0;
+  for (const std::string& w : second.warnings) said += w.find("already") != std::string::npos;
+  EXPECT_EQ(said, 1u);
+  ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
+  const tinygltf::Primitive& p = model.meshes[0].primitives[0];
+  EXPECT_TRUE(p.extensions.empty());
+  // Positions within the coarse grid's step of the input (the box spans 1 unit).
+  const std::vector<double> before = values_of(original, original.meshes[0].primitives[0].attributes.at("POSITION"));
+  const std::vector<double> after = values_of(model, p.attributes.at("POSITION"));
+  ASSERT_EQ(before.size(), after.size());
+  double sum_before = 0, sum_after = 0;
+  for (size_t i = 0; i < before.size(); ++i) sum_before += before[i], sum_after += after[i];
+  EXPECT_NEAR(sum_before, sum_after, double(before.size()) / 63.0);
+  std::vector<std::string> used = model.extensionsUsed;
+  EXPECT_EQ(std::count(used.begin(), used.end(), std::string(gltf_transcoder::kExtensionName)), 0);
+}
+
+// Each vertex as one row of every attribute's stored values, in the accessor's own units; the
+// rows sorted, since decoding renumbers the vertices.
+std::vector<std::vector<double>> vertex_rows(const tinygltf::Model& m, const tinygltf::Primitive& p) {
+  const size_t n = m.accessors[size_t(p.attributes.at("POSITION"))].count;
+  std::vector<std::vector<double>> rows(n);
+  for (const auto& kv : p.attributes) {
+    const std::vector<double> v = values_of(m, kv.second);
+    const size_t k = v.size() / n;
+    for (size_t i = 0; i < n; ++i) rows[i].insert(rows[i].end(), v.begin() + long(i * k), v.begin() + long(i * k + k));
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+// --keep-quantization: KHR_mesh_quantization input (int16 positions, int8 normals; the shipped
+// quantized assets) comes back exactly, each accessor with its own component type, where the
+// default requantises the positions at -qp 14 and writes them as floats.
+TEST(GltfTranscoder, KeepQuantizationIsLossless) {
+  size_t checked = 0;
+  for (const fs::path& path : gltf_files()) {
+    if (path.filename().string().find("quantized") == std::string::npos) continue;
+    SCOPED_TRACE(path.string());
+    tinygltf::Model original;
+    std::string error;
+    std::vector<std::string> warnings;
+    ASSERT_TRUE(gltf_transcoder::load_model(path.string(), original, error, warnings)) << error;
+    CompressOptions keep;
+    keep.keep_quantization = true;
+    tinygltf::Model model = original, requantised = original;
+    Report report, back, plain, plain_back;
+    ASSERT_TRUE(gltf_transcoder::compress_model(model, keep, report, error)) << error;
+    ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
+    ASSERT_TRUE(gltf_transcoder::compress_model(requantised, CompressOptions{}, plain, error)) << error;
+    ASSERT_TRUE(gltf_transcoder::decompress_model(requantised, plain_back, error)) << error;
+    for (size_t mi = 0; mi < original.meshes.size(); ++mi)
+      for (size_t pi = 0; pi < original.meshes[mi].primitives.size(); ++pi) {
+        const tinygltf::Primitive& a = original.meshes[mi].primitives[pi];
+        const tinygltf::Primitive& b = model.meshes[mi].primitives[pi];
+        ASSERT_EQ(a.attributes.size(), b.attributes.size());
+        for (const auto& kv : a.attributes) {
+          const tinygltf::Accessor& x = original.accessors[size_t(kv.second)];
+          const tinygltf::Accessor& y = model.accessors[size_t(b.attributes.at(kv.first))];
+          EXPECT_EQ(x.componentType, y.componentType) << kv.first;
+          EXPECT_EQ(x.normalized, y.normalized) << kv.first;
+        }
+        EXPECT_EQ(vertex_rows(original, a), vertex_rows(model, b)) << "mesh " << mi << " primitive " << pi;
+        const tinygltf::Accessor& rp =
+            requantised.accessors[size_t(requantised.meshes[mi].primitives[pi].attributes.at("POSITION"))];
+        EXPECT_EQ(rp.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);  // what the option changes
+        ++checked;
+      }
+    expect_vertex_data_aligned(model);
+  }
+  EXPECT_GE(checked, 1u);
+}
+
+// The shipped assets of other encodings (testdata/gltf_encodings: KHR_mesh_quantization,
+// EXT_meshopt_compression, KHR_draco_mesh_compression, as gltf-transform and draco_transcoder
+// write them) round-trip: every primitive with its vertex and index counts, positions (in their
+// float meaning) within the grid's step of the loaded input's bounds, the non-mesh content kept.
+TEST(GltfTranscoder, EncodedAssetsRoundTrip) {
+  size_t assets = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(GENCODE_TESTDATA_DIR) / "gltf_encodings")) {
+    if (entry.path().extension() != ".glb") continue;
+    SCOPED_TRACE(entry.path().string());
+    tinygltf::Model original;
+    std::string error;
+    std::vector<std::string> warnings;
+    ASSERT_TRUE(gltf_transcoder::load_model(entry.path().string(), original, error, warnings)) << error;
+    tinygltf::Model model = original;
+    CompressOptions options;
+    Report report, back;
+    ASSERT_TRUE(gltf_transcoder::compress_model(model, options, report, error)) << error;
+    for (const auto& p : report.primitives) EXPECT_TRUE(p.skipped.empty()) << p.skipped;
+    ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
+    ASSERT_EQ(model.meshes.size(), original.meshes.size());
+    auto bounds = [](const tinygltf::Model& m, int accessor) {
+      const tinygltf::Accessor& a = m.accessors[size_t(accessor)];
+      std::vector<double> v = values_of(m, accessor);
+      const double scale = !a.normalized                                               ? 1.0
+                           : a.componentType == TINYGLTF_COMPONENT_TYPE_SHORT          ? 32767.0
+                           : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 65535.0
+                           : a.componentType == TINYGLTF_COMPONENT_TYPE_BYTE           ? 127.0
+                                                                                       : 255.0;
+      std::array<double, 6> b = {1e300, 1e300, 1e300, -1e300, -1e300, -1e300};
+      for (size_t i = 0; i < v.size(); ++i) {
+        const double x = std::max(v[i] / scale, -1.0);
+        b[i % 3] = std::min(b[i % 3], x), b[3 + i % 3] = std::max(b[3 + i % 3], x);
+      }
+      return b;
+    };
+    double side = 0;
+    for (const auto& mesh : original.meshes)
+      for (const auto& p : mesh.primitives) {
+        const std::array<double, 6> b = bounds(original, p.attributes.at("POSITION"));
+        for (int k = 0; k < 3; ++k) side = std::max(side, b[size_t(k) + 3] - b[size_t(k)]);
+      }
+    const double step = side / double((1u << options.encode.bits) - 1);
+    for (size_t mi = 0; mi < original.meshes.size(); ++mi)
+      for (size_t pi = 0; pi < original.meshes[mi].primitives.size(); ++pi) {
+        const tinygltf::Primitive& a = original.meshes[mi].primitives[pi];
+        const tinygltf::Primitive& b = model.meshes[mi].primitives[pi];
+        EXPECT_EQ(model.accessors[size_t(b.attributes.at("POSITION"))].count,
+                  original.accessors[size_t(a.attributes.at("POSITION"))].count);
+        if (a.indices >= 0) {
+          EXPECT_EQ(model.accessors[size_t(b.indices)].count, original.accessors[size_t(a.indices)].count);
+        }
+        const std::array<double, 6> x = bounds(original, a.attributes.at("POSITION")),
+                                    y = bounds(model, b.attributes.at("POSITION"));
+        for (size_t k = 0; k < 6; ++k) EXPECT_NEAR(x[k], y[k], step) << "bound " << k;
+      }
+    EXPECT_EQ(model.nodes, original.nodes);
+    EXPECT_EQ(model.materials, original.materials);
+    EXPECT_EQ(model.animations.size(), original.animations.size());
+    EXPECT_EQ(model.skins.size(), original.skins.size());
+    expect_vertex_data_aligned(model);
+    ++assets;
+  }
+  EXPECT_GE(assets, 10u);
 }
 
 TEST(GltfTranscoder, RealAssetsRoundTrip) {
