@@ -14,3 +14,6 @@ add_test(NAME gltf_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator_
          ${CMAKE_SOURCE_DIR}/.tools ${GENCODE_TESTDATA_DIR}/gltf ${GENCODE_TESTDATA_DIR}/gltf_encodings
          ${GENCODE_CORPUS_DIR}/gltf)
 add_test(NAME gencode_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gencode> ${GENCODE_TESTDATA_DIR})
+# cmake --install into a temporary prefix, and a consumer project built against it (consumer/).
+add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${CMAKE_BINARY_DIR}
+         ${CMAKE_SOURCE_DIR})
