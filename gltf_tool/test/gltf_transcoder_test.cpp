@@ -680,9 +680,8 @@ TEST(GltfTranscoder, QuantizedInputIsCompressed) {
   expect_vertex_data_aligned(model);
 }
 
-// Decoded float attributes stay in the domain glTF gives them (issue 14.3), on every shipped and
-// corpus asset: colours and weights in 0..1, normals and tangents' directions unit length.
-TEST(GltfTranscoder, DecodedValuesStayInTheirDomain) {
+// The shipped glTF assets, those of other encodings, and the corpus's when it is there.
+std::vector<fs::path> gltf_files() {
   std::vector<fs::path> roots = {fs::path(GENCODE_TESTDATA_DIR) / "gltf",
                                  fs::path(GENCODE_TESTDATA_DIR) / "gltf_encodings"};
   const fs::path corpus = fs::path(GENCODE_CORPUS_DIR) / "gltf";
@@ -692,6 +691,13 @@ TEST(GltfTranscoder, DecodedValuesStayInTheirDomain) {
     for (const auto& entry : fs::recursive_directory_iterator(root))
       if (entry.path().extension() == ".gltf" || entry.path().extension() == ".glb") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Decoded float attributes stay in the domain glTF gives them (issue 14.3), on every shipped and
+// corpus asset: colours and weights in 0..1, normals and tangents' directions unit length.
+TEST(GltfTranscoder, DecodedValuesStayInTheirDomain) {
+  const std::vector<fs::path> files = gltf_files();
   size_t colours = 0, weights = 0, normals = 0;
   for (const fs::path& path : files) {
     SCOPED_TRACE(path.string());
@@ -750,20 +756,6 @@ TEST(GltfTranscoder, MeshoptInputIsDecodedAndCompressed) {
   EXPECT_EQ(report.primitives[0].cells, 12u);
   ASSERT_TRUE(gltf_transcoder::decompress_model(model, back, error)) << error;
   expect_vertex_data_aligned(model);
-}
-
-// The shipped glTF assets, those of other encodings, and the corpus's when it is there.
-std::vector<fs::path> gltf_files() {
-  std::vector<fs::path> roots = {fs::path(GENCODE_TESTDATA_DIR) / "gltf",
-                                 fs::path(GENCODE_TESTDATA_DIR) / "gltf_encodings"};
-  const fs::path corpus = fs::path(GENCODE_CORPUS_DIR) / "gltf";
-  if (fs::exists(corpus)) roots.push_back(corpus);
-  std::vector<fs::path> files;
-  for (const fs::path& root : roots)
-    for (const auto& entry : fs::recursive_directory_iterator(root))
-      if (entry.path().extension() == ".gltf" || entry.path().extension() == ".glb") files.push_back(entry.path());
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 // Primitives encoded on a pool of threads (batch transcoding, -j N) give the very model the
