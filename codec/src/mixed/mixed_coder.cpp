@@ -77,11 +77,14 @@ struct EncoderOracle {
   const uint32_t* grid = nullptr;        // welded positions' grid coordinates
   std::vector<uint32_t> triangles;       // welded ids, 3 per regular triangle
   std::vector<uint32_t> input_triangle;  // regular triangle -> input cell index
-  // Each welded edge's triangles: sorted (key, triangle) pairs, a cursor per first occurrence.
-  std::vector<uint64_t> edge_keys;
-  std::vector<uint32_t> edge_triangles;
-  std::vector<uint32_t> edge_cursor;
-  std::vector<size_t> lo_start;  // the sorted pairs of edges whose lower end is v: lo_start[v] ..
+  // Each welded edge's triangles, as (higher end, triangle) pairs bucketed by the lower end and
+  // sorted in each bucket; the first pair of an edge holds the edge's cursor (the pairs before
+  // it are decoded triangles). One record a pair, so that a lookup touches few cache lines.
+  struct EdgePair {
+    uint32_t hi, triangle, cursor;
+  };
+  std::vector<EdgePair> pairs;
+  std::vector<size_t> lo_start;  // the pairs of lower end v: lo_start[v] .. lo_start[v + 1]
   std::vector<uint8_t> decoded;
   std::vector<uint32_t> front_index;       // welded id -> front vertex (kNoIndex: not reached)
   std::vector<uint32_t> welded_of_front;   // front vertex -> welded id
@@ -94,48 +97,41 @@ struct EncoderOracle {
   std::vector<NewVertex> new_vertices;
   size_t seed_cursor = 0;
 
-  static uint64_t key(uint32_t a, uint32_t b) { return a < b ? uint64_t(a) << 32 | b : uint64_t(b) << 32 | a; }
 
   void build(size_t welded_count) {
     const size_t n = triangles.size() / 3;
-    // The (key, triangle) pairs in sorted order: bucketed by the key's lower end (a counting
-    // sort, linear), then each vertex's few pairs sorted.
+    // A counting sort on the lower end (linear), then each vertex's few pairs sorted.
     lo_start.assign(welded_count + 1, 0);
     for (uint32_t t = 0; t < n; ++t)
       for (uint32_t s = 0; s < 3; ++s)
         ++lo_start[size_t(std::min(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3])) + 1];
     for (size_t v = 0; v < welded_count; ++v) lo_start[v + 1] += lo_start[v];
-    std::vector<std::pair<uint64_t, uint32_t>> pairs(n * 3);
+    pairs.resize(n * 3);
     {
       std::vector<size_t> fill(lo_start.begin(), lo_start.end() - 1);
       for (uint32_t t = 0; t < n; ++t)
         for (uint32_t s = 0; s < 3; ++s) {
-          const uint64_t k = key(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3]);
-          pairs[fill[size_t(k >> 32)]++] = {k, t};
+          const uint32_t u = triangles[t * 3 + s], v = triangles[t * 3 + (s + 1) % 3];
+          pairs[fill[std::min(u, v)]++] = {std::max(u, v), t, 0};
         }
     }
     for (size_t v = 0; v < welded_count; ++v)
-      std::sort(pairs.begin() + ptrdiff_t(lo_start[v]), pairs.begin() + ptrdiff_t(lo_start[v + 1]));
-    edge_keys.resize(pairs.size());
-    edge_triangles.resize(pairs.size());
-    for (size_t i = 0; i < pairs.size(); ++i) edge_keys[i] = pairs[i].first, edge_triangles[i] = pairs[i].second;
-    edge_cursor.assign(pairs.size(), 0);
+      std::sort(pairs.begin() + ptrdiff_t(lo_start[v]), pairs.begin() + ptrdiff_t(lo_start[v + 1]),
+                [](const EdgePair& x, const EdgePair& y) { return x.hi != y.hi ? x.hi < y.hi : x.triangle < y.triangle; });
     decoded.assign(n, 0);
     front_index.assign(welded_count, kNoIndex);
   }
 
-  // The next triangle on edge (a, b) of welded ids that the front has not decoded.
+  // The next triangle on edge (a, b) of welded ids that the front has not decoded, in the order
+  // of the triangles' indices.
   uint32_t next_triangle(uint32_t a, uint32_t b) {
-    const uint64_t k = key(a, b);
-    // Among the few pairs of the lower end only (a search over all of them missed the cache).
-    const auto begin = edge_keys.begin() + ptrdiff_t(lo_start[k >> 32]);
-    const auto end = edge_keys.begin() + ptrdiff_t(lo_start[(k >> 32) + 1]);
-    const size_t first = size_t(std::lower_bound(begin, end, k) - edge_keys.begin());
-    const size_t last = size_t(end - edge_keys.begin());
-    if (first == last) return kNoIndex;
-    uint32_t& cursor = edge_cursor[first];
-    for (size_t i = first + cursor; i < last && edge_keys[i] == k; ++i, ++cursor)
-      if (!decoded[edge_triangles[i]]) return edge_triangles[i];
+    const uint32_t lo = std::min(a, b), hi = std::max(a, b);
+    const auto begin = pairs.begin() + ptrdiff_t(lo_start[lo]), end = pairs.begin() + ptrdiff_t(lo_start[lo + 1]);
+    const auto first = std::lower_bound(begin, end, hi, [](const EdgePair& x, uint32_t h) { return x.hi < h; });
+    if (first == end) return kNoIndex;
+    uint32_t& cursor = first->cursor;
+    for (auto i = first + cursor; i < end && i->hi == hi; ++i, ++cursor)
+      if (!decoded[i->triangle]) return i->triangle;
     return kNoIndex;
   }
 
@@ -577,8 +573,12 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // FrontRecord); the prediction mode that codes the new vertices smallest is chosen by
   // replaying only their positions in each mode; the record is then coded in that mode.
   FrontRecord record;
-  record.bits.reserve(front_triangles * 5);
+  // Measured on the corpus and on grids: 5.5 decisions a triangle, one in ten not a bit.
+  record.bits.reserve(front_triangles * 6 + 64);
+  record.others.reserve(front_triangles / 2 + front_triangles / 8 + 64);
   oracle.new_vertices.reserve(reached);
+  oracle.welded_of_front.reserve(reached);
+  oracle.decoded_triangle.reserve(front_triangles);
   FrontPass<RecordSide> pass(RecordSide{record}, front, grid, reached, front_triangles, 0, &oracle);
   pass.run();
   const uint32_t mode = choose_prediction_mode(oracle.new_vertices);

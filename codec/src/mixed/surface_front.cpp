@@ -26,8 +26,10 @@ void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_sh
   parents_.reserve(triangles);
   heads_.reserve(vertices);
   bucket_next_.reserve(vertices);
-  // A closed surface has 1.5 edges a triangle; separate triangles have 3. The table grows.
-  const size_t edges = triangles + triangles / 2 + 16;
+  // A closed surface has 1.5 edges a triangle, a surface with a boundary a few more; separate
+  // triangles have 3. The table grows (a reallocation copies it, with prev_ and next_: about a
+  // tenth of the decode time of a 10^6-triangle grid when the reserve was exactly 1.5).
+  const size_t edges = triangles + triangles / 2 + triangles / 8 + 64;
   edges_.reserve(edges);
   prev_.reserve(edges * 2);
   next_.reserve(edges * 2);
