@@ -58,10 +58,12 @@ u128 squared_distance(const int64_t* p, const int64_t* q) {
 
 // 16 |u - P|^2 against t |b - a|^2 for t = 1, 2, 4, ..., 64: how far a neighbour lies from the
 // prediction, in units of the gate's length (bin 0 within a quarter of it).
+// The comparisons hold for every t up to the first that fails: the count stops there, and
+// t |b - a|^2 is a shift (a 128-bit multiply each was a tenth of the front's decode time).
 uint32_t score_bin(u128 d2, u128 len2) {
+  const u128 d16 = d2 << 4;
   uint32_t bin = 0;
-  for (uint32_t t = 1; t <= 64 && bin < kScoreBins - 1; t <<= 1)
-    if (d2 * 16 >= len2 * t) ++bin;
+  for (u128 l = len2; bin < kScoreBins - 1 && d16 >= l; l <<= 1) ++bin;
   return bin;
 }
 
