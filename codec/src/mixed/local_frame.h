@@ -25,14 +25,7 @@ struct LocalFrame {
 };
 
 namespace frame_detail {
-// floor(x + 0.5) as an integer, exactly, without a libm call (std::floor is one unless the
-// target has SSE4.1's roundsd): the conversion truncates toward zero, so it is one too high for
-// a negative non-integer. Equal to int64_t(std::floor(x + 0.5)) wherever that is defined.
-inline int64_t round_half_up(double x) {
-  const double y = x + 0.5;
-  const int64_t t = int64_t(y);
-  return t - int64_t(double(t) > y);
-}
+inline int64_t round_half_up(double x) { return int64_t(std::floor(x + 0.5)); }
 
 // The rotation in plane (i, j) that takes (vi, vj) onto the +i axis: cos = vi / r, sin = -vj / r.
 inline PlaneRotation aligning(uint32_t i, uint32_t j, double vi, double vj) {
