@@ -16,8 +16,8 @@
 //    "nearest in either direction": each decoded vertex to the nearest input vertex and each
 //    referenced input vertex to the nearest decoded vertex. The triangles are compared as multisets
 //    of cell triples (rotated to a canonical start, winding kept).
-#include "bench_clock.h"
 #include "draco_baseline.h"
+#include "bench_clock.h"
 
 #include <algorithm>
 #include <array>

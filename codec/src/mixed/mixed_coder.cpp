@@ -99,7 +99,6 @@ struct EncoderOracle {
   std::vector<NewVertex> new_vertices;
   size_t seed_cursor = 0;
 
-
   void build(size_t welded_count) {
     const size_t n = triangles.size() / 3;
     // A counting sort on the lower end (linear), then each vertex's few pairs sorted.
@@ -118,8 +117,9 @@ struct EncoderOracle {
         }
     }
     for (size_t v = 0; v < welded_count; ++v)
-      std::sort(pairs.begin() + ptrdiff_t(lo_start[v]), pairs.begin() + ptrdiff_t(lo_start[v + 1]),
-                [](const EdgePair& x, const EdgePair& y) { return x.hi != y.hi ? x.hi < y.hi : x.triangle < y.triangle; });
+      std::sort(
+          pairs.begin() + ptrdiff_t(lo_start[v]), pairs.begin() + ptrdiff_t(lo_start[v + 1]),
+          [](const EdgePair& x, const EdgePair& y) { return x.hi != y.hi ? x.hi < y.hi : x.triangle < y.triangle; });
     decoded.assign(n, 0);
     front_index.assign(welded_count, kNoIndex);
   }
@@ -498,7 +498,9 @@ void replay_front(const FrontRecord& record, const std::vector<EncoderOracle::Ne
     }
     const FrontRecord::Other& o = record.others[other++];
     switch (o.kind) {
-      case FrontRecord::Other::kResidual: encode_residual(enc, *static_cast<ResidualContext*>(o.models), o.value); break;
+      case FrontRecord::Other::kResidual:
+        encode_residual(enc, *static_cast<ResidualContext*>(o.models), o.value);
+        break;
       case FrontRecord::Other::kExpGolomb:
         encode_exp_golomb(enc, static_cast<BitModel*>(o.models), uint32_t(o.value));
         break;
