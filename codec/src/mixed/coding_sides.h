@@ -1,7 +1,8 @@
 // The two sides of the mixed method's passes. Each pass is written once, as a template over its
 // side: the encoder's side codes the value it is given and returns it, the decoder's reads the
 // value from the stream and ignores the one given, so both sides run the same code to the same
-// state, every context and every candidate list included.
+// state, every context and every candidate list included. The encoder's front pass runs with a
+// third side, which records its decisions instead of coding them (RecordSide, below).
 #pragma once
 
 #include <cstdint>
