@@ -17,7 +17,7 @@ option(GENCODE_WASM_SIMD "Compile with -msimd128" OFF)
 set(GENCODE_WASM_MALLOC "emmalloc" CACHE STRING "Emscripten allocator (emmalloc, dlmalloc)")
 
 # As the native build (../CMakeLists.txt): bit-exact float arithmetic, no contraction.
-add_compile_options(-ffp-contract=off -fno-fast-math -fno-exceptions -fno-rtti ${GENCODE_WASM_OPT})
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-exceptions -fno-rtti)
 if(GENCODE_WASM_SIMD)
   add_compile_options(-msimd128)
 endif()
@@ -48,11 +48,37 @@ foreach(h ${codec_headers})
 endforeach()
 list(REMOVE_DUPLICATES codec_includes)
 
+set(exports _gc_malloc _gc_free _gc_error _gc_table _gc_outputs _gc_version _gc_is_core _gc_info _gc_decode)
+string(REPLACE ";" "," exports "${exports}")
+set(link_options --no-entry -sSTANDALONE_WASM=1 -sEXPORTED_FUNCTIONS=${exports} -sALLOW_MEMORY_GROWTH=1
+  -sMAXIMUM_MEMORY=4GB -sINITIAL_MEMORY=1MB -sTOTAL_STACK=256KB -sMALLOC=${GENCODE_WASM_MALLOC} -sFILESYSTEM=0
+  -sERROR_ON_UNDEFINED_SYMBOLS=1)
+
+# The full module: every stream.
 add_executable(gencode_decoder src/cpp/gencode_wasm.cpp ${codec_sources})
 target_include_directories(gencode_decoder PRIVATE ${codec_includes})
+target_compile_options(gencode_decoder PRIVATE ${GENCODE_WASM_OPT})
 set_target_properties(gencode_decoder PROPERTIES SUFFIX ".wasm")
-set(exports _gc_malloc _gc_free _gc_error _gc_table _gc_outputs _gc_version _gc_info _gc_decode)
-string(REPLACE ";" "," exports "${exports}")
-target_link_options(gencode_decoder PRIVATE ${GENCODE_WASM_OPT} --no-entry -sSTANDALONE_WASM=1
-  -sEXPORTED_FUNCTIONS=${exports} -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB -sINITIAL_MEMORY=1MB -sTOTAL_STACK=256KB
-  -sMALLOC=${GENCODE_WASM_MALLOC} -sFILESYSTEM=0 -sERROR_ON_UNDEFINED_SYMBOLS=1)
+target_link_options(gencode_decoder PRIVATE ${GENCODE_WASM_OPT} ${link_options})
+
+# The core module (gencode_core.wasm): the same sources less the classic method's connectivity
+# decoder (connectivity/coder.cpp and the candidate search and exact predicates only it uses),
+# whose entry points src/cpp/classic_connectivity_stub.cpp replaces by a refusal. It decodes
+# every stream without a connectivity section: the mixed method (what gencode compress writes for
+# triangles), point sets, every attribute; src/gencode.js hands the others (lines, and triangles
+# the classic method coded) to the full module, loaded when first needed. Its flags are the ones
+# that measured smallest without losing speed (web/README.md: -Os/-Oz decode 3 to 4 times
+# slower: libc++'s accessors stay calls): -O2's passes with a lower inlining threshold and no
+# unrolling or vectorising, and binaryen's -Oz at the link.
+set(classic_only connectivity/coder.cpp connectivity/candidate_query.cpp connectivity/incidence.cpp
+  exact/exact_geometry.cpp exact/wide_int.cpp)
+list(TRANSFORM classic_only PREPEND ${codec_dir}/src/)
+set(core_sources ${codec_sources})
+list(REMOVE_ITEM core_sources ${classic_only})
+set(GENCODE_WASM_CORE_OPT "-O2;-fno-unroll-loops;-fno-vectorize;SHELL:-mllvm -inline-threshold=75"
+  CACHE STRING "Compile options of the core module")
+add_executable(gencode_core src/cpp/gencode_wasm.cpp src/cpp/classic_connectivity_stub.cpp ${core_sources})
+target_include_directories(gencode_core PRIVATE ${codec_includes})
+target_compile_options(gencode_core PRIVATE ${GENCODE_WASM_CORE_OPT})
+set_target_properties(gencode_core PROPERTIES SUFFIX ".wasm")
+target_link_options(gencode_core PRIVATE -Oz ${link_options})

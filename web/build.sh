@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the WebAssembly decoder with Debian's Emscripten (apt-get install emscripten) into
-# web/dist/gencode_decoder.wasm, and prints its size (raw and brotli).
+# web/dist/gencode_decoder.wasm (the full module) and web/dist/gencode_core.wasm (the core
+# module: no classic connectivity decoder, see CMakeLists.txt), and prints their sizes (raw and brotli).
 #   web/build.sh [BUILD_DIR]        (default: build-wasm at the repository's root)
 # Environment: GENCODE_WASM_OPT (default -O2: as fast as -O3 here, and smaller), GENCODE_WASM_SIMD (ON/OFF, default OFF).
 set -euo pipefail
@@ -14,12 +15,22 @@ emcmake cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release "-DGENCODE_WASM_
   "-DGENCODE_WASM_SIMD=$simd" -DCMAKE_CROSSCOMPILING_EMULATOR=node -Wno-dev >/dev/null
 cmake --build "$build" -j"$(nproc)"
 mkdir -p "$here/dist"
-cp "$build/gencode_decoder.wasm" "$here/dist/gencode_decoder.wasm"
-raw=$(stat -c %s "$here/dist/gencode_decoder.wasm")
+for m in gencode_decoder gencode_core; do
+  cp "$build/$m.wasm" "$here/dist/$m.wasm"
+  raw=$(stat -c %s "$here/dist/$m.wasm")
+  if command -v brotli >/dev/null; then
+    echo "web/dist/$m.wasm: $raw bytes, $(brotli -c -q 11 "$here/dist/$m.wasm" | wc -c) brotli"
+  else
+    echo "web/dist/$m.wasm: $raw bytes"
+  fi
+done
 if command -v brotli >/dev/null; then
-  br=$(brotli -c -q 11 "$here/dist/gencode_decoder.wasm" | wc -c)
-  glue=$(cat "$here/src/gencode.js" | brotli -c -q 11 | wc -c)
-  echo "web/dist/gencode_decoder.wasm: $raw bytes, $br brotli; src/gencode.js: $glue brotli"
-else
-  echo "web/dist/gencode_decoder.wasm: $raw bytes"
+  glue=$(brotli -c -q 11 "$here/src/gencode.js" | wc -c)
+  line="src/gencode.js: $glue brotli"
+  # What a page's bundler ships: the glue minified (terser, a devDependency), when installed.
+  if [ -f "$here/node_modules/terser/bin/terser" ]; then
+    min=$(node "$here/node_modules/terser/bin/terser" "$here/src/gencode.js" --module -c -m | brotli -c -q 11 | wc -c)
+    line="$line, $min brotli minified (terser -c -m)"
+  fi
+  echo "$line"
 fi

@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // Decode speed of the WebAssembly decoder (in node and in headless Chromium) against the native
 // decoder, on the same streams, in process, measured in interleaved rounds after warm-up:
-//   node web/bench/bench.js [--repeats ROUNDS] [--warmup W] [--no-browser] [STREAM.gnc ...]
+//   node web/bench/bench.js [--module core|full] [--repeats ROUNDS] [--warmup W] [--no-browser] [STREAM.gnc ...]
 // Without files: the GEncode streams of every corpus glTF asset (`gencode compress`, default
 // options; one row per asset, its primitives' streams decoded one after the other) and, when the
 // shared corpus is there, three large scanned surfaces (`gencode encode --bits 14`). The native
@@ -20,6 +20,9 @@ const flag = (name) => { const i = args.indexOf(name); if (i < 0) return false; 
 const repeats = Number(opt('--repeats', 7)); // rounds
 const warmup = Number(opt('--warmup', 3));
 const browser = !flag('--no-browser');
+// The wasm build: the full module, or the core one (which hands the streams with a
+// connectivity section to the full module, loaded before timing).
+const wasmModule = opt('--module', 'full');
 const work = resolve(opt('--dir', join(repoDir, 'build-wasm', 'bench')));
 mkdirSync(work, { recursive: true });
 
@@ -83,8 +86,9 @@ const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return s[s.len
 const inner = 3;
 
 async function nodeDecoder(rows) {
-  const decoder = await createDecoder();
+  const decoder = await createDecoder({ module: wasmModule });
   const bytes = rows.map((r) => r.files.map((f) => readFileSync(f)));
+  for (const list of bytes) for (const b of list) await decoder.prepare(b);
   const once = (i) => { const t = performance.now(); for (const b of bytes[i]) decoder.decode(b); return performance.now() - t; };
   for (let w = 0; w < warmup; w++) rows.forEach((_, i) => once(i));
   return () => rows.map((_, i) => Math.min(...Array.from({ length: inner }, () => once(i))));
@@ -96,7 +100,7 @@ async function chromiumDecoder(rows) {
   const server = await startServer({ '/': webDir, '/bench-data/': work });
   const b = await launchBrowser();
   const page = await b.newPage();
-  await page.goto(server.url + 'bench/bench.html');
+  await page.goto(server.url + 'bench/bench.html?module=' + wasmModule);
   await page.waitForFunction('window.ready === true');
   await page.evaluate((u) => window.load(u), rows.map((r) => r.files.map((f) => '/bench-data/' + basename(f))));
   await page.evaluate((w) => window.round(w), warmup);
@@ -128,7 +132,7 @@ const perRow = (list) => rows.map((_, i) => (list.length ? median(list.map((x) =
 const native = perRow(samples.native), inNode = perRow(samples.node), inChromium = perRow(samples.chromium);
 const sum = (xs) => xs.reduce((a, b) => a + b, 0);
 const pad = (s, n) => String(s).padStart(n);
-console.log(`decode time, ms (per row: the median over ${repeats} rounds of the best of ${inner} runs; ${warmup} warm-up runs); ratio = wasm / native`);
+console.log(`module: ${wasmModule}; decode time, ms (per row: the median over ${repeats} rounds of the best of ${inner} runs; ${warmup} warm-up runs); ratio = wasm / native`);
 console.log(`${'stream'.padEnd(28)}${pad('bytes', 9)}${pad('native', 9)}${pad('node', 9)}${pad('ratio', 7)}${pad('chromium', 10)}${pad('ratio', 7)}`);
 rows.forEach((r, i) => {
   const bytes = r.files.reduce((s, f) => s + statSync(f).size, 0);

@@ -87,8 +87,15 @@ export class Decoder {
   readonly version: [number, number];
   readInfo(bytes: Bytes, limits?: Partial<Limits>): StreamInfo;
   decode(bytes: Bytes, options?: DecodeOptions): DecodedMesh;
+  /** Whether this decoder runs the core module (no classic connectivity decoder). */
+  readonly isCore: boolean;
+  /** Core module: loads the full module (once) when `bytes` needs it. */
+  prepare(bytes: Bytes): Promise<void>;
+  /** prepare(bytes), then decode(bytes, options). */
+  decodeAsync(bytes: Bytes, options?: DecodeOptions): Promise<DecodedMesh>;
 }
 
-export function createDecoder(options?: { wasm?: WasmSource; limits?: Partial<Limits> }): Promise<Decoder>;
-export function compileDecoderModule(source?: WasmSource): Promise<WebAssembly.Module>;
+export type ModuleName = 'full' | 'core';
+export function createDecoder(options?: { module?: ModuleName; wasm?: WasmSource; fullWasm?: WasmSource; limits?: Partial<Limits> }): Promise<Decoder>;
+export function compileDecoderModule(source?: WasmSource, which?: ModuleName): Promise<WebAssembly.Module>;
 export function arrayTypeOfComponentType(componentType: number): new (buffer: ArrayBuffer) => AttributeArray;

@@ -4,6 +4,7 @@
 //
 //   import { createDecoder } from 'gencode-web';
 //   const decoder = await createDecoder();            // loads ../dist/gencode_decoder.wasm
+//   const small = await createDecoder({ module: 'core' });  // ../dist/gencode_core.wasm, 1/3 the size
 //   const info = decoder.readInfo(bytes);             // the header only: sizes, attributes
 //   const mesh = decoder.decode(bytes);               // { info, positions, cells, attributes }
 //
@@ -60,17 +61,24 @@ async function loadBytes(url) {
   return new Uint8Array(await response.arrayBuffer());
 }
 
+// The two builds of the same decoder (web/CMakeLists.txt): the full module decodes every
+// stream; the core module every stream without a connectivity section (the mixed method, what
+// gencode compress writes for triangles; point sets; every attribute), in a third of the bytes.
+const MODULE_FILES = { full: 'gencode_decoder.wasm', core: 'gencode_core.wasm' };
+
 /**
  * Compiles the decoder's WebAssembly module once, to hand to createDecoder({ wasm }) in many
  * places (workers: a WebAssembly.Module can be posted to a worker).
  * @param {string|URL|ArrayBuffer|ArrayBufferView|WebAssembly.Module} [source]
- *   default: dist/gencode_decoder.wasm beside this package's src/
+ *   default: dist/gencode_decoder.wasm (or dist/gencode_core.wasm) beside this package's src/
+ * @param {'full'|'core'} [which='full']  the default file, when no source is given
  */
-export async function compileDecoderModule(source) {
+export async function compileDecoderModule(source, which = 'full') {
   if (source instanceof WebAssembly.Module) return source;
   if (source instanceof ArrayBuffer || ArrayBuffer.isView(source)) return WebAssembly.compile(source);
+  if (!source && !MODULE_FILES[which]) throw new GencodeError(`unknown module ${which} (full or core)`);
   const url = source ? new URL(source, typeof location === 'object' ? location.href : import.meta.url)
-    : new URL('../dist/gencode_decoder.wasm', import.meta.url);
+    : new URL('../dist/' + MODULE_FILES[which], import.meta.url);
   // Browsers: compile while downloading (needs the application/wasm type), else the plain way.
   if (!(isNode && url.protocol === 'file:') && typeof WebAssembly.compileStreaming === 'function') {
     try {
@@ -120,9 +128,11 @@ function instantiate(module) {
  */
 export class Decoder {
   /** @param {WebAssembly.Instance} instance  @param {WebAssembly.Module} module */
-  constructor(instance, module, limits) {
+  constructor(instance, module, limits, fullWasm) {
     this._module = module;
     this._limits = { ...DEFAULT_LIMITS, ...(limits || {}) };
+    this._fullWasm = fullWasm;
+    this._full = null; // the full module's decoder, once a stream needed it (core module only)
     this._attach(instance);
   }
 
@@ -167,6 +177,8 @@ export class Decoder {
       origin: Array.from(t.subarray(16, 16 + d)), extent: Array.from(t.subarray(16 + d, 16 + 2 * d)),
       attributes: [],
     };
+    // A stream with a connectivity section, read by the core module: only the full one decodes it.
+    Object.defineProperty(info, '_needsFull', { value: t[12] > 0 && t[13] === 1 });
     for (let k = 0, r = 16 + 2 * d; k < t[9]; k++, r += 8) {
       info.attributes.push({
         id: t[r], kind: t[r + 1], kindName: ATTRIBUTE_KINDS[t[r + 1]], components: t[r + 2], type: t[r + 3],
@@ -220,6 +232,29 @@ export class Decoder {
     });
   }
 
+  /** Whether this decoder runs the core module (src/cpp/classic_connectivity_stub.cpp). */
+  get isCore() { return this._x.gc_is_core() === 1; }
+
+  /**
+   * Makes sure this decoder can decode `bytes` synchronously: with the core module, a stream
+   * whose cells the classic method coded (a connectivity section: lines, and some triangle
+   * meshes) needs the full module, which is loaded (once) here. Nothing to do otherwise; a
+   * stream the header check refuses is left for decode() to report.
+   * @param {ArrayBuffer|ArrayBufferView} bytes  one whole stream
+   */
+  async prepare(bytes) {
+    if (this._full || !this.isCore) return;
+    let needs = false;
+    try { needs = this.readInfo(bytes)._needsFull; } catch { return; }
+    if (needs) this._full = await createDecoder({ wasm: this._fullWasm, limits: this._limits });
+  }
+
+  /** prepare(bytes), then decode(bytes, options). */
+  async decodeAsync(bytes, options) {
+    await this.prepare(bytes);
+    return this.decode(bytes, options);
+  }
+
   /**
    * Decodes one stream. The sizes come from its header first (and are checked against the
    * limits before anything is allocated); the outputs are fresh typed arrays.
@@ -245,6 +280,11 @@ export class Decoder {
         const limitsPtr = this._writeLimits(options.limits);
         if (!x.gc_info(p, n, limitsPtr)) throw new GencodeError(this._message());
         const info = this._readTable();
+        if (info._needsFull) {
+          if (this._full) return this._full.decode(bytes, options);
+          throw new GencodeError('the core module does not decode the classic method\'s cells (a connectivity ' +
+            'section): await decoder.prepare(bytes) first, which loads the full module, or createDecoder({ module: \'full\' })');
+        }
         const values = info.vertexCount * info.dimension;
         const alloc = (bytesNeeded) => {
           if (bytesNeeded > MAX_ALLOCATION) throw new GencodeError(`${bytesNeeded} bytes of output do not fit the decoder's 4 GB memory`);
@@ -288,14 +328,19 @@ export class Decoder {
 /**
  * Creates a decoder.
  * @param {object} [options]
+ * @param {'full'|'core'} [options.module='full']  which build, when `wasm` is not given: the
+ *   full module, or the core one (a third of the size; the full one is loaded by prepare() when
+ *   a stream needs it)
  * @param {string|URL|ArrayBuffer|ArrayBufferView|WebAssembly.Module} [options.wasm]  the
- *   module or where to load it from (default: dist/gencode_decoder.wasm of this package)
+ *   module or where to load it from (default: dist/gencode_decoder.wasm, or gencode_core.wasm)
+ * @param {string|URL|ArrayBuffer|ArrayBufferView|WebAssembly.Module} [options.fullWasm]  where
+ *   prepare() finds the full module (default: dist/gencode_decoder.wasm)
  * @param {object} [options.limits]  the decoder's default limits (DEFAULT_LIMITS' keys)
  * @returns {Promise<Decoder>}
  */
 export async function createDecoder(options = {}) {
-  const module = await compileDecoderModule(options.wasm);
+  const module = await compileDecoderModule(options.wasm, options.module || 'full');
   const linker = instantiate(module);
   const instance = linker.attach(await WebAssembly.instantiate(module, linker.imports));
-  return new Decoder(instance, module, options.limits);
+  return new Decoder(instance, module, options.limits, options.fullWasm);
 }

@@ -10,12 +10,13 @@ async function onMessage(msg) {
   const { id, type } = msg;
   try {
     if (type === 'init') {
-      decoderPromise = createDecoder({ wasm: msg.wasm, limits: msg.limits });
+      decoderPromise = createDecoder({ wasm: msg.wasm, fullWasm: msg.fullWasm, limits: msg.limits });
       await decoderPromise;
       post({ id, ok: true });
       return;
     }
     const decoder = await decoderPromise;
+    await decoder.prepare(msg.bytes); // the core module: the full one, when this stream needs it
     const mesh = decoder.decode(msg.bytes, msg.options || {});
     const { attribute, ...plain } = mesh;
     const transfer = [];

@@ -2,7 +2,7 @@
 import type { Bytes, DecodedMesh, DecodeOptions, Limits, WasmSource } from './gencode.js';
 
 export class GencodeWorkerPool {
-  static create(options?: { workers?: number; wasm?: WasmSource; limits?: Partial<Limits>; workerURL?: string | URL }): Promise<GencodeWorkerPool>;
+  static create(options?: { workers?: number; module?: 'full' | 'core'; wasm?: WasmSource; fullWasm?: string | URL; limits?: Partial<Limits>; workerURL?: string | URL }): Promise<GencodeWorkerPool>;
   readonly size: number;
   decode(bytes: Bytes, options?: DecodeOptions): Promise<DecodedMesh>;
   terminate(): void;

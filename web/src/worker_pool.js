@@ -27,7 +27,10 @@ export class GencodeWorkerPool {
   /**
    * @param {object} [options]
    * @param {number} [options.workers]  default: hardware concurrency - 1, at least 1, at most 4
+   * @param {'full'|'core'} [options.module]  as createDecoder's
    * @param {string|URL|ArrayBuffer|WebAssembly.Module} [options.wasm]  as createDecoder's
+   * @param {string|URL} [options.fullWasm]  as createDecoder's (a string or URL: each worker
+   *   that meets a stream needing the full module loads it)
    * @param {object} [options.limits]  the workers' decoder limits
    * @param {string|URL} [options.workerURL]  default: worker.js beside this file
    */
@@ -35,7 +38,7 @@ export class GencodeWorkerPool {
     const hc = (typeof navigator === 'object' && navigator.hardwareConcurrency) ||
       (isNode ? (await import('node:os')).availableParallelism?.() || 2 : 2);
     const n = options.workers || Math.max(1, Math.min(4, hc - 1));
-    const module = await compileDecoderModule(options.wasm);
+    const module = await compileDecoderModule(options.wasm, options.module || 'full');
     const pool = new GencodeWorkerPool();
     const url = options.workerURL || new URL('./worker.js', import.meta.url);
     pool._workers = await Promise.all(Array.from({ length: n }, () => spawn(url)));
@@ -43,7 +46,7 @@ export class GencodeWorkerPool {
     pool._load = new Array(n).fill(0);
     pool._next = 1;
     pool._workers.forEach((w, i) => w.on((m) => pool._settle(i, m)));
-    await Promise.all(pool._workers.map((w, i) => pool._call(i, { type: 'init', wasm: module, limits: options.limits })));
+    await Promise.all(pool._workers.map((w, i) => pool._call(i, { type: 'init', wasm: module, fullWasm: options.fullWasm && String(options.fullWasm), limits: options.limits })));
     return pool;
   }
 

@@ -1,7 +1,9 @@
 // The WebAssembly decoder against the native one on every conformance stream fixture
 // (conformance/streams and conformance/attributes): a valid stream decodes to exactly the
 // native `gencode dump` text (and the committed .txt); an invalid one throws a GencodeError
-// whose message contains the committed .err text (the native decoder's message).
+// whose message contains the committed .err text (the native decoder's message). Both builds:
+// the full module, and the core module (which hands a stream with a connectivity section to the
+// full one that prepare() loads).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readdirSync, readFileSync } from 'node:fs';
@@ -10,24 +12,28 @@ import { createDecoder, GencodeError } from '../src/gencode.js';
 import { canonicalDump, nativeGencode, repoDir, runNative } from './helpers.js';
 
 const decoder = await createDecoder();
+const core = await createDecoder({ module: 'core' });
 const native = nativeGencode();
+const fixtures = (set, kind) => readdirSync(join(repoDir, 'conformance', set, kind)).filter((f) => f.endsWith('.gnc')).sort()
+  .map((f) => join(repoDir, 'conformance', set, kind, f));
 
+for (const [name, under] of [['full', decoder], ['core', core]])
 for (const set of ['streams', 'attributes']) {
   for (const kind of ['valid', 'invalid']) {
-    const dir = join(repoDir, 'conformance', set, kind);
-    const files = readdirSync(dir).filter((f) => f.endsWith('.gnc')).sort();
-    test(`conformance/${set}/${kind}: ${files.length} fixtures`, () => {
+    const files = fixtures(set, kind);
+    test(`${name} module: conformance/${set}/${kind}: ${files.length} fixtures`, async () => {
       assert.ok(files.length > 0);
-      for (const f of files) {
-        const path = join(dir, f);
+      for (const path of files) {
+        const f = path.slice(path.lastIndexOf('/') + 1);
         const bytes = readFileSync(path);
+        await under.prepare(bytes);
         if (kind === 'valid') {
-          const got = canonicalDump(decoder.decode(bytes, { gridCoords: true }));
+          const got = canonicalDump(under.decode(bytes, { gridCoords: true }));
           assert.equal(got, readFileSync(path.replace(/\.gnc$/, '.txt'), 'utf8'), `${set}/${kind}/${f} vs its .txt`);
           if (native) assert.equal(got, runNative(['dump', path]).toString(), `${set}/${kind}/${f} vs native dump`);
         } else {
           const want = readFileSync(path.replace(/\.gnc$/, '.err'), 'utf8').trim();
-          assert.throws(() => decoder.decode(bytes), (e) => {
+          assert.throws(() => under.decode(bytes), (e) => {
             assert.ok(e instanceof GencodeError, `${f}: ${e}`);
             assert.ok(e.message.includes(want), `${f}: wanted '${want}', got '${e.message}'`);
             return true;
@@ -37,6 +43,32 @@ for (const set of ['streams', 'attributes']) {
     });
   }
 }
+
+test('the core module decodes every stream without a connectivity section itself, and no other', async () => {
+  const fresh = await createDecoder({ module: 'core' });
+  assert.equal(fresh.isCore, true);
+  assert.equal(decoder.isCore, false);
+  const valid = [...fixtures('streams', 'valid'), ...fixtures('attributes', 'valid')];
+  let own = 0, classic = 0;
+  for (const path of valid) {
+    const bytes = readFileSync(path);
+    const native = runNative(['info', path]).toString();
+    if (/section connectivity/.test(native)) {
+      classic++;
+      assert.throws(() => fresh.decode(bytes), (e) => e instanceof GencodeError && /prepare\(bytes\)/.test(e.message), path);
+    } else {
+      own++;
+      assert.equal(canonicalDump(fresh.decode(bytes, { gridCoords: true })), canonicalDump(decoder.decode(bytes, { gridCoords: true })), path);
+    }
+  }
+  assert.equal(fresh._full, null, 'the full module was not loaded for those');
+  assert.ok(own > 10 && classic > 10, `${own} streams without, ${classic} with a connectivity section`);
+  // prepare() loads the full module once, and the refused streams decode as the full module's.
+  const withCells = valid.find((p) => /section connectivity/.test(runNative(['info', p]).toString()));
+  const bytes = readFileSync(withCells);
+  assert.deepEqual((await fresh.decodeAsync(bytes)).cells, decoder.decode(bytes).cells);
+  assert.notEqual(fresh._full, null);
+});
 
 test('the native tool was found and compared with', { skip: native ? false : 'no native gencode (set GENCODE)' }, () => {
   assert.ok(native);

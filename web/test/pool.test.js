@@ -1,4 +1,4 @@
-// The worker pool in node (worker_threads): every valid conformance stream decodes through two
+// The worker pool in node (worker_threads), with either module: every valid conformance stream decodes through two
 // workers to the same arrays as on the main thread; an invalid one rejects with the decoder's
 // message; the caller's buffer stays usable.
 import { test } from 'node:test';
@@ -9,13 +9,16 @@ import { createDecoder, GencodeError } from '../src/gencode.js';
 import { GencodeWorkerPool } from '../src/worker_pool.js';
 import { repoDir } from './helpers.js';
 
-test('the worker pool decodes as the main thread does', async () => {
+for (const module of ['full', 'core'])
+test(`the worker pool (${module} module) decodes as the main thread does`, async () => {
   const decoder = await createDecoder();
-  const pool = await GencodeWorkerPool.create({ workers: 2 });
+  const pool = await GencodeWorkerPool.create({ workers: 2, module });
   try {
     assert.equal(pool.size, 2);
-    const dir = join(repoDir, 'conformance/attributes/valid');
-    const files = readdirSync(dir).filter((f) => f.endsWith('.gnc')).map((f) => readFileSync(join(dir, f)));
+    // Both kinds of stream: with the core module, those with a connectivity section load the
+    // full module in the worker.
+    const files = ['conformance/attributes/valid', 'conformance/streams/valid'].flatMap((d) =>
+      readdirSync(join(repoDir, d)).filter((f) => f.endsWith('.gnc')).map((f) => readFileSync(join(repoDir, d, f))));
     const results = await Promise.all(files.map((b) => pool.decode(b)));
     files.forEach((b, i) => {
       const want = decoder.decode(b);

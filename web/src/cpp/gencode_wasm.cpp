@@ -13,6 +13,9 @@
 
 #include "gencode.h"
 
+// Defined by classic_connectivity_stub.cpp in the core module (1), weak here for the full one.
+extern "C" __attribute__((weak)) int gc_is_core() { return 0; }
+
 namespace {
 std::string g_error;
 double g_table[16 + 2 * gencode::kMaxDimension + 8 * 256];
@@ -44,7 +47,8 @@ uint32_t gc_version() { return gencode::kVersionMajor * 1000 + gencode::kVersion
 // Table layout (float64 words; every integer is exact):
 //  [0] version_major  [1] version_minor  [2] flags  [3] vertex_count  [4] dimension  [5] bits
 //  [6] step  [7] cell_size  [8] cell_count  [9] attribute count A  [10] header_bytes
-//  [11] total_bytes  [12..15] unused  [16 .. 16+D) origin  [16+D .. 16+2D) extent
+//  [11] total_bytes  [12] connectivity sections (the classic method's cells: not in the core
+//  module, src/cpp/classic_connectivity_stub.cpp)  [13] core module (1) or full (0)  [14..15] unused  [16 .. 16+D) origin  [16+D .. 16+2D) extent
 //  then A records of 8 words: id kind components type normalized bits output_bytes section
 // limits: null (the codec's defaults) or 6 words in gencode::Limits' field order.
 int gc_info(const uint8_t* data, size_t size, const double* limits) {
@@ -58,6 +62,9 @@ int gc_info(const uint8_t* data, size_t size, const double* limits) {
   t[3] = double(info.vertex_count), t[4] = d, t[5] = info.grid.bits, t[6] = info.grid.step;
   t[7] = info.cell_size, t[8] = double(info.cell_count), t[9] = double(info.attributes.size());
   t[10] = double(info.header_bytes), t[11] = double(info.total_bytes);
+  t[12] = 0;
+  for (const gencode::SectionInfo& s : info.sections) t[12] += s.type == uint32_t(gencode::SectionType::Connectivity);
+  t[13] = gc_is_core();
   for (uint32_t a = 0; a < d; ++a) {
     t[16 + a] = a < info.grid.origin.size() ? info.grid.origin[a] : 0.0;
     t[16 + d + a] = a < info.grid.extent.size() ? info.grid.extent[a] : 0.0;

@@ -4,7 +4,7 @@
 //   import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 //   import { createDecoder } from 'gencode-web';
 //   import { GLTFGencodeExtension } from 'gencode-web/three';
-//   const decoder = await createDecoder();               // or a GencodeWorkerPool
+//   const decoder = await createDecoder({ module: 'core' }); // or a GencodeWorkerPool
 //   const loader = new GLTFLoader().register((parser) => new GLTFGencodeExtension(parser, decoder));
 //   const gltf = await loader.loadAsync('scene.glb');
 //
@@ -125,6 +125,8 @@ export class GLTFGencodeExtension {
     const t0 = typeof performance === 'object' ? performance.now() : Date.now();
     let mesh;
     try {
+      // A core-module decoder loads the full module here when the stream needs it.
+      if (this.decoder.prepare) await this.decoder.prepare(bytes);
       mesh = await this.decoder.decode(bytes, { limits: this.options.limits });
     } catch (e) {
       throw new Error(`${where} ${e && e.message}`);
