@@ -47,8 +47,9 @@ uint32_t gc_version() { return gencode::kVersionMajor * 1000 + gencode::kVersion
 // Table layout (float64 words; every integer is exact):
 //  [0] version_major  [1] version_minor  [2] flags  [3] vertex_count  [4] dimension  [5] bits
 //  [6] step  [7] cell_size  [8] cell_count  [9] attribute count A  [10] header_bytes
-//  [11] total_bytes  [12] connectivity sections (the classic method's cells: not in the core
-//  module, src/cpp/classic_connectivity_stub.cpp)  [13] core module (1) or full (0)  [14..15] unused  [16 .. 16+D) origin  [16+D .. 16+2D) extent
+//  [11] total_bytes  [12] connectivity sections (the classic method's cells, which the core
+//  module does not decode: src/cpp/classic_connectivity_stub.cpp)  [13] 1 in the core module
+//  [14..15] unused  [16 .. 16+D) origin  [16+D .. 16+2D) extent
 //  then A records of 8 words: id kind components type normalized bits output_bytes section
 // limits: null (the codec's defaults) or 6 words in gencode::Limits' field order.
 int gc_info(const uint8_t* data, size_t size, const double* limits) {
