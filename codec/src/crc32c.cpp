@@ -11,7 +11,7 @@ constexpr uint32_t kPolynomial = 0x82F63B78u;  // 0x1EDC6F41 bit-reversed
 // bytes, which lets one step fold eight input bytes (slicing by 8).
 using Tables = std::array<std::array<uint32_t, 256>, 8>;
 
-constexpr Tables make_tables() {
+Tables make_tables() {
   Tables t{};
   for (uint32_t b = 0; b < 256; ++b) {
     uint32_t c = b;
@@ -23,11 +23,17 @@ constexpr Tables make_tables() {
   return t;
 }
 
-constexpr Tables kTables = make_tables();
+// Filled at first use rather than compiled in: 8 KB of constant data would be 8 KB more of every
+// WebAssembly module's download (web/README.md), against microseconds once per process.
+const Tables& tables() {
+  static const Tables t = make_tables();
+  return t;
+}
 
 }  // namespace
 
 uint32_t crc32c(const uint8_t* data, size_t size) {
+  const Tables& kTables = tables();
   uint32_t c = 0xFFFFFFFFu;
   size_t i = 0;
   for (; i + 8 <= size; i += 8) {
