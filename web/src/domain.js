@@ -22,3 +22,26 @@ export function keepInDomain(semantic, components, array) {
   }
   return array;
 }
+
+// POSITION as its accessor stores it (extension_spec/README.md, "Accessors"): FLOAT, or for
+// positions kept on a KHR_mesh_quantization grid (`gencode compress --keep-quantization`) an 8- or
+// 16-bit integer type, each decoded position then a whole number in the type's range (else the
+// stream is refused, as the native binding does). Returns null for any other component type.
+const POSITION_TYPES = {
+  5120: [Int8Array, -128, 127],
+  5121: [Uint8Array, 0, 255],
+  5122: [Int16Array, -32768, 32767],
+  5123: [Uint16Array, 0, 65535],
+};
+export function positionArray(positions, componentType) {
+  if (componentType === 5126) return positions;
+  const t = POSITION_TYPES[componentType];
+  if (!t) return null;
+  const [T, lo, hi] = t;
+  for (let i = 0; i < positions.length; ++i) {
+    const v = positions[i];
+    if (!Number.isInteger(v) || v < lo || v > hi)
+      throw new Error(`decoded position ${v} is not a whole number in the range of the POSITION accessor's type`);
+  }
+  return T.from(positions);
+}

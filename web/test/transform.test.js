@@ -4,13 +4,13 @@
 // `gencode decompress` output without the extension. The document then writes as plain glTF.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { NodeIO } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { createDecoder } from '../src/gencode.js';
 import { EXTGencodeCompression, writeUncompressed } from '../src/gltf-transform/EXTGencodeCompression.js';
-import { prepareConformanceGltf, prepareCorpus, repoDir } from './helpers.js';
+import { prepareConformanceGltf, prepareCorpus, repoDir, runNative } from './helpers.js';
 
 let assets, ioGencode, ioPlain;
 
@@ -88,6 +88,27 @@ test('glTF-Transform reads every compressed asset as its decompressed form', asy
       sameDocuments(again, p, `${a.name} rewritten`);
     });
   }
+});
+
+// `gencode compress --keep-quantization`: integer POSITION accessors (KHR_mesh_quantization) come
+// back as their own integer arrays, equal to the native decompress output's.
+test('quantized inputs kept on their own grid read with their integer positions', async () => {
+  const src = join(repoDir, 'testdata/gltf_encodings');
+  const files = readdirSync(src).filter((f) => f.endsWith('_quantized.glb')).sort();
+  assert.ok(files.length > 0);
+  const out = join(repoDir, 'web/test-output/transform_keep_quantization');
+  mkdirSync(out, { recursive: true });
+  let integer = 0;
+  for (const f of files) {
+    const compressed = join(out, f.replace(/\.glb$/, '.gencode.glb'));
+    const plain = join(out, f.replace(/\.glb$/, '.plain.glb'));
+    runNative(['compress', join(src, f), compressed, '--keep-quantization', '--quiet']);
+    runNative(['decompress', compressed, plain, '--quiet']);
+    const g = await ioGencode.read(compressed);
+    sameDocuments(g, await ioPlain.read(plain), f);
+    for (const p of primitives(g)) integer += !(p.getAttribute('POSITION').getArray() instanceof Float32Array);
+  }
+  assert.ok(integer > 0, 'no integer POSITION among the kept quantized assets');
 });
 
 test('without a decoder: a required extension fails with a message, a fallback reads', async () => {

@@ -16,7 +16,7 @@
 // (or writeUncompressed below), and the asset is written as plain glTF 2.0.
 import { BufferUtils, Extension, GLB_BUFFER, PropertyType } from '@gltf-transform/core';
 
-import { keepInDomain } from '../domain.js';
+import { keepInDomain, positionArray } from '../domain.js';
 
 const NAME = 'EXT_gencode_compression';
 const TYPE_SIZES = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
@@ -93,9 +93,12 @@ export class EXTGencodeCompression extends Extension {
             throw new Error(`${where} ${semantic}: the stream holds ${info.vertexCount} vertices, the accessor ${def.count}`);
           let array;
           if (id === 0) {
-            if (semantic !== 'POSITION' || def.type !== 'VEC3' || def.componentType !== 5126)
-              throw new Error(`${where} id 0 is POSITION, FLOAT VEC3`);
-            array = mesh.positions;
+            try {
+              array = semantic === 'POSITION' && def.type === 'VEC3' ? positionArray(mesh.positions, def.componentType) : null;
+            } catch (e) {
+              throw new Error(`${where} ${e.message}`);
+            }
+            if (!array) throw new Error(`${where} id 0 is POSITION, a VEC3 of FLOAT or an 8- or 16-bit integer type`);
           } else {
             const a = mesh.attribute(id);
             if (!a) throw new Error(`${where} the stream has no attribute ${id} (${semantic})`);

@@ -22,7 +22,7 @@
 // one that requires it fails with a message naming the extension.
 import { BufferAttribute } from 'three';
 
-import { keepInDomain } from '../domain.js';
+import { keepInDomain, positionArray } from '../domain.js';
 
 export const EXTENSION_NAME = 'EXT_gencode_compression';
 
@@ -159,8 +159,14 @@ export class GLTFGencodeExtension {
       if (a.count !== info.vertexCount)
         throw new Error(`${where} ${c.semantic}: the stream holds ${info.vertexCount} vertices, the accessor ${a.count}`);
       if (c.id === 0) {
-        if (a.type !== 'VEC3' || a.componentType !== 5126) throw new Error(`${where} POSITION must be FLOAT VEC3`);
-        arrays.set(c.accessor, new BufferAttribute(mesh.positions, 3, normalized));
+        let positions = null;
+        try {
+          positions = a.type === 'VEC3' ? positionArray(mesh.positions, a.componentType) : null;
+        } catch (e) {
+          throw new Error(`${where} ${e.message}`);
+        }
+        if (!positions) throw new Error(`${where} POSITION must be a VEC3 of FLOAT or an 8- or 16-bit integer type`);
+        arrays.set(c.accessor, new BufferAttribute(positions, 3, normalized));
         continue;
       }
       const d = mesh.attribute(c.id);
