@@ -31,7 +31,7 @@ def encode(name, points, dim, bits, extra=(), cells=None):
             for i, c in enumerate(cells):
                 f.write(f"{i} " + " ".join(str(v) for v in c) + "\n")
     out = os.path.join(tmp, name + ".gnc")
-    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--method", "classic", "--quiet", *extra],
+    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--method", "classic", "--no-checksum", "--quiet", *extra],
                    check=True)  # these fixtures pin the classic method (the mixed ones: make_mixed_fixtures.py)
     return open(out, "rb").read()
 
