@@ -15,5 +15,10 @@ add_test(NAME gltf_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator_
          ${GENCODE_CORPUS_DIR}/gltf)
 add_test(NAME gencode_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gencode> ${GENCODE_TESTDATA_DIR})
 # cmake --install into a temporary prefix, and a consumer project built against it (consumer/).
+# A sanitizer build installs instrumented libraries: the consumer is built with the same flags.
+set(GENCODE_CONSUMER_FLAGS "")
+if(GENCODE_SANITIZE)
+  set(GENCODE_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
 add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${CMAKE_BINARY_DIR}
-         ${CMAKE_SOURCE_DIR})
+         ${CMAKE_SOURCE_DIR} "${GENCODE_CONSUMER_FLAGS}")

@@ -4,9 +4,11 @@
 # glTF decoder run on conformance fixtures (the decoded model, written out, must dump exactly as
 # the fixture's .txt says), its stream decoder on a stream fixture (the vertices of the dump),
 # and the stream decoder built once more from the pkg-config file alone.
-#   install_consumer_test.sh BUILD_DIR SOURCE_DIR
+#   install_consumer_test.sh BUILD_DIR SOURCE_DIR [EXTRA_FLAGS]
+# EXTRA_FLAGS: compile and link flags the consumer needs to link the installed libraries (a
+# sanitizer build's -fsanitize=...).
 set -euo pipefail
-build=$1 src=$2
+build=$1 src=$2 extra=${3:-}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 prefix=$tmp/prefix
@@ -15,7 +17,8 @@ for f in bin/gencode include/gencode.h include/gencode/gltf_transcoder.h; do
   [ -e "$prefix/$f" ] || { echo "FAIL: $f not installed"; exit 1; }
 done
 cmake -S "$src/gltf_tool/test/consumer" -B "$tmp/consumer" -DCMAKE_PREFIX_PATH="$prefix" \
-  -DCMAKE_BUILD_TYPE=Release >"$tmp/configure.log" || { cat "$tmp/configure.log"; exit 1; }
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="$extra" -DCMAKE_EXE_LINKER_FLAGS="$extra" \
+  >"$tmp/configure.log" || { cat "$tmp/configure.log"; exit 1; }
 cmake --build "$tmp/consumer" -j2 >"$tmp/build.log" || { cat "$tmp/build.log"; exit 1; }
 failed=0
 for name in box simple_skin morph_cube_tangents; do
@@ -39,8 +42,8 @@ check_stream() {  # check_stream DECODER
 check_stream "$tmp/consumer/decode_stream"
 # pkg-config: the raw-stream decoder from gencode.pc alone.
 pcdir=$(dirname "$(find "$prefix" -name gencode.pc | head -n 1)")
-# shellcheck disable=SC2046
-c++ -std=c++17 -O1 "$src/gltf_tool/test/consumer/decode_stream.cpp" -o "$tmp/decode_stream_pc" \
+# shellcheck disable=SC2046,SC2086
+c++ -std=c++17 -O1 $extra "$src/gltf_tool/test/consumer/decode_stream.cpp" -o "$tmp/decode_stream_pc" \
   $(PKG_CONFIG_PATH=$pcdir pkg-config --cflags --libs gencode)
 check_stream "$tmp/decode_stream_pc"
 PKG_CONFIG_PATH=$pcdir pkg-config --exists gencode-gltf || { echo "FAIL: no gencode-gltf.pc"; failed=1; }
