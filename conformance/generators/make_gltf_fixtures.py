@@ -10,6 +10,8 @@ sections), with their stream dumps, and streams whose attribute section headers 
 Only rerun it for a deliberate format change: the fixtures pin the format."""
 import base64, json, math, os, shutil, struct, subprocess, sys, tempfile
 
+from stream_container import read_varint as varint
+
 gencode = sys.argv[1]
 here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # conformance/
 repo = os.path.dirname(here)
@@ -204,15 +206,6 @@ invalid_glb("stream_truncated",
 
 
 # --- Invalid attribute sections ---------------------------------------------------------------
-def varint(data, at):
-    v, shift = 0, 0
-    while True:
-        b = data[at]
-        at += 1
-        v |= (b & 0x7F) << shift
-        shift += 7
-        if b < 0x80:
-            return v, at
 
 
 def attribute_sections(stream):
