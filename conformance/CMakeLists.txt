@@ -13,3 +13,10 @@ if(GENCODE_COVERAGE)
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage/check_decoder_coverage.py
                    --gencode $<TARGET_FILE:gencode> --objects ${PROJECT_BINARY_DIR}/codec/CMakeFiles/gencode_objects.dir)
 endif()
+
+# The generators reproduce the committed fixtures byte for byte (generators/README.md): each is
+# run into a temporary directory and its output compared; a committed fixture that no generator
+# writes must be a frozen one of an earlier format version (format_0_M_*).
+add_test(NAME conformance_generators
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/generators/check_generators.py
+                 --gencode $<TARGET_FILE:gencode> --attribute-fixture $<TARGET_FILE:gencode_attribute_fixture>)

@@ -40,6 +40,9 @@ DECODER_FILES = [
     "connectivity/tuples.h",
     "exact/int128.h", "exact/circumcentre_key.h", "exact/circumsphere_key.h", "exact/wide_int.h",
     "exact/wide_int.cpp", "exact/exact_geometry.h", "exact/exact_geometry.cpp",
+    "mixed/mixed_coder.cpp", "mixed/coding_sides.h", "mixed/local_frame.h", "mixed/position_coder.h",
+    "mixed/residual_coder.h", "mixed/surface_front.h", "mixed/surface_front.cpp", "mixed/vertex_copies.h",
+    "mixed/vertex_copies.cpp",
 ]
 # A function that no fixture enters is a gap when its name says it decodes or reads.
 DECODER_NAME = re.compile(r"decode|Decode|parse|read|Reader|dequant")
@@ -58,6 +61,32 @@ def load_allowlist(path):
     return entries
 
 
+def branch_gaps(path, source, branches):
+    """The lines of branches.txt (FILE: LINE TEXT) with an outcome that no fixture takes, and the
+    entries that match no line holding branches."""
+    gaps, stale = [], []
+    for file, text, number in load_allowlist(path):
+        lines = [i + 1 for i, l in enumerate(source[file]) if l.strip() == text]
+        found = [n for n in lines if branches.get((file, n))]
+        if not found:
+            stale.append(f"{path}:{number}: {file}: {text} (no such line with branches)")
+        for n in found:
+            # The instantiations that run, grouped by their number of outcomes (the same
+            # condition compiled alike): each outcome must be taken by one of its group.
+            groups = {}
+            for count, taken in branches[(file, n)].values():
+                if count > 0:
+                    group = groups.setdefault(len(taken), [0] * len(taken))
+                    groups[len(taken)] = [a + b for a, b in zip(group, taken)]
+            if not groups:
+                gaps.append(f"codec/src/{file}:{n}: {text} (never executed)")
+            for size, taken in sorted(groups.items()):
+                missing = [i for i, c in enumerate(taken) if c == 0]
+                if missing:
+                    gaps.append(f"codec/src/{file}:{n}: {text} (outcomes {missing} of 0..{size - 1} never taken)")
+    return gaps, stale
+
+
 def run_fixtures(gencode):
     for suite in ("streams", "attributes", "gltf"):
         r = subprocess.run([os.path.join(repo, "conformance", "run.sh"), f"{gencode} dump",
@@ -73,10 +102,10 @@ def coverage(objects):
     gcdas = glob.glob(os.path.join(os.path.abspath(objects), "**", "*.gcda"), recursive=True)
     if not gcdas:
         sys.exit(f"no .gcda under {objects}: is gencode built with -DGENCODE_COVERAGE=ON?")
-    counts, functions, entered = {}, {}, set()
+    counts, functions, entered, branches = {}, {}, set(), {}
     names = {}
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run(["gcov", "-j", "-p", *gcdas], cwd=tmp, check=True, capture_output=True)
+        subprocess.run(["gcov", "-j", "-b", "-p", *gcdas], cwd=tmp, check=True, capture_output=True)
         for path in glob.glob(os.path.join(tmp, "*.gcov.json.gz")):
             data = json.load(gzip.open(path, "rt"))
             for f in data["files"]:
@@ -92,7 +121,17 @@ def coverage(objects):
                     key = (name, ln["line_number"])
                     counts[key] = max(counts.get(key, 0), ln["count"])
                     functions.setdefault(key, set()).add(ln.get("function_name", ""))
-    return counts, functions, entered, names
+                    # The line's branch outcomes (exceptional edges left out), per function: a
+                    # template's line has them once per instantiation, and a header's once per
+                    # translation unit (summed by the function's name).
+                    outcomes = [b["count"] for b in ln.get("branches", []) if not b.get("throw")]
+                    if outcomes:
+                        per_function = branches.setdefault(key, {})
+                        count, taken = per_function.get(ln.get("function_name", ""), (0, [0] * len(outcomes)))
+                        if len(taken) == len(outcomes):
+                            per_function[ln.get("function_name", "")] = (
+                                count + ln["count"], [a + b for a, b in zip(taken, outcomes)])
+    return counts, functions, entered, names, branches
 
 
 def main():
@@ -100,12 +139,15 @@ def main():
     ap.add_argument("--gencode", required=True)
     ap.add_argument("--objects", required=True, help="the gencode_objects target's object directory")
     ap.add_argument("--allowlist", default=os.path.join(here, "allowlist.txt"))
+    ap.add_argument("--branches", default=os.path.join(here, "branches.txt"))
     ap.add_argument("--verbose", action="store_true", help="also list the functions no fixture enters")
+    ap.add_argument("--reuse", action="store_true", help="read the counts of the last run, without running the fixtures")
     args = ap.parse_args()
-    for old in glob.glob(os.path.join(args.objects, "**", "*.gcda"), recursive=True):
-        os.remove(old)
-    run_fixtures(args.gencode)
-    counts, functions, entered, names = coverage(args.objects)
+    if not args.reuse:
+        for old in glob.glob(os.path.join(args.objects, "**", "*.gcda"), recursive=True):
+            os.remove(old)
+        run_fixtures(args.gencode)
+    counts, functions, entered, names, branches = coverage(args.objects)
     source = {f: open(os.path.join(src, f)).read().split("\n") for f in DECODER_FILES}
     allow = load_allowlist(args.allowlist)
     allowed = {(f, t) for f, t, _ in allow}
@@ -129,14 +171,23 @@ def main():
     if args.verbose:
         for fn in sorted(skipped):
             print("  not entered:", fn)
+    branch_missed, branch_stale = branch_gaps(args.branches, source, branches)
+    checked = sum(1 for f, t, _ in load_allowlist(args.branches))
+    print(f"branch-checked lines ({os.path.basename(args.branches)}): {checked} entries, "
+          f"{len(branch_missed)} with an outcome no fixture takes")
     for m in missed:
         print("NOT COVERED", m)
     for s in stale:
         print("STALE ALLOW-LIST ENTRY", s)
-    if missed or stale:
-        sys.exit(f"{len(missed)} decoder lines no fixture reaches, {len(stale)} stale allow-list entries: add a "
-                 f"fixture (conformance/generators/) or, when no stream can reach the line, an allow-list entry "
-                 f"saying why")
+    for m in branch_missed:
+        print("BRANCH NOT TAKEN", m)
+    for s in branch_stale:
+        print("STALE BRANCH ENTRY", s)
+    if missed or stale or branch_missed or branch_stale:
+        sys.exit(f"{len(missed)} decoder lines no fixture reaches, {len(stale)} stale allow-list entries, "
+                 f"{len(branch_missed)} branch-checked lines with an outcome no fixture takes, {len(branch_stale)} "
+                 f"stale branch entries: add a fixture (conformance/generators/) or, when no stream can reach the "
+                 f"line, an allow-list entry saying why")
     print("decoder coverage: every reachable line is reached")
 
 

@@ -3,7 +3,8 @@
 `gencode`, and confirm that some conformance fixture fails. A mutant that passes every fixture is
 a decoder bug the suite cannot see.
 
-    conformance/coverage/mutation_check.py BUILD_DIR     (a configured build tree, e.g. build-cov)
+    conformance/coverage/mutation_check.py BUILD_DIR [TEXT]   (a configured build tree, e.g. build-cov;
+                                                              TEXT: only the mutants whose description has it)
 
 Each mutant is applied to the worktree's source, built (`cmake --build BUILD_DIR --target
 gencode`), run over streams/, attributes/ and gltf/ (exit status only: run.sh --any-error), and
@@ -36,6 +37,15 @@ MUTANTS = [
     ("attribute_coder.cpp", "if (x < range.lo || x > range.hi) return \"integer outside its component type's range\";",
      "if (x < range.lo || x >= range.hi) return \"integer outside its component type's range\";",
      "integers: the type's largest value refused (float32: 2^24)"),
+    ("connectivity/symbols.h", "range = int64_t(symbol) - kRangeOffset;",
+     "range = int64_t(symbol) < kRangeOffset ? 0 : int64_t(symbol) - kRangeOffset;",
+     "a negative range symbol read as range 0"),
+    ("connectivity/symbols.h", "range = z == 0 ? kRawApex : unzigzag(z);", "range = z == 0 ? kRawApex : -unzigzag(z);",
+     "the range escape's zigzag with the other sign"),
+    ("connectivity/coder.cpp", "if (has_repeated_vertex(tuple, cell_size))",
+     "if (false && has_repeated_vertex(tuple, cell_size))", "a seed cell that repeats a vertex accepted"),
+    ("connectivity/delaunay_apex.h", "if (visits++ == kDelaunayVisits) return false;",
+     "if (visits++ == 2 * kDelaunayVisits) return false;", "the Delaunay search's cap at 1024 visits, not 512"),
 ]
 
 
@@ -59,13 +69,15 @@ def failing_fixtures(gencode):
 
 
 def main():
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
     build_dir = os.path.abspath(sys.argv[1])
+    only = sys.argv[2] if len(sys.argv) == 3 else ""  # the mutants whose description contains it
+    mutants = [m for m in MUTANTS if only in m[3]]
     gencode = os.path.join(build_dir, "gltf_tool", "gencode")
     survivors = 0
     try:
-        for file, old, new, what in MUTANTS:
+        for file, old, new, what in mutants:
             path = os.path.join(repo, "codec", "src", file)
             source = open(path).read()
             if source.count(old) != 1:
@@ -84,7 +96,7 @@ def main():
             print(f"{verdict:70s} {file}: {what}", flush=True)
     finally:
         build(build_dir)
-    print(f"mutation check: {len(MUTANTS) - survivors} of {len(MUTANTS)} mutants killed")
+    print(f"mutation check: {len(mutants) - survivors} of {len(mutants)} mutants killed")
     sys.exit(1 if survivors else 0)
 
 

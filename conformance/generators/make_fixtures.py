@@ -6,13 +6,14 @@ the reference decoder's error text. Only rerun it for a deliberate format change
 pin the format. Fixtures written by older encoders (format 0.1 to 0.3 streams, named in
 conformance/README.md) are kept as committed after a rerun (git checkout them): they check that
 older streams still decode."""
-import os, random, struct, subprocess, sys, tempfile
+import os, random, struct, subprocess
 
-gencode = sys.argv[1]
-root = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "streams")
-os.makedirs(os.path.join(root, "valid"), exist_ok=True)
-os.makedirs(os.path.join(root, "invalid"), exist_ok=True)
-tmp = tempfile.mkdtemp()
+from fixture_files import Fixtures, arguments
+
+gencode, out = arguments(__doc__)
+fixtures = Fixtures(gencode, out)
+root = os.path.join(out, "streams")
+tmp = fixtures.tmp
 rng = random.Random(2026)
 
 
@@ -37,19 +38,11 @@ def encode(name, points, dim, bits, extra=(), cells=None):
 
 
 def valid(name, data):
-    path = os.path.join(root, "valid", name + ".gnc")
-    open(path, "wb").write(data)
-    dump = subprocess.run([gencode, "dump", path], check=True, capture_output=True).stdout
-    open(path[:-4] + ".txt", "wb").write(dump)
+    fixtures.valid("streams", name, data)
 
 
 def invalid(name, data, expect):
-    path = os.path.join(root, "invalid", name + ".gnc")
-    open(path, "wb").write(data)
-    r = subprocess.run([gencode, "dump", path], capture_output=True, text=True)
-    assert r.returncode != 0, name
-    assert expect in r.stderr, (name, r.stderr)
-    open(path[:-4] + ".err", "w").write(expect)
+    fixtures.invalid("streams", name, data, expect)
 
 
 def pts(n, dim, scale=100.0):
@@ -101,19 +94,13 @@ sections = json.loads(info)["sections"]
 c_off = [s for s in sections if s["name"] == "connectivity"][0]["offset"]
 b = bytearray(mesh_base); b[c_off] = 9; invalid("unknown_connectivity_method", bytes(b), "unknown method 9")
 b = bytearray(mesh_base); b[c_off + 1] = 5; invalid("cells_larger_than_dimension", bytes(b), "cells of 5 vertices")
-if mesh_base[c_off] == 0:
-    # Method 0's header (format 0.2 and 0.3 encoders): one byte per option. The fixtures written
-    # then are kept as they are; the current encoder writes method 1.
-    b = bytearray(mesh_base); b[c_off + 3] = 7; invalid("unknown_range_precision", bytes(b), "range precision 7")
-    b = bytearray(mesh_base); b[c_off + 4] = 4; invalid("unknown_topology", bytes(b), "unknown topology 4")
-    b = bytearray(mesh_base); b[c_off + 5] = 9; invalid("unknown_prior", bytes(b), "unknown prior 9")
-else:
-    # Method 1 (format 0.4): the flags byte after the cell count (bit 0 topology, bits 1-3 prior,
-    # bits 4-7 range precision).
-    flags_at = c_off + 3
-    b = bytearray(mesh_base); b[flags_at] = (b[flags_at] & 0x0F) | (7 << 4); invalid("packed_unknown_range_precision", bytes(b), "range precision")
-    b = bytearray(mesh_base); b[flags_at] = (b[flags_at] & 0xF1) | (7 << 1); invalid("packed_unknown_prior", bytes(b), "unknown prior 7")
-    b = bytearray(mesh_base); b[flags_at + 1] ^= 0xFF; invalid("packed_damaged_irregular_count", bytes(b), "")
+# Method 1 (format 0.4): the flags byte after the cell count (bit 0 topology, bits 1-3 prior,
+# bits 4-7 range precision). (Method 0's header fields, one byte each, are refused by the
+# frozen fixtures format_0_2_unknown_range_precision, format_0_2_unknown_topology, ...)
+flags_at = c_off + 3
+b = bytearray(mesh_base); b[flags_at] = (b[flags_at] & 0x0F) | (7 << 4); invalid("packed_unknown_range_precision", bytes(b), "range precision")
+b = bytearray(mesh_base); b[flags_at] = (b[flags_at] & 0xF1) | (7 << 1); invalid("packed_unknown_prior", bytes(b), "unknown prior 7")
+b = bytearray(mesh_base); b[flags_at + 1] ^= 0xFF; invalid("packed_damaged_irregular_count", bytes(b), "")
 valid("grid_surface_distance_prior", encode("gridd", grid, 3, 12, ("--prior", "distance"), cells=grid_cells))
 valid("grid_surface_detailed_ranges", encode("gridr", grid, 3, 12, ("--range-precision", "detailed"), cells=grid_cells))
 valid("grid_surface_aspect_prior", encode("grida", grid, 3, 12, ("--prior", "aspect"), cells=grid_cells))
@@ -212,11 +199,7 @@ valid("fan_circumradius_ranges", encode("fan_c", fan_pts, 3, 12, ("--range", "ci
 valid("fan_circumradius_ranges_ratio_3", encode("fan_c3", fan_pts, 3, 12, ("--range", "circumradius", "--range-precision", "3"), cells=fan_cells))
 curve_pts = [[math.cos(i * 0.7) * (1 + i % 3), math.sin(i * 0.7) * (1 + i % 3), 0.1 * i] for i in range(40)]
 valid("curve_circumradius_ranges_ratio_1_1", encode("curve_c", curve_pts, 3, 12, ("--range", "circumradius", "--range-precision", "1.1"), cells=[[i, (i * 7 + 3) % 40] for i in range(40)]))
-if mesh_base[c_off] == 0:  # method 0's range byte (kept as committed, see above)
-    b = bytearray(mesh_base); b[c_off + 3] = 0x83; invalid("unknown_range_precision_circumradius", bytes(b), "range precision 131")
-    b = bytearray(mesh_base); b[c_off + 3] = 0x41; invalid("range_step_flag_with_low_bits", bytes(b), "range precision 65")
-else:  # method 1: bit 6 of the flags must be zero
-    b = bytearray(mesh_base); b[c_off + 3] |= 0x40; invalid("packed_flags_bit_6", bytes(b), "range precision")
+b = bytearray(mesh_base); b[c_off + 3] |= 0x40; invalid("packed_flags_bit_6", bytes(b), "range precision")  # bit 6 of the flags must be zero
 assert ratio_base[c_off + 3] in (0xC0, 0xB9) and ratio_base[c_off + 4] & 0x80 and ratio_base[c_off + 5] & 0x80 and not ratio_base[c_off + 6] & 0x80
 b = bytearray(ratio_base); b[c_off + 4:c_off + 7] = bytes([0xFF, 0xFF, 0x7F]); invalid("range_step_too_large", bytes(b), "range step 2097151")
 invalid("connectivity_truncated", mesh_base[:-3], "")

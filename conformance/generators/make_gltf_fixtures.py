@@ -8,20 +8,17 @@ in the one way its name says, with NAME.err, the reference decoder's error text.
 attributes/valid|invalid/NAME.gnc: the raw streams of those primitives (format 0.3 attribute
 sections), with their stream dumps, and streams whose attribute section headers are damaged.
 Only rerun it for a deliberate format change: the fixtures pin the format."""
-import base64, json, math, os, shutil, struct, subprocess, sys, tempfile
+import base64, json, math, os, struct, subprocess, sys
 
+from fixture_files import Fixtures, arguments, repo
 from stream_container import read_varint as varint
 
-gencode = sys.argv[1]
-here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # conformance/
-repo = os.path.dirname(here)
+gencode, here = arguments(__doc__)  # here: where the fixtures go (conformance/ unless --out)
+fixtures = Fixtures(gencode, here)
 testdata = os.path.join(repo, "testdata", "gltf")
-tmp = tempfile.mkdtemp()
+tmp = fixtures.tmp
 for sub in ("gltf/valid", "gltf/invalid", "attributes/valid", "attributes/invalid"):
-    d = os.path.join(here, sub)
-    if os.path.isdir(d):
-        shutil.rmtree(d)
-    os.makedirs(d)
+    os.makedirs(os.path.join(here, sub), exist_ok=True)
 
 
 def run(*args, ok=True):
@@ -171,10 +168,7 @@ def invalid_glb(name, damage, expect):
     damage(doc, prim, binc)
     path = os.path.join(here, "gltf", "invalid", name + ".glb")
     write_glb(path, doc, binc)
-    r = run("dump", path, ok=False)
-    assert r.returncode != 0, name
-    assert expect in r.stderr.decode(), (name, r.stderr.decode())
-    open(path[:-4] + ".err", "w").write(expect)
+    fixtures.invalid("gltf", name, open(path, "rb").read(), expect, ext=".glb")
 
 
 def ext(p):
@@ -237,12 +231,7 @@ _, after_id = varint(base, first + 1)
 
 
 def invalid_stream(name, data, expect):
-    path = os.path.join(here, "attributes", "invalid", name + ".gnc")
-    open(path, "wb").write(data)
-    r = run("dump", path, ok=False)
-    assert r.returncode != 0, name
-    assert expect in r.stderr.decode(), (name, r.stderr.decode())
-    open(path[:-4] + ".err", "w").write(expect)
+    fixtures.invalid("attributes", name, data, expect)
 
 
 def damaged(at, value):

@@ -9,12 +9,14 @@ says; the prediction modes the encoder does not pick on them are covered by stre
 expected output is the reference decoder's). Invalid streams are valid ones damaged in the
 one way their name says. Like every fixture they pin the format: rerun only for a deliberate
 format change."""
-import math, os, random, subprocess, sys, tempfile
+import math, os, random, subprocess
 
-gencode = sys.argv[1]
-root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-streams = os.path.join(root, "conformance", "streams")
-tmp = tempfile.mkdtemp()
+from fixture_files import Fixtures, arguments, repo as root
+
+gencode, out = arguments(__doc__)
+fixtures = Fixtures(gencode, out)
+streams = os.path.join(out, "streams")  # written, and read back as the sources of the invalid ones
+tmp = fixtures.tmp
 rng = random.Random(45)
 written = []
 
@@ -37,32 +39,19 @@ def encode_file(name, path, bits, method="mixed"):
     return open(out, "rb").read()
 
 
-def dump(path):
-    return subprocess.run([gencode, "dump", path], check=True, capture_output=True).stdout
-
-
 def valid(name, data):
-    path = os.path.join(streams, "valid", name + ".gnc")
-    open(path, "wb").write(data)
-    open(path[:-4] + ".txt", "wb").write(dump(path))
+    fixtures.valid("streams", name, data)
     written.append((name, len(data), mixed_header(data)))
 
 
 def invalid(name, data, expect):
-    path = os.path.join(streams, "invalid", name + ".gnc")
-    open(path, "wb").write(data)
-    r = subprocess.run([gencode, "dump", path], capture_output=True, text=True)
-    assert r.returncode != 0, name
-    assert expect in r.stderr, (name, r.stderr)
-    open(path[:-4] + ".err", "w").write(expect)
+    fixtures.invalid("streams", name, data, expect)
     written.append((name, len(data), expect))
 
 
 def decodes(data):
-    path = os.path.join(tmp, "probe.gnc")
-    open(path, "wb").write(data)
-    r = subprocess.run([gencode, "dump", path], capture_output=True, text=True)
-    return r.returncode == 0, r.stderr.strip()
+    error = fixtures.refusal(data)
+    return error is None, (error or "").strip()
 
 
 # The container, parsed and rebuilt.
@@ -319,23 +308,170 @@ invalid("mixed_section_in_a_2d_stream", build(flat_head, [(4, payload)]),
 
 # Corrupted coded bytes: the first byte changes (in stream order) that make the decoder refuse
 # the stream for each of these reasons.
-wanted = ["a triangle on a closed edge", "vertex index out of range", "a triangle repeats a vertex",
-          "a position outside the grid", "fewer new vertices than the header announces"]
-found = {}
+# (Two rounds, the second with more bit patterns for the refusals added later, so that the
+# first round's fixtures stay as committed.)
+def first_refusals(wanted, flips):
+    found = {}
+    for pos in range(coded_at, len(payload)):
+        for x in flips:
+            damaged = bytearray(payload)
+            damaged[pos] ^= x
+            ok, err = decodes(with_mixed(src, bytes(damaged)))
+            for w in wanted:
+                if w not in found and not ok and w in err:
+                    found[w] = (pos, x, bytes(damaged))
+        if len(found) == len(wanted):
+            break
+    for w in wanted:
+        assert w in found, f"no single changed coded byte gives {w!r}"
+    for w, (pos, x, damaged) in sorted(found.items()):
+        invalid("mixed_corrupt_coded_" + w.replace(" ", "_").replace(",", ""), with_mixed(src, damaged),
+                "mixed section: " + w)
+
+
 coded_at = kd_at + values["kdtree_bytes"]
-for pos in range(coded_at, len(payload)):
-    for x in (0x01, 0x10, 0x80, 0xFF, 0x55):
-        damaged = bytearray(payload)
-        damaged[pos] ^= x
-        ok, err = decodes(with_mixed(src, bytes(damaged)))
-        for w in wanted:
-            if w not in found and not ok and w in err:
-                found[w] = (pos, x, bytes(damaged))
-    if len(found) == len(wanted):
-        break
-for w, (pos, x, damaged) in sorted(found.items()):
-    invalid("mixed_corrupt_coded_" + w.replace(" ", "_").replace(",", ""), with_mixed(src, damaged),
-            "mixed section: " + w)
+first_refusals(["a triangle on a closed edge", "vertex index out of range", "a triangle repeats a vertex",
+                "a position outside the grid"], (0x01, 0x10, 0x80, 0xFF, 0x55))
+first_refusals(["a vertex index before any vertex", "copy index out of range"],
+               (0x01, 0x10, 0x80, 0xFF, 0x55, 0x02, 0x04, 0x08, 0x20, 0x40))
+# The header announces one new vertex more than the front decodes (and the copies still account
+# for every vertex): the end check after the front.
+invalid("mixed_front_vertices_one_more_than_decoded", edit_field(src, "front_vertices", values["front_vertices"] + 1),
+        "mixed section: fewer new vertices than the header announces")
+
+# Hand-coded front passes: symbols no encoder writes, range-coded with
+# codec/test/reference_range_coder.py (the spec's entropy coder) in place of the source's coded
+# part, on its header and kd-tree part. The first symbols of a front pass are the first seed's
+# (bitstream.md, "Seeds": per vertex `existing`, then an index or a residual per coordinate), then
+# per gate `more`, and for a triangle `flipped`, `is_new` and a new vertex's residuals (its
+# prediction is computed, not coded); each model is fresh or used only by these symbols, so
+# their states are known whichever context index the decoder picks.
+import sys  # noqa: E402
+
+sys.path.insert(0, os.path.join(root, "codec", "test"))
+from reference_range_coder import Encoder, Model  # noqa: E402
+
+
+class HandCoded:
+    def __init__(self):
+        self.e = Encoder()
+        self.existing = Model()
+        self.seed_residuals = [self.residual_models() for _ in range(3)]
+
+    @staticmethod
+    def residual_models():
+        return {"nonzero": Model(), "negative": Model(), "prefix": [Model() for _ in range(34)],
+                "suffix": [[Model() for _ in range(3)] for _ in range(34)]}
+
+    def residual(self, m, v, prefix_ones=None):
+        """v as a residual (bitstream.md, "Residuals"); prefix_ones: that many prefix bits 1 and
+        nothing after (a prefix the decoder refuses)."""
+        e = self.e
+        e.bit(m["nonzero"], int(v != 0 or prefix_ones is not None))
+        if v == 0 and prefix_ones is None:
+            return
+        e.bit(m["negative"], int(v < 0))
+        if prefix_ones is not None:
+            for k in range(prefix_ones):
+                e.bit(m["prefix"][k], 1)
+            return
+        u = abs(v)
+        k = u.bit_length() - 1
+        for i in range(k):
+            e.bit(m["prefix"][i], 1)
+        e.bit(m["prefix"][k], 0)
+        if k >= 1:
+            b1 = (u >> (k - 1)) & 1
+            e.bit(m["suffix"][k][0], b1)
+            if k >= 2:
+                b2 = (u >> (k - 2)) & 1
+                e.bit(m["suffix"][k][1 + b1], b2)
+                low = k - 2
+                if low > 32:
+                    e.bypass((u >> 32) & ((1 << (low - 32)) - 1), low - 32)
+                if low > 0:
+                    e.bypass(u & ((1 << min(low, 32)) - 1), min(low, 32))
+
+    def new_seed_vertex(self, j, d):
+        self.e.bit(self.existing, 0)
+        for x in d:
+            self.residual(self.seed_residuals[j], x)
+
+    def existing_seed_vertex(self, index, bits):
+        self.e.bit(self.existing, 1)
+        if bits:
+            self.e.bypass(index, bits)
+
+    def stream(self, source, **fields):
+        payload = mixed_of(source)[2]
+        values, _, kd = split_mixed(payload)
+        coded = payload[:kd + values["kdtree_bytes"]] + self.e.finish()
+        out = with_mixed(source, coded)
+        for f, v in fields.items():
+            out = edit_field(out, f, v)
+        return out
+
+
+def first_seed(h):
+    """A seed of three new vertices: (0, 0, 0), (1, 0, 0), (0, 1, 0) (the references: the previous
+    seed's first vertex, initially the origin; the first vertex; the first two's mean)."""
+    h.new_seed_vertex(0, (0, 0, 0))
+    h.new_seed_vertex(1, (1, 0, 0))
+    h.new_seed_vertex(2, (0, 1, 0))
+
+
+h = HandCoded()
+h.new_seed_vertex(0, (0, 0, 0))
+h.e.bit(h.existing, 0)
+h.residual(h.seed_residuals[1], 0, prefix_ones=34)
+invalid("mixed_hand_coded_seed_residual_prefix_of_34_ones", h.stream(src), "mixed section: corrupt seed position")
+h = HandCoded()
+h.new_seed_vertex(0, (0, 0, 0))
+h.existing_seed_vertex(0, 0)
+h.existing_seed_vertex(0, 0)
+invalid("mixed_hand_coded_seed_repeats_a_vertex", h.stream(src), "mixed section: a seed triangle repeats a vertex")
+h = HandCoded()
+first_seed(h)
+more = Model()
+for _ in range(3):
+    h.e.bit(more, 0)  # each of the seed's gates closes
+for i in range(3):
+    h.existing_seed_vertex(i, 2)  # the same triangle again, as a second seed
+invalid("mixed_hand_coded_seed_on_closed_edges", h.stream(src), "mixed section: a seed triangle on a closed edge")
+h = HandCoded()
+first_seed(h)
+more = Model()
+for _ in range(3):
+    h.e.bit(more, 0)
+h.new_seed_vertex(0, (5, 5, 0))  # a second seed's first vertex: a 4th, where the header says 3
+invalid("mixed_hand_coded_seed_beyond_the_front_vertices", h.stream(src, front_vertices=3),
+        "mixed section: more new vertices than the header announces")
+# A triangle across the first gate with a new apex: the header allows none (3 front vertices),
+# or its first residual is 2^33 + 1 (bitstream.md, "Residuals": |w| <= 2^33).
+for name, fields, w, expect in (("apex_beyond_the_front_vertices", {"front_vertices": 3}, 1,
+                                 "more new vertices than the header announces"),
+                                ("residual_beyond_2_33", {}, (1 << 33) + 1, "residual out of range")):
+    h = HandCoded()
+    first_seed(h)
+    h.e.bit(Model(), 1)  # more
+    h.e.bit(Model(), 0)  # flipped
+    h.e.bit(Model(), 1)  # is_new
+    h.residual(HandCoded.residual_models(), w)
+    invalid("mixed_hand_coded_" + name, h.stream(src, **fields), "mixed section: " + expect)
+# The header's own rules the fixtures above do not reach.
+invalid("mixed_more_cells_than_its_size_can_hold", edit_field(src, "cell_count", 1 << 20),
+        "mixed section: more cells than its size can hold")
+invalid("mixed_front_vertices_without_front_triangles",
+        edit_field(src, "irregular_cells", values["cell_count"]), "mixed section: front vertices without front triangles")
+no_cells = src
+for f in ("irregular_cells", "cell_count", "front_vertices"):
+    no_cells = edit_field(no_cells, f, 0)
+invalid("mixed_copies_without_cells", no_cells, "mixed section: copies without cells")
+# The container's vertex count one more than the positions and their copies make.
+_, n_at = read_varint(head, 8)  # after the dimension
+n, n_end = read_varint(head, n_at + 1)  # after the bits
+invalid("mixed_copies_fewer_than_the_vertex_count", build(head[:n_at + 1] + varint(n + 1) + head[n_end:], sections),
+        "mixed section: the copies make")
 
 for name, size, what in written:
     print(f"{name}: {size} bytes, {what}")

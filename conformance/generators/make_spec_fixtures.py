@@ -6,12 +6,14 @@ Each fixture is named in the spec paragraph it pins. Some are written by the ref
 others are committed streams edited at the byte level (a new label, bytes added to a coded part,
 an appended ancillary section, a shortened coded part), with their section table rebuilt. Like
 every fixture they pin the format: rerun only for a deliberate format change."""
-import math, os, random, struct, subprocess, sys, tempfile
+import math, os, random, struct, subprocess
 
-gencode = sys.argv[1]
-conformance = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-streams = os.path.join(conformance, "streams")
-tmp = tempfile.mkdtemp()
+from fixture_files import Fixtures, arguments, conformance
+
+gencode, out = arguments(__doc__)
+fixtures = Fixtures(gencode, out)
+streams = os.path.join(conformance, "streams")  # the committed fixtures, read
+tmp = fixtures.tmp
 rng = random.Random(15)
 
 
@@ -37,28 +39,19 @@ def encode(name, points, dim, bits, extra=(), cells=None):
     return open(out, "rb").read()
 
 
-def dump(path):
-    return subprocess.run([gencode, "dump", path], check=True, capture_output=True).stdout
+dump = fixtures.dump
 
 
 def valid(name, data, same_as=None):
-    path = os.path.join(streams, "valid", name + ".gnc")
-    open(path, "wb").write(data)
-    text = dump(path)
+    text = fixtures.valid("streams", name, data)
     if same_as is not None:  # an edited stream must decode exactly as the one it was made from
         def content(t):  # the dump without its version line (the label may differ)
             return [line for line in t.split(b"\n") if not line.startswith(b"version ")]
         assert content(text) == content(dump(os.path.join(streams, "valid", same_as + ".gnc"))), name
-    open(path[:-4] + ".txt", "wb").write(text)
 
 
 def invalid(name, data, expect):
-    path = os.path.join(streams, "invalid", name + ".gnc")
-    open(path, "wb").write(data)
-    r = subprocess.run([gencode, "dump", path], capture_output=True, text=True)
-    assert r.returncode != 0, name
-    assert expect in r.stderr, (name, r.stderr)
-    open(path[:-4] + ".err", "w").write(expect)
+    fixtures.invalid("streams", name, data, expect)
 
 
 def committed(name):
@@ -102,26 +95,26 @@ valid("version_0_2_label_with_0_4_features", bytes(relabelled), same_as="grid_su
 
 # Ancillary sections (types 64 and above) are skipped: one of type 64 and one of type 300 (a
 # two-byte varint type), before and after the others.
-head, sections = parse(committed("sphere_300"))
+head, sections = parse(committed("format_0_2_sphere_300"))
 valid("ancillary_sections_skipped",
-      build(head, [(64, b"\x01\x02\x03")] + sections + [(300, b"")]), same_as="sphere_300")
+      build(head, [(64, b"\x01\x02\x03")] + sections + [(300, b"")]), same_as="format_0_2_sphere_300")
 
 # --- The checksum section (type 65, CRC-32C) ---------------------------------------------------
 # Valid: a committed stream with a checksum section appended decodes as before; a stream the
 # encoder wrote with its default checksum (method 1 connectivity, the same content as the
 # fixture without it); a stream of every attribute kind, its checksum after an ancillary section
 # of another type.
-head, sections = parse(committed("sphere_300"))
-valid("checksum_sphere_300", with_checksum(head, sections), same_as="sphere_300")
+head, sections = parse(committed("format_0_2_sphere_300"))
+valid("checksum_sphere_300", with_checksum(head, sections), same_as="format_0_2_sphere_300")
 valid("checksum_grid_surface_method_1", encode("grid_checked", grid, 3, 12, ("--checksum",), cells=grid_cells),
       same_as="grid_surface_delaunay_prior_method_1")
-head, sections = parse(committed("attributes_every_kind"))
+head, sections = parse(committed("format_0_3_attributes_every_kind"))
 valid("checksum_after_ancillary_section_attributes_every_kind",
-      with_checksum(head, sections + [(300, b"\x07")]), same_as="attributes_every_kind")
+      with_checksum(head, sections + [(300, b"\x07")]), same_as="format_0_3_attributes_every_kind")
 # Invalid: the stored value, a payload byte, the header (a version label that is valid without
 # the check) changed; the check section truncated to 3 bytes or grown to 5; the checksum not last,
 # or twice; the stream's last byte dropped.
-head, sections = parse(committed("sphere_300"))
+head, sections = parse(committed("format_0_2_sphere_300"))
 good = with_checksum(head, sections)
 damaged = bytearray(good)
 damaged[-1] ^= 0x01
@@ -142,25 +135,25 @@ invalid("checksum_stream_truncated", good[:-1], "truncated stream")
 # --- Entropy coder and trailing bytes (points 9 and 10) ---------------------------------------
 # The range decoder reads its 4 initial bytes even when no coded bit follows: an empty point set
 # whose geometry section's coded part holds 3 bytes is an overrun.
-head, sections = parse(committed("empty_3d"))
+head, sections = parse(committed("format_0_2_empty_3d"))
 (t, geometry), = sections
 assert geometry[0] == 0 and geometry[2] == 4, "method 0, context levels, coded_size 4"
 invalid("empty_geometry_coded_part_3_bytes",
         build(head, [(t, geometry[:2] + b"\x03" + geometry[3:6])]), "geometry section is truncated")
 # Bytes of a coded part that the range decoder never reads are ignored (geometry, and method 0's
 # connectivity section); bytes after the raw part are not (make_fixtures.py: trailing_byte).
-head, sections = parse(committed("sphere_300"))
+head, sections = parse(committed("format_0_2_sphere_300"))
 (t, geometry), = sections
 valid("sphere_300_coded_part_with_unread_bytes",
-      build(head, [(t, with_unread_coded_bytes(geometry, 2, b"\xA5\x5A"))]), same_as="sphere_300")
-head, sections = parse(committed("grid_surface_with_boundary"))
+      build(head, [(t, with_unread_coded_bytes(geometry, 2, b"\xA5\x5A"))]), same_as="format_0_2_sphere_300")
+head, sections = parse(committed("format_0_2_grid_surface_with_boundary"))
 conn = dict(sections)[2]
 assert conn[0] == 0 and conn[3] in (0, 1, 2), "method 0, one cell-count byte, range byte without step"
 # method, cell_size, cell_count (1 byte for 50 cells), range, topology, prior, irregular_count
 # (1 byte), then coded_size.
 conn = with_unread_coded_bytes(conn, 7, b"\x00\xFF")
 valid("format_0_2_connectivity_coded_part_with_unread_bytes",
-      build(head, [(t, conn if t == 2 else p) for t, p in sections]), same_as="grid_surface_with_boundary")
+      build(head, [(t, conn if t == 2 else p) for t, p in sections]), same_as="format_0_2_grid_surface_with_boundary")
 
 # --- Connectivity ----------------------------------------------------------------------------
 # Point 4: method 1's seeds, p is the previous seed's first vertex before its swap bit. Disjoint
@@ -218,16 +211,29 @@ valid("book_nonmanifold_delaunay_prior_irregular_cells", book_stream)
 # c): w is found. Starting from the G of the reordered list's last entry instead (the midpoint's
 # 0) adds 10 visits (the list and a, b), and the search would stop before w.
 a, b, c, w, mid = (1948, 2000), (2148, 2000), (1900, 1800), (2048, 2500), (2048, 2000)
-cloud, seen, cloud_rng = [], {0, 4 * 500 * 500}, random.Random(5)
-while len(cloud) < 512:
-    x, y = cloud_rng.randint(mid[0] - 499, mid[0] + 499), cloud_rng.randint(mid[1] - 499, mid[1] - 1)
-    g = 4 * ((x - mid[0]) ** 2 + (y - mid[1]) ** 2)
-    if 4 * 150 ** 2 <= g < 4 * 499 ** 2 and g not in seen and (x, y) not in (a, b, c):
-        seen.add(g)
-        cloud.append((x, y))
-cap_pts = [a, b, c, w, mid, (0, 2000), (4095, 2000)] + cloud
-valid("delaunay_search_cap_from_the_largest_g",
-      encode("cap", [[x, y, 0.0] for x, y in cap_pts], 3, 12, cells=[[0, 1, 2], [1, 0, 3]]))
+
+
+def below_the_edge(count, seed):
+    """The points: a, b, c, w, the midpoint, two far corners, and `count` unused vertices below the
+    edge at distinct G from the midpoint, 150 to 499 away."""
+    cloud, seen, cloud_rng = [], {0, 4 * 500 * 500}, random.Random(seed)
+    while len(cloud) < count:
+        x, y = cloud_rng.randint(mid[0] - 499, mid[0] + 499), cloud_rng.randint(mid[1] - 499, mid[1] - 1)
+        g = 4 * ((x - mid[0]) ** 2 + (y - mid[1]) ** 2)
+        if 4 * 150 ** 2 <= g < 4 * 499 ** 2 and g not in seen and (x, y) not in (a, b, c):
+            seen.add(g)
+            cloud.append((x, y))
+    return [[x, y, 0.0] for x, y in [a, b, c, w, mid, (0, 2000), (4095, 2000)] + cloud]
+
+
+valid("delaunay_search_cap_from_the_largest_g", encode("cap", below_the_edge(512, 5), 3, 12, cells=[[0, 1, 2], [1, 0, 3]]))
+
+# The same with 700 unused vertices: the search stops at its cap, the 513th visit, before w, so w
+# is not the face's Delaunay apex (the 'another' bit's context row and the near list's order
+# follow from that), and the encoder names w by its range and rank. A decoder without the cap
+# finds w and decodes the cells differently.
+valid("delaunay_search_stops_at_its_cap",
+      encode("cap_reached", below_the_edge(700, 6), 3, 12, cells=[[0, 1, 2], [1, 0, 3]]))
 
 # Escapes. A seed whose second vertex has rank 4095 or more by distance from its first: 4200
 # unused vertices around the first, the other two far away (seed escape, a vertex index). In
@@ -363,7 +369,7 @@ def header_with_vertex_count(head, n):
 
 
 # Container and section headers: the decoder's limits and the coded parts' sizes.
-head, sections = parse(committed("sphere_300"))
+head, sections = parse(committed("format_0_2_sphere_300"))
 (t, geometry), = sections
 invalid("vertex_count_beyond_the_decoder_limit", build(header_with_vertex_count(head, (1 << 27) + 1), sections),
         "exceeds the decoder limit")
@@ -375,7 +381,7 @@ invalid("geometry_raw_part_truncated", build(head, [(t, geometry[:-1])]), "geome
 invalid("section_count_65", bytes(head) + varint(65) + b"\x01\x00" * 65, "section count 65 exceeds 64")
 invalid("geometry_coded_part_larger_than_the_section",
         build(head, [(t, replace_varint(geometry, 2, len(geometry)))]), "geometry section: the coded part is larger")
-head, sections = parse(committed("grid_surface_with_boundary"))
+head, sections = parse(committed("format_0_2_grid_surface_with_boundary"))
 conn = dict(sections)[2]
 invalid("format_0_2_connectivity_coded_part_larger_than_the_section",
         build(head, [(t, replace_varint(p, 7, len(p)) if t == 2 else p) for t, p in sections]),
@@ -387,10 +393,115 @@ invalid("connectivity_cells_beyond_the_decoder_limit",
         build(head, [(t, replace_varint(p, 2, 1 << 27) if t == 2 else p) for t, p in sections]),
         "cells exceed the decoder's limits")
 
+# The attributes' output limit (2^32 bytes, summed over the attributes): 17 Integer attributes of
+# 16 uint32 components (64 bytes a vertex each, a 256 MiB output) on 4,000,000 vertices, which
+# the point set's geometry section of 1.1 KiB may declare (4096 a byte): only their sum, 4.35 *
+# 10^9 bytes, is beyond the limit. Refused from the headers, before any section is decoded.
+head, sections = parse(committed("format_0_2_sphere_300"))
+integer_16_uint32 = lambda i: bytes([0]) + varint(i) + bytes([4, 16, 5, 0, 0])  # noqa: E731
+invalid("attributes_output_beyond_the_decoder_limit",
+        build(header_with_vertex_count(head, 4000000), sections + [(3, integer_16_uint32(i)) for i in range(1, 18)]),
+        "the attributes decode to more than the decoder's limit of 4294967296 bytes")
+
+# A seed cell that repeats a vertex: method 0 keeps seeds as raw indices after the coded part (6
+# bits each for 36 vertices), so the first seed's second index set to its first.
+head, sections = parse(committed("format_0_2_grid_surface_with_boundary"))
+conn = dict(sections)[2]
+coded_size, coded_at = read_varint(conn, 7)
+raw_bits = "".join(f"{x:08b}" for x in conn[coded_at + coded_size:])
+raw_bits = raw_bits[:6] + raw_bits[:6] + raw_bits[12:]
+seed_repeat = conn[:coded_at + coded_size] + bytes(int(raw_bits[i:i + 8], 2) for i in range(0, len(raw_bits), 8))
+invalid("format_0_2_connectivity_seed_repeats_a_vertex",
+        build(head, [(t, seed_repeat if t == 2 else p) for t, p in sections]),
+        "connectivity section: seed cell repeats a vertex")
+
+# An integer residual beyond its type: the uint32 Integer attribute (values up to 2^32 - 1) of a
+# committed stream relabelled uint16 (type 4). Its residuals are then beyond 65535 in magnitude,
+# which the decoder refuses before it forms the value.
+head, sections = parse(committed("attributes_inward_normals_int8_uint32_integers"))
+uint32_at = [i for i, (t, p) in enumerate(sections) if t == 3 and p[2] == 4 and p[4] == 5]
+assert len(uint32_at) == 1, "one uint32 Integer attribute"
+relabelled = list(sections)
+relabelled[uint32_at[0]] = (3, sections[uint32_at[0]][1][:4] + b"\x04" + sections[uint32_at[0]][1][5:])
+invalid("attribute_integer_residual_beyond_its_type", build(head, relabelled), "integer residual out of range")
+
+# --- Hand-coded connectivity symbols --------------------------------------------------------
+# Symbols no encoder writes (a negative range, a range escape beyond 2^21, a seed that repeats a
+# vertex), range-coded here with codec/test/reference_range_coder.py (the spec's entropy coder,
+# written from bitstream.md): a method-1 section of 2 triangles on the 36 vertices of
+# grid_surface_distance_prior, flags 0 (general topology, prior 0 distance, rough distance
+# ranges), whose symbols are, in the decoder's order: the irregular count 0; the seed (first
+# vertex increment 0, ranks 0 and 0, flip 0); on the first face popped, 'another' 1, the 8 near
+# bits 1 (not in the near list), the range symbol, rank 0, orientation 0. Each model is fresh or
+# used only by these symbols, so their states are known. The valid twins (range 0, and the
+# escape's z = 2: range 1) check that the hand coding is the decoder's; the negative ranges would
+# decode under either other reading (r < 0 as range 0, or as |r|).
+import sys  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(conformance), "codec", "test"))
+from reference_range_coder import Encoder, Model  # noqa: E402
+
+
+def coded_exp_golomb(e, models, v):
+    x = v + 1
+    k = x.bit_length() - 1
+    for i in range(k + 1):
+        e.bit(models[min(i, 15)], int(i < k))
+    if k:
+        e.bypass(x - (1 << k), k)
+
+
+def hand_coded(tree_symbol, escape=None, seed_ranks=(0, 0), index_bits=6):
+    """The stream above, with range tree symbol u (r = u - 64; 127: the escape, whose value is
+    `escape`: an int z, or ('ones', n) for n prefix bits 1); a seed rank of 4095 is followed by
+    a raw index (a tuple: (4095, index))."""
+    e = Encoder()
+    fresh = lambda n: [Model() for _ in range(n)]  # noqa: E731
+    counts, seed_first, seed_rank, rank, range_escape, near, tree = (fresh(16), fresh(16), fresh(16), fresh(16),
+                                                                     fresh(16), fresh(8), fresh(128))
+    coded_exp_golomb(e, counts, 0)
+    coded_exp_golomb(e, seed_first, 0)
+    for r in seed_ranks:
+        if isinstance(r, tuple):
+            coded_exp_golomb(e, seed_rank, r[0])
+            e.bypass(r[1], index_bits)
+        else:
+            coded_exp_golomb(e, seed_rank, r)
+    e.bypass(0, 1)  # the seed's flip
+    e.bit(Model(), 1)  # another
+    for m in near:
+        e.bit(m, 1)
+    node = 1
+    for b in range(6, -1, -1):
+        bit = (tree_symbol >> b) & 1
+        e.bit(tree[node], bit)
+        node = node * 2 + bit
+    if isinstance(escape, tuple):
+        for i in range(escape[1]):
+            e.bit(range_escape[min(i, 15)], 1)
+    elif escape is not None:
+        coded_exp_golomb(e, range_escape, escape)
+    coded_exp_golomb(e, rank, 0)
+    e.bit(Model(), 0)  # orientation
+    payload = bytes([1, 3]) + varint(2) + bytes([0]) + e.finish_short()
+    return build(hand_head, [(t, payload if t == 2 else p) for t, p in hand_sections])
+
+
+hand_head, hand_sections = parse(committed("grid_surface_distance_prior"))
+valid("hand_coded_range_0", hand_coded(64))
+valid("hand_coded_range_escape_z_2_is_range_1", hand_coded(127, 2))
+invalid("hand_coded_negative_range_tree_symbol_63", hand_coded(63), "an apex rank beyond its candidates")
+invalid("hand_coded_negative_range_tree_symbol_0", hand_coded(0), "an apex rank beyond its candidates")
+invalid("hand_coded_negative_range_escape_z_1", hand_coded(127, 1), "an apex rank beyond its candidates")
+invalid("hand_coded_range_escape_z_2_21_plus_1", hand_coded(127, (1 << 21) + 1), "range index out of bounds")
+invalid("hand_coded_range_escape_prefix_of_22_ones", hand_coded(127, ("ones", 22)), "range index out of bounds")
+invalid("hand_coded_seed_escape_repeats_its_first_vertex", hand_coded(64, seed_ranks=((4095, 0), 0)),
+        "seed cell repeats a vertex")
+
 # Attribute section headers (method, id, kind, components, type, normalized, bits, parameters),
 # on the committed stream of every kind: 1 Normal, 2 Generic (texture coordinates, grid 0),
 # 3 Tangent, 4 Generic (colours, uint8 normalized: grid 1, the lattice), 5 Weights, 6 Integer.
-head, sections = parse(committed("attributes_every_kind"))
+head, sections = parse(committed("format_0_3_attributes_every_kind"))
 attrs = [i for i, (t, _) in enumerate(sections) if t == 3]
 
 
@@ -432,21 +543,18 @@ def corrupted(name, source, section_type, skip, expect, which=0):
     head, sections = parse(committed(source))
     index = [i for i, (t, _) in enumerate(sections) if t == section_type][which]
     payload = sections[index][1]
-    path = os.path.join(tmp, "corrupt.gnc")
     for at in range(skip, len(payload)):
         for flip in (0x01, 0x80, 0x10, 0xFF, 0x04, 0x40, 0x02, 0x20, 0x08):
             edited = list(sections)
             edited[index] = (section_type, payload[:at] + bytes([payload[at] ^ flip]) + payload[at + 1:])
             data = build(head, edited)
-            open(path, "wb").write(data)
-            r = subprocess.run([gencode, "dump", path], capture_output=True, text=True)
-            if r.returncode != 0 and expect in r.stderr:
+            error = fixtures.refusal(data)
+            if error is not None and expect in error:
                 invalid(name, data, expect)
                 return
     print("no single changed byte of", source, "gives", repr(expect))
 
 
-corrupted("connectivity_seed_repeats_a_vertex", "seeds_swapped_in_many_components", 2, 3, "seed cell repeats a vertex")
 corrupted("connectivity_seed_vertex_beyond_the_vertices", "seeds_swapped_in_many_components", 2, 3,
           "a seed vertex beyond the vertices")
 corrupted("connectivity_seed_rank_beyond_the_vertices", "seeds_swapped_in_many_components", 2, 3,
@@ -455,14 +563,12 @@ corrupted("connectivity_seed_rank_out_of_bounds", "seed_escape_rank_4095", 2, 3,
 corrupted("connectivity_apex_rank_beyond_its_candidates", "grid_surface_delaunay_prior_method_1", 2, 3,
           "an apex rank beyond its candidates")
 corrupted("connectivity_bad_raw_apex", "raw_apex_degenerate_cell_circumradius_ranges", 2, 3, "a bad raw apex")
-corrupted("connectivity_range_index_out_of_bounds", "grid_surface_delaunay_prior_method_1", 2, 3,
-          "range index out of bounds")
 corrupted("connectivity_more_irregular_cells_than_cells", "book_nonmanifold_delaunay_prior_irregular_cells", 2, 3,
           "more irregular cells than cells")
 corrupted("geometry_grid_point_holds_more_vertices_than_declared", "curve_coincident_candidates_circumradius_ranges",
           1, 3, "more vertices than the header declares")
 for which, expect in ((1, "residual out of range"), (0, "octahedral residual out of range"),
-                      (4, "weight residual out of range"), (5, "integer residual out of range")):
-    corrupted("attribute_" + expect.replace(" ", "_"), "attributes_every_kind", 3, 8, expect, which)
+                      (4, "weight residual out of range")):
+    corrupted("attribute_" + expect.replace(" ", "_"), "format_0_3_attributes_every_kind", 3, 8, expect, which)
 
 print("issue-15 fixtures written to", streams)

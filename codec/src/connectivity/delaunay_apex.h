@@ -114,7 +114,8 @@ bool find_delaunay_apex(Front& front, uint32_t face, const int64_t* centre, u128
   uint32_t visits = 0;
   improved = false;
   auto step = [&](u128 g, uint32_t v) {
-    if (g >= bound || visits++ == kDelaunayVisits) return false;
+    if (g >= bound) return false;
+    if (visits++ == kDelaunayVisits) return false;  // the cap (its own line: the coverage check's branches.txt)
     if (std::find(near.begin(), near.end(), v) != near.end() || front.excluded(face, v)) return true;
     key_of(v, key);
     if (key.same_side || key.degenerate || (found && !less_key(key, best_key))) return true;

@@ -1,0 +1,72 @@
+"""Writing fixtures, shared by the generators: the command line (`GENCODE [--out DIR]`), and the
+valid and invalid fixture writers with their checks.
+
+A valid fixture is written with its expected output (`NAME.txt`, what `gencode dump` prints); an
+invalid one with the text the reference decoder's error contains (`NAME.err`), after checking
+that the decoder refuses it with that text. `--out DIR` writes under DIR instead of
+conformance/ (DIR/streams/valid, ...): check_generators.py runs every generator into a temporary
+directory and compares with the committed fixtures."""
+import argparse, os, subprocess, tempfile
+
+conformance = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+repo = os.path.dirname(conformance)
+
+
+def arguments(doc):
+    """(gencode, out): the generator's command line."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("gencode", help="the reference `gencode` (build/gltf_tool/gencode)")
+    ap.add_argument("--out", default=conformance, help="where to write (default: conformance/ itself)")
+    args = ap.parse_args()
+    return os.path.abspath(args.gencode), os.path.abspath(args.out)
+
+
+class Fixtures:
+    """Writes fixtures under out/SUITE/valid and out/SUITE/invalid (SUITE: streams, attributes,
+    gltf), and reads committed ones from conformance/."""
+
+    def __init__(self, gencode, out):
+        self.gencode, self.out = gencode, out
+        self.tmp = tempfile.mkdtemp()
+        self.written = []  # (suite, kind, name, ext, bytes, what: the dump or the error text)
+
+    def path(self, suite, kind, name, ext=".gnc"):
+        d = os.path.join(self.out, suite, kind)
+        os.makedirs(d, exist_ok=True)
+        return os.path.join(d, name + ext)
+
+    def committed(self, suite, kind, name, ext=".gnc"):
+        return open(os.path.join(conformance, suite, kind, name + ext), "rb").read()
+
+    def run(self, path):
+        return subprocess.run([self.gencode, "dump", path], capture_output=True)
+
+    def dump(self, path):
+        r = self.run(path)
+        if r.returncode != 0:
+            raise SystemExit(f"{path} does not decode: {r.stderr.decode()}")
+        return r.stdout
+
+    def valid(self, suite, name, data, ext=".gnc"):
+        path = self.path(suite, "valid", name, ext)
+        open(path, "wb").write(data)
+        text = self.dump(path)
+        open(path[: -len(ext)] + ".txt", "wb").write(text)
+        self.written.append((suite, "valid", name, ext, data, text))
+        return text
+
+    def invalid(self, suite, name, data, expect, ext=".gnc"):
+        path = self.path(suite, "invalid", name, ext)
+        open(path, "wb").write(data)
+        r = self.run(path)
+        assert r.returncode != 0, f"{name}: decodes, but is meant to be invalid"
+        assert expect in r.stderr.decode(), (name, r.stderr.decode())
+        open(path[: -len(ext)] + ".err", "w").write(expect)
+        self.written.append((suite, "invalid", name, ext, data, expect))
+
+    def refusal(self, data):
+        """The reference decoder's error text for data, or None when it decodes."""
+        path = os.path.join(self.tmp, "probe.gnc")
+        open(path, "wb").write(data)
+        r = self.run(path)
+        return None if r.returncode == 0 else r.stderr.decode()
