@@ -43,7 +43,7 @@ for f in testdata/surfaces/*.obj testdata/reconstructable/*.obj ../shared/corpus
 done
 rm -rf "$same_work"
 
-echo "== decoder coverage: every decoder line outside mixed/ is run by some fixture (conformance/coverage/)"
+echo "== decoder coverage: every decoder line (and the caps' outcomes) run by some fixture (conformance/coverage/)"
 cmake -S . -B build-cov -DGENCODE_COVERAGE=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build-cov -j"$jobs" --target gencode
 ctest --test-dir build-cov -R decoder_coverage --output-on-failure

@@ -3,20 +3,23 @@
 
 Runs every conformance fixture (conformance/run.sh on streams/, attributes/, gltf/) through a
 `gencode` built with -DGENCODE_COVERAGE=ON (the codec library instrumented for gcov at -O0), then
-reads gcov's JSON for the decoder's source files (DECODER_FILES below: the classic method, the
-attributes, the container and the entropy coder; not the mixed section's files, which change on
-their own branch) and fails when a line that is not executed is neither
+reads gcov's JSON (with branch counts) for the decoder's source files (DECODER_FILES below: the
+classic method, the mixed section, the attributes, the container and the entropy coder) and
+fails when a line that is not executed is neither
 
   * in a function no fixture enters whose name does not say it decodes (the encoder's functions
     in files shared with the decoder: `kdtree_encode`, the front's encoder side, ...), nor
   * in allowlist.txt, next to this script: each entry a file and a line's text, under a comment
     that says why no valid or invalid stream reaches it (a defensive check the earlier checks
     make unreachable, an encoder branch inside a shared function) or, marked GAP, which fixture
-    is still missing.
+    is still missing;
+
+and when a condition listed in branches.txt (the caps, escapes and bounds) has an outcome that
+no fixture takes: line coverage alone counts a line holding a condition and its consequence
+once the condition runs.
 
 Also fails on allow-list entries that no longer match an unexecuted line (a fixture now reaches
-them, or the code changed): the list stays exact. Line coverage, not branch coverage: a line
-holding a condition and its consequence counts once.
+them, or the code changed): the list stays exact.
 
     check_decoder_coverage.py --gencode build-cov/gltf_tool/gencode \\
         --objects build-cov/codec/CMakeFiles/gencode_objects.dir [--verbose]
@@ -27,8 +30,8 @@ here = os.path.dirname(os.path.abspath(__file__))
 repo = os.path.dirname(os.path.dirname(here))
 src = os.path.join(repo, "codec", "src")
 
-# The decoder's files (paths under codec/src). Left out: mixed/ (the mixed section, another
-# branch's work), quantization.cpp and connectivity/incidence.cpp (the encoder's only).
+# The decoder's files (paths under codec/src). Left out: quantization.cpp and
+# connectivity/incidence.cpp (the encoder's only).
 DECODER_FILES = [
     "byte_io.h", "crc32c.cpp", "stream_format.cpp", "pipeline.cpp", "range_coder.h", "range_coder.cpp",
     "dequantize.h", "kdtree_coder.cpp", "octahedral.h", "attribute_traversal.h", "attribute_traversal.cpp",
@@ -66,6 +69,11 @@ def branch_gaps(path, source, branches):
     entries that match no line holding branches."""
     gaps, stale = [], []
     for file, text, number in load_allowlist(path):
+        # "TEXT @M": the condition has M outcomes, and gcov lists a template's instantiations one
+        # after the other on the line: outcome i is the condition's outcome i mod M.
+        fold = re.search(r"\s+@(\d+)$", text)
+        if fold:
+            text = text[:fold.start()]
         lines = [i + 1 for i, l in enumerate(source[file]) if l.strip() == text]
         found = [n for n in lines if branches.get((file, n))]
         if not found:
@@ -80,6 +88,9 @@ def branch_gaps(path, source, branches):
                     groups[len(taken)] = [a + b for a, b in zip(group, taken)]
             if not groups:
                 gaps.append(f"codec/src/{file}:{n}: {text} (never executed)")
+            if fold:
+                m = int(fold.group(1))
+                groups = {m: [sum(t[i] for t in groups.values() for i in range(j, len(t), m)) for j in range(m)]}
             for size, taken in sorted(groups.items()):
                 missing = [i for i, c in enumerate(taken) if c == 0]
                 if missing:

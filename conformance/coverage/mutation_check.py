@@ -46,6 +46,8 @@ MUTANTS = [
      "if (false && has_repeated_vertex(tuple, cell_size))", "a seed cell that repeats a vertex accepted"),
     ("connectivity/delaunay_apex.h", "if (visits++ == kDelaunayVisits) return false;",
      "if (visits++ == 2 * kDelaunayVisits) return false;", "the Delaunay search's cap at 1024 visits, not 512"),
+    ("connectivity/apex_ranges.h", "if (visits++ == kMaxRank) return false;",
+     "if (visits++ == 2 * kMaxRank) return false;", "a circumradius range's walk capped at 8192 visits, not 4096"),
 ]
 
 

@@ -451,14 +451,15 @@ def coded_exp_golomb(e, models, v):
         e.bypass(x - (1 << k), k)
 
 
-def hand_coded(tree_symbol, escape=None, seed_ranks=(0, 0), index_bits=6):
+def hand_coded(tree_symbol, escape=None, seed_ranks=(0, 0), index_bits=6, rank=0, flags=0, source=None):
     """The stream above, with range tree symbol u (r = u - 64; 127: the escape, whose value is
-    `escape`: an int z, or ('ones', n) for n prefix bits 1); a seed rank of 4095 is followed by
-    a raw index (a tuple: (4095, index))."""
+    `escape`: an int z, or ('ones', n) for n prefix bits 1) and the apex's rank; a seed rank of
+    4095 is followed by a raw index (a tuple: (4095, index)). source: (head, sections) of another
+    stream whose geometry to use; flags: the connectivity flags byte."""
     e = Encoder()
     fresh = lambda n: [Model() for _ in range(n)]  # noqa: E731
-    counts, seed_first, seed_rank, rank, range_escape, near, tree = (fresh(16), fresh(16), fresh(16), fresh(16),
-                                                                     fresh(16), fresh(8), fresh(128))
+    counts, seed_first, seed_rank, rank_models, range_escape, near, tree = (fresh(16), fresh(16), fresh(16), fresh(16),
+                                                                            fresh(16), fresh(8), fresh(128))
     coded_exp_golomb(e, counts, 0)
     coded_exp_golomb(e, seed_first, 0)
     for r in seed_ranks:
@@ -481,10 +482,11 @@ def hand_coded(tree_symbol, escape=None, seed_ranks=(0, 0), index_bits=6):
             e.bit(range_escape[min(i, 15)], 1)
     elif escape is not None:
         coded_exp_golomb(e, range_escape, escape)
-    coded_exp_golomb(e, rank, 0)
+    coded_exp_golomb(e, rank_models, rank)
     e.bit(Model(), 0)  # orientation
-    payload = bytes([1, 3]) + varint(2) + bytes([0]) + e.finish_short()
-    return build(hand_head, [(t, payload if t == 2 else p) for t, p in hand_sections])
+    payload = bytes([1, 3]) + varint(2) + bytes([flags]) + e.finish_short()
+    head, sections = source or (hand_head, hand_sections)
+    return build(head, [(t, payload if t == 2 else p) for t, p in sections])
 
 
 hand_head, hand_sections = parse(committed("grid_surface_distance_prior"))
@@ -497,6 +499,15 @@ invalid("hand_coded_range_escape_z_2_21_plus_1", hand_coded(127, (1 << 21) + 1),
 invalid("hand_coded_range_escape_prefix_of_22_ones", hand_coded(127, ("ones", 22)), "range index out of bounds")
 invalid("hand_coded_seed_escape_repeats_its_first_vertex", hand_coded(64, seed_ranks=((4095, 0), 0)),
         "seed cell repeats a vertex")
+# Circumradius ranges (flags 0x80) on seed_escape_rank_4095's 4203 vertices (4200 of them in a
+# cluster around the first): a range's walk through the ball stops at its 4096th vertex. In
+# range 18 the only candidate, a far vertex, lies beyond the cluster, and range 8's 926th
+# candidate beyond the cap too (its 925th is reached): both are refused, and a decoder without
+# the cap would accept them (checked with a decoder built without it).
+cluster = parse(committed("seed_escape_rank_4095"))
+for r, rank in ((18, 0), (8, 925)):
+    invalid(f"hand_coded_circumradius_range_{r}_rank_{rank}_beyond_the_4096_visit_cap",
+            hand_coded(64 + r, rank=rank, flags=0x80, source=cluster), "an apex rank beyond its candidates")
 
 # Attribute section headers (method, id, kind, components, type, normalized, bits, parameters),
 # on the committed stream of every kind: 1 Normal, 2 Generic (texture coordinates, grid 0),
