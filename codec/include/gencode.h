@@ -27,11 +27,13 @@ namespace gencode {
 // Format version read by this library. A decoder reads every stream with the same major
 // version and a minor version up to its own; see the spec's "Versioning" section. A stream is
 // labelled with the lowest minor version that has every feature it uses: 0.4 for the classic
-// method, 0.5 when it holds a mixed section (Method::Mixed), so that classic streams still
-// decode with 0.4 decoders.
+// method, 0.5 when it holds a mixed section (Method::Mixed), 0.6 when a grid is written in
+// binary32 (EncodeOptions::binary32_grids), so that streams without them still decode with
+// older decoders.
 constexpr uint32_t kVersionMajor = 0;
-constexpr uint32_t kVersionMinor = 5;
+constexpr uint32_t kVersionMinor = 6;
 constexpr uint32_t kVersionMinorClassic = 4;
+constexpr uint32_t kVersionMinorMixed = 5;
 
 constexpr uint32_t kMaxDimension = 16;  // ambient dimensions 1..16
 constexpr uint32_t kMinBits = 1;        // quantisation bits per coordinate
@@ -75,10 +77,20 @@ struct Quantization {
   std::vector<uint32_t> extent;  // per axis, the largest grid coordinate used (<= 2^bits - 1)
 };
 
-// Computes the grid of a point set (row-major, vertex_count * dimension values) and its grid
-// coordinates. Refuses NaN or infinite coordinates, naming the first bad vertex.
+// The grid of a bounding box (lo and hi, `dimension` finite values each): origin = lo,
+// step = largest side / (2^bits - 1), 1 when the box is a point. With `binary32` (format 0.6)
+// the origin is moved down and the step up to the nearest binary32 values when that widens the
+// step by at most 2^-16 of itself (a point box only when lo is binary32 already): such a grid's
+// header fields take 4 bytes each instead of 8 (16 bytes fewer per 3-D stream), and the
+// quantisation error stays the same to 5 decimal digits. Boxes far from the origin compared to
+// their size keep the exact binary64 grid.
+Quantization grid_of_box(const double* lo, const double* hi, uint32_t dimension, uint32_t bits, bool binary32 = true);
+
+// Computes the grid of a point set (row-major, vertex_count * dimension values; grid_of_box of
+// its bounding box) and its grid coordinates. Refuses NaN or infinite coordinates, naming the
+// first bad vertex.
 Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t bits, Quantization& grid,
-                std::vector<uint32_t>& grid_coords);
+                std::vector<uint32_t>& grid_coords, bool binary32 = true);
 
 double dequantize(const Quantization& grid, uint32_t axis, uint32_t q);
 
@@ -162,6 +174,11 @@ struct EncodeOptions {
   // knows it refuses a corrupted stream instead of decoding it to other content; older decoders
   // skip it (an ancillary section), so the version label stays as it was.
   bool checksum = true;
+  // Grids with binary32 origin and step (format 0.6; see grid_of_box), for the positions and
+  // for generic attributes: 16 bytes fewer per 3-D stream, 12 per texture coordinate set. Off
+  // writes every grid in binary64 as format 0.5 did (the conformance generators use it to
+  // rewrite their older fixtures).
+  bool binary32_grids = true;
 };
 
 // The range step whose shells have the ratio `base` in distance (base^2 in G): round(2^17 log2

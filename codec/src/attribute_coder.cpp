@@ -11,6 +11,7 @@
 #include <cstring>
 #include <string>
 
+#include "binary32.h"
 #include "byte_io.h"
 #include "octahedral.h"
 #include "range_coder.h"
@@ -158,12 +159,17 @@ class Io {
 
 // ---- The coding loop ---------------------------------------------------------------------------
 
+// A generic attribute's grid kind (its `grid` byte).
+constexpr uint32_t kGridBinary64 = 0;  // origin and step in binary64
+constexpr uint32_t kGridLattice = 1;   // the normalised type's lattice (origin kmin / max, step 1 / max)
+constexpr uint32_t kGridBinary32 = 2;  // origin and step in binary32 (format 0.6)
+
 struct Params {
-  uint32_t lattice = 0;        // Generic: 1 = the normalised type's lattice (origin kmin / max, step 1 / max)
-  std::vector<int64_t> kmin;   // Generic lattice
-  std::vector<double> origin;  // Generic
-  double step = 1.0;           // Generic
-  uint32_t flip = 0;           // Normal, geometric method
+  uint32_t grid_kind = kGridBinary64;  // Generic
+  std::vector<int64_t> kmin;           // Generic lattice
+  std::vector<double> origin;          // Generic
+  double step = 1.0;                   // Generic
+  uint32_t flip = 0;                   // Normal, geometric method
 };
 
 // Working values per vertex: Generic, Weights, Integer: the components (grid values, quanta,
@@ -554,9 +560,12 @@ void write_header(const AttributeHeader& h, const Params& p, std::vector<uint8_t
   w.u8(a.normalized);
   w.u8(a.bits);
   if (a.kind == AttributeKind::Generic) {
-    w.u8(p.lattice);
-    if (p.lattice) {
+    w.u8(p.grid_kind);
+    if (p.grid_kind == kGridLattice) {
       for (int64_t k : p.kmin) w.varint(k < 0 ? (uint64_t(-k) << 1) - 1 : uint64_t(k) << 1);  // zigzag
+    } else if (p.grid_kind == kGridBinary32) {
+      for (double o : p.origin) w.f32(float(o));
+      w.f32(float(p.step));
     } else {
       for (double o : p.origin) w.f64(o);
       w.f64(p.step);
@@ -584,7 +593,7 @@ std::string vertex_message(const char* what, size_t vertex) {
 }
 
 // Quantises the input into the working values; returns an error message or "".
-std::string quantize_input(const AttributeInfo& a, const double* values, size_t n, Params& p,
+std::string quantize_input(const AttributeInfo& a, const double* values, size_t n, bool binary32_grids, Params& p,
                            std::vector<int64_t>& vals) {
   const uint32_t m = a.components, stride = stride_of(a);
   vals.assign(n * stride, 0);
@@ -602,7 +611,7 @@ std::string quantize_input(const AttributeInfo& a, const double* values, size_t 
         std::vector<int64_t> kmin(m, r.hi);
         for (size_t i = 0; i < n * m; ++i)
           kmin[i % m] = std::min(kmin[i % m], clamp64(int64_t(std::floor(values[i] * double(r.hi) + 0.5)), lo, r.hi));
-        p.lattice = 1;
+        p.grid_kind = kGridLattice;
         p.kmin = kmin;
         p.step = 1.0 / double(r.hi);
         for (uint32_t j = 0; j < m; ++j) p.origin[j] = double(kmin[j]) / double(r.hi);
@@ -619,8 +628,13 @@ std::string quantize_input(const AttributeInfo& a, const double* values, size_t 
       double range = 0;
       for (uint32_t j = 0; j < m && n > 0; ++j) range = std::max(range, hi[j] - p.origin[j]);
       if (!std::isfinite(range)) return "the values span more than the float64 range";
-      p.step = range / double(max_q);
-      if (!(p.step > 0) || !std::isfinite(p.step)) p.step = 1.0;
+      if (n == 0) hi = p.origin;
+      const Quantization grid = grid_of_box(p.origin.data(), hi.data(), m, a.bits, binary32_grids);
+      p.origin = grid.origin;
+      p.step = grid.step;
+      bool binary32 = binary32_grids && fits_binary32(p.step);
+      for (double o : p.origin) binary32 = binary32 && fits_binary32(o);
+      p.grid_kind = binary32 ? kGridBinary32 : kGridBinary64;
       for (size_t i = 0; i < n * m; ++i) {
         const double q = std::floor((values[i] - p.origin[i % m]) / p.step + 0.5);
         vals[i] = q < 0 ? 0 : (q > double(max_q) ? max_q : int64_t(q));
@@ -776,7 +790,7 @@ Status parse_attribute_header(const uint8_t* data, size_t size, uint32_t cell_si
 }
 
 Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input, const double* values,
-                        std::vector<uint8_t>& section) {
+                        bool binary32_grids, std::vector<uint8_t>& section, bool& used_binary32) {
   const size_t n = ctx.topology->vertex_count();
   AttributeInfo a;
   a.id = input.id;
@@ -794,8 +808,9 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
   if (values == nullptr && n > 0) return Status::failure(where + "null values");
   Params params;
   std::vector<int64_t> vals;
-  const std::string bad = quantize_input(a, values, n, params, vals);
+  const std::string bad = quantize_input(a, values, n, binary32_grids, params, vals);
   if (!bad.empty()) return Status::failure(where + bad);
+  used_binary32 = a.kind == AttributeKind::Generic && params.grid_kind == kGridBinary32;
 
   section.clear();
   for (uint32_t method = kPredictNeighbours; method <= kPredictWelded; ++method) {
@@ -832,9 +847,9 @@ Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t
   ByteReader r(data + h.header_bytes, size - h.header_bytes);
   Params params;
   if (a.kind == AttributeKind::Generic) {
-    params.lattice = r.u8();
+    params.grid_kind = r.u8();
     params.origin.resize(a.components);
-    if (params.lattice == 1) {
+    if (params.grid_kind == kGridLattice) {
       const TypeRange range = type_range(a.type);
       if (!a.normalized) return Status::failure(where + "the lattice grid needs a normalized type");
       for (double& o : params.origin) {
@@ -846,17 +861,19 @@ Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t
         o = double(k) / double(range.hi);
       }
       params.step = 1.0 / double(range.hi);
-    } else if (params.lattice == 0) {
-      if (r.remaining() < 8 * (size_t(a.components) + 1)) return Status::failure(where + "truncated grid parameters");
+    } else if (params.grid_kind == kGridBinary64 || params.grid_kind == kGridBinary32) {
+      const bool binary32 = params.grid_kind == kGridBinary32;
+      if (r.remaining() < (binary32 ? 4 : 8) * (size_t(a.components) + 1))
+        return Status::failure(where + "truncated grid parameters");
       for (double& o : params.origin) {
-        o = r.f64();
+        o = binary32 ? double(r.f32()) : r.f64();
         if (!std::isfinite(o)) return Status::failure(where + "grid origin must be finite");
       }
-      params.step = r.f64();
+      params.step = binary32 ? double(r.f32()) : r.f64();
       if (!(params.step > 0) || !std::isfinite(params.step))
         return Status::failure(where + "grid step must be positive and finite");
     } else {
-      return Status::failure(where + "unknown grid kind " + std::to_string(params.lattice));
+      return Status::failure(where + "unknown grid kind " + std::to_string(params.grid_kind));
     }
   } else if (a.kind == AttributeKind::Normal && h.method != kPredictNeighbours) {
     params.flip = r.u8();

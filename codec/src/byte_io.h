@@ -22,6 +22,11 @@ class ByteWriter {
   void u64(uint64_t v) {
     for (int i = 0; i < 8; ++i) out_.push_back(uint8_t(v >> (8 * i)));
   }
+  void f32(float v) {
+    uint32_t bits;
+    std::memcpy(&bits, &v, 4);
+    u32(bits);
+  }
   void f64(double v) {
     uint64_t bits;
     std::memcpy(&bits, &v, 8);
@@ -48,6 +53,12 @@ class ByteReader {
   uint32_t u16() { return uint32_t(fixed(2)); }
   uint32_t u32() { return uint32_t(fixed(4)); }
   uint64_t u64() { return fixed(8); }
+  float f32() {
+    const uint32_t bits = uint32_t(fixed(4));
+    float v;
+    std::memcpy(&v, &bits, 4);
+    return v;
+  }
   double f64() {
     const uint64_t bits = fixed(8);
     double v;

@@ -132,7 +132,7 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     grid.step = options.grid_step;
     st = quantize_on_grid(coords, vertex_count, grid, q);
   } else {
-    st = quantize(coords, vertex_count, dimension, options.bits, grid, q);
+    st = quantize(coords, vertex_count, dimension, options.bits, grid, q, options.binary32_grids);
   }
   if (!st) return st;
   for (size_t i = 0; i < mesh.attributes.size(); ++i)
@@ -185,6 +185,7 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
       std::copy(q.begin() + size_t(result.order[i]) * dimension, q.begin() + size_t(result.order[i] + 1) * dimension,
                 decoded.begin() + i * dimension);
   }
+  StreamLayout layout;
   if (!mesh.attributes.empty()) {
     AttributeTopology topology;
     topology.build(vertex_count, cell_size, decoded_cells.data(), cell_count, decoded.data(), dimension);
@@ -196,12 +197,16 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
         std::copy(in.values + size_t(result.order[i]) * in.components,
                   in.values + size_t(result.order[i] + 1) * in.components, permuted.begin() + i * in.components);
       sections.push_back({uint32_t(SectionType::Attribute), {}});
-      st = encode_attribute(ctx, in, permuted.data(), sections.back().bytes);
+      bool binary32 = false;
+      st = encode_attribute(ctx, in, permuted.data(), options.binary32_grids, sections.back().bytes, binary32);
       if (!st) return st;
+      if (binary32) layout.version_minor = kVersionMinorBinary32Grid;
       result.attribute_bytes.push_back(sections.back().bytes.size());
     }
   }
-  write_stream(grid, vertex_count, sections, result.stream, options.checksum);
+  layout.checksum = options.checksum;
+  layout.binary32_grid = options.binary32_grids;
+  write_stream(grid, vertex_count, sections, result.stream, layout);
   return Status::success();
 }
 

@@ -1,15 +1,55 @@
 // Position quantisation with Draco's meaning of "bits" (-qp N), so sizes compare at equal
-// precision: origin = bounding-box minimum, step = largest side / (2^N - 1).
+// precision: origin = bounding-box minimum, step = largest side / (2^N - 1), both moved to the
+// nearest binary32 values when that costs no precision (grid_of_box).
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "binary32.h"
 #include "dequantize.h"
 #include "gencode.h"
 
 namespace gencode {
 
+Quantization grid_of_box(const double* lo, const double* hi, uint32_t dimension, uint32_t bits, bool binary32) {
+  Quantization grid;
+  grid.dimension = dimension;
+  grid.bits = bits;
+  grid.origin.assign(lo, lo + dimension);
+  grid.extent.assign(dimension, 0);
+  double side = 0.0;
+  for (uint32_t a = 0; a < dimension; ++a) side = std::max(side, hi[a] - lo[a]);
+  const double max_q = double((uint64_t(1) << bits) - 1);
+  // A single point (or all coincident): any positive step reproduces it exactly.
+  grid.step = side > 0.0 ? side / max_q : 1.0;
+  if (!(grid.step > 0.0) || !std::isfinite(grid.step)) grid.step = 1.0;
+  if (!binary32) return grid;
+  // Moving the origin down by d widens the span by d; rounding the step up widens it by at most
+  // 2^-23. Both are kept only while the step grows by at most 2^-16: a box far from the origin
+  // compared to its size would otherwise lose precision, and keeps its binary64 grid.
+  std::vector<double> origin(dimension);
+  double span = 0.0;
+  for (uint32_t a = 0; a < dimension; ++a) {
+    origin[a] = binary32_at_or_below(lo[a]);
+    if (std::isnan(origin[a])) return grid;
+    span = std::max(span, hi[a] - origin[a]);
+  }
+  double step = 1.0;
+  if (side > 0.0) {
+    step = binary32_at_or_above(span / max_q);
+    if (!(step > 0.0) || !(step <= grid.step + grid.step * 0x1p-16)) return grid;
+  } else {
+    for (uint32_t a = 0; a < dimension; ++a)
+      if (origin[a] != lo[a]) return grid;  // a lone point stays exact
+    if (grid.step != 1.0) return grid;
+  }
+  grid.origin = std::move(origin);
+  grid.step = step;
+  return grid;
+}
+
 Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t bits, Quantization& grid,
-                std::vector<uint32_t>& grid_coords) {
+                std::vector<uint32_t>& grid_coords, bool binary32) {
   if (dimension < 1 || dimension > kMaxDimension)
     return Status::failure("ambient dimension " + std::to_string(dimension) + " is outside 1.." +
                            std::to_string(kMaxDimension));
@@ -29,27 +69,17 @@ Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, u
       if (i == 0 || x > hi[a]) hi[a] = x;
     }
   }
-  double side = 0.0;
-  for (uint32_t a = 0; a < dimension; ++a) {
-    const double s = hi[a] - lo[a];
-    if (!std::isfinite(s))
+  for (uint32_t a = 0; a < dimension; ++a)
+    if (!std::isfinite(hi[a] - lo[a]))
       return Status::failure("the bounding box is too large for float64 (axis " + std::to_string(a) + ")");
-    if (s > side) side = s;
-  }
+  grid = grid_of_box(lo.data(), hi.data(), dimension, bits, binary32);
   const uint32_t max_q = uint32_t((uint64_t(1) << bits) - 1);
-  // A single point (or all coincident): any positive step reproduces it exactly.
-  double step = side > 0.0 ? side / double(max_q) : 1.0;
-  if (!(step > 0.0) || !std::isfinite(step)) step = 1.0;
-
-  grid.dimension = dimension;
-  grid.bits = bits;
-  grid.origin = lo;
-  grid.step = step;
+  const double step = grid.step;
   grid.extent.assign(dimension, 0);
   grid_coords.resize(vertex_count * dimension);
   for (size_t i = 0; i < vertex_count; ++i) {
     for (uint32_t a = 0; a < dimension; ++a) {
-      const double t = (coords[i * dimension + a] - lo[a]) / step;
+      const double t = (coords[i * dimension + a] - grid.origin[a]) / step;
       double r = std::floor(t + 0.5);
       if (r < 0) r = 0;
       if (r > double(max_q)) r = double(max_q);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "binary32.h"
 #include "byte_io.h"
 #include "crc32c.h"
 
@@ -20,20 +21,29 @@ std::string hex32(uint32_t v) {
 }  // namespace
 
 void write_stream(const Quantization& grid, uint64_t vertex_count, const std::vector<SectionPayload>& sections,
-                  std::vector<uint8_t>& out, bool checksum) {
+                  std::vector<uint8_t>& out, const StreamLayout& layout) {
+  const bool checksum = layout.checksum;
+  bool binary32 = layout.binary32_grid && fits_binary32(grid.step);
+  for (double o : grid.origin) binary32 = binary32 && fits_binary32(o);
+  uint32_t minor = layout.version_minor;
+  for (const SectionPayload& s : sections)
+    if (s.type == uint32_t(SectionType::Mixed)) minor = std::max(minor, kVersionMinorMixed);
+  if (binary32) minor = std::max(minor, kVersionMinorBinary32Grid);
   ByteWriter w(out);
   w.bytes(kMagic, 4);
-  // The lowest minor version with every feature the stream uses.
-  bool mixed = false;
-  for (const SectionPayload& s : sections) mixed = mixed || s.type == uint32_t(SectionType::Mixed);
   w.u8(kVersionMajor);
-  w.u8(mixed ? kVersionMinor : kVersionMinorClassic);
-  w.u16(0);  // flags: none defined yet
+  w.u8(minor);
+  w.u16(binary32 ? kFlagBinary32Grid : 0);
   w.varint(grid.dimension);
   w.u8(grid.bits);
   w.varint(vertex_count);
-  w.f64(grid.step);
-  for (double o : grid.origin) w.f64(o);
+  if (binary32) {
+    w.f32(float(grid.step));
+    for (double o : grid.origin) w.f32(float(o));
+  } else {
+    w.f64(grid.step);
+    for (double o : grid.origin) w.f64(o);
+  }
   for (uint32_t e : grid.extent) w.varint(e);
   w.varint(sections.size() + (checksum ? 1 : 0));
   for (const SectionPayload& s : sections) {
@@ -64,7 +74,8 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
                            std::to_string(kVersionMajor) + ".0 to " + std::to_string(kVersionMajor) + "." +
                            std::to_string(kVersionMinor) + ")");
   info.flags = r.u16();
-  if (info.flags != 0) return Status::failure("unknown stream flags " + std::to_string(info.flags));
+  if (info.flags & ~kKnownFlags) return Status::failure("unknown stream flags " + std::to_string(info.flags));
+  const bool binary32 = info.flags & kFlagBinary32Grid;
 
   const uint64_t dimension = r.varint();
   if (r.failed()) return Status::failure("truncated header (dimension)");
@@ -84,13 +95,14 @@ Status parse_stream(const uint8_t* data, size_t size, const Limits& limits, Stre
   if (info.vertex_count > limits.max_vertices || info.vertex_count > 0xFFFFFFFFull)
     return Status::failure("vertex count " + std::to_string(info.vertex_count) + " exceeds the decoder limit of " +
                            std::to_string(limits.max_vertices));
-  // Fixed-size fields next: check the bytes are there before reading d of them.
-  if (r.remaining() < 8 * (size_t(d) + 1)) return Status::failure("truncated header (grid)");
-  g.step = r.f64();
+  // Fixed-size fields next: check the bytes are there before reading d + 1 of them.
+  const size_t field = binary32 ? 4 : 8;
+  if (r.remaining() < field * (size_t(d) + 1)) return Status::failure("truncated header (grid)");
+  g.step = binary32 ? double(r.f32()) : r.f64();
   if (!std::isfinite(g.step) || !(g.step > 0)) return Status::failure("quantisation step must be positive and finite");
   g.origin.resize(d);
   for (double& o : g.origin) {
-    o = r.f64();
+    o = binary32 ? double(r.f32()) : r.f64();
     if (!std::isfinite(o)) return Status::failure("quantisation origin must be finite");
   }
   const uint64_t max_q = (uint64_t(1) << g.bits) - 1;

@@ -24,10 +24,24 @@ struct SectionPayload {
   std::vector<uint8_t> bytes;
 };
 
-// With `checksum`, a checksum section (type 65) ends the stream: the CRC-32C of every byte
-// before its 4-byte value.
+// Stream header flags (a u16).
+constexpr uint32_t kFlagBinary32Grid = 1;  // format 0.6: step and origin are binary32
+constexpr uint32_t kKnownFlags = kFlagBinary32Grid;
+constexpr uint32_t kVersionMinorBinary32Grid = 6;  // binary32 grids, in the header or an attribute
+
+struct StreamLayout {
+  // A checksum section (type 65) ends the stream: the CRC-32C of every byte before its value.
+  bool checksum = false;
+  // Write the grid's step and origin as binary32 when each of them is exactly a binary32 value.
+  bool binary32_grid = false;
+  // The lowest minor version the sections need (a section with a 0.6 feature, say); the header
+  // and the section types may raise it.
+  uint32_t version_minor = kVersionMinorClassic;
+};
+
+// The version label is the lowest minor version with every feature the stream uses.
 void write_stream(const Quantization& grid, uint64_t vertex_count, const std::vector<SectionPayload>& sections,
-                  std::vector<uint8_t>& out, bool checksum = false);
+                  std::vector<uint8_t>& out, const StreamLayout& layout = {});
 
 // Reads and validates the header and the section table (each section's type, size and offset),
 // and checks the checksum when the stream has one: the container only frames the sections.

@@ -171,12 +171,12 @@ TEST(Checksum, SectionRules) {
   write_stream(info.grid, info.vertex_count, first, t);
   expect_refused(t, "not the last section");
   t.clear();
-  write_stream(info.grid, info.vertex_count, sections, t, true);
+  write_stream(info.grid, info.vertex_count, sections, t, StreamLayout{true});
   ASSERT_TRUE(decode(t.data(), t.size(), out));  // the rebuilt stream is good
   auto twice = sections;
   twice.push_back(four);
   t.clear();
-  write_stream(info.grid, info.vertex_count, twice, t, true);
+  write_stream(info.grid, info.vertex_count, twice, t, StreamLayout{true});
   expect_refused(t, "not the last section");
   for (size_t size : {3u, 5u}) {
     auto odd = sections;

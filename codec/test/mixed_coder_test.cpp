@@ -301,7 +301,16 @@ TEST(MixedMethod, ThroughThePublicApiWithAttributes) {
     StreamInfo info;
     ASSERT_TRUE(read_stream_info(enc.stream.data(), enc.stream.size(), info));
     EXPECT_EQ(info.method, enc.method);
-    EXPECT_EQ(info.version_minor, enc.method == Method::Mixed ? kVersionMinor : kVersionMinorClassic);
+    EXPECT_EQ(info.version_minor, 6u);  // binary32 grids, a 0.6 feature
+    {
+      EncodeOptions wide = options;  // binary64 grids: the label of the method alone
+      wide.binary32_grids = false;
+      EncodeResult e64;
+      ASSERT_TRUE(encode(in, wide, e64));
+      StreamInfo i64;
+      ASSERT_TRUE(read_stream_info(e64.stream.data(), e64.stream.size(), i64));
+      EXPECT_EQ(i64.version_minor, e64.method == Method::Mixed ? kVersionMinorMixed : kVersionMinorClassic);
+    }
     EXPECT_EQ(info.cell_count, cells);
     DecodedMesh out;
     const Status st = decode(enc.stream.data(), enc.stream.size(), out);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstring>
+#include <limits>
 
 #include "gencode.h"
 #include "test_points.h"
@@ -27,7 +29,8 @@ TEST(StreamFormat, HeaderFieldsRoundTrip) {
   StreamInfo info;
   ASSERT_TRUE(read_stream_info(s.data(), s.size(), info));
   EXPECT_EQ(info.version_major, kVersionMajor);
-  EXPECT_EQ(info.version_minor, kVersionMinorClassic);  // classic streams keep the 0.4 label
+  EXPECT_EQ(info.version_minor, 6u);  // its grid is binary32, a 0.6 feature
+  EXPECT_EQ(info.flags, kFlagBinary32Grid);
   EXPECT_EQ(info.vertex_count, 405u);
   EXPECT_EQ(info.grid.dimension, 3u);
   EXPECT_EQ(info.grid.bits, 12u);
@@ -39,6 +42,72 @@ TEST(StreamFormat, HeaderFieldsRoundTrip) {
   EXPECT_TRUE(info.checksum);
   EXPECT_EQ(info.total_bytes, s.size());
   EXPECT_EQ(std::string(s.begin(), s.begin() + 4), "GENC");
+}
+
+TEST(StreamFormat, Binary32GridFieldsDecodeAsTheEqualBinary64Ones) {
+  // One grid whose step and origin are binary32 values, written both ways.
+  Quantization g;
+  g.dimension = 3;
+  g.bits = 12;
+  g.origin = {-2.0, -1.5, -1.25};
+  g.step = 0.0009765625;  // 2^-10: the grid spans 4 on each axis
+  std::vector<uint32_t> q;
+  const auto p = testing::sphere_points(200, 3);
+  ASSERT_TRUE(quantize_on_grid(p.data(), p.size() / 3, g, q));
+  EncodeResult enc;
+  EncodeOptions options{12};
+  options.checksum = false;  // the edits below reach the header checks, not the checksum
+  options.grid_origin = g.origin, options.grid_step = g.step;
+  ASSERT_TRUE(encode_points(p.data(), p.size() / 3, 3, options, enc));
+  const auto narrow = enc.stream;
+  options.binary32_grids = false;
+  ASSERT_TRUE(encode_points(p.data(), p.size() / 3, 3, options, enc));
+  const auto wide = enc.stream;
+  EXPECT_EQ(narrow.size() + 16, wide.size());  // step and 3 origins: 4 bytes each instead of 8
+  StreamInfo a, b;
+  ASSERT_TRUE(read_stream_info(narrow.data(), narrow.size(), a));
+  ASSERT_TRUE(read_stream_info(wide.data(), wide.size(), b));
+  EXPECT_EQ(a.flags, kFlagBinary32Grid);
+  EXPECT_EQ(b.flags, 0u);
+  EXPECT_EQ(a.version_minor, 6u);
+  EXPECT_EQ(b.version_minor, kVersionMinorClassic);  // without 0.6 features: the 0.4 label
+  EXPECT_EQ(a.grid.origin, g.origin);
+  EXPECT_EQ(a.grid.step, g.step);
+  DecodedMesh x, y;
+  ASSERT_TRUE(decode(narrow.data(), narrow.size(), x));
+  ASSERT_TRUE(decode(wide.data(), wide.size(), y));
+  EXPECT_EQ(x.grid_coords, y.grid_coords);
+  EXPECT_EQ(x.positions, y.positions);
+
+  // A grid that binary32 cannot hold is written in binary64, whatever the option says.
+  options.binary32_grids = true;
+  options.grid_origin = {-1.1, -2, -2};
+  ASSERT_TRUE(encode_points(p.data(), p.size() / 3, 3, options, enc));
+  ASSERT_TRUE(read_stream_info(enc.stream.data(), enc.stream.size(), a));
+  EXPECT_EQ(a.flags, 0u);
+  EXPECT_EQ(a.grid.origin[0], -1.1);
+
+  // The binary32 fields are checked as the binary64 ones are: finite, step > 0, all there.
+  const size_t step_at = 4 + 2 + 2 + 1 + 1 + 2;  // magic, version, flags, d, bits, n = 200 (2 bytes)
+  auto set_f32 = [&](size_t at, float v) {
+    auto t = narrow;
+    std::memcpy(t.data() + at, &v, 4);
+    return t;
+  };
+  DecodedMesh out;
+  for (float bad : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    const auto t = set_f32(step_at, bad);
+    const Status st = decode(t.data(), t.size(), out);
+    EXPECT_FALSE(st);
+    EXPECT_NE(st.message.find("step"), std::string::npos) << st.message;
+  }
+  const auto t = set_f32(step_at + 8, -std::numeric_limits<float>::infinity());
+  EXPECT_NE(decode(t.data(), t.size(), out).message.find("origin"), std::string::npos);
+  const Status cut = decode(narrow.data(), step_at + 15, out);
+  EXPECT_NE(cut.message.find("truncated header (grid)"), std::string::npos) << cut.message;
+  auto flag = narrow;
+  flag[6] |= 2;  // bit 1: not defined
+  EXPECT_NE(decode(flag.data(), flag.size(), out).message.find("unknown stream flags"), std::string::npos);
 }
 
 TEST(StreamFormat, EveryPrefixIsRefusedCleanly) {

@@ -86,6 +86,7 @@ bool write_branch_fixtures(const std::string& dir) {
   gencode::EncodeOptions options{12};
   options.method = gencode::Method::Classic;
   options.checksum = false;
+  options.binary32_grids = false;  // and before binary32 grids (format 0.6)
   gencode::EncodeResult enc;
   gencode::Status st = gencode::encode(in, options, enc);
   if (!st) return std::fprintf(stderr, "%s\n", st.message.c_str()), false;
@@ -168,7 +169,8 @@ int main(int argc, char** argv) {
   add(6, K::Integer, 2, joints, 0, T::UInt16, false);
   gencode::EncodeResult enc;
   gencode::EncodeOptions options{10};
-  options.checksum = false;  // these four were written before the checksum section
+  options.checksum = false;        // these four were written before the checksum section
+  options.binary32_grids = false;  // and before binary32 grids (format 0.6)
   gencode::Status st = gencode::encode(in, options, enc);
   if (!st) return std::fprintf(stderr, "%s\n", st.message.c_str()), 1;
   gencode::StreamInfo info;

@@ -32,7 +32,7 @@ def encode(name, points, dim, bits, extra=(), cells=None):
             for i, c in enumerate(cells):
                 f.write(f"{i} " + " ".join(str(v) for v in c) + "\n")
     out = os.path.join(tmp, name + ".gnc")
-    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--method", "classic", "--no-checksum", "--quiet", *extra],
+    subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--method", "classic", "--no-checksum", "--binary64-grids", "--quiet", *extra],
                    check=True)  # these fixtures pin the classic method (the mixed ones: make_mixed_fixtures.py)
     return open(out, "rb").read()
 
@@ -211,7 +211,7 @@ for cut in (0, 3, 7, 20, len(base) // 2, len(base) - 1):
 b = bytearray(base); b[0] = ord("X"); invalid("bad_magic", bytes(b), "bad magic")
 b = bytearray(base); b[4] = 1; invalid("major_version_1", bytes(b), "unsupported stream version")
 b = bytearray(base); b[5] = 99; invalid("minor_version_99", bytes(b), "unsupported stream version")
-b = bytearray(base); b[6] = 1; invalid("flags_set", bytes(b), "unknown stream flags")
+b = bytearray(base); b[6] = 2; invalid("flags_set", bytes(b), "unknown stream flags")
 b = bytearray(base); b[8] = 0; invalid("dimension_0", bytes(b), "ambient dimension 0")
 b = bytearray(base); b[8] = 17; invalid("dimension_17", bytes(b), "ambient dimension 17")
 b = bytearray(base); b[9] = 0; invalid("bits_0", bytes(b), "quantisation bits 0")

@@ -128,7 +128,7 @@ inputs = [
 ]
 for name, src, extra in inputs:
     out = os.path.join(here, "gltf", "valid", name + ".glb")
-    run("compress", src, out, "--method", "classic", "--no-checksum", "--quiet", *extra)  # the classic method's assets
+    run("compress", src, out, "--method", "classic", "--no-checksum", "--binary64-grids", "--quiet", *extra)  # the classic method's assets
     if extra == ["--fallback"]:
         # The fallback buffer is a file beside the .glb; conformance keeps single files, so the
         # fallback copy moves into the GLB's BIN chunk (a second buffer view set in buffer 0).

@@ -34,7 +34,7 @@ def encode_obj(name, points, faces, bits, method="mixed"):
 
 def encode_file(name, path, bits, method="mixed"):
     out = os.path.join(tmp, name + ".gnc")
-    subprocess.run([gencode, "encode", path, out, "--bits", str(bits), "--method", method, "--no-checksum", "--quiet"],
+    subprocess.run([gencode, "encode", path, out, "--bits", str(bits), "--method", method, "--no-checksum", "--binary64-grids", "--quiet"],
                    check=True)
     return open(out, "rb").read()
 
@@ -301,7 +301,7 @@ node = os.path.join(tmp, "flat.node")
 with open(node, "w") as f:
     f.write(f"{len(pts2)} 2 0 0\n" + "".join(f"{i} {p[0]!r} {p[1]!r}\n" for i, p in enumerate(pts2)))
 flat = os.path.join(tmp, "flat.gnc")
-subprocess.run([gencode, "encode", node, flat, "--bits", "9", "--no-checksum", "--quiet"], check=True)
+subprocess.run([gencode, "encode", node, flat, "--bits", "9", "--no-checksum", "--binary64-grids", "--quiet"], check=True)
 flat_head, _ = parse(open(flat, "rb").read())
 invalid("mixed_section_in_a_2d_stream", build(flat_head, [(4, payload)]),
         "mixed section: the grid must have 3 dimensions")

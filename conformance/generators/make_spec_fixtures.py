@@ -35,7 +35,7 @@ def encode(name, points, dim, bits, extra=(), cells=None):
     checksum = [] if "--checksum" in extra else ["--no-checksum"]
     extra = [e for e in extra if e != "--checksum"]
     subprocess.run([gencode, "encode", node, out, "--bits", str(bits), "--method", "classic", "--quiet", *checksum,
-                    *extra], check=True)
+                    "--binary64-grids", *extra], check=True)
     return open(out, "rb").read()
 
 
@@ -544,7 +544,7 @@ attribute_edit("attribute_lattice_origin_outside_the_type", 3, lambda p: replace
                "lattice origin outside the type's range")
 attribute_edit("attribute_grid_step_negative", 1,
                lambda p: bytes(p[:24]) + struct.pack("<d", -1.0) + bytes(p[32:]), "grid step must be positive")
-attribute_edit("attribute_unknown_grid_kind", 1, set_bytes(b7=2), "unknown grid kind 2")
+attribute_edit("attribute_unknown_grid_kind", 1, set_bytes(b7=3), "unknown grid kind 3")
 
 
 # Coded bytes changed, one at a time, until the decoder reports the branch's own error (the

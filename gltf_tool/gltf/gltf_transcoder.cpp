@@ -635,14 +635,15 @@ void drop_draco_extension(Model& model) {
   }
 }
 
-// The scene grid: the bounding box of every POSITION accessor, step = largest side / (2^bits - 1).
+// The scene grid: the bounding box of every POSITION accessor, step = largest side / (2^bits - 1),
+// moved to binary32 values as gencode::grid_of_box does.
 struct SceneGrid {
   std::vector<double> origin;
   double step = 1.0;
   size_t primitives = 0;  // in all meshes, for the progress report
 };
 
-bool scene_grid(const Model& model, uint32_t position_bits, bool keep_quantization, SceneGrid& grid,
+bool scene_grid(const Model& model, uint32_t position_bits, bool keep_quantization, bool binary32, SceneGrid& grid,
                 std::string& error) {
   std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
   for (const tinygltf::Mesh& m : model.meshes)
@@ -657,11 +658,12 @@ bool scene_grid(const Model& model, uint32_t position_bits, bool keep_quantizati
       for (size_t i = 0; i < v.size(); ++i)
         lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
     }
-  double side = 0;
-  for (int a = 0; a < 3; ++a) side = std::max(side, hi[size_t(a)] - lo[size_t(a)]);
-  const double max_q = double((uint64_t(1) << position_bits) - 1);
-  grid.step = side > 0 && std::isfinite(side) ? side / max_q : 1.0;
-  grid.origin = std::move(lo);
+  bool empty = false;
+  for (int a = 0; a < 3; ++a) empty = empty || !(lo[size_t(a)] <= hi[size_t(a)]);
+  if (empty) lo.assign(3, 0.0), hi.assign(3, 0.0);
+  gencode::Quantization g = gencode::grid_of_box(lo.data(), hi.data(), 3, position_bits, binary32);
+  grid.step = g.step;
+  grid.origin = std::move(g.origin);
   return true;
 }
 
@@ -1028,7 +1030,8 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
   }
   drop_draco_extension(model);
   SceneGrid grid;
-  if (!scene_grid(model, options.encode.bits, options.keep_quantization, grid, error)) return false;
+  if (!scene_grid(model, options.encode.bits, options.keep_quantization, options.encode.binary32_grids, grid, error))
+    return false;
 
   std::vector<PrimitiveWork> work;
   work.reserve(grid.primitives);

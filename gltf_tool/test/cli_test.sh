@@ -77,7 +77,7 @@ expect_text encode-mixed "$tmp/out" "mixed method"
 expect_text encode-mixed "$tmp/out" "cells and orientations identical"
 check info-mixed 0 "$bin" info "$tmp/tri_m.gnc" --json
 expect_text info-mixed "$tmp/out" '"method": "mixed"'
-expect_text info-mixed "$tmp/out" '"version": "0.5"'
+expect_text info-mixed "$tmp/out" '"version": "0.6"'
 check decode-mixed 0 "$bin" decode "$tmp/tri_m.gnc" "$tmp/tri_m.obj"
 [ "$(grep -c '^f ' "$tmp/tri_m.obj")" -eq 3 ] || { echo "FAIL decode-mixed: 3 faces expected"; failures=$((failures + 1)); }
 check encode-bad-method 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --method fast
