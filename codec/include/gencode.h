@@ -13,12 +13,14 @@
 // coordinates, colours, joints, weights, generic data) in decoded vertex order, predicted from
 // the decoded positions and cells. Format 0.4 adds the connectivity prior 4 (the Delaunay apex).
 //
-// Thread safety: every function is reentrant; the library has no global mutable state.
+// Thread safety: every function is reentrant; the library has no global mutable state. It
+// starts no thread of its own: an encoder may be given an executor (EncodeOptions::parallel_for).
 // Errors: functions return a Status; they never throw for bad input, never abort.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -151,6 +153,12 @@ enum class Method : uint32_t {
                 // anything else falls back to Classic
 };
 
+// Runs task(0) .. task(count - 1), in any order, at once or in turn, on any threads, and
+// returns when every call has returned (rethrowing an exception one threw, if it lets them
+// through). The codec gives it only tasks that write to their own slots, so results never depend
+// on how it runs them; a task may call it again (nested parts).
+using ParallelFor = std::function<void(size_t count, const std::function<void(size_t)>& task)>;
+
 struct EncodeOptions {
   uint32_t bits = 12;
   // Below the level where a vertex becomes alone in its cell, how many levels are coded with
@@ -179,6 +187,10 @@ struct EncodeOptions {
   // writes every grid in binary64 as format 0.5 did (the conformance generators use it to
   // rewrite their older fixtures).
   bool binary32_grids = true;
+  // An executor for the encoder's independent parts: the two methods' first passes (Auto), the
+  // attribute sections, and each attribute's prediction trials. Empty (the default): they run in
+  // turn on the calling thread. The stream is the same byte for byte either way.
+  ParallelFor parallel_for;
 };
 
 // The range step whose shells have the ratio `base` in distance (base^2 in G): round(2^17 log2
@@ -359,8 +371,10 @@ struct DecodeTargets {
 };
 Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& targets, const Limits& limits = {});
 
-// Convenience: reads the info, allocates and decodes every section.
-Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits = {});
+// Convenience: reads the info, allocates and decodes every section; the attribute sections
+// through parallel_for when given (see ParallelFor; the same output either way).
+Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits = {},
+              const ParallelFor& parallel_for = {});
 
 // Whether two lists of cell_count cells of cell_size vertices hold the same cells with the same
 // orientations, as multisets: each cell up to an even permutation of its vertices (cells with a

@@ -14,6 +14,7 @@
 #include "binary32.h"
 #include "byte_io.h"
 #include "octahedral.h"
+#include "parallel_for.h"
 #include "range_coder.h"
 
 namespace gencode {
@@ -790,7 +791,8 @@ Status parse_attribute_header(const uint8_t* data, size_t size, uint32_t cell_si
 }
 
 Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input, const double* values,
-                        bool binary32_grids, std::vector<uint8_t>& section, bool& used_binary32) {
+                        bool binary32_grids, std::vector<uint8_t>& section, bool& used_binary32,
+                        const ParallelFor& parallel_for) {
   const size_t n = ctx.topology->vertex_count();
   AttributeInfo a;
   a.id = input.id;
@@ -812,28 +814,42 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
   if (!bad.empty()) return Status::failure(where + bad);
   used_binary32 = a.kind == AttributeKind::Generic && params.grid_kind == kGridBinary32;
 
-  section.clear();
+  // Every method that applies (and, for normals, both flips) is a trial coding the whole
+  // attribute; the smallest section wins, the first of equals. The trials only read the
+  // context and their own copy of the values, so they may run at once.
+  struct Trial {
+    uint32_t method = 0, flip = 0;
+    std::vector<uint8_t> out;
+    std::string error;
+  };
+  std::vector<Trial> trials;
   for (uint32_t method = kPredictNeighbours; method <= kPredictWelded; ++method) {
     if (!method_applies(method, a, ctx.topology->cell_size(), ctx.grid->dimension)) continue;
-    for (uint32_t flip = 0; flip < (method != kPredictNeighbours && a.kind == AttributeKind::Normal ? 2u : 1u);
-         ++flip) {
-      AttributeHeader h;
-      h.info = a;
-      h.method = method;
-      params.flip = flip;
-      std::vector<uint8_t> out;
-      write_header(h, params, out);
-      std::vector<uint8_t> coded;
-      RangeEncoder enc(coded);
-      Io io(&enc);
-      std::vector<int64_t> work = vals;
-      AttributeLoop loop(ctx, h, params, work);
-      const std::string err = loop.run(io);
-      if (!err.empty()) return Status::failure(where + err);
-      enc.finish();
-      out.insert(out.end(), coded.begin(), coded.end());
-      if (section.empty() || out.size() < section.size()) section.swap(out);
-    }
+    for (uint32_t flip = 0; flip < (method != kPredictNeighbours && a.kind == AttributeKind::Normal ? 2u : 1u); ++flip)
+      trials.push_back({method, flip, {}, {}});
+  }
+  run_parts(parallel_for, trials.size(), [&](size_t t) {
+    Trial& trial = trials[t];
+    AttributeHeader h;
+    h.info = a;
+    h.method = trial.method;
+    Params trial_params = params;
+    trial_params.flip = trial.flip;
+    write_header(h, trial_params, trial.out);
+    std::vector<uint8_t> coded;
+    RangeEncoder enc(coded);
+    Io io(&enc);
+    std::vector<int64_t> work = vals;
+    AttributeLoop loop(ctx, h, trial_params, work);
+    trial.error = loop.run(io);
+    if (!trial.error.empty()) return;
+    enc.finish();
+    trial.out.insert(trial.out.end(), coded.begin(), coded.end());
+  });
+  section.clear();
+  for (Trial& trial : trials) {
+    if (!trial.error.empty()) return Status::failure(where + trial.error);
+    if (section.empty() || trial.out.size() < section.size()) section.swap(trial.out);
   }
   return Status::success();
 }

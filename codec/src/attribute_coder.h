@@ -50,11 +50,13 @@ struct AttributeContext {
 };
 
 // Checks the input (values in DECODED vertex order, vertex_count * components of them) and
-// writes the whole section. The encoder tries the methods that apply and keeps the smallest.
+// writes the whole section. The encoder tries the methods that apply and keeps the smallest;
+// the trials run through parallel_for (in turn when it is empty), with the same section.
 // With binary32_grids a generic attribute's grid is chosen and written in binary32 when it fits
 // (grid kind 2, format 0.6); used_binary32 says whether it was.
 Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input, const double* values,
-                        bool binary32_grids, std::vector<uint8_t>& section, bool& used_binary32);
+                        bool binary32_grids, std::vector<uint8_t>& section, bool& used_binary32,
+                        const ParallelFor& parallel_for = {});
 
 // Decodes a section into output (info.output_bytes bytes, little-endian components).
 Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t size, void* output);

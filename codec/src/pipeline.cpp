@@ -14,6 +14,7 @@
 #include "exact/int128.h"
 #include "kdtree_coder.h"
 #include "mixed/mixed_coder.h"
+#include "parallel_for.h"
 #include "stream_format.h"
 #include "weld.h"
 
@@ -49,18 +50,18 @@ Status encode_mesh(const double* coords, size_t vertex_count, uint32_t dimension
 
 namespace {
 
-// The classic method: every position by the kd-tree, then the cells from the decoded geometry.
-// decoded receives the grid points in decoded order; decoded_cells the cells as the decoder
-// returns them (when want_cells).
+// The classic method: every position by the kd-tree (kd_order and kd_bytes: that pass, done
+// already), then the cells from the decoded geometry. decoded receives the grid points in
+// decoded order; decoded_cells the cells as the decoder returns them (when want_cells).
 void encode_classic(const Quantization& grid, const std::vector<uint32_t>& q, size_t vertex_count, uint32_t cell_size,
                     const uint32_t* cells, size_t cell_count, const EncodeOptions& options, bool want_cells,
+                    std::vector<uint32_t>&& kd_order, std::vector<uint8_t>&& kd_bytes,
                     std::vector<SectionPayload>& sections, EncodeResult& result, std::vector<uint32_t>& decoded,
                     std::vector<uint32_t>& decoded_cells) {
   const uint32_t dimension = grid.dimension;
   const ConnectivityOptions& connectivity = options.connectivity;
-  sections.assign(1, SectionPayload{uint32_t(SectionType::Geometry), {}});
-  sections[0].bytes.push_back(kGeometryKdTree);
-  kdtree_encode(grid, q.data(), vertex_count, options.context_levels, result.order, sections[0].bytes);
+  sections.assign(1, SectionPayload{uint32_t(SectionType::Geometry), std::move(kd_bytes)});
+  result.order = std::move(kd_order);
   result.geometry_bytes = sections[0].bytes.size();
   // Later stages see what the decoder sees: grid points in decoded order.
   std::vector<uint32_t> decoded_index;
@@ -155,21 +156,25 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   std::vector<SectionPayload> sections, mixed_sections;
   std::vector<uint32_t> decoded, decoded_cells, mixed_order, mixed_cells;
   const bool want_cells = !mesh.attributes.empty();
-  if (try_mixed) {
-    mixed_sections.push_back({uint32_t(SectionType::Mixed), {}});
-    mixed_encode(grid, q.data(), vertex_count, cells, cell_count, mixed_sections[0].bytes, mixed_order, mixed_cells);
-  }
-  if (try_classic && try_mixed) {
-    // The classic stream is at least its geometry section: when that alone is no smaller than
-    // the mixed section, the classic connectivity (its costly part) need not be coded at all.
-    std::vector<uint32_t> kd_order;
-    std::vector<uint8_t> kd_bytes(1, kGeometryKdTree);
-    kdtree_encode(grid, q.data(), vertex_count, options.context_levels, kd_order, kd_bytes);
-    if (kd_bytes.size() >= mixed_sections[0].bytes.size()) try_classic = false;
-  }
+  // The first passes of both methods read only the grid points, so they may run at once: the
+  // mixed front, and the classic kd-tree. The classic stream is at least its kd-tree section:
+  // when that alone is no smaller than the mixed section, the classic connectivity (its costly
+  // part) is not coded at all.
+  std::vector<uint32_t> kd_order;
+  std::vector<uint8_t> kd_bytes;
+  if (try_mixed) mixed_sections.push_back({uint32_t(SectionType::Mixed), {}});
+  run_parts(options.parallel_for, 2, [&](size_t part) {
+    if (part == 0 && try_mixed)
+      mixed_encode(grid, q.data(), vertex_count, cells, cell_count, mixed_sections[0].bytes, mixed_order, mixed_cells);
+    if (part == 1 && try_classic) {
+      kd_bytes.assign(1, kGeometryKdTree);
+      kdtree_encode(grid, q.data(), vertex_count, options.context_levels, kd_order, kd_bytes);
+    }
+  });
+  if (try_classic && try_mixed && kd_bytes.size() >= mixed_sections[0].bytes.size()) try_classic = false;
   if (try_classic) {
-    encode_classic(grid, q, vertex_count, cell_size, cells, cell_count, options, want_cells, sections, result, decoded,
-                   decoded_cells);
+    encode_classic(grid, q, vertex_count, cell_size, cells, cell_count, options, want_cells, std::move(kd_order),
+                   std::move(kd_bytes), sections, result, decoded, decoded_cells);
   }
   size_t classic_bytes = 0;
   for (const SectionPayload& s : sections) classic_bytes += s.bytes.size();
@@ -190,18 +195,27 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     AttributeTopology topology;
     topology.build(vertex_count, cell_size, decoded_cells.data(), cell_count, decoded.data(), dimension);
     const AttributeContext ctx{&grid, decoded.data(), &topology};
-    std::vector<double> permuted;
-    for (const AttributeInput& in : mesh.attributes) {
-      permuted.resize(vertex_count * in.components);
+    // Each attribute is its own section, coded from the shared context: all at once.
+    const size_t count = mesh.attributes.size();
+    std::vector<std::vector<uint8_t>> coded(count);
+    std::vector<Status> statuses(count);
+    std::vector<char> used_binary32(count, 0);
+    run_parts(options.parallel_for, count, [&](size_t k) {
+      const AttributeInput& in = mesh.attributes[k];
+      std::vector<double> permuted(vertex_count * in.components);
       for (size_t i = 0; i < vertex_count; ++i)
         std::copy(in.values + size_t(result.order[i]) * in.components,
                   in.values + size_t(result.order[i] + 1) * in.components, permuted.begin() + i * in.components);
-      sections.push_back({uint32_t(SectionType::Attribute), {}});
       bool binary32 = false;
-      st = encode_attribute(ctx, in, permuted.data(), options.binary32_grids, sections.back().bytes, binary32);
-      if (!st) return st;
-      if (binary32) layout.version_minor = kVersionMinorBinary32Grid;
-      result.attribute_bytes.push_back(sections.back().bytes.size());
+      statuses[k] =
+          encode_attribute(ctx, in, permuted.data(), options.binary32_grids, coded[k], binary32, options.parallel_for);
+      used_binary32[k] = binary32;
+    });
+    for (size_t k = 0; k < count; ++k) {
+      if (!statuses[k]) return statuses[k];
+      if (used_binary32[k]) layout.version_minor = kVersionMinorBinary32Grid;
+      result.attribute_bytes.push_back(coded[k].size());
+      sections.push_back({uint32_t(SectionType::Attribute), std::move(coded[k])});
     }
   }
   layout.checksum = options.checksum;
@@ -302,23 +316,30 @@ Status decode_geometry(const StreamInfo& info, const uint8_t* data, const Limits
   return Status::success();
 }
 
+// Each attribute section decodes from the shared context into its own output: all at once
+// through parallel_for (in turn when it is empty); the first failure in section order counts.
 Status decode_attributes(const StreamInfo& info, const uint8_t* data, const uint32_t* q, const uint32_t* cells,
-                         uint32_t cell_size, size_t cell_count, const std::vector<void*>& attribute_outputs) {
+                         uint32_t cell_size, size_t cell_count, const std::vector<void*>& attribute_outputs,
+                         const ParallelFor& parallel_for) {
   AttributeTopology topology;
   topology.build(info.vertex_count, cell_size, cells, cell_size ? cell_count : 0, q, info.grid.dimension);
   const AttributeContext ctx{&info.grid, q, &topology};
-  for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i) {
-    if (attribute_outputs[i] == nullptr) continue;
+  const size_t count = std::min(info.attributes.size(), attribute_outputs.size());
+  std::vector<Status> statuses(count);
+  run_parts(parallel_for, count, [&](size_t i) {
+    if (attribute_outputs[i] == nullptr) return;
     const SectionInfo& s = info.sections[info.attributes[i].section];
-    Status st = decode_attribute(ctx, data + s.offset, size_t(s.size), attribute_outputs[i]);
+    statuses[i] = decode_attribute(ctx, data + s.offset, size_t(s.size), attribute_outputs[i]);
+  });
+  for (const Status& st : statuses)
     if (!st) return st;
-  }
   return Status::success();
 }
 
 Status decode_mixed_sections(const StreamInfo& info, const uint8_t* data, const Limits& limits, uint32_t* q,
                              float* positions, std::vector<uint32_t>* cells_out, uint32_t* cells_target,
-                             const std::vector<void*>& attribute_outputs, bool attributes_wanted) {
+                             const std::vector<void*>& attribute_outputs, bool attributes_wanted,
+                             const ParallelFor& parallel_for) {
   const size_t cell_values = size_t(info.cell_count) * info.cell_size;
   std::vector<uint32_t> own_cells;
   uint32_t* cells = cells_target;
@@ -335,14 +356,15 @@ Status decode_mixed_sections(const StreamInfo& info, const uint8_t* data, const 
     return st;
   }
   if (!attributes_wanted) return Status::success();
-  return decode_attributes(info, data, q, cells, info.cell_size, size_t(info.cell_count), attribute_outputs);
+  return decode_attributes(info, data, q, cells, info.cell_size, size_t(info.cell_count), attribute_outputs,
+                           parallel_for);
 }
 
 // Every stage after the header: the outputs that are null are not wanted (the grid coordinates
 // and the cells are still decoded into working memory when a later stage needs them).
 Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits& limits, uint32_t* grid_coords,
                        float* positions, std::vector<uint32_t>* cells_out, uint32_t* cells_target,
-                       const std::vector<void*>& attribute_outputs) {
+                       const std::vector<void*>& attribute_outputs, const ParallelFor& parallel_for) {
   bool attributes_wanted = false;
   for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i)
     attributes_wanted = attributes_wanted || attribute_outputs[i] != nullptr;
@@ -355,7 +377,7 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
   }
   if (info.method == Method::Mixed)
     return decode_mixed_sections(info, data, limits, q, positions, cells_out, cells_target, attribute_outputs,
-                                 attributes_wanted);
+                                 attributes_wanted, parallel_for);
   Status st = decode_geometry(info, data, limits, q, positions);
   if (!st) return st;
   // The cells go straight into the caller's vector or buffer (the target is sized from the
@@ -381,7 +403,7 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
         cell_count = size_t(info.cell_count);
       }
   if (!attributes_wanted) return Status::success();
-  return decode_attributes(info, data, q, cells, cell_size, cell_count, attribute_outputs);
+  return decode_attributes(info, data, q, cells, cell_size, cell_count, attribute_outputs, parallel_for);
 }
 
 }  // namespace
@@ -403,10 +425,11 @@ Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& target
   Status st = read_stream_info(data, size, info, limits);
   if (!st) return st;
   return decode_sections(info, data, limits, targets.grid_coords, targets.positions, nullptr, targets.cells,
-                         targets.attribute_outputs);
+                         targets.attribute_outputs, {});
 }
 
-Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits) {
+Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits,
+              const ParallelFor& parallel_for) {
   out = DecodedMesh{};
   Status st = read_stream_info(data, size, out.info, limits);
   if (!st) return st;
@@ -422,7 +445,8 @@ Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& 
   std::vector<uint32_t>* cells = nullptr;
   for (const SectionInfo& s : out.info.sections)
     if (s.type == uint32_t(SectionType::Connectivity) || s.type == uint32_t(SectionType::Mixed)) cells = &out.cells;
-  st = decode_sections(out.info, data, limits, out.grid_coords.data(), out.positions.data(), cells, nullptr, outputs);
+  st = decode_sections(out.info, data, limits, out.grid_coords.data(), out.positions.data(), cells, nullptr, outputs,
+                       parallel_for);
   if (!st) return st;
   out.cell_size = out.info.cell_size;
   return Status::success();

@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <random>
+#include <thread>
 
 #include "gencode.h"
 #include "stream_format.h"
@@ -238,6 +241,59 @@ TEST(AttributeCoder, DecodeIntoEqualsDecode) {
   one.attribute_outputs = {nullptr, uv.data()};
   ASSERT_TRUE(decode_into(s.data(), s.size(), one));
   EXPECT_EQ(uv, out.attributes[1]);
+}
+
+// An executor (EncodeOptions::parallel_for, decode's) changes nothing in what is coded or
+// decoded: here every part runs on a thread of its own, the last started first, nested calls
+// included, for each method and with the weld.
+TEST(AttributeCoder, ExecutorGivesTheSameStreamAndDecode) {
+  std::atomic<size_t> parts{0}, calls{0};
+  const ParallelFor on_threads = [&](size_t count, const std::function<void(size_t)>& part) {
+    ++calls;
+    std::vector<std::thread> threads;
+    for (size_t i = count; i-- > 0;) threads.emplace_back([&part, &parts, i] { part(i), ++parts; });
+    for (std::thread& t : threads) t.join();
+  };
+  for (const Method method : {Method::Auto, Method::Classic, Method::Mixed})
+    for (const bool weld : {false, true}) {
+      SCOPED_TRACE(int(method) * 2 + weld);
+      Coded c;
+      encode_sphere(c, 12, 16);
+      EncodeOptions serial{12};
+      serial.method = method, serial.weld = weld;
+      EncodeOptions parallel = serial;
+      parallel.parallel_for = on_threads;
+      EncodeResult a, b;
+      ASSERT_TRUE(encode(c.input, serial, a));
+      const size_t before = parts;
+      ASSERT_TRUE(encode(c.input, parallel, b));
+      // The two first passes, 7 attributes, and at least one trial each.
+      EXPECT_GE(parts - before, 2u + 7u + 7u);
+      EXPECT_EQ(a.stream, b.stream);
+      EXPECT_EQ(a.order, b.order);
+      EXPECT_EQ(a.vertex_map, b.vertex_map);
+      EXPECT_EQ(a.attribute_bytes, b.attribute_bytes);
+      EXPECT_EQ(a.method, b.method);
+      DecodedMesh x, y;
+      ASSERT_TRUE(decode(a.stream.data(), a.stream.size(), x));
+      ASSERT_TRUE(decode(a.stream.data(), a.stream.size(), y, {}, on_threads));
+      EXPECT_EQ(x.positions, y.positions);
+      EXPECT_EQ(x.cells, y.cells);
+      EXPECT_EQ(x.attributes, y.attributes);
+    }
+  EXPECT_GT(calls, 0u);
+  // A part's failure is the serial encoder's: the first attribute in order that fails.
+  Coded c;
+  encode_sphere(c, 6, 8);
+  std::vector<double> bad = c.mesh.uvs;
+  bad[5] = std::nan("");
+  c.input.attributes[1].values = bad.data();
+  EncodeOptions serial{12}, parallel{12};
+  parallel.parallel_for = on_threads;
+  EncodeResult a, b;
+  const Status sa = encode(c.input, serial, a), sb = encode(c.input, parallel, b);
+  EXPECT_FALSE(sa);
+  EXPECT_EQ(sa.message, sb.message);
 }
 
 // Round trip of a mesh given as coordinates and cells, values checked by a callback.

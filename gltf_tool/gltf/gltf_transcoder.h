@@ -42,8 +42,9 @@ struct CompressOptions {
   // integer attributes) is coded losslessly on that grid, at its own bits, and decompresses to
   // its own component types; positions then get a grid of their own (not the asset's).
   bool keep_quantization = false;
-  // The primitives are read, encoded and checked on this pool when given (not owned), one at a
-  // time otherwise; the output is the same byte for byte.
+  // The primitives are read, encoded and checked on this pool when given (not owned), and the
+  // independent parts of each primitive's encode (EncodeOptions::parallel_for) with them; one
+  // at a time otherwise. The output is the same byte for byte.
   TaskPool* pool = nullptr;
 };
 

@@ -7,6 +7,7 @@ namespace gltf_transcoder {
 
 struct TaskPool::Range {
   size_t count = 0, next = 0, done = 0;  // next and done under the pool's mutex
+  uint64_t opened = 0;                   // the order ranges were opened in
   const std::function<void(size_t)>* fn = nullptr;
   std::exception_ptr failure;
 };
@@ -58,10 +59,19 @@ void TaskPool::run(size_t n, const std::function<void(size_t)>& fn) {
   range.count = n;
   range.fn = &fn;
   std::unique_lock<std::mutex> lock(mutex_);
+  range.opened = opened_++;
   ranges_.push_back(&range);
   work_ready_.notify_all();
+  range_done_.notify_all();  // a thread waiting for its own range may help with this one
   while (range.next < range.count) run_one(range, lock);
-  range_done_.wait(lock, [&] { return range.done == range.count; });
+  // While other threads finish its last indices, this thread takes indices of ranges opened
+  // since (mostly the nested parts of those very indices: one large primitive's attributes and
+  // their trials) instead of waiting idle; never of older ranges (the next file of a batch),
+  // which would hold up this range's return.
+  while (range.done < range.count) {
+    if (!ranges_.empty() && ranges_.back()->opened > range.opened) run_one(*ranges_.back(), lock);
+    else range_done_.wait(lock);
+  }
   if (range.failure) std::rethrow_exception(range.failure);
 }
 

@@ -6,6 +6,7 @@
 
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <mutex>
@@ -24,7 +25,10 @@ class TaskPool {
 
   // Runs fn(0) .. fn(n - 1), on the workers and the calling thread, and returns when every one
   // has returned. fn may call run() itself: the calling thread takes indices of its own range
-  // until none is left, idle workers take them too, so nothing waits on a thread that waits.
+  // until none is left, idle workers take them too (the oldest range first), and while the
+  // last ones run elsewhere the calling thread takes indices of ranges opened after its own (the
+  // newest first), so nothing waits on a thread that waits, and no thread idles while nested
+  // work is left.
   // An exception thrown by fn is rethrown here (the first one), once the range is done.
   void run(size_t n, const std::function<void(size_t)>& fn);
   unsigned threads() const { return unsigned(workers_.size()) + 1; }
@@ -39,6 +43,7 @@ class TaskPool {
   std::mutex mutex_;
   std::condition_variable work_ready_, range_done_;
   std::deque<Range*> ranges_;  // those with indices not yet taken, oldest first
+  uint64_t opened_ = 0;        // ranges opened so far
   std::vector<std::thread> workers_;
   bool stopping_ = false;
 };

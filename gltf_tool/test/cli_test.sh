@@ -201,6 +201,15 @@ cmp -s "$tmp/cesium_single.glb" "$tmp/batch2/CesiumMan/CesiumMan.glb" ||
 check single-parallel 0 "$bin" compress "$data/gltf/CesiumMan/CesiumMan.glb" "$tmp/cesium_j3.glb" -j 3 --quiet
 cmp -s "$tmp/cesium_single.glb" "$tmp/cesium_j3.glb" ||
   { echo "FAIL single-parallel: -j 3 differs from -j 1"; failures=$((failures + 1)); }
+# One primitive (CesiumMan has one): -j 2 runs the parts of its encode at once (both methods'
+# first passes, the attributes and their trials, the self-check's attributes), same bytes.
+check single-primitive-j2 0 "$bin" compress "$data/gltf/CesiumMan/CesiumMan.glb" "$tmp/cesium_j2.glb" -j 2 --quiet
+cmp -s "$tmp/cesium_single.glb" "$tmp/cesium_j2.glb" ||
+  { echo "FAIL single-primitive-j2: -j 2 differs from -j 1"; failures=$((failures + 1)); }
+check single-primitive-j2-weld 0 "$bin" compress "$data/gltf/CesiumMan/CesiumMan.glb" "$tmp/cesium_w2.glb" -j 2 --weld --quiet
+"$bin" compress "$data/gltf/CesiumMan/CesiumMan.glb" "$tmp/cesium_w1.glb" --weld --quiet
+cmp -s "$tmp/cesium_w1.glb" "$tmp/cesium_w2.glb" ||
+  { echo "FAIL single-primitive-j2-weld: -j 2 differs from -j 1"; failures=$((failures + 1)); }
 check batch-files 0 "$bin" compress "$data/gltf/Box.glb" "$data/gltf/Box_draco.glb" "$tmp/several/"
 [ -f "$tmp/several/Box.glb" ] && [ -f "$tmp/several/Box_draco.glb" ] ||
   { echo "FAIL batch-files: outputs missing"; failures=$((failures + 1)); }

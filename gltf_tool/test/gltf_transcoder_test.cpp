@@ -7,10 +7,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 #include "gencode.h"
 #include "gltf_transcoder.h"
@@ -758,33 +761,77 @@ TEST(GltfTranscoder, MeshoptInputIsDecodedAndCompressed) {
   expect_vertex_data_aligned(model);
 }
 
+// Compresses the asset without a pool and on `pool`: the very same model (every accessor,
+// buffer byte and extension object) and report. Returns the serial report.
+Report expect_pool_changes_nothing(const fs::path& path, gltf_transcoder::TaskPool& pool) {
+  SCOPED_TRACE(path.string());
+  tinygltf::Model serial;
+  std::string error;
+  std::vector<std::string> warnings;
+  Report a, b;
+  EXPECT_TRUE(gltf_transcoder::load_model(path.string(), serial, error, warnings)) << error;
+  tinygltf::Model parallel = serial;
+  CompressOptions options;
+  EXPECT_TRUE(gltf_transcoder::compress_model(serial, options, a, error)) << error;
+  options.pool = &pool;
+  EXPECT_TRUE(gltf_transcoder::compress_model(parallel, options, b, error)) << error;
+  EXPECT_EQ(serial.buffers.size(), parallel.buffers.size());
+  for (size_t i = 0; i < serial.buffers.size() && i < parallel.buffers.size(); ++i)
+    EXPECT_TRUE(serial.buffers[i].data == parallel.buffers[i].data);
+  EXPECT_TRUE(serial == parallel);
+  EXPECT_EQ(a.primitives.size(), b.primitives.size());
+  for (size_t i = 0; i < a.primitives.size() && i < b.primitives.size(); ++i)
+    EXPECT_EQ(a.primitives[i].stream_bytes, b.primitives[i].stream_bytes);
+  EXPECT_EQ(a.warnings, b.warnings);
+  return a;
+}
+
 // Primitives encoded on a pool of threads (batch transcoding, -j N) give the very model the
-// serial run gives: every accessor, buffer byte and extension object.
+// serial run gives.
 TEST(GltfTranscoder, ParallelCompressionIsIdenticalToSerial) {
   gltf_transcoder::TaskPool pool(3);
   size_t primitives = 0;
-  for (const fs::path& path : gltf_files()) {
-    SCOPED_TRACE(path.string());
-    tinygltf::Model serial;
-    std::string error;
-    std::vector<std::string> warnings;
-    ASSERT_TRUE(gltf_transcoder::load_model(path.string(), serial, error, warnings)) << error;
-    tinygltf::Model parallel = serial;
-    CompressOptions options;
-    Report a, b;
-    ASSERT_TRUE(gltf_transcoder::compress_model(serial, options, a, error)) << error;
-    options.pool = &pool;
-    ASSERT_TRUE(gltf_transcoder::compress_model(parallel, options, b, error)) << error;
-    ASSERT_EQ(serial.buffers.size(), parallel.buffers.size());
-    for (size_t i = 0; i < serial.buffers.size(); ++i) EXPECT_TRUE(serial.buffers[i].data == parallel.buffers[i].data);
-    EXPECT_TRUE(serial == parallel);
-    ASSERT_EQ(a.primitives.size(), b.primitives.size());
-    for (size_t i = 0; i < a.primitives.size(); ++i)
-      EXPECT_EQ(a.primitives[i].stream_bytes, b.primitives[i].stream_bytes);
-    EXPECT_EQ(a.warnings, b.warnings);
-    primitives += a.primitives.size();
-  }
+  for (const fs::path& path : gltf_files()) primitives += expect_pool_changes_nothing(path, pool).primitives.size();
   EXPECT_GE(primitives, 8u);
+}
+
+// One primitive on two threads (-j 2): the parallelism is inside its encode and self-check (the
+// codec's parts on the pool), and the asset is still the serial one byte for byte. SheenCloth,
+// the corpus's largest single primitive, when the corpus is there.
+TEST(GltfTranscoder, SinglePrimitiveOnTwoThreadsIsIdenticalToSerial) {
+  gltf_transcoder::TaskPool pool(2);
+  std::vector<fs::path> files = {fs::path(GENCODE_TESTDATA_DIR) / "gltf/CesiumMan/CesiumMan.glb"};
+  const fs::path sheen = fs::path(GENCODE_CORPUS_DIR) / "gltf/SheenCloth/SheenCloth.glb";
+  if (fs::exists(sheen)) files.push_back(sheen);
+  for (const fs::path& path : files) {
+    const Report report = expect_pool_changes_nothing(path, pool);
+    ASSERT_EQ(report.primitives.size(), 1u);
+    EXPECT_GE(report.primitives[0].sections.size(), 3u);  // positions and cells, and attributes
+  }
+}
+
+// While the last index of its range runs elsewhere, the calling thread helps with the ranges
+// opened since (that index's nested parts) instead of waiting idle: index 0 waits until index 1
+// runs on the other thread, then its thread takes part in index 1's nested range.
+TEST(GltfTranscoder, TaskPoolHelpsWithNestedWorkWhileWaiting) {
+  gltf_transcoder::TaskPool pool(2);
+  std::atomic<bool> second_started{false};
+  std::thread::id first_thread;
+  std::vector<std::thread::id> ran_on(40);
+  pool.run(2, [&](size_t i) {
+    if (i == 0) {
+      first_thread = std::this_thread::get_id();
+      while (!second_started) std::this_thread::yield();
+      return;
+    }
+    second_started = true;
+    pool.run(ran_on.size(), [&](size_t k) {
+      ran_on[k] = std::this_thread::get_id();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    });
+  });
+  EXPECT_TRUE(std::count(ran_on.begin(), ran_on.end(), first_thread) > 0);
+  EXPECT_TRUE(std::count(ran_on.begin(), ran_on.end(), std::thread::id()) == 0);
 }
 
 // The pool runs every index once, nested ranges included, and hands an exception back.
