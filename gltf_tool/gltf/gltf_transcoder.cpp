@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <limits>
 #include <map>
@@ -21,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
+#include "files.h"
 #include "gencode.h"
 #include "meshopt_input.h"
 #include "task_pool.h"
@@ -1350,11 +1350,11 @@ std::vector<int> patch_dataless_indices(nlohmann::json& doc, int& placeholder) {
   return patched;
 }
 
+// The whole file at once, into a vector sized from the file (an istreambuf_iterator grew it a
+// byte at a time).
 bool read_bytes(const std::string& path, std::vector<uint8_t>& bytes) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  return !f.bad();
+  std::string error;
+  return gencode::io::read_file(path, bytes, error);
 }
 
 uint32_t le32(const uint8_t* p) {

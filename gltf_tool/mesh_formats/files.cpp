@@ -8,7 +8,10 @@
 
 namespace gencode::io {
 
-bool read_file(const std::string& path, std::string& data, std::string& error) {
+namespace {
+// Text (std::string) and bytes (std::vector<uint8_t>) alike.
+template <typename Bytes>
+bool read_whole_file(const std::string& path, Bytes& data, std::string& error) {
   File f(std::fopen(path.c_str(), "rb"));
   if (!f) {
     error = path + ": cannot open: " + std::strerror(errno);
@@ -28,7 +31,7 @@ bool read_file(const std::string& path, std::string& data, std::string& error) {
       int probe = std::fgetc(f.get());
       if (probe == EOF) break;
       data.resize(std::max<size_t>(4096, data.size() * 2));
-      data[used++] = char(probe);
+      data[used++] = typename Bytes::value_type(probe);
     }
     size_t got = std::fread(&data[used], 1, data.size() - used, f.get());
     used += got;
@@ -40,6 +43,15 @@ bool read_file(const std::string& path, std::string& data, std::string& error) {
   }
   data.resize(used);
   return true;
+}
+}  // namespace
+
+bool read_file(const std::string& path, std::string& data, std::string& error) {
+  return read_whole_file(path, data, error);
+}
+
+bool read_file(const std::string& path, std::vector<uint8_t>& data, std::string& error) {
+  return read_whole_file(path, data, error);
 }
 
 bool file_exists(const std::string& path) {

@@ -1,10 +1,12 @@
 // Whole-file reading and the path helpers the formats share (extensions, the .node/.ele pair).
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace gencode::io {
 
@@ -15,6 +17,7 @@ using File = std::unique_ptr<std::FILE, FileCloser>;
 
 // Reads the whole file into `data`; false with a message naming the file otherwise.
 bool read_file(const std::string& path, std::string& data, std::string& error);
+bool read_file(const std::string& path, std::vector<uint8_t>& data, std::string& error);
 
 bool file_exists(const std::string& path);
 
