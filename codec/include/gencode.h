@@ -371,10 +371,8 @@ struct DecodeTargets {
 };
 Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& targets, const Limits& limits = {});
 
-// Convenience: reads the info, allocates and decodes every section; the attribute sections
-// through parallel_for when given (see ParallelFor; the same output either way).
-Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits = {},
-              const ParallelFor& parallel_for = {});
+// Convenience: reads the info, allocates and decodes every section.
+Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits = {});
 
 // Whether two lists of cell_count cells of cell_size vertices hold the same cells with the same
 // orientations, as multisets: each cell up to an even permutation of its vertices (cells with a

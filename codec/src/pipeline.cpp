@@ -316,30 +316,23 @@ Status decode_geometry(const StreamInfo& info, const uint8_t* data, const Limits
   return Status::success();
 }
 
-// Each attribute section decodes from the shared context into its own output: all at once
-// through parallel_for (in turn when it is empty); the first failure in section order counts.
 Status decode_attributes(const StreamInfo& info, const uint8_t* data, const uint32_t* q, const uint32_t* cells,
-                         uint32_t cell_size, size_t cell_count, const std::vector<void*>& attribute_outputs,
-                         const ParallelFor& parallel_for) {
+                         uint32_t cell_size, size_t cell_count, const std::vector<void*>& attribute_outputs) {
   AttributeTopology topology;
   topology.build(info.vertex_count, cell_size, cells, cell_size ? cell_count : 0, q, info.grid.dimension);
   const AttributeContext ctx{&info.grid, q, &topology};
-  const size_t count = std::min(info.attributes.size(), attribute_outputs.size());
-  std::vector<Status> statuses(count);
-  run_parts(parallel_for, count, [&](size_t i) {
-    if (attribute_outputs[i] == nullptr) return;
+  for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i) {
+    if (attribute_outputs[i] == nullptr) continue;
     const SectionInfo& s = info.sections[info.attributes[i].section];
-    statuses[i] = decode_attribute(ctx, data + s.offset, size_t(s.size), attribute_outputs[i]);
-  });
-  for (const Status& st : statuses)
+    Status st = decode_attribute(ctx, data + s.offset, size_t(s.size), attribute_outputs[i]);
     if (!st) return st;
+  }
   return Status::success();
 }
 
 Status decode_mixed_sections(const StreamInfo& info, const uint8_t* data, const Limits& limits, uint32_t* q,
                              float* positions, std::vector<uint32_t>* cells_out, uint32_t* cells_target,
-                             const std::vector<void*>& attribute_outputs, bool attributes_wanted,
-                             const ParallelFor& parallel_for) {
+                             const std::vector<void*>& attribute_outputs, bool attributes_wanted) {
   const size_t cell_values = size_t(info.cell_count) * info.cell_size;
   std::vector<uint32_t> own_cells;
   uint32_t* cells = cells_target;
@@ -356,15 +349,14 @@ Status decode_mixed_sections(const StreamInfo& info, const uint8_t* data, const 
     return st;
   }
   if (!attributes_wanted) return Status::success();
-  return decode_attributes(info, data, q, cells, info.cell_size, size_t(info.cell_count), attribute_outputs,
-                           parallel_for);
+  return decode_attributes(info, data, q, cells, info.cell_size, size_t(info.cell_count), attribute_outputs);
 }
 
 // Every stage after the header: the outputs that are null are not wanted (the grid coordinates
 // and the cells are still decoded into working memory when a later stage needs them).
 Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits& limits, uint32_t* grid_coords,
                        float* positions, std::vector<uint32_t>* cells_out, uint32_t* cells_target,
-                       const std::vector<void*>& attribute_outputs, const ParallelFor& parallel_for) {
+                       const std::vector<void*>& attribute_outputs) {
   bool attributes_wanted = false;
   for (size_t i = 0; i < info.attributes.size() && i < attribute_outputs.size(); ++i)
     attributes_wanted = attributes_wanted || attribute_outputs[i] != nullptr;
@@ -377,7 +369,7 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
   }
   if (info.method == Method::Mixed)
     return decode_mixed_sections(info, data, limits, q, positions, cells_out, cells_target, attribute_outputs,
-                                 attributes_wanted, parallel_for);
+                                 attributes_wanted);
   Status st = decode_geometry(info, data, limits, q, positions);
   if (!st) return st;
   // The cells go straight into the caller's vector or buffer (the target is sized from the
@@ -403,7 +395,7 @@ Status decode_sections(const StreamInfo& info, const uint8_t* data, const Limits
         cell_count = size_t(info.cell_count);
       }
   if (!attributes_wanted) return Status::success();
-  return decode_attributes(info, data, q, cells, cell_size, cell_count, attribute_outputs, parallel_for);
+  return decode_attributes(info, data, q, cells, cell_size, cell_count, attribute_outputs);
 }
 
 }  // namespace
@@ -425,11 +417,10 @@ Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& target
   Status st = read_stream_info(data, size, info, limits);
   if (!st) return st;
   return decode_sections(info, data, limits, targets.grid_coords, targets.positions, nullptr, targets.cells,
-                         targets.attribute_outputs, {});
+                         targets.attribute_outputs);
 }
 
-Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits,
-              const ParallelFor& parallel_for) {
+Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits) {
   out = DecodedMesh{};
   Status st = read_stream_info(data, size, out.info, limits);
   if (!st) return st;
@@ -445,8 +436,7 @@ Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& 
   std::vector<uint32_t>* cells = nullptr;
   for (const SectionInfo& s : out.info.sections)
     if (s.type == uint32_t(SectionType::Connectivity) || s.type == uint32_t(SectionType::Mixed)) cells = &out.cells;
-  st = decode_sections(out.info, data, limits, out.grid_coords.data(), out.positions.data(), cells, nullptr, outputs,
-                       parallel_for);
+  st = decode_sections(out.info, data, limits, out.grid_coords.data(), out.positions.data(), cells, nullptr, outputs);
   if (!st) return st;
   out.cell_size = out.info.cell_size;
   return Status::success();

@@ -243,10 +243,9 @@ TEST(AttributeCoder, DecodeIntoEqualsDecode) {
   EXPECT_EQ(uv, out.attributes[1]);
 }
 
-// An executor (EncodeOptions::parallel_for, decode's) changes nothing in what is coded or
-// decoded: here every part runs on a thread of its own, the last started first, nested calls
-// included, for each method and with the weld.
-TEST(AttributeCoder, ExecutorGivesTheSameStreamAndDecode) {
+// An executor (EncodeOptions::parallel_for) changes nothing in what is coded: here every part runs on a thread of its
+// own, the last started first, nested calls included, for each method and with the weld.
+TEST(AttributeCoder, ExecutorGivesTheSameStream) {
   std::atomic<size_t> parts{0}, calls{0};
   const ParallelFor on_threads = [&](size_t count, const std::function<void(size_t)>& part) {
     ++calls;
@@ -274,12 +273,6 @@ TEST(AttributeCoder, ExecutorGivesTheSameStreamAndDecode) {
       EXPECT_EQ(a.vertex_map, b.vertex_map);
       EXPECT_EQ(a.attribute_bytes, b.attribute_bytes);
       EXPECT_EQ(a.method, b.method);
-      DecodedMesh x, y;
-      ASSERT_TRUE(decode(a.stream.data(), a.stream.size(), x));
-      ASSERT_TRUE(decode(a.stream.data(), a.stream.size(), y, {}, on_threads));
-      EXPECT_EQ(x.positions, y.positions);
-      EXPECT_EQ(x.cells, y.cells);
-      EXPECT_EQ(x.attributes, y.attributes);
     }
   EXPECT_GT(calls, 0u);
   // A part's failure is the serial encoder's: the first attribute in order that fails.

@@ -518,10 +518,9 @@ bool positions_fit_accessor(const Accessor& pa, const std::vector<double>& posit
 // indices), checking it against the accessors' descriptions.
 bool decode_primitive(const Model& model, const uint8_t* data, size_t size, const std::vector<CodedAttribute>& coded,
                       int position_accessor, int indices_accessor, std::vector<std::vector<uint8_t>>& outputs,
-                      std::vector<uint8_t>& index_bytes, std::vector<double>& positions, std::string& error,
-                      const gencode::ParallelFor& parallel_for = {}) {
+                      std::vector<uint8_t>& index_bytes, std::vector<double>& positions, std::string& error) {
   gencode::DecodedMesh decoded;
-  gencode::Status st = gencode::decode(data, size, decoded, {}, parallel_for);
+  gencode::Status st = gencode::decode(data, size, decoded);
   if (!st) return error = st.message, false;
   const Accessor& pa = model.accessors[size_t(position_accessor)];
   if (decoded.info.grid.dimension != 3 || decoded.info.vertex_count != pa.count)
@@ -741,13 +740,6 @@ Read read_primitive(const Model& model, const Primitive& p, const CompressOption
   return Read::ok;
 }
 
-// The codec's independent parts (both methods' first passes, the attribute sections, their
-// prediction trials) go to the pool too, so that one large primitive keeps every thread busy.
-gencode::ParallelFor parallel_for_of(TaskPool* pool) {
-  if (pool == nullptr) return {};
-  return [pool](size_t count, const std::function<void(size_t)>& part) { pool->run(count, part); };
-}
-
 gencode::Status encode_primitive(const PrimitiveData& d, const CompressOptions& options, const SceneGrid& grid,
                                  gencode::EncodeResult& result) {
   gencode::EncodeOptions eo = options.encode;
@@ -770,7 +762,10 @@ gencode::Status encode_primitive(const PrimitiveData& d, const CompressOptions& 
   } else if (!options.per_primitive_grid) {
     eo.grid_origin = grid.origin, eo.grid_step = grid.step;
   }
-  eo.parallel_for = parallel_for_of(options.pool);
+  // The codec's independent parts (both methods' first passes, the attribute sections, their
+  // prediction trials) go to the pool too, so that one large primitive keeps every thread busy.
+  if (TaskPool* pool = options.pool)
+    eo.parallel_for = [pool](size_t count, const std::function<void(size_t)>& part) { pool->run(count, part); };
   return gencode::encode(d.input, eo, result);
 }
 
@@ -862,9 +857,9 @@ struct Decoded {
 // stream that does not decode to its accessors is caught here rather than by a user. Reads the
 // model only, so the primitives of an asset are checked in parallel.
 bool self_check(const Model& model, const std::vector<uint8_t>& stream, const PrimitiveData& d, const Rewired& w,
-                TaskPool* pool, Decoded& out, std::string& error) {
+                Decoded& out, std::string& error) {
   return decode_primitive(model, stream.data(), stream.size(), d.coded, w.position_accessor, w.indices_accessor,
-                          out.outputs, out.index_bytes, out.positions, error, parallel_for_of(pool));
+                          out.outputs, out.index_bytes, out.positions, error);
 }
 
 void set_decoded_bounds(Model& model, const PrimitiveData& d, const Rewired& w, const Decoded& out) {
@@ -1079,7 +1074,7 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
   }
   for_each_index(options.pool, work.size(), [&](size_t i) {
     PrimitiveWork& w = work[i];
-    if (w.read == Read::ok && !self_check(model, w.result.stream, w.data, w.rewired, options.pool, w.decoded, w.error))
+    if (w.read == Read::ok && !self_check(model, w.result.stream, w.data, w.rewired, w.decoded, w.error))
       w.read = Read::fail;
   });
   std::vector<std::vector<uint8_t>> streams;

@@ -202,7 +202,7 @@ check single-parallel 0 "$bin" compress "$data/gltf/CesiumMan/CesiumMan.glb" "$t
 cmp -s "$tmp/cesium_single.glb" "$tmp/cesium_j3.glb" ||
   { echo "FAIL single-parallel: -j 3 differs from -j 1"; failures=$((failures + 1)); }
 # One primitive (CesiumMan has one): -j 2 runs the parts of its encode at once (both methods'
-# first passes, the attributes and their trials, the self-check's attributes), same bytes.
+# first passes, the attributes and their trials), same bytes.
 check single-primitive-j2 0 "$bin" compress "$data/gltf/CesiumMan/CesiumMan.glb" "$tmp/cesium_j2.glb" -j 2 --quiet
 cmp -s "$tmp/cesium_single.glb" "$tmp/cesium_j2.glb" ||
   { echo "FAIL single-primitive-j2: -j 2 differs from -j 1"; failures=$((failures + 1)); }
