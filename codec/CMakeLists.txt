@@ -4,6 +4,7 @@ set(GENCODE_SOURCES
   src/kdtree_coder.cpp
   src/stream_format.cpp
   src/crc32c.cpp
+  src/message.cpp
   src/connectivity/candidate_query.cpp
   src/connectivity/coder.cpp
   src/connectivity/header.cpp

@@ -21,6 +21,15 @@ add_compile_options(-ffp-contract=off -fno-fast-math -fno-exceptions -fno-rtti)
 if(GENCODE_WASM_SIMD)
   add_compile_options(-msimd128)
 endif()
+# Bulk memory (every browser since 2021, node 14+): memset and memcpy become memory.fill and
+# memory.copy, which the engine runs natively. The decoder clears its context models (64 KB in
+# the mixed method) per stream: without it memset was a quarter of the time of a small stream
+# in node (web/README.md, "Speed").
+option(GENCODE_WASM_BULK_MEMORY "Compile and link with -mbulk-memory" ON)
+if(GENCODE_WASM_BULK_MEMORY)
+  add_compile_options(-mbulk-memory)
+  add_link_options(-mbulk-memory)
+endif()
 set(CMAKE_CXX_FLAGS_RELEASE "")
 set(CMAKE_C_FLAGS_RELEASE "")
 
@@ -77,8 +86,17 @@ set(core_sources ${codec_sources})
 list(REMOVE_ITEM core_sources ${classic_only})
 set(GENCODE_WASM_CORE_OPT "-O2;-fno-unroll-loops;-fno-vectorize;SHELL:-mllvm -inline-threshold=75"
   CACHE STRING "Compile options of the core module")
-add_executable(gencode_core src/cpp/gencode_wasm.cpp src/cpp/classic_connectivity_stub.cpp ${core_sources})
+# The wrapper and the connectivity header (each run once per stream) with almost no inlining:
+# 200 bytes less.
+set(core_cold src/cpp/gencode_wasm.cpp ${codec_dir}/src/connectivity/header.cpp)
+list(REMOVE_ITEM core_sources ${codec_dir}/src/connectivity/header.cpp)
+add_library(gencode_core_cold OBJECT ${core_cold})
+target_include_directories(gencode_core_cold PRIVATE ${codec_includes})
+target_compile_options(gencode_core_cold PRIVATE -O2 -fno-unroll-loops -fno-vectorize "SHELL:-mllvm -inline-threshold=5")
+add_executable(gencode_core src/cpp/classic_connectivity_stub.cpp ${core_sources} $<TARGET_OBJECTS:gencode_core_cold>)
 target_include_directories(gencode_core PRIVATE ${codec_includes})
 target_compile_options(gencode_core PRIVATE ${GENCODE_WASM_CORE_OPT})
 set_target_properties(gencode_core PROPERTIES SUFFIX ".wasm")
-target_link_options(gencode_core PRIVATE -Oz ${link_options})
+# binaryen's -Oz run until it converges: 140 bytes less.
+target_link_options(gencode_core PRIVATE -Oz -sBINARYEN_EXTRA_PASSES=--converge ${link_options})
+

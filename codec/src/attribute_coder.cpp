@@ -10,9 +10,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <type_traits>
 
 #include "binary32.h"
 #include "byte_io.h"
+#include "message.h"
 #include "octahedral.h"
 #include "parallel_for.h"
 #include "range_coder.h"
@@ -85,29 +87,31 @@ struct SignedModels {
   BitModel magnitude[kResidualContexts][kExpGolombContexts];
 };
 
-int64_t floor_div64(int64_t n, int64_t d) {
-  const int64_t q = n / d;
-  return (q * d != n && n < 0) ? q - 1 : q;
-}
-
 int64_t clamp64(int64_t x, int64_t lo, int64_t hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
-// One side of the coder: encoding writes the given values, decoding reads them.
+// One side of the coder: encoding (Coder = RangeEncoder) writes the given values, decoding
+// (RangeDecoder) reads them. A template, not a run-time switch, so that the decoder carries no
+// encoder code (the WebAssembly decoder's size, web/README.md) and its loops no encoder branches.
+template <class Coder>
 class Io {
  public:
-  explicit Io(RangeEncoder* e) : enc_(e) {}
-  explicit Io(RangeDecoder* d) : dec_(d) {}
+  static constexpr bool kEncode = std::is_same_v<Coder, RangeEncoder>;
+  explicit Io(Coder* coder) : coder_(coder) {}
 
   // Decoding only: the coded data has run out (a valid section never does), so the loops stop
   // early on a truncated or hostile section instead of decoding every vertex from zeros.
-  bool overrun() const { return dec_ != nullptr && dec_->overrun(); }
+  bool overrun() const {
+    if constexpr (kEncode) return false;
+    else return coder_->overrun();
+  }
 
   uint32_t bit(BitModel& m, uint32_t b) {
-    if (enc_ != nullptr) {
-      enc_->encode(m, b);
+    if constexpr (kEncode) {
+      coder_->encode(m, b);
       return b;
+    } else {
+      return coder_->decode(m);
     }
-    return dec_->decode(m);
   }
 
   // A signed value with |r| <= max_abs (< 2^62): a non-zero bit, a sign bit, then |r| - 1 as a
@@ -120,7 +124,7 @@ class Io {
     }
     if (max_abs == 0) return false;
     const uint32_t negative = bit(s.negative[ctx], r < 0);
-    uint64_t m = enc_ != nullptr ? uint64_t(r < 0 ? -r : r) - 1 : 0;
+    uint64_t m = kEncode ? uint64_t(r < 0 ? -r : r) - 1 : 0;
     if (!exp_golomb(s.magnitude[ctx], m, max_abs - 1)) return false;
     r = negative ? -int64_t(m + 1) : int64_t(m + 1);
     return true;
@@ -130,32 +134,36 @@ class Io {
   // Exp-Golomb of order 0 on 64 bits: like encode_exp_golomb, the suffix in bypass chunks of at
   // most 32 bits, high chunk first.
   bool exp_golomb(BitModel* models, uint64_t& v, uint64_t max_value) {
-    if (enc_ != nullptr) {
+    if constexpr (kEncode) {
       const uint64_t x = v + 1;
       const uint32_t k = 63u - uint32_t(__builtin_clzll(x));
-      for (uint32_t i = 0; i <= k; ++i) enc_->encode(models[std::min(i, kExpGolombContexts - 1)], i < k);
+      for (uint32_t i = 0; i <= k; ++i) coder_->encode(models[std::min(i, kExpGolombContexts - 1)], i < k);
       const uint64_t suffix = x - (uint64_t(1) << k);
-      if (k > 32) enc_->encode_bypass(uint32_t(suffix >> 32), k - 32);
-      enc_->encode_bypass(uint32_t(suffix), std::min(k, 32u));
+      if (k > 32) coder_->encode_bypass(uint32_t(suffix >> 32), k - 32);
+      coder_->encode_bypass(uint32_t(suffix), std::min(k, 32u));
       return true;
+    } else {
+      return read_exp_golomb(models, v, max_value);
     }
+  }
+
+  bool read_exp_golomb(BitModel* models, uint64_t& v, uint64_t max_value) {
     const uint64_t limit = max_value + 1;
     uint32_t k = 0;
-    while (dec_->decode(models[std::min(k, kExpGolombContexts - 1)])) {
+    while (coder_->decode(models[std::min(k, kExpGolombContexts - 1)])) {
       ++k;
       if ((uint64_t(1) << k) > limit) return false;
     }
     uint64_t suffix = 0;
-    if (k > 32) suffix = uint64_t(dec_->decode_bypass(k - 32)) << 32;
-    suffix |= dec_->decode_bypass(std::min(k, 32u));
+    if (k > 32) suffix = uint64_t(coder_->decode_bypass(k - 32)) << 32;
+    suffix |= coder_->decode_bypass(std::min(k, 32u));
     const uint64_t x = (uint64_t(1) << k) + suffix;
     if (x > limit) return false;
     v = x - 1;
     return true;
   }
 
-  RangeEncoder* enc_ = nullptr;
-  RangeDecoder* dec_ = nullptr;
+  Coder* coder_;
 };
 
 // ---- The coding loop ---------------------------------------------------------------------------
@@ -183,6 +191,7 @@ uint32_t stride_of(const AttributeInfo& a) {
 
 const char* const kOverrun = "coded data overrun (truncated section)";
 
+template <class Side>  // Io<RangeEncoder> or Io<RangeDecoder>
 class AttributeLoop {
  public:
   AttributeLoop(const AttributeContext& ctx, const AttributeHeader& h, const Params& p, std::vector<int64_t>& vals)
@@ -195,8 +204,8 @@ class AttributeLoop {
         vals_(vals),
         stride_(stride_of(h.info)) {}
 
-  // Returns an empty string on success, else what is wrong.
-  std::string run(Io& io) {
+  // Returns null on success, else what is wrong (a literal: no string to build in the loops).
+  const char* run(Side& io) {
     switch (a_.kind) {
       case AttributeKind::Generic: return run_generic(io);
       case AttributeKind::Normal:
@@ -215,7 +224,7 @@ class AttributeLoop {
   // first kScanCells of its run, in index order; at most 4) are candidates; one bit per
   // candidate, in order, tells whether v's value is that one (context: the candidate's place and
   // whether the previous vertex with candidates copied one).
-  bool copy_coincident(Io& io, uint32_t v) {
+  bool copy_coincident(Side& io, uint32_t v) {
     const uint32_t run = topo_.run_start(v), n = uint32_t(topo_.vertex_count());
     uint32_t candidates[4], count = 0;
     for (uint32_t u = run; u < n && u - run < kScanCells && topo_.run_start(u) == run && count < 4; ++u) {
@@ -308,9 +317,9 @@ class AttributeLoop {
       double side = side_memory_;
       const uint32_t o = opposite(v, inc[k], a, b);
       if (o != kNoVertex) {
-        const __int128 cross = __int128(tx) * (at(o)[1] - at(a)[1]) - __int128(ty) * (at(o)[0] - at(a)[0]);
-        if (cross > 0) side = -1.0;
-        if (cross < 0) side = 1.0;
+        const int64_t z = cross(a, b, o);
+        if (z > 0) side = -1.0;
+        if (z < 0) side = 1.0;
       }
       const double ratio = std::sqrt(h2 / ee);
       const double nx = -double(ty) * ratio, ny = double(tx) * ratio;
@@ -329,11 +338,17 @@ class AttributeLoop {
     return false;
   }
 
+  // z of (b - a) x (c - a) in the first two components. Exact in 64 bits: the values are grid
+  // values below 2^30 (bits <= 30), each product below 2^60 (no 128-bit product, which
+  // WebAssembly computes in software).
+  int64_t cross(uint32_t a, uint32_t b, uint32_t c) {
+    return (at(b)[0] - at(a)[0]) * (at(c)[1] - at(a)[1]) - (at(b)[1] - at(a)[1]) * (at(c)[0] - at(a)[0]);
+  }
+
   void remember_side(uint32_t v, uint32_t a, uint32_t b) {
-    const __int128 cross =
-        __int128(at(b)[0] - at(a)[0]) * (at(v)[1] - at(a)[1]) - __int128(at(b)[1] - at(a)[1]) * (at(v)[0] - at(a)[0]);
-    if (cross > 0) side_memory_ = 1.0;
-    if (cross < 0) side_memory_ = -1.0;
+    const int64_t z = cross(a, b, v);
+    if (z > 0) side_memory_ = 1.0;
+    if (z < 0) side_memory_ = -1.0;
   }
 
   // The prediction chain of each method; the last resort is the reference vertex's value.
@@ -345,7 +360,7 @@ class AttributeLoop {
     for (uint32_t j = 0; j < stride_; ++j) pred[j] = r == kNoVertex ? 0 : at(r)[j];
   }
 
-  std::string run_generic(Io& io) {
+  const char* run_generic(Side& io) {
     const uint32_t m = stride_;
     const int64_t max_q = (int64_t(1) << a_.bits) - 1;
     SignedModels models;
@@ -369,7 +384,7 @@ class AttributeLoop {
       }
       if (fa != kNoVertex) remember_side(v, fa, fb);
     }
-    return {};
+    return nullptr;
   }
 
   // Normal and Tangent xyz, method 0: the sum of the visited neighbours' decoded unit vectors
@@ -423,7 +438,7 @@ class AttributeLoop {
     if (!oct_from_int(g, n[0], n[1], n[2], s, t)) predict_unit_neighbours(v, g, s, t);
   }
 
-  std::string run_unit(Io& io) {
+  const char* run_unit(Side& io) {
     const OctGrid g(a_.bits);
     const int64_t modulus = g.max + 1;
     units_.assign(topo_.vertex_count() * 3, 0.0);
@@ -460,12 +475,12 @@ class AttributeLoop {
         at(v)[2] = io.bit(w_models[ctx], uint32_t(at(v)[2]));
       }
     }
-    return {};
+    return nullptr;
   }
 
   // Weights: each component but the last predicted by the reference vertex's (the first: all
   // quanta, when there is none), at most the quanta left; the last by the quanta left.
-  std::string run_weights(Io& io) {
+  const char* run_weights(Side& io) {
     const uint32_t m = stride_;
     const int64_t total = (int64_t(1) << a_.bits) - 1;
     SignedModels models;
@@ -491,12 +506,12 @@ class AttributeLoop {
         if (j == 0) previous0 = previous;
       }
     }
-    return {};
+    return nullptr;
   }
 
   // Integer: a flag "equal to the reference vertex" (context: the previous flag), else each
   // component as a difference from the reference's (from 0 without one).
-  std::string run_integer(Io& io) {
+  const char* run_integer(Side& io) {
     const uint32_t m = stride_;
     const TypeRange range = type_range(a_.type);
     SignedModels models;
@@ -530,7 +545,7 @@ class AttributeLoop {
         if (j == 0) previous0 = previous;
       }
     }
-    return {};
+    return nullptr;
   }
 
   const AttributeTopology& topo_;
@@ -753,39 +768,38 @@ Status parse_attribute_header(const uint8_t* data, size_t size, uint32_t cell_si
   header.method = r.u8();
   const uint64_t id = r.varint();
   const uint32_t kind = r.u8(), components = r.u8(), type = r.u8(), normalized = r.u8(), bits = r.u8();
-  if (r.failed()) return Status::failure("truncated attribute section header");
+  if (r.failed()) return failure("truncated attribute section header");
   AttributeInfo& a = header.info;
-  const std::string where = "attribute " + std::to_string(id) + ": ";
-  if (id > 0xFFFFFFFFull) return Status::failure("attribute id " + std::to_string(id) + " exceeds 2^32 - 1");
+  if (id > 0xFFFFFFFFull) return failure({"attribute id ", id, " exceeds 2^32 - 1"});
   a.id = uint32_t(id);
-  if (kind > uint32_t(AttributeKind::Integer)) return Status::failure(where + "unknown kind " + std::to_string(kind));
+  if (kind > uint32_t(AttributeKind::Integer)) return failure({"attribute ", id, ": ", "unknown kind ", kind});
   a.kind = AttributeKind(kind);
-  if (type > uint32_t(ComponentType::UInt32))
-    return Status::failure(where + "unknown component type " + std::to_string(type));
+  if (type > uint32_t(ComponentType::UInt32)) return failure({"attribute ", id, ": ", "unknown component type ", type});
   a.type = ComponentType(type);
-  if (normalized > 1) return Status::failure(where + "normalized must be 0 or 1");
+  if (normalized > 1) return failure({"attribute ", id, ": ", "normalized must be 0 or 1"});
   a.normalized = normalized == 1;
   a.components = components;
   a.bits = bits;
-  if (components < 1 || components > 16) return Status::failure(where + "components must be 1..16");
-  if (a.kind == AttributeKind::Normal && components != 3) return Status::failure(where + "a Normal has 3 components");
-  if (a.kind == AttributeKind::Tangent && components != 4) return Status::failure(where + "a Tangent has 4 components");
+  if (components < 1 || components > 16) return failure({"attribute ", id, ": ", "components must be 1..16"});
+  if (a.kind == AttributeKind::Normal && components != 3)
+    return failure({"attribute ", id, ": ", "a Normal has 3 components"});
+  if (a.kind == AttributeKind::Tangent && components != 4)
+    return failure({"attribute ", id, ": ", "a Tangent has 4 components"});
   if (a.normalized && (a.type == ComponentType::Float32 || a.type == ComponentType::UInt32))
-    return Status::failure(where + "only 8- and 16-bit integer types can be normalized");
+    return failure({"attribute ", id, ": ", "only 8- and 16-bit integer types can be normalized"});
   if (a.kind == AttributeKind::Integer) {
-    if (a.normalized) return Status::failure(where + "an Integer attribute cannot be normalized");
-    if (bits != 0) return Status::failure(where + "an Integer attribute has bits 0");
+    if (a.normalized) return failure({"attribute ", id, ": ", "an Integer attribute cannot be normalized"});
+    if (bits != 0) return failure({"attribute ", id, ": ", "an Integer attribute has bits 0"});
   } else {
     const uint32_t min_bits = (a.kind == AttributeKind::Normal || a.kind == AttributeKind::Tangent) ? 2 : 1;
     if (bits < min_bits || bits > 30)
-      return Status::failure(where + "bits " + std::to_string(bits) + " is outside " + std::to_string(min_bits) +
-                             "..30");
+      return failure({"attribute ", id, ": ", "bits ", bits, " is outside ", min_bits, "..30"});
     if (a.kind != AttributeKind::Generic && a.type != ComponentType::Float32 && !a.normalized)
-      return Status::failure(where + "Normal, Tangent and Weights are Float32 or normalized integers");
+      return failure({"attribute ", id, ": ", "Normal, Tangent and Weights are Float32 or normalized integers"});
   }
-  if (header.method > kPredictWelded) return Status::failure(where + "unknown method " + std::to_string(header.method));
+  if (header.method > kPredictWelded) return failure({"attribute ", id, ": ", "unknown method ", header.method});
   if (!method_applies(header.method, a, cell_size, dimension))
-    return Status::failure(where + "geometric prediction does not apply to this attribute and mesh");
+    return failure({"attribute ", id, ": ", "geometric prediction does not apply to this attribute and mesh"});
   header.header_bytes = r.position();
   return Status::success();
 }
@@ -801,17 +815,16 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
   a.type = input.type;
   a.normalized = input.normalized;
   a.bits = input.kind == AttributeKind::Integer ? 0 : input.bits;
-  const std::string where = "attribute " + std::to_string(input.id) + ": ";
   if (uint32_t(input.kind) > uint32_t(AttributeKind::Integer) ||
       uint32_t(input.type) > uint32_t(ComponentType::UInt32) || input.components > 255 || input.bits > 255)
-    return Status::failure(where + "invalid description");
+    return failure({"attribute ", input.id, ": ", "invalid description"});
   Status st = validate_input_description(a);
   if (!st) return st;
-  if (values == nullptr && n > 0) return Status::failure(where + "null values");
+  if (values == nullptr && n > 0) return failure({"attribute ", input.id, ": ", "null values"});
   Params params;
   std::vector<int64_t> vals;
   const std::string bad = quantize_input(a, values, n, binary32_grids, params, vals);
-  if (!bad.empty()) return Status::failure(where + bad);
+  if (!bad.empty()) return failure({"attribute ", input.id, ": ", bad});
   used_binary32 = a.kind == AttributeKind::Generic && params.grid_kind == kGridBinary32;
 
   // Every method that applies (and, for normals, both flips) is a trial coding the whole
@@ -838,17 +851,20 @@ Status encode_attribute(const AttributeContext& ctx, const AttributeInput& input
     write_header(h, trial_params, trial.out);
     std::vector<uint8_t> coded;
     RangeEncoder enc(coded);
-    Io io(&enc);
+    Io<RangeEncoder> io(&enc);
     std::vector<int64_t> work = vals;
-    AttributeLoop loop(ctx, h, trial_params, work);
-    trial.error = loop.run(io);
-    if (!trial.error.empty()) return;
+    AttributeLoop<Io<RangeEncoder>> loop(ctx, h, trial_params, work);
+    const char* err = loop.run(io);
+    if (err != nullptr) {
+      trial.error = err;
+      return;
+    }
     enc.finish();
     trial.out.insert(trial.out.end(), coded.begin(), coded.end());
   });
   section.clear();
   for (Trial& trial : trials) {
-    if (!trial.error.empty()) return Status::failure(where + trial.error);
+    if (!trial.error.empty()) return failure({"attribute ", input.id, ": ", trial.error});
     if (section.empty() || trial.out.size() < section.size()) section.swap(trial.out);
   }
   return Status::success();
@@ -859,7 +875,6 @@ Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t
   Status st = parse_attribute_header(data, size, ctx.topology->cell_size(), ctx.grid->dimension, h);
   if (!st) return st;
   const AttributeInfo& a = h.info;
-  const std::string where = "attribute " + std::to_string(a.id) + ": ";
   ByteReader r(data + h.header_bytes, size - h.header_bytes);
   Params params;
   if (a.kind == AttributeKind::Generic) {
@@ -867,44 +882,44 @@ Status decode_attribute(const AttributeContext& ctx, const uint8_t* data, size_t
     params.origin.resize(a.components);
     if (params.grid_kind == kGridLattice) {
       const TypeRange range = type_range(a.type);
-      if (!a.normalized) return Status::failure(where + "the lattice grid needs a normalized type");
+      if (!a.normalized) return failure({"attribute ", a.id, ": ", "the lattice grid needs a normalized type"});
       for (double& o : params.origin) {
         const uint64_t z = r.varint();
-        if (r.failed()) return Status::failure(where + "truncated grid parameters");
+        if (r.failed()) return failure({"attribute ", a.id, ": ", "truncated grid parameters"});
         const int64_t k = (z & 1) ? -int64_t(z >> 1) - 1 : int64_t(z >> 1);
         if (z > 0xFFFFFFFFull || k < (range.lo < 0 ? -range.hi : 0) || k > range.hi)
-          return Status::failure(where + "lattice origin outside the type's range");
+          return failure({"attribute ", a.id, ": ", "lattice origin outside the type's range"});
         o = double(k) / double(range.hi);
       }
       params.step = 1.0 / double(range.hi);
     } else if (params.grid_kind == kGridBinary64 || params.grid_kind == kGridBinary32) {
       const bool binary32 = params.grid_kind == kGridBinary32;
       if (r.remaining() < (binary32 ? 4 : 8) * (size_t(a.components) + 1))
-        return Status::failure(where + "truncated grid parameters");
+        return failure({"attribute ", a.id, ": ", "truncated grid parameters"});
       for (double& o : params.origin) {
         o = binary32 ? double(r.f32()) : r.f64();
-        if (!std::isfinite(o)) return Status::failure(where + "grid origin must be finite");
+        if (!std::isfinite(o)) return failure({"attribute ", a.id, ": ", "grid origin must be finite"});
       }
       params.step = binary32 ? double(r.f32()) : r.f64();
       if (!(params.step > 0) || !std::isfinite(params.step))
-        return Status::failure(where + "grid step must be positive and finite");
+        return failure({"attribute ", a.id, ": ", "grid step must be positive and finite"});
     } else {
-      return Status::failure(where + "unknown grid kind " + std::to_string(params.grid_kind));
+      return failure({"attribute ", a.id, ": ", "unknown grid kind ", params.grid_kind});
     }
   } else if (a.kind == AttributeKind::Normal && h.method != kPredictNeighbours) {
     params.flip = r.u8();
-    if (r.failed()) return Status::failure(where + "truncated normal parameters");
-    if (params.flip > 1) return Status::failure(where + "flip must be 0 or 1");
+    if (r.failed()) return failure({"attribute ", a.id, ": ", "truncated normal parameters"});
+    if (params.flip > 1) return failure({"attribute ", a.id, ": ", "flip must be 0 or 1"});
   }
   const size_t n = ctx.topology->vertex_count();
   const size_t payload = h.header_bytes + r.position();
   RangeDecoder dec(data + payload, size - payload);
-  Io io(&dec);
+  Io<RangeDecoder> io(&dec);
   std::vector<int64_t> vals(n * stride_of(a), 0);
-  AttributeLoop loop(ctx, h, params, vals);
-  const std::string err = loop.run(io);
-  if (!err.empty()) return Status::failure(where + "corrupt section: " + err);
-  if (dec.overrun()) return Status::failure(where + "truncated or corrupt section (coded data overrun)");
+  AttributeLoop<Io<RangeDecoder>> loop(ctx, h, params, vals);
+  const char* err = loop.run(io);
+  if (err != nullptr) return failure({"attribute ", a.id, ": ", "corrupt section: ", err});
+  if (dec.overrun()) return failure({"attribute ", a.id, ": ", "truncated or corrupt section (coded data overrun)"});
 
   uint8_t* out = static_cast<uint8_t*>(output);
   const uint32_t m = a.components;

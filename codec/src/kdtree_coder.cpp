@@ -27,6 +27,7 @@
 #include <numeric>
 
 #include "byte_io.h"
+#include "message.h"
 #include "range_coder.h"
 
 namespace gencode {
@@ -250,9 +251,8 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
   ByteReader header(data, size);
   const uint32_t context_levels = header.u8();
   const uint64_t coded_size = header.varint();
-  if (header.failed()) return Status::failure("geometry section: truncated header");
-  if (coded_size > header.remaining())
-    return Status::failure("geometry section: the coded part is larger than the section");
+  if (header.failed()) return failure("geometry section: truncated header");
+  if (coded_size > header.remaining()) return failure("geometry section: the coded part is larger than the section");
   const uint8_t* coded = data + header.position();
   RangeDecoder dec(coded, size_t(coded_size));
   RawBitReader raw(coded + coded_size, header.remaining() - size_t(coded_size));
@@ -305,7 +305,7 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
         for (uint32_t b = top; b-- > 0;)
           if (uint64_t(cell[a]) + (uint64_t(1) << b) <= extent[a]) cell[a] += raw.get() << b;
       }
-      if (dec.overrun() || raw.overrun()) return Status::failure("geometry section is truncated");
+      if (dec.overrun() || raw.overrun()) return failure("geometry section is truncated");
       emit(cell.data(), 1);
       continue;
     }
@@ -313,8 +313,8 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
       uint32_t extra = 0;
       const uint64_t room = vertex_count - committed;  // committed counts this node as 2
       if (!decode_exp_golomb(dec, models.multiplicity, uint32_t(std::min<uint64_t>(room, 0xFFFFFFFFu)), extra))
-        return Status::failure("geometry section: a grid point holds more vertices than the header declares");
-      if (dec.overrun()) return Status::failure("geometry section is truncated");
+        return failure("geometry section: a grid point holds more vertices than the header declares");
+      if (dec.overrun()) return failure("geometry section is truncated");
       committed += extra;
       emit(cell.data(), uint64_t(extra) + 2);
       continue;
@@ -330,7 +330,7 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
         high = dec.decode(models.high_lone[ctx * 2 + (low == kLone)]) ? kLone : kMany;
         committed += uint64_t(low) + uint64_t(high) - 2;
         if (committed > vertex_count)
-          return Status::failure("geometry section describes more vertices than the header declares");
+          return failure("geometry section describes more vertices than the header declares");
       }
     }
     const uint32_t next = node.level + 1;
@@ -341,13 +341,11 @@ Status kdtree_decode(const Quantization& grid, size_t vertex_count, const uint8_
     }
     if (low != kEmpty) push({next, uint8_t(low), uint8_t(high)}, cell.data());
   }
-  if (dec.overrun() || raw.overrun()) return Status::failure("geometry section is truncated");
+  if (dec.overrun() || raw.overrun()) return failure("geometry section is truncated");
   if (raw.bytes_used() != raw.size())
-    return Status::failure("geometry section: " + std::to_string(raw.size() - raw.bytes_used()) +
-                           " unused bytes after the raw bits");
+    return failure({"geometry section: ", raw.size() - raw.bytes_used(), " unused bytes after the raw bits"});
   if (written != vertex_count)
-    return Status::failure("geometry section holds " + std::to_string(written) + " vertices, the header declares " +
-                           std::to_string(vertex_count));
+    return failure({"geometry section holds ", written, " vertices, the header declares ", vertex_count});
   return Status::success();
 }
 

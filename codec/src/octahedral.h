@@ -61,6 +61,10 @@ inline bool oct_from_double(const OctGrid& g, const double x[3], int64_t& s, int
 }
 
 // floor(n / d) for d > 0, exact.
+inline int64_t floor_div64(int64_t n, int64_t d) {
+  const int64_t q = n / d;
+  return (q * d != n && n < 0) ? q - 1 : q;
+}
 inline __int128 floor_div(__int128 n, __int128 d) {
   const __int128 q = n / d;
   return (q * d != n && n < 0) ? q - 1 : q;
@@ -86,6 +90,15 @@ inline bool oct_from_int(const OctGrid& g, __int128 X, __int128 Y, __int128 Z, i
     const __int128 fy = (Y >= 0 ? 1 : -1) * (l1 - ax);
     X = fx;
     Y = fy;
+  }
+  // The same quotients in 64 bits when 2 C |X'| + L1 <= (2 C + 1) L1 fits (16-bit positions and
+  // normals: always): WebAssembly has no 128-bit division, and its software one (__divti3) was
+  // a visible part of the web decoder's time on meshes with normals.
+  if (l1 <= __int128(INT64_MAX / (2 * g.centre + 1))) {
+    const int64_t l = int64_t(l1), c = g.centre;
+    s = g.centre + floor_div64(2 * c * int64_t(X) + l, 2 * l);
+    t = g.centre + floor_div64(2 * c * int64_t(Y) + l, 2 * l);
+    return true;
   }
   const __int128 c = g.centre;
   s = g.centre + int64_t(floor_div(2 * c * X + l1, 2 * l1));

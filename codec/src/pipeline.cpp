@@ -13,6 +13,7 @@
 #include "dequantize.h"
 #include "exact/int128.h"
 #include "kdtree_coder.h"
+#include "message.h"
 #include "mixed/mixed_coder.h"
 #include "parallel_for.h"
 #include "stream_format.h"
@@ -98,31 +99,25 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   const uint32_t cell_size = mesh.cell_size;
   const uint32_t* cells = mesh.cells;
   const size_t cell_count = mesh.cell_count;
-  if (coords == nullptr && vertex_count > 0) return Status::failure("null coordinates");
+  if (coords == nullptr && vertex_count > 0) return failure("null coordinates");
   if (cell_count > 0) {
-    if (cells == nullptr) return Status::failure("null cells");
+    if (cells == nullptr) return failure("null cells");
     if (cell_size < 2 || cell_size > dimension + 1 || cell_size > connectivity::kMaxCellSize)
-      return Status::failure("cells of " + std::to_string(cell_size) + " vertices cannot be coded in dimension " +
-                             std::to_string(dimension) + " (2 .. dimension + 1, at most 17)");
-    if (cell_count > 0xFFFFFFFFull / cell_size) return Status::failure("too many cells");
+      return failure({"cells of ", cell_size, " vertices cannot be coded in dimension ", dimension,
+                      " (2 .. dimension + 1, at most 17)"});
+    if (cell_count > 0xFFFFFFFFull / cell_size) return failure("too many cells");
     for (size_t i = 0; i < cell_count * cell_size; ++i)
       if (cells[i] >= vertex_count)
-        return Status::failure("cell " + std::to_string(i / cell_size) + " refers to vertex " +
-                               std::to_string(cells[i]) + " of " + std::to_string(vertex_count));
+        return failure({"cell ", i / cell_size, " refers to vertex ", cells[i], " of ", vertex_count});
   }
   const ConnectivityOptions& connectivity = options.connectivity;
-  if (connectivity.range_precision > 2) return Status::failure("range precision must be 0, 1 or 2");
-  if (uint32_t(connectivity.range_kind) > 1)
-    return Status::failure("range kind must be 0 (distance) or 1 (circumradius)");
-  if (connectivity.range_step > (1u << 20))
-    return Status::failure("range step " + std::to_string(connectivity.range_step) + " exceeds 2^20");
+  if (connectivity.range_precision > 2) return failure("range precision must be 0, 1 or 2");
+  if (uint32_t(connectivity.range_kind) > 1) return failure("range kind must be 0 (distance) or 1 (circumradius)");
+  if (connectivity.range_step > (1u << 20)) return failure({"range step ", connectivity.range_step, " exceeds 2^20"});
   if (uint32_t(connectivity.prior) > 4)
-    return Status::failure(
-        "prior must be 0 (distance), 1 (circumradius), 2 (aspect ratio), 3 (volume) or 4 (Delaunay)");
-  if (uint32_t(options.method) > uint32_t(Method::Mixed))
-    return Status::failure("method must be auto, classic or mixed");
-  if (options.context_levels > 255)
-    return Status::failure("context_levels " + std::to_string(options.context_levels) + " exceeds 255");
+    return failure("prior must be 0 (distance), 1 (circumradius), 2 (aspect ratio), 3 (volume) or 4 (Delaunay)");
+  if (uint32_t(options.method) > uint32_t(Method::Mixed)) return failure("method must be auto, classic or mixed");
+  if (options.context_levels > 255) return failure({"context_levels ", options.context_levels, " exceeds 255"});
   Quantization grid;
   std::vector<uint32_t> q;
   Status st;
@@ -139,13 +134,11 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   for (size_t i = 0; i < mesh.attributes.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (mesh.attributes[i].id == mesh.attributes[j].id)
-        return Status::failure("two attributes have the id " + std::to_string(mesh.attributes[i].id));
-  if (mesh.attributes.size() + 2 > kMaxSections) return Status::failure("too many attributes");
+        return failure({"two attributes have the id ", mesh.attributes[i].id});
+  if (mesh.attributes.size() + 2 > kMaxSections) return failure("too many attributes");
   for (const AttributeInput& in : mesh.attributes) {
-    if (in.components < 1 || in.components > 16)
-      return Status::failure("attribute " + std::to_string(in.id) + ": components must be 1..16");
-    if (in.values == nullptr && vertex_count > 0)
-      return Status::failure("attribute " + std::to_string(in.id) + ": null values");
+    if (in.components < 1 || in.components > 16) return failure({"attribute ", in.id, ": components must be 1..16"});
+    if (in.values == nullptr && vertex_count > 0) return failure({"attribute ", in.id, ": null values"});
   }
   if (options.weld) return encode_welded(mesh, options, grid, q, result);
   // Positions and cells: by the classic method (kd-tree, then the cells from the geometry),
@@ -240,7 +233,7 @@ Status read_stage_headers(const uint8_t* data, const Limits& limits, StreamInfo&
   }
   for (const SectionInfo& s : info.sections) {
     if (s.type != uint32_t(SectionType::Mixed)) continue;
-    if (info.grid.dimension != 3) return Status::failure("mixed section: the grid must have 3 dimensions");
+    if (info.grid.dimension != 3) return failure("mixed section: the grid must have 3 dimensions");
     MixedHeader h;
     Status st = mixed_read_header(data + s.offset, size_t(s.size), info.vertex_count, limits, h);
     if (!st) return st;
@@ -253,17 +246,16 @@ Status read_stage_headers(const uint8_t* data, const Limits& limits, StreamInfo&
     if (s.type != uint32_t(SectionType::Attribute)) continue;
     AttributeHeader h;
     Status st = parse_attribute_header(data + s.offset, size_t(s.size), info.cell_size, info.grid.dimension, h);
-    if (!st) return Status::failure("section " + std::to_string(i) + ": " + st.message);
+    if (!st) return failure({"section ", i, ": ", st.message});
     for (const AttributeInfo& other : info.attributes)
-      if (other.id == h.info.id)
-        return Status::failure("two attribute sections have the id " + std::to_string(h.info.id));
+      if (other.id == h.info.id) return failure({"two attribute sections have the id ", h.info.id});
     h.info.section = i;
     // < 2^32 vertices x 16 components x 4 bytes: no overflow.
     h.info.output_bytes = info.vertex_count * h.info.components * component_type_size(h.info.type);
     attribute_bytes += h.info.output_bytes;
     if (attribute_bytes > limits.max_attribute_bytes)
-      return Status::failure("the attributes decode to more than the decoder's limit of " +
-                             std::to_string(limits.max_attribute_bytes) + " bytes");
+      return failure(
+          {"the attributes decode to more than the decoder's limit of ", limits.max_attribute_bytes, " bytes"});
     info.attributes.push_back(h.info);
   }
   return Status::success();
@@ -308,8 +300,8 @@ Status decode_geometry(const StreamInfo& info, const uint8_t* data, const Limits
   if (info.method == Method::Mixed) return decode_mixed(info, data, limits, q, positions, nullptr);
   const SectionInfo* geometry = find_section(info, SectionType::Geometry);
   const uint8_t* payload = data + geometry->offset;
-  if (geometry->size < 1) return Status::failure("empty geometry section");
-  if (payload[0] != kGeometryKdTree) return Status::failure("unknown geometry method " + std::to_string(payload[0]));
+  if (geometry->size < 1) return failure("empty geometry section");
+  if (payload[0] != kGeometryKdTree) return failure({"unknown geometry method ", payload[0]});
   Status st = kdtree_decode(info.grid, info.vertex_count, payload + 1, size_t(geometry->size - 1), q);
   if (!st) return st;
   dequantize_all(info, q, positions);

@@ -8,6 +8,7 @@
 #include "binary32.h"
 #include "dequantize.h"
 #include "gencode.h"
+#include "message.h"
 
 namespace gencode {
 
@@ -51,27 +52,23 @@ Quantization grid_of_box(const double* lo, const double* hi, uint32_t dimension,
 Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, uint32_t bits, Quantization& grid,
                 std::vector<uint32_t>& grid_coords, bool binary32) {
   if (dimension < 1 || dimension > kMaxDimension)
-    return Status::failure("ambient dimension " + std::to_string(dimension) + " is outside 1.." +
-                           std::to_string(kMaxDimension));
+    return failure({"ambient dimension ", dimension, " is outside 1..", kMaxDimension});
   if (bits < kMinBits || bits > kMaxBits)
-    return Status::failure("quantisation bits " + std::to_string(bits) + " is outside " + std::to_string(kMinBits) +
-                           ".." + std::to_string(kMaxBits));
-  if (vertex_count > 0xFFFFFFFFull) return Status::failure("more than 2^32 - 1 vertices");
+    return failure({"quantisation bits ", bits, " is outside ", kMinBits, "..", kMaxBits});
+  if (vertex_count > 0xFFFFFFFFull) return failure("more than 2^32 - 1 vertices");
 
   std::vector<double> lo(dimension, 0.0), hi(dimension, 0.0);
   for (size_t i = 0; i < vertex_count; ++i) {
     for (uint32_t a = 0; a < dimension; ++a) {
       const double x = coords[i * dimension + a];
       if (!std::isfinite(x))
-        return Status::failure("vertex " + std::to_string(i) + " has a " + (std::isnan(x) ? "NaN" : "infinite") +
-                               " coordinate (axis " + std::to_string(a) + ")");
+        return failure({"vertex ", i, " has a ", (std::isnan(x) ? "NaN" : "infinite"), " coordinate (axis ", a, ")"});
       if (i == 0 || x < lo[a]) lo[a] = x;
       if (i == 0 || x > hi[a]) hi[a] = x;
     }
   }
   for (uint32_t a = 0; a < dimension; ++a)
-    if (!std::isfinite(hi[a] - lo[a]))
-      return Status::failure("the bounding box is too large for float64 (axis " + std::to_string(a) + ")");
+    if (!std::isfinite(hi[a] - lo[a])) return failure({"the bounding box is too large for float64 (axis ", a, ")"});
   grid = grid_of_box(lo.data(), hi.data(), dimension, bits, binary32);
   const uint32_t max_q = uint32_t((uint64_t(1) << bits) - 1);
   const double step = grid.step;
@@ -95,16 +92,13 @@ Status quantize_on_grid(const double* coords, size_t vertex_count, Quantization&
                         std::vector<uint32_t>& grid_coords) {
   const uint32_t dimension = grid.dimension;
   if (dimension < 1 || dimension > kMaxDimension || grid.origin.size() != dimension)
-    return Status::failure("the grid needs a dimension in 1.." + std::to_string(kMaxDimension) +
-                           " and one origin coordinate per axis");
+    return failure({"the grid needs a dimension in 1..", kMaxDimension, " and one origin coordinate per axis"});
   if (grid.bits < kMinBits || grid.bits > kMaxBits)
-    return Status::failure("quantisation bits " + std::to_string(grid.bits) + " is outside " +
-                           std::to_string(kMinBits) + ".." + std::to_string(kMaxBits));
-  if (!(grid.step > 0.0) || !std::isfinite(grid.step))
-    return Status::failure("the grid step must be positive and finite");
+    return failure({"quantisation bits ", grid.bits, " is outside ", kMinBits, "..", kMaxBits});
+  if (!(grid.step > 0.0) || !std::isfinite(grid.step)) return failure("the grid step must be positive and finite");
   for (double o : grid.origin)
-    if (!std::isfinite(o)) return Status::failure("the grid origin must be finite");
-  if (vertex_count > 0xFFFFFFFFull) return Status::failure("more than 2^32 - 1 vertices");
+    if (!std::isfinite(o)) return failure("the grid origin must be finite");
+  if (vertex_count > 0xFFFFFFFFull) return failure("more than 2^32 - 1 vertices");
   const double max_q = double((uint64_t(1) << grid.bits) - 1);
   grid.extent.assign(dimension, 0);
   grid_coords.resize(vertex_count * dimension);
@@ -112,12 +106,9 @@ Status quantize_on_grid(const double* coords, size_t vertex_count, Quantization&
     for (uint32_t a = 0; a < dimension; ++a) {
       const double x = coords[i * dimension + a];
       if (!std::isfinite(x))
-        return Status::failure("vertex " + std::to_string(i) + " has a " + (std::isnan(x) ? "NaN" : "infinite") +
-                               " coordinate (axis " + std::to_string(a) + ")");
+        return failure({"vertex ", i, " has a ", (std::isnan(x) ? "NaN" : "infinite"), " coordinate (axis ", a, ")"});
       const double r = std::floor((x - grid.origin[a]) / grid.step + 0.5);
-      if (!(r >= 0.0) || !(r <= max_q))
-        return Status::failure("vertex " + std::to_string(i) + " lies outside the given grid (axis " +
-                               std::to_string(a) + ")");
+      if (!(r >= 0.0) || !(r <= max_q)) return failure({"vertex ", i, " lies outside the given grid (axis ", a, ")"});
       const uint32_t q = uint32_t(r);
       grid_coords[i * dimension + a] = q;
       if (q > grid.extent[a]) grid.extent[a] = q;

@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // Decode speed of the WebAssembly decoder (in node and in headless Chromium) against the native
 // decoder, on the same streams, in process, measured in interleaved rounds after warm-up:
-//   node web/bench/bench.js [--module core|full] [--repeats ROUNDS] [--warmup W] [--no-browser] [STREAM.gnc ...]
+//   node web/bench/bench.js [--module core|full] [--repeats ROUNDS] [--warmup W] [--stat min|median] [--no-browser] [STREAM.gnc ...]
 // Without files: the GEncode streams of every corpus glTF asset (`gencode compress`, default
 // options; one row per asset, its primitives' streams decoded one after the other) and, when the
 // shared corpus is there, three large scanned surfaces (`gencode encode --bits 14`). The native
@@ -79,18 +79,30 @@ function streams() {
 }
 
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return s[s.length >> 1]; };
+const statOf = (xs) => (stat === 'median' ? median(xs) : Math.min(...xs));
 
 // The machine is shared (other builds run beside): the three decoders are measured in rounds,
 // native, node and Chromium one after the other in each, so that load falls on all three alike.
-// Per round and row, the best of `inner` runs; per row, the median over the rounds.
+// Per round and row, the best of `inner` runs; per row, the best over the rounds (--stat min,
+// the default: another process taking the core only ever adds time, so the least time is the
+// decoder's own) or their median (--stat median). A JS run of a row decodes it `batch` times and
+// divides, `batch` chosen in the warm-up so that a run lasts about 2 ms (Chromium's clock has a
+// 0.1 ms step, and a tiny stream decodes in less).
 const inner = 3;
+const stat = opt('--stat', 'min');
+const runMs = 2;
 
 async function nodeDecoder(rows) {
   const decoder = await createDecoder({ module: wasmModule });
   const bytes = rows.map((r) => r.files.map((f) => readFileSync(f)));
   for (const list of bytes) for (const b of list) await decoder.prepare(b);
-  const once = (i) => { const t = performance.now(); for (const b of bytes[i]) decoder.decode(b); return performance.now() - t; };
-  for (let w = 0; w < warmup; w++) rows.forEach((_, i) => once(i));
+  const batch = rows.map(() => 1);
+  const once = (i) => {
+    const t = performance.now();
+    for (let k = 0; k < batch[i]; k++) for (const b of bytes[i]) decoder.decode(b);
+    return (performance.now() - t) / batch[i];
+  };
+  for (let w = 0; w < warmup; w++) rows.forEach((_, i) => { batch[i] = Math.max(1, Math.ceil(runMs / Math.max(once(i), 1e-3))); });
   return () => rows.map((_, i) => Math.min(...Array.from({ length: inner }, () => once(i))));
 }
 
@@ -103,7 +115,7 @@ async function chromiumDecoder(rows) {
   await page.goto(server.url + 'bench/bench.html?module=' + wasmModule);
   await page.waitForFunction('window.ready === true');
   await page.evaluate((u) => window.load(u), rows.map((r) => r.files.map((f) => '/bench-data/' + basename(f))));
-  await page.evaluate((w) => window.round(w), warmup);
+  await page.evaluate((w, ms) => window.warm(w, ms), warmup, runMs);
   return {
     round: () => page.evaluate((n) => window.round(n), inner),
     close: async () => { await b.close(); await server.close(); },
@@ -128,11 +140,11 @@ for (let r = 0; r < repeats; r++) {
   if (chromium) samples.chromium.push(await chromium.round());
 }
 if (chromium) await chromium.close();
-const perRow = (list) => rows.map((_, i) => (list.length ? median(list.map((x) => x[i])) : NaN));
+const perRow = (list) => rows.map((_, i) => (list.length ? statOf(list.map((x) => x[i])) : NaN));
 const native = perRow(samples.native), inNode = perRow(samples.node), inChromium = perRow(samples.chromium);
 const sum = (xs) => xs.reduce((a, b) => a + b, 0);
 const pad = (s, n) => String(s).padStart(n);
-console.log(`module: ${wasmModule}; decode time, ms (per row: the median over ${repeats} rounds of the best of ${inner} runs; ${warmup} warm-up runs); ratio = wasm / native`);
+console.log(`module: ${wasmModule}; decode time, ms (per row: the ${stat === 'median' ? 'median' : 'best'} over ${repeats} rounds of the best of ${inner} runs; ${warmup} warm-up runs); ratio = wasm / native`);
 console.log(`${'stream'.padEnd(28)}${pad('bytes', 9)}${pad('native', 9)}${pad('node', 9)}${pad('ratio', 7)}${pad('chromium', 10)}${pad('ratio', 7)}`);
 rows.forEach((r, i) => {
   const bytes = r.files.reduce((s, f) => s + statSync(f).size, 0);

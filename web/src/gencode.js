@@ -88,25 +88,14 @@ export async function compileDecoderModule(source, which = 'full') {
   return WebAssembly.compile(await loadBytes(url));
 }
 
-// The module's imports. A standalone Emscripten module imports a few WASI functions, depending on
-// what the codec's sources call (proc_exit for abort; environ_* when something reads getenv):
-// an empty environment, no files, a clock; anything else unknown fails the call, not the load.
+// The module's imports. Both builds import two functions (web/README.md, "Build"):
+// emscripten_notify_memory_growth and WASI's proc_exit (abort). The codec prints nothing, reads
+// no environment, files or clock; an import that a later build might add and this does not
+// know fails the call with a message naming it, not the load.
 function instantiate(module) {
-  let memory = null;
-  const u32 = (p, v) => new DataView(memory.buffer).setUint32(p, v, true);
   const known = {
     emscripten_notify_memory_growth() {},
     proc_exit(code) { throw new GencodeError(`the decoder aborted (exit ${code})`); },
-    environ_sizes_get(count, size) { u32(count, 0); u32(size, 0); return 0; },
-    environ_get() { return 0; },
-    args_sizes_get(count, size) { u32(count, 0); u32(size, 0); return 0; },
-    args_get() { return 0; },
-    clock_time_get(id, precision, out) {
-      const ns = BigInt(Math.round((typeof performance === 'object' ? performance.now() : Date.now()) * 1e6));
-      new DataView(memory.buffer).setBigUint64(out, ns, true);
-      return 0;
-    },
-    fd_write(fd, iovs, count, written) { u32(written, 0); return 8; }, // EBADF: no files
   };
   const imports = {};
   for (const i of WebAssembly.Module.imports(module)) {
@@ -117,8 +106,7 @@ function instantiate(module) {
   }
   return {
     imports,
-    attach(instance) { memory = instance.exports.memory; return instance; },
-    make() { return this.attach(new WebAssembly.Instance(module, imports)); },
+    make() { return new WebAssembly.Instance(module, imports); },
   };
 }
 
@@ -340,7 +328,6 @@ export class Decoder {
  */
 export async function createDecoder(options = {}) {
   const module = await compileDecoderModule(options.wasm, options.module || 'full');
-  const linker = instantiate(module);
-  const instance = linker.attach(await WebAssembly.instantiate(module, linker.imports));
+  const instance = await WebAssembly.instantiate(module, instantiate(module).imports);
   return new Decoder(instance, module, options.limits, options.fullWasm);
 }

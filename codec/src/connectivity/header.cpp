@@ -5,6 +5,7 @@
 #include "byte_io.h"
 #include "connectivity/constants.h"
 #include "connectivity/legacy/method0.h"
+#include "message.h"
 
 namespace gencode {
 
@@ -32,20 +33,20 @@ uint32_t range_byte_of_flags(uint32_t flags) {
 // The range byte (and step) of method 0's header: bit 7 set for circumradius ranges; then either
 // m in {0, 1, 2} (the step 2^(16 - m): every stream before these kinds), or 0x40 and the step s
 // as a varint after the byte. (Method 1 packs the same choices into its flags byte.)
-// Fills options' range fields from it; an error text, or empty.
-std::string read_range_header(uint32_t byte, uint64_t step, ConnectivityOptions& options) {
+// Fills options' range fields from it; the refusal of a bad one.
+Status read_range_header(uint32_t byte, uint64_t step, ConnectivityOptions& options) {
   const uint32_t low = byte & 0x7F;
   options.range_kind = (byte & kRangeCircumradius) ? RangeKind::Circumradius : RangeKind::Distance;
   if (low == kRangeExplicitStep) {
     if (step < 1 || step > kMaxRangeStep)
-      return "range step " + std::to_string(step) + " (1 .. " + std::to_string(kMaxRangeStep) + ")";
+      return failure({"connectivity section: range step ", step, " (1 .. ", kMaxRangeStep, ")"});
     options.range_step = uint32_t(step);
   } else if (low <= 2) {
     options.range_precision = low;
   } else {
-    return "range precision " + std::to_string(byte);
+    return failure({"connectivity section: range precision ", byte});
   }
-  return {};
+  return Status::success();
 }
 
 }  // namespace
@@ -58,7 +59,7 @@ Status connectivity_read_header(const uint8_t* data, size_t size, uint32_t dimen
   h.cell_size = r.u8();
   h.cell_count = r.varint();
   if (h.method != kMethodAdvancingFront && h.method != kMethodPacked && !r.failed())
-    return Status::failure("connectivity section: unknown method " + std::to_string(h.method));
+    return failure({"connectivity section: unknown method ", h.method});
   uint32_t range_byte = 0, topology = 0, prior = 0;
   uint64_t coded_size = 0, step = 0;
   if (h.method == kMethodPacked) {
@@ -71,22 +72,19 @@ Status connectivity_read_header(const uint8_t* data, size_t size, uint32_t dimen
   } else {
     legacy::read_method0_fields(r, range_byte, step, topology, prior, h.irregular, coded_size);
   }
-  if (r.failed()) return Status::failure("connectivity section: truncated header");
+  if (r.failed()) return failure("connectivity section: truncated header");
   if (h.cell_size < 2 || h.cell_size > kMaxCellSize || h.cell_size - 1 > dimension)
-    return Status::failure("connectivity section: cells of " + std::to_string(h.cell_size) + " vertices in dimension " +
-                           std::to_string(dimension));
+    return failure({"connectivity section: cells of ", h.cell_size, " vertices in dimension ", dimension});
   h.options.prior = Prior(prior);  // checked below, before it is used
-  const std::string range_error = read_range_header(range_byte, step, h.options);
-  if (!range_error.empty()) return Status::failure("connectivity section: " + range_error);
-  if (topology > 1) return Status::failure("connectivity section: unknown topology " + std::to_string(topology));
+  const Status range = read_range_header(range_byte, step, h.options);
+  if (!range) return range;
+  if (topology > 1) return failure({"connectivity section: unknown topology ", topology});
   h.manifold = topology == 1;
-  if (prior > 4) return Status::failure("connectivity section: unknown prior " + std::to_string(prior));
+  if (prior > 4) return failure({"connectivity section: unknown prior ", prior});
   if (h.cell_count > limits.max_cells || h.cell_count > limits.max_cells_per_byte * (uint64_t(size) + 1))
-    return Status::failure("connectivity section: " + std::to_string(h.cell_count) +
-                           " cells exceed the decoder's limits");
-  if (h.cell_count > 0 && vertex_count == 0) return Status::failure("connectivity section: cells without vertices");
-  if (coded_size > r.remaining())
-    return Status::failure("connectivity section: the coded part is larger than the section");
+    return failure({"connectivity section: ", h.cell_count, " cells exceed the decoder's limits"});
+  if (h.cell_count > 0 && vertex_count == 0) return failure("connectivity section: cells without vertices");
+  if (coded_size > r.remaining()) return failure("connectivity section: the coded part is larger than the section");
   h.coded_offset = r.position();
   h.coded_size = size_t(coded_size);
   return Status::success();
