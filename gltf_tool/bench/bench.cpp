@@ -110,8 +110,9 @@ struct MeshRow {
 
 gencode::io::Mesh grid_mesh(size_t triangles);
 
+// with_draco false (--no-draco): GEncode alone, for the scaling runs up to 10^7 triangles.
 int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>& synthetic,
-                   const gencode::EncodeOptions& options, int repeats, bool json) {
+                   const gencode::EncodeOptions& options, int repeats, bool json, bool with_draco) {
   const uint32_t bits = options.bits;
   std::vector<MeshRow> rows;
   int failures = 0;
@@ -167,7 +168,7 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     row.total_bytes = result.stream.size();
     row.encode_ms = median(enc_ms);
     row.decode_ms = median(dec_ms);
-    if (row.cell_size == 3 && mesh.dimension == 3) {
+    if (with_draco && row.cell_size == 3 && mesh.dimension == 3) {
       row.draco10 = gencode::baseline::draco_mesh(mesh.positions.data(), row.vertices, cells.data(), row.cells,
                                                   int(bits), 10, repeats);
       row.draco7 = gencode::baseline::draco_mesh(mesh.positions.data(), row.vertices, cells.data(), row.cells,
@@ -289,6 +290,7 @@ int main(int argc, char** argv) {
         "                     [--synthetic-mesh N]... FILE_OR_DIR...\n"
         "  --mesh: code whole meshes (geometry + connectivity) and compare with Draco's edgebreaker\n"
         "  --synthetic-mesh N: also a generated grid surface of about N triangles (implies --mesh)\n"
+        "  --no-draco: --mesh without Draco's side (GEncode's times alone, for the scaling runs)\n"
         "  --prior 0..4 (distance, circumradius, aspect, volume, delaunay), --range distance|circumradius,\n"
         "  --range-precision rough|regular|detailed|0|1|2|RATIO (as gencode encode): connectivity options\n");
     return 0;
@@ -320,7 +322,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (mesh_mode) {
-    return run_mesh_bench(files, synthetic_meshes, options, repeats, json);
+    return run_mesh_bench(files, synthetic_meshes, options, repeats, json, !parsed.no_draco);
   }
 
   std::vector<Row> rows;

@@ -145,6 +145,7 @@ const OptionRow kOptions[] =
   return whole_number(c.name, c.value, 0, 10, n, c.error) && (c.o.cl = int(n), true);
      }},
     {{"--mesh"}, kBench, false, [](Context& c) { return c.o.mesh = true; }},
+    {{"--no-draco"}, kBench, false, [](Context& c) { return c.o.no_draco = true; }},
     {{"--synthetic"},
      kBench,
      true,

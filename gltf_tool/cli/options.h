@@ -38,6 +38,7 @@ struct Options {
   std::string note;   // which range step a numeric --range-precision took, to print unless quiet
   // The benches.
   int repeats = 5, cl = 10;  // timing repeats; Draco's compression level
+  bool no_draco = false;     // gencode_bench --mesh: GEncode alone (the scaling runs: Draco's side is slow at 10^7)
   bool mesh = false;         // gencode_bench: whole meshes against Draco's edgebreaker
   std::vector<size_t> synthetic, synthetic_meshes;
   std::string draco_transcoder = "draco_transcoder";

@@ -455,30 +455,43 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
 
 namespace {
 
-// The bytes the positions of the new vertices cost in prediction mode `mode` (the traversal
+// The prediction mode is chosen on a sample of the new vertices: runs of kSampleRun consecutive
+// ones (along a run the adaptive choice and the models learn as in the stream), one run in
+// `stride`, so that the sample spans the whole front and holds about kSampleTarget vertices.
+// Coding all of them in each of the 8 modes was a third of the encoder's instructions; the
+// sample chooses the same mode on almost every mesh (codec/notes/mixed-method.md, "Speed").
+constexpr size_t kSampleRun = 512;
+constexpr size_t kSampleTarget = 8192;
+
+// The bytes the sampled new vertices' positions cost in prediction mode `mode` (the traversal
 // does not depend on the mode: only the residuals change).
-size_t position_cost(const std::vector<EncoderOracle::NewVertex>& new_vertices, uint32_t mode) {
+size_t position_cost(const std::vector<EncoderOracle::NewVertex>& new_vertices, uint32_t mode, size_t stride) {
   std::vector<uint8_t> scratch;
   RangeEncoder enc(scratch);
   EncodeSide side{enc};
   PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
-  for (const EncoderOracle::NewVertex& v : new_vertices) {
-    int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
-    coder.code(side, v.setup, p);
+  for (size_t run = 0; run * kSampleRun < new_vertices.size(); run += stride) {
+    const size_t end = std::min(new_vertices.size(), (run + 1) * kSampleRun);
+    for (size_t i = run * kSampleRun; i < end; ++i) {
+      const EncoderOracle::NewVertex& v = new_vertices[i];
+      int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
+      coder.code(side, v.setup, p);
+    }
   }
   enc.finish();
   return scratch.size();
 }
 
-// The prediction mode that codes the new vertices smallest (ties: the adaptive mode without
-// blend, then the lowest).
+// The prediction mode that codes the sampled new vertices smallest (ties: the adaptive mode
+// without blend, then the lowest).
 uint32_t choose_prediction_mode(const std::vector<EncoderOracle::NewVertex>& new_vertices) {
+  const size_t stride = std::max<size_t>(1, new_vertices.size() / kSampleTarget);
   const uint32_t first = kAdaptivePrediction;
   uint32_t best = first;
-  size_t best_cost = position_cost(new_vertices, first);
+  size_t best_cost = position_cost(new_vertices, first, stride);
   for (uint32_t mode = 0; mode <= kMaxPredictionMode; ++mode) {
     if (mode == first) continue;
-    const size_t cost = position_cost(new_vertices, mode);
+    const size_t cost = position_cost(new_vertices, mode, stride);
     if (cost < best_cost) best = mode, best_cost = cost;
   }
   return best;
@@ -534,12 +547,34 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
     if (px[2] != py[2]) return px[2] < py[2];
     return x < y;
   });
+  // Welded ids are numbered by first use in the cells, not by position: the front walks the
+  // cells' neighbourhoods, and input meshes list nearby cells together, so the encoder's tables
+  // by welded id (EncoderOracle) are then read with locality (numbered by position, the front's
+  // lookups missed the cache on almost every triangle). Nothing coded depends on the numbering;
+  // the positions the front leaves go to the kd-tree in position order, as before.
   std::vector<uint32_t> welded_of(vertex_count, kNoIndex), welded_grid;
-  for (size_t i = 0; i < by_position.size(); ++i) {
-    const uint32_t v = by_position[i];
-    if (i == 0 || !std::equal(q + size_t(v) * 3, q + size_t(v) * 3 + 3, q + size_t(by_position[i - 1]) * 3))
-      for (int i = 0; i < 3; ++i) welded_grid.push_back(q[size_t(v) * 3 + i]);
-    welded_of[v] = uint32_t(welded_grid.size() / 3 - 1);
+  std::vector<uint32_t> welded_by_position;  // welded ids in position order
+  {
+    std::vector<uint32_t> position_rank(vertex_count, kNoIndex);  // input vertex -> its position's rank
+    uint32_t ranks = 0;
+    for (size_t i = 0; i < by_position.size(); ++i) {
+      const uint32_t v = by_position[i];
+      if (i > 0 && !std::equal(q + size_t(v) * 3, q + size_t(v) * 3 + 3, q + size_t(by_position[i - 1]) * 3)) ++ranks;
+      position_rank[v] = ranks;
+    }
+    const uint32_t position_count = by_position.empty() ? 0 : ranks + 1;
+    std::vector<uint32_t> welded_of_rank(position_count, kNoIndex);
+    welded_grid.reserve(size_t(position_count) * 3);
+    for (size_t i = 0; i < cell_count * 3; ++i) {
+      const uint32_t v = cells[i];
+      uint32_t& w = welded_of_rank[position_rank[v]];
+      if (w == kNoIndex) {
+        w = uint32_t(welded_grid.size() / 3);
+        for (int k = 0; k < 3; ++k) welded_grid.push_back(q[size_t(v) * 3 + k]);
+      }
+      welded_of[v] = w;
+    }
+    welded_by_position = std::move(welded_of_rank);
   }
   const size_t welded_count = welded_grid.size() / 3;
 
@@ -593,7 +628,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // unreferenced vertices, one point each.
   std::vector<uint32_t> rest_source;  // welded id, or vertex_count + input vertex
   std::vector<uint32_t> rest_grid;
-  for (uint32_t w = 0; w < welded_count; ++w)
+  for (const uint32_t w : welded_by_position)
     if (oracle.front_index[w] == kNoIndex) {
       rest_source.push_back(w);
       rest_grid.insert(rest_grid.end(), &welded_grid[size_t(w) * 3], &welded_grid[size_t(w) * 3] + 3);
