@@ -10,6 +10,7 @@
 #include <random>
 
 #include "mixed/local_frame.h"
+#include "mixed/position_coder.h"
 #include "test_points.h"
 
 namespace gencode {
@@ -108,6 +109,22 @@ size_t round_trip(const Mesh& m, uint32_t bits = 12) {
   std::sort(out.begin(), out.end());
   EXPECT_EQ(in, out);
   return stream.size();
+}
+
+// The mean of three candidates is specified as floor(double(s) / 3.0 + 0.5); the coder computes
+// it in integers (third_rounded): the same value for every sum a decoder can meet.
+TEST(PositionCoder, IntegerThirdMatchesTheSpecsBinary64Form) {
+  const auto spec = [](int64_t s) { return int64_t(std::floor(double(s) / 3.0 + 0.5)); };
+  for (int64_t s = -100000; s <= 100000; ++s) ASSERT_EQ(gencode::mixed::third_rounded(s), spec(s)) << s;
+  std::mt19937_64 rng(11);
+  const int64_t limit = int64_t(1) << 35;
+  std::uniform_int_distribution<int64_t> any(-limit, limit);
+  for (int trial = 0; trial < 1000000; ++trial) {
+    const int64_t s = any(rng);
+    ASSERT_EQ(gencode::mixed::third_rounded(s), spec(s)) << s;
+  }
+  for (const int64_t edge : {limit, -limit, limit - 1, 1 - limit, limit - 2, 2 - limit})
+    EXPECT_EQ(gencode::mixed::third_rounded(edge), spec(edge)) << edge;
 }
 
 TEST(LocalFrame, LiftingIsABijectionAndCloseToTheRotation) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "large_table.h"
 #include "mixed/residual_coder.h"
 #include "range_coder.h"
 
@@ -54,14 +55,14 @@ struct DecodeSide {
 struct FrontRecord {
   // One entry a decision: a binary one as its model's address with the bit in bit 0 (a model is
   // at least 2-aligned); 0 for the next of `others`.
-  std::vector<uintptr_t> bits;
+  LargeTable<uintptr_t> bits;
   struct Other {
     enum Kind : uint8_t { kResidual, kExpGolomb, kBypass, kPosition } kind;
     uint32_t width;  // kBypass: the bit count
     void* models;    // kResidual: its ResidualContext; kExpGolomb: its prefix models
     int64_t value;   // kPosition: none (the positions are the new vertices, in order)
   };
-  std::vector<Other> others;
+  LargeTable<Other> others;
 };
 
 struct RecordSide {

@@ -85,18 +85,18 @@ struct EncoderOracle {
   struct EdgePair {
     uint32_t hi, triangle, cursor;
   };
-  std::vector<EdgePair> pairs;
-  std::vector<size_t> lo_start;  // the pairs of lower end v: lo_start[v] .. lo_start[v + 1]
-  std::vector<uint8_t> decoded;
-  std::vector<uint32_t> front_index;       // welded id -> front vertex (kNoIndex: not reached)
-  std::vector<uint32_t> welded_of_front;   // front vertex -> welded id
-  std::vector<uint32_t> decoded_triangle;  // front triangle -> regular triangle
+  LargeTable<EdgePair> pairs;   // the big tables: LargeTables (large_table.h)
+  LargeTable<size_t> lo_start;  // the pairs of lower end v: lo_start[v] .. lo_start[v + 1]
+  LargeTable<uint8_t> decoded;
+  LargeTable<uint32_t> front_index;       // welded id -> front vertex (kNoIndex: not reached)
+  LargeTable<uint32_t> welded_of_front;   // front vertex -> welded id
+  LargeTable<uint32_t> decoded_triangle;  // front triangle -> regular triangle
   // Every new vertex the front created, to replay the position coding with other modes.
   struct NewVertex {
     PositionSetup setup;
     int64_t p[3];
   };
-  std::vector<NewVertex> new_vertices;
+  LargeTable<NewVertex> new_vertices;
   size_t seed_cursor = 0;
 
   void build(size_t welded_count) {
@@ -465,7 +465,7 @@ constexpr size_t kSampleTarget = 8192;
 
 // The bytes the sampled new vertices' positions cost in prediction mode `mode` (the traversal
 // does not depend on the mode: only the residuals change).
-size_t position_cost(const std::vector<EncoderOracle::NewVertex>& new_vertices, uint32_t mode, size_t stride) {
+size_t position_cost(const LargeTable<EncoderOracle::NewVertex>& new_vertices, uint32_t mode, size_t stride) {
   std::vector<uint8_t> scratch;
   RangeEncoder enc(scratch);
   EncodeSide side{enc};
@@ -484,7 +484,7 @@ size_t position_cost(const std::vector<EncoderOracle::NewVertex>& new_vertices, 
 
 // The prediction mode that codes the sampled new vertices smallest (ties: the adaptive mode
 // without blend, then the lowest).
-uint32_t choose_prediction_mode(const std::vector<EncoderOracle::NewVertex>& new_vertices) {
+uint32_t choose_prediction_mode(const LargeTable<EncoderOracle::NewVertex>& new_vertices) {
   const size_t stride = std::max<size_t>(1, new_vertices.size() / kSampleTarget);
   const uint32_t first = kAdaptivePrediction;
   uint32_t best = first;
@@ -499,7 +499,7 @@ uint32_t choose_prediction_mode(const std::vector<EncoderOracle::NewVertex>& new
 
 // Codes a front pass's record: every decision as recorded, the new vertices' positions in
 // prediction mode `mode`. The same symbols as a front pass coding directly in that mode.
-void replay_front(const FrontRecord& record, const std::vector<EncoderOracle::NewVertex>& new_vertices, uint32_t mode,
+void replay_front(const FrontRecord& record, const LargeTable<EncoderOracle::NewVertex>& new_vertices, uint32_t mode,
                   RangeEncoder& enc) {
   EncodeSide side{enc};
   PositionCoder<EncodeSide> positions(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
@@ -661,6 +661,9 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // The corners in decoding order, as input vertices and as positions.
   CornerList corners;
   corners.positions = positions;
+  corners.vertex.reserve(cell_count * 3);
+  corners.position.reserve(cell_count * 3);
+  corners.parent.reserve(cell_count);
   for (uint32_t t = 0; t < front.triangle_count(); ++t) {
     const uint32_t* tuple = front.triangle(t);
     const uint32_t c = oracle.input_triangle[oracle.decoded_triangle[t]];
@@ -745,6 +748,7 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
   CornerList corners;
   corners.positions = uint32_t(positions);
   corners.position.reserve(size_t(h.cell_count) * 3);
+  corners.parent.reserve(size_t(h.cell_count));  // (grown by doubling, its copies were 5% of a 10^7 decode)
   for (uint32_t t = 0; t < front.triangle_count(); ++t) {
     for (uint32_t j = 0; j < 3; ++j) corners.position.push_back(front.triangle(t)[j]);
     corners.parent.push_back(front.parent(t));

@@ -79,6 +79,18 @@ inline uint32_t gap_class(const FrontAngle& g) {
 
 constexpr uint32_t kPredictors = 7;
 
+// The spec's floor(double(s) / 3.0 + 0.5) (binary64), in integers: s / 3 is k or k + 1/3 or
+// k + 2/3, so s / 3 + 1/2 lies at least 1/6 from an integer, while the two roundings of the
+// binary64 form err by at most 2^-52 |s / 3| each (below 2^-17 for |s| < 2^35: candidates are
+// sums of positions checked to lie in the grid, 2^30 at most, and offsets of a few edge
+// lengths); both floors are then floor((2 s + 3) / 6). A division by a constant is a multiply;
+// the binary64 division was one of the longest latencies in the candidates.
+inline int64_t third_rounded(int64_t s) {
+  const int64_t t = 2 * s + 3;
+  const int64_t q = t / 6;
+  return q - (t % 6 != 0 && t < 0);
+}
+
 // Which prediction of a new vertex has had the smallest squared error in this gap context.
 struct PredictorChoice {
   uint32_t error[kGapBins * kGapBins][kPredictors] = {};
@@ -138,7 +150,7 @@ class PositionCoder {
       cand[3][i] = (cand[0][i] + cand[1][i]) >> 1;
       cand[4][i] = (cand[0][i] + cand[2][i]) >> 1;
       cand[5][i] = (cand[1][i] + cand[2][i]) >> 1;
-      cand[6][i] = int64_t(std::floor(double(cand[0][i] + cand[1][i] + cand[2][i]) / 3.0 + 0.5));
+      cand[6][i] = third_rounded(cand[0][i] + cand[1][i] + cand[2][i]);
     }
     const uint32_t gctx = s.gctx;
     uint32_t chosen = 0;

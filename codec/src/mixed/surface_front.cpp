@@ -75,7 +75,7 @@ uint32_t SurfaceFront::find_edge(uint32_t a, uint32_t b) const {
 }
 
 void SurfaceFront::grow_edges() {
-  std::vector<Slot> old(size_t(1) << (slot_bits_ + 1), Slot{0, 0});
+  LargeTable<Slot> old(size_t(1) << (slot_bits_ + 1), Slot{0, 0});
   old.swap(slots_);
   ++slot_bits_;
   const size_t mask = (size_t(1) << slot_bits_) - 1;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "exact/int128.h"
+#include "large_table.h"
 
 namespace gencode {
 
@@ -99,10 +100,11 @@ class SurfaceFront {
   // Search cells: the prediction clamped to 0 .. 2^31, shifted by search_shift; hashed to buckets.
   size_t bucket(int64_t cx, int64_t cy, int64_t cz) const;
 
-  std::vector<int64_t> positions_;
-  std::vector<uint32_t> triangles_, parents_;
+  // The big tables are LargeTables (huge pages: see large_table.h).
+  LargeTable<int64_t> positions_;
+  LargeTable<uint32_t> triangles_, parents_;
   std::vector<Gate> gates_;
-  std::vector<uint32_t> triangle_edges_;
+  LargeTable<uint32_t> triangle_edges_;
   // Edges are found by (lo, hi) in two tables. The first is laid out by vertex: kLocalWindow
   // slots from 4 lo + (hi mod 4), holding hi and edge id + 1 (0 empty), so that the edges of vertices
   // decoded close together sit close together in memory (the front touches recent vertices:
@@ -113,22 +115,22 @@ class SurfaceFront {
   struct LocalSlot {
     uint32_t hi, id;  // id + 1, 0 empty; a match on hi is confirmed by the edge's lo
   };
-  std::vector<LocalSlot> local_;
+  LargeTable<LocalSlot> local_;
   size_t local_mask_ = 0;
   struct Slot {
     uint64_t key;
     uint32_t id;
   };
-  std::vector<Slot> slots_;
+  LargeTable<Slot> slots_;
   uint32_t slot_bits_ = 0;
   size_t overflow_ = 0;  // edges in the second table
-  std::vector<EdgeState> edges_;
+  LargeTable<EdgeState> edges_;
   // Front lists: entry 2 * edge + side, side 0 in lo's list, 1 in hi's.
-  std::vector<uint32_t> heads_, prev_, next_;
+  LargeTable<uint32_t> heads_, prev_, next_;
   // Search grid: buckets of a hash of the cell, vertices chained newest first.
   uint32_t search_shift_ = 0;
   uint32_t bucket_bits_ = 0;
-  std::vector<uint32_t> bucket_heads_, bucket_next_;
+  LargeTable<uint32_t> bucket_heads_, bucket_next_;
 };
 
 }  // namespace gencode
