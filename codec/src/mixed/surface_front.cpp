@@ -52,10 +52,32 @@ uint32_t SurfaceFront::add_vertex(const int64_t* p) {
   const uint32_t v = vertex_count();
   for (int i = 0; i < 3; ++i) positions_.push_back(p[i]);  // (an insert of 3 calls memmove)
   heads_.push_back(kNoIndex);
-  const size_t b = bucket(p[0] >> search_shift_, p[1] >> search_shift_, p[2] >> search_shift_);
-  bucket_next_.push_back(bucket_heads_[b]);
-  bucket_heads_[b] = v;
   return v;
+}
+
+void SurfaceFront::index_pending() {
+  const uint32_t n = vertex_count();
+  bucket_next_.resize(n);
+  constexpr uint32_t kAhead = 8;
+  size_t ahead[kAhead];
+  const auto bucket_of = [&](uint32_t v) {
+    const int64_t* q = position(v);
+    return bucket(q[0] >> search_shift_, q[1] >> search_shift_, q[2] >> search_shift_);
+  };
+  for (uint32_t v = indexed_; v < n && v < indexed_ + kAhead; ++v) {
+    ahead[v % kAhead] = bucket_of(v);
+    __builtin_prefetch(&bucket_heads_[ahead[v % kAhead]], 1);
+  }
+  for (uint32_t v = indexed_; v < n; ++v) {
+    const size_t b = ahead[v % kAhead];
+    if (v + kAhead < n) {
+      ahead[v % kAhead] = bucket_of(v + kAhead);
+      __builtin_prefetch(&bucket_heads_[ahead[v % kAhead]], 1);
+    }
+    bucket_next_[v] = bucket_heads_[b];
+    bucket_heads_[b] = v;
+  }
+  indexed_ = n;
 }
 
 uint32_t SurfaceFront::find_edge(uint32_t a, uint32_t b) const {
@@ -186,7 +208,8 @@ void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t
 }
 
 void SurfaceFront::near_front_vertices(const int64_t* p, uint32_t a, uint32_t b, const std::vector<uint32_t>& exclude,
-                                       std::vector<uint32_t>& out) const {
+                                       std::vector<uint32_t>& out) {
+  index_pending();
   out.clear();
   int64_t centre[3];
   for (int i = 0; i < 3; ++i) {

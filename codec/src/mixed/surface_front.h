@@ -88,8 +88,9 @@ class SurfaceFront {
 
   // Front vertices in the 27 search cells around p, visited in a fixed order, at most
   // kMaxNearVisits positions looked at, without a, b and `exclude`.
+  // (Not const: it first files the vertices added since the last search, see index_pending.)
   void near_front_vertices(const int64_t* p, uint32_t a, uint32_t b, const std::vector<uint32_t>& exclude,
-                           std::vector<uint32_t>& out) const;
+                           std::vector<uint32_t>& out);
 
  private:
   uint32_t insert_edge(uint32_t a, uint32_t b);
@@ -99,6 +100,11 @@ class SurfaceFront {
   void grow_edges();
   // Search cells: the prediction clamped to 0 .. 2^31, shifted by search_shift; hashed to buckets.
   size_t bucket(int64_t cx, int64_t cy, int64_t cz) const;
+  // Files the vertices added since the last search into their buckets, in order (the chains are
+  // then what filing each at its creation made them), prefetching the buckets a few vertices
+  // ahead: one bucket is a cache miss, a batch of them overlaps (at 10^7 triangles filing each
+  // vertex at once was a sixth of the decode).
+  void index_pending();
 
   // The big tables are LargeTables (huge pages: see large_table.h).
   LargeTable<int64_t> positions_;
@@ -131,6 +137,7 @@ class SurfaceFront {
   uint32_t search_shift_ = 0;
   uint32_t bucket_bits_ = 0;
   LargeTable<uint32_t> bucket_heads_, bucket_next_;
+  uint32_t indexed_ = 0;  // vertices filed in the buckets: 0 .. indexed_ - 1
 };
 
 }  // namespace gencode
