@@ -11,6 +11,8 @@ set -euo pipefail
 build=$1 src=$2 extra=${3:-}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# A failing step says which, with the tail of its log (the steps' output goes to logs).
+trap 'echo "FAIL: line $LINENO: $BASH_COMMAND"; tail -n 30 "$tmp"/*.log 2>/dev/null' ERR
 prefix=$tmp/prefix
 cmake --install "$build" --prefix "$prefix" >"$tmp/install.log"
 for f in bin/gencode include/gencode.h include/gencode/gltf_transcoder.h; do
