@@ -15,8 +15,8 @@ namespace {
 // "0x%08X" by hand: snprintf would link printf's whole formatting engine (its float code too)
 // into the WebAssembly decoder, about 8 KB of code for this one message.
 std::string hex32(uint32_t v) {
-  std::string text = "0x00000000";
-  for (int i = 9; v != 0; --i, v >>= 4) text[size_t(i)] = "0123456789ABCDEF"[v & 15];
+  char text[] = "0x00000000";
+  for (int i = 9; v != 0; --i, v >>= 4) text[i] = "0123456789ABCDEF"[v & 15];
   return text;
 }
 

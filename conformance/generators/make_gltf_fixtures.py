@@ -125,6 +125,8 @@ inputs = [
     ("line_strip_and_triangle_strip", os.path.join(tmp, "line_strip_and_triangle_strip.gltf"), []),
     ("box_fallback", os.path.join(testdata, "Box.glb"), ["--fallback"]),
     ("box_low_bits", os.path.join(testdata, "Box.glb"), ["-qp", "6", "-qn", "4", "--per-primitive-grid"]),
+    # 30-bit positions: the geometric normals' octahedral quotients need 128 bits (octahedral.h).
+    ("box_30_bit_positions", os.path.join(testdata, "Box.glb"), ["-qp", "30"]),
 ]
 for name, src, extra in inputs:
     out = os.path.join(here, "gltf", "valid", name + ".glb")

@@ -295,6 +295,15 @@ conn = dict(parse(tet_stream)[1])[2]
 assert conn[0] == 1 and conn[1] == 4 and not conn[3] & 1 and (conn[3] >> 1) & 7 == 4, "method 1, tets, general, prior 4"
 valid("tetrahedra_on_one_triangle_delaunay_prior_general", tet_stream)
 
+# Bareiss elimination's row swap (exact/circumsphere_key.h): a 4-D face whose edge vectors
+# u0 = e1, u1 = e2, u2 = e1 + e3 make a cofactor of its Gram matrix (rows 1, 2, columns 0, 2:
+# [[u1.u0, u1.u2], [u2.u0, u2.u2]] = [[0, 0], [1, 2]]) start with a zero pivot above a non-zero
+# entry. Two 4-simplices on that face and one more beside them.
+swap_pts = [[0, 0, 0, 0], [1, 0, 0, 0], [0, 1, 0, 0], [1, 0, 1, 0], [0.3, 0.2, 0.1, 1], [0.2, 0.3, 0.2, -1],
+            [0.9, 0.8, 0.7, 0.5]]
+swap_cells = [[0, 1, 2, 3, 4], [0, 1, 2, 3, 5], [1, 2, 3, 4, 6]]
+valid("bareiss_row_swap_4d_face_delaunay_prior", encode("bareiss", swap_pts, 4, 8, cells=swap_cells))
+
 # The tie row's binary64 values of wide integers (their leading 64 bits, then rounded): a
 # bumpy surface on a 26-bit grid, whose keys' Pn exceed 2^64.
 wide = [[x * 1.0, y * 1.0, 0.37 * math.sin(x * 1.3 + y * 0.7)] for y in range(7) for x in range(7)]
@@ -545,6 +554,8 @@ attribute_edit("attribute_lattice_origin_outside_the_type", 3, lambda p: replace
 attribute_edit("attribute_grid_step_negative", 1,
                lambda p: bytes(p[:24]) + struct.pack("<d", -1.0) + bytes(p[32:]), "grid step must be positive")
 attribute_edit("attribute_unknown_grid_kind", 1, set_bytes(b7=3), "unknown grid kind 3")
+assert sections[attrs[2]][1][3] == 4, "the tangents: 4 components"
+attribute_edit("attribute_tangent_components", 2, set_bytes(b3=3), "a Tangent has 4 components")
 
 
 # Coded bytes changed, one at a time, until the decoder reports the branch's own error (the
