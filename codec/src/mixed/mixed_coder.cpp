@@ -12,6 +12,7 @@
 
 #include "byte_io.h"
 #include "kdtree_coder.h"
+#include "message.h"
 #include "mixed/coding_sides.h"
 #include "mixed/position_coder.h"
 #include "mixed/surface_front.h"
@@ -72,6 +73,27 @@ struct Candidate {
   uint32_t v;
   bool operator<(const Candidate& o) const { return d2 != o.d2 ? d2 < o.d2 : v < o.v; }
 };
+
+// Candidates in increasing order. The order is total (no two candidates share a vertex), so any
+// correct sort gives the same list. A heap sort written out: std::sort's introsort (its
+// partitioning, insertion and heap phases, inlined for 128-bit keys) was the largest single piece
+// of the WebAssembly decoder's mixed code, and the lists are short (front neighbours, or the near
+// vertices of one search) so its speed does not show.
+void sort_candidates(std::vector<Candidate>& c) {
+  const size_t n = c.size();
+  auto sift_down = [&c](size_t root, size_t end) {
+    for (size_t child; (child = 2 * root + 1) < end; root = child) {
+      if (child + 1 < end && c[child] < c[child + 1]) ++child;
+      if (!(c[root] < c[child])) return;
+      std::swap(c[root], c[child]);
+    }
+  };
+  for (size_t i = n / 2; i-- > 0;) sift_down(i, n);
+  for (size_t end = n; end > 1; --end) {
+    std::swap(c[0], c[end - 1]);
+    sift_down(0, end - 1);
+  }
+}
 
 // What the encoder knows: the welded regular triangles, each edge's triangles, and which
 // triangles and positions the front has reached.
@@ -212,7 +234,7 @@ class FrontPass {
     ranked_.resize(neighbours_.size());  // filled by index: a push_back a candidate was not inlined
     for (size_t i = 0; i < neighbours_.size(); ++i)
       ranked_[i] = {squared_distance(front_.position(neighbours_[i]), prediction), neighbours_[i]};
-    std::sort(ranked_.begin(), ranked_.end());
+    sort_candidates(ranked_);
     const uint32_t bin = ranked_.empty() ? kScoreBins : score_bin(ranked_[0].d2, len2);
 
     uint32_t apex = kNoIndex;
@@ -298,7 +320,7 @@ class FrontPass {
     ranked_.resize(near_.size());
     for (size_t i = 0; i < near_.size(); ++i)
       ranked_[i] = {squared_distance(front_.position(near_[i]), prediction), near_[i]};
-    std::sort(ranked_.begin(), ranked_.end());
+    sort_candidates(ranked_);
     if (ranked_.size() > kMaxNearCandidates) ranked_.resize(kMaxNearCandidates);
     const uint32_t g = uint32_t(ranked_.size());
     uint32_t s = g;
@@ -430,9 +452,8 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
   h.prediction_mode = r.u8();
   h.kdtree_bytes = r.varint();
   if (r.failed()) return Status::failure("mixed section: truncated header");
-  if (method != kMixedMethodSurface) return Status::failure("mixed section: unknown method " + std::to_string(method));
-  if (h.cell_size != 3)
-    return Status::failure("mixed section: cells of " + std::to_string(h.cell_size) + " vertices (3 expected)");
+  if (method != kMixedMethodSurface) return failure({"mixed section: unknown method ", method});
+  if (h.cell_size != 3) return failure({"mixed section: cells of ", h.cell_size, " vertices (3 expected)"});
   if (h.flags > kMixedHasCopies) return Status::failure("mixed section: unknown flags");
   if (h.search_shift > 30) return Status::failure("mixed section: search shift above 30");
   if (h.prediction_mode > kMaxPredictionMode) return Status::failure("mixed section: unknown prediction mode");
@@ -778,8 +799,8 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
   std::vector<uint64_t> base(size_t(positions) + 1, 0);
   for (size_t p = 0; p < positions; ++p) base[p + 1] = base[p] + (copies[p] ? copies[p] : 1);
   if (base[size_t(positions)] != vertex_count)
-    return Status::failure("mixed section: the copies make " + std::to_string(base[size_t(positions)]) +
-                           " vertices, the header " + std::to_string(vertex_count));
+    return failure(
+        {"mixed section: the copies make ", base[size_t(positions)], " vertices, the header ", vertex_count});
   if (grid_coords != nullptr)
     for (size_t p = 0; p < positions; ++p) {
       uint32_t xyz[3];
