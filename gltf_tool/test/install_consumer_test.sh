@@ -33,7 +33,10 @@ for name in box simple_skin morph_cube_tangents; do
     echo "FAIL $name: the consumer's decoded asset differs from the fixture's dump"; failed=1
   fi
 done
-stream=$src/conformance/streams/valid/$(cd "$src/conformance/streams/valid" && ls ./*.gnc | head -n 1)
+# The first valid stream fixture, by a glob: `ls | head -n 1` failed now and then under pipefail
+# (ls killed by SIGPIPE once head had its line).
+streams=("$src"/conformance/streams/valid/*.gnc)
+stream=${streams[0]}
 check_stream() {  # check_stream DECODER
   if diff -q <("$1" "$stream") <(grep '^v ' "${stream%.gnc}.txt") >/dev/null; then
     echo "ok   $(basename "$1") on $(basename "$stream")"
