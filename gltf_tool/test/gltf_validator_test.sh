@@ -7,7 +7,7 @@ gencode=$1 validator_dir=$2
 shift 2
 here=$(cd "$(dirname "$0")/../.." && pwd)
 validate() { GLTF_VALIDATOR_DIR="$validator_dir" node "$here/scripts/gltf_validate.js" "$1"; }
-errors() { validate "$1" | head -n 1 | cut -d' ' -f1; }
+errors() { validate "$1" | awk 'NR == 1 { print $1 }'; }  # awk reads it all: no SIGPIPE under pipefail
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 checked=0 failed=0
