@@ -53,25 +53,31 @@ struct DecodeSide {
 // running the front again. Nothing adapts a model while recording, so the models the record
 // points to are still in their initial state when the replay codes with them.
 struct FrontRecord {
-  // One entry a decision: a binary one as its model's address with the bit in bit 0 (a model is
-  // at least 2-aligned); 0 for the next of `others`.
-  LargeTable<uintptr_t> bits;
+  // One entry a decision, 2 bytes: a binary one as its model's index in the front pass's models
+  // (`models`, set by the pass) + 1, shifted, with the bit in bit 0; kOther for the next of
+  // `others`, kPosition for the next new vertex's position. At 10^7 triangles (5.5 decisions a
+  // triangle) 8-byte entries (the model's address) were 440 MB, and a position an `Other` entry
+  // of 24 bytes another 120 MB: memory first touched while recording, a page fault every 4 KiB.
+  static constexpr uint16_t kOther = 0, kPosition = 1;
+  const BitModel* models = nullptr;
+  LargeTable<uint16_t> bits;
   struct Other {
-    enum Kind : uint8_t { kResidual, kExpGolomb, kBypass, kPosition } kind;
+    enum Kind : uint8_t { kResidual, kExpGolomb, kBypass } kind;
     uint32_t width;  // kBypass: the bit count
     void* models;    // kResidual: its ResidualContext; kExpGolomb: its prefix models
-    int64_t value;   // kPosition: none (the positions are the new vertices, in order)
+    int64_t value;
   };
   LargeTable<Other> others;
+  BitModel& model(uint16_t entry) const { return const_cast<BitModel&>(models[(entry >> 1) - 1]); }
 };
 
 struct RecordSide {
-  static_assert(alignof(BitModel) >= 2, "the record keeps the bit in a model address's bit 0");
   static constexpr bool encoding = true;
   static constexpr bool recording = true;
   FrontRecord& record;
   uint32_t bit(BitModel& m, uint32_t b) {
-    record.bits.push_back(reinterpret_cast<uintptr_t>(&m) | b);
+    // (The pass checks that its models' indices fit: kMaxRecordedModels.)
+    record.bits.push_back(uint16_t(uint32_t(&m - record.models + 1) << 1 | b));
     return b;
   }
   bool residual(ResidualContext& m, int64_t& v) {
@@ -86,13 +92,16 @@ struct RecordSide {
     if (bits > 0) other({FrontRecord::Other::kBypass, bits, nullptr, int64_t(v)});
     return v;
   }
-  void position() { other({FrontRecord::Other::kPosition, 0, nullptr, 0}); }
+  void position() { record.bits.push_back(FrontRecord::kPosition); }
 
  private:
   void other(const FrontRecord::Other& o) {
-    record.bits.push_back(0);
+    record.bits.push_back(FrontRecord::kOther);
     record.others.push_back(o);
   }
 };
+
+// The largest count of bit models a recorded pass may have (entries are 16-bit, 2 codes reserved).
+constexpr size_t kMaxRecordedModels = (size_t(1) << 15) - 2;
 
 }  // namespace gencode::mixed

@@ -113,10 +113,13 @@ struct EncoderOracle {
   LargeTable<uint32_t> front_index;       // welded id -> front vertex (kNoIndex: not reached)
   LargeTable<uint32_t> welded_of_front;   // front vertex -> welded id
   LargeTable<uint32_t> decoded_triangle;  // front triangle -> regular triangle
-  // Every new vertex the front created, to replay the position coding with other modes.
+  // Every new vertex the front created, to replay the position coding with other modes: what
+  // its setup is computed from (the gate a, b, c, the front neighbours at a and b with their gap
+  // bins) and its own front index, 28 bytes. The setup itself (PositionSetup, 240 bytes: 1.2 GB
+  // at 10^7 triangles, first touched while recording) is computed again when the vertex is coded.
   struct NewVertex {
-    PositionSetup setup;
-    int64_t p[3];
+    uint32_t a, b, c, pn, nn, apex;  // front vertices; pn, nn kNoIndex: none
+    uint8_t bin_a, bin_b;
   };
   LargeTable<NewVertex> new_vertices;
   size_t seed_cursor = 0;
@@ -177,7 +180,10 @@ class FrontPass {
         front_vertices_(front_vertices),
         front_triangles_(front_triangles),
         oracle_(oracle),
-        positions_(prediction_mode & kBlendMask, (prediction_mode & kAdaptivePrediction) != 0) {}
+        positions_(prediction_mode & kBlendMask, (prediction_mode & kAdaptivePrediction) != 0) {
+    static_assert(sizeof(FrontModels) / sizeof(BitModel) <= kMaxRecordedModels, "recorded model indices are 15-bit");
+    if constexpr (Side::recording) side_.record.models = &models_.more[0];  // the first of the models
+  }
 
   Status run() {
     while (front_.triangle_count() < front_triangles_) {
@@ -189,7 +195,7 @@ class FrontPass {
       const Gate g = front_.pop_gate();
       const uint32_t* t = front_.triangle(g.triangle);
       const uint32_t a = t[g.slot], b = t[(g.slot + 1) % 3], c = t[(g.slot + 2) % 3];
-      const uint32_t edge = front_.triangle_edge(g.triangle, g.slot);
+      const uint32_t edge = g.edge;
       if (front_.edge(edge).closed) continue;
       // Every remaining triangle on the edge, then the edge closes.
       while (front_.triangle_count() < front_triangles_) {
@@ -263,14 +269,17 @@ class FrontPass {
       int64_t p[3];
       if constexpr (Side::encoding)
         for (int i = 0; i < 3; ++i) p[i] = oracle_->grid[size_t(apex_welded) * 3 + i];
-      const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
-      const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
-      PositionSetup setup;
-      setup_position(pa, pb, pc, ppn, pnn, bin_a, bin_b, setup);
-      if constexpr (Side::encoding) oracle_->new_vertices.push_back({setup, {p[0], p[1], p[2]}});
       if constexpr (Side::recording) {
-        side_.position();  // coded when the record is replayed, in the mode chosen then
+        // Coded when the record is replayed, in the mode chosen then, from a setup computed
+        // then (the front's positions do not change).
+        side_.position();
+        oracle_->new_vertices.push_back(
+            {a, b, c, pn, nn, front_.vertex_count(), uint8_t(bin_a), uint8_t(bin_b)});
       } else {
+        const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
+        const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
+        PositionSetup setup;
+        setup_position(pa, pb, pc, ppn, pnn, bin_a, bin_b, setup);
         Status st = positions_.code(side_, setup, p);
         if (!st) return st;
       }
@@ -484,20 +493,51 @@ namespace {
 constexpr size_t kSampleRun = 512;
 constexpr size_t kSampleTarget = 8192;
 
+// The setup of a recorded new vertex, computed as the front pass computed it (same positions,
+// same neighbours and bins).
+void recorded_setup(const SurfaceFront& front, const EncoderOracle::NewVertex& v, PositionSetup& s) {
+  setup_position(front.position(v.a), front.position(v.b), front.position(v.c),
+                 v.pn == kNoIndex ? nullptr : front.position(v.pn), v.nn == kNoIndex ? nullptr : front.position(v.nn),
+                 v.bin_a, v.bin_b, s);
+}
+
+// The sampled new vertices (see kSampleRun) with their setups, computed once for the 8 modes'
+// trials and the stream: new vertex i is in the sample when its run i / kSampleRun is a multiple
+// of `stride`, at index (i / kSampleRun / stride) kSampleRun + i mod kSampleRun.
+struct PositionSample {
+  size_t stride = 1;
+  std::vector<PositionSetup> setups;
+  std::vector<uint32_t> vertices;  // their front indices
+
+  PositionSample(const SurfaceFront& front, const LargeTable<EncoderOracle::NewVertex>& new_vertices)
+      : stride(std::max<size_t>(1, new_vertices.size() / kSampleTarget)) {
+    for (size_t run = 0; run * kSampleRun < new_vertices.size(); run += stride) {
+      const size_t end = std::min(new_vertices.size(), (run + 1) * kSampleRun);
+      for (size_t i = run * kSampleRun; i < end; ++i) {
+        setups.emplace_back();
+        recorded_setup(front, new_vertices[i], setups.back());
+        vertices.push_back(new_vertices[i].apex);
+      }
+    }
+  }
+  const PositionSetup* find(size_t i) const {
+    const size_t run = i / kSampleRun;
+    return run % stride == 0 ? &setups[run / stride * kSampleRun + i % kSampleRun] : nullptr;
+  }
+};
+
 // The bytes the sampled new vertices' positions cost in prediction mode `mode` (the traversal
 // does not depend on the mode: only the residuals change).
-size_t position_cost(const LargeTable<EncoderOracle::NewVertex>& new_vertices, uint32_t mode, size_t stride) {
+size_t position_cost(const SurfaceFront& front, const PositionSample& sample, uint32_t mode) {
   std::vector<uint8_t> scratch;
   RangeEncoder enc(scratch);
   EncodeSide side{enc};
   PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
-  for (size_t run = 0; run * kSampleRun < new_vertices.size(); run += stride) {
-    const size_t end = std::min(new_vertices.size(), (run + 1) * kSampleRun);
-    for (size_t i = run * kSampleRun; i < end; ++i) {
-      const EncoderOracle::NewVertex& v = new_vertices[i];
-      int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
-      coder.code(side, v.setup, p);
-    }
+  for (size_t i = 0; i < sample.setups.size(); ++i) {
+    // (A new run starts with the models as the previous run left them, as before.)
+    const int64_t* q = front.position(sample.vertices[i]);
+    int64_t p[3] = {q[0], q[1], q[2]};
+    coder.code(side, sample.setups[i], p);
   }
   enc.finish();
   return scratch.size();
@@ -505,14 +545,13 @@ size_t position_cost(const LargeTable<EncoderOracle::NewVertex>& new_vertices, u
 
 // The prediction mode that codes the sampled new vertices smallest (ties: the adaptive mode
 // without blend, then the lowest).
-uint32_t choose_prediction_mode(const LargeTable<EncoderOracle::NewVertex>& new_vertices) {
-  const size_t stride = std::max<size_t>(1, new_vertices.size() / kSampleTarget);
+uint32_t choose_prediction_mode(const SurfaceFront& front, const PositionSample& sample) {
   const uint32_t first = kAdaptivePrediction;
   uint32_t best = first;
-  size_t best_cost = position_cost(new_vertices, first, stride);
+  size_t best_cost = position_cost(front, sample, first);
   for (uint32_t mode = 0; mode <= kMaxPredictionMode; ++mode) {
     if (mode == first) continue;
-    const size_t cost = position_cost(new_vertices, mode, stride);
+    const size_t cost = position_cost(front, sample, mode);
     if (cost < best_cost) best = mode, best_cost = cost;
   }
   return best;
@@ -520,14 +559,25 @@ uint32_t choose_prediction_mode(const LargeTable<EncoderOracle::NewVertex>& new_
 
 // Codes a front pass's record: every decision as recorded, the new vertices' positions in
 // prediction mode `mode`. The same symbols as a front pass coding directly in that mode.
-void replay_front(const FrontRecord& record, const LargeTable<EncoderOracle::NewVertex>& new_vertices, uint32_t mode,
-                  RangeEncoder& enc) {
+void replay_front(const FrontRecord& record, const SurfaceFront& front,
+                  const LargeTable<EncoderOracle::NewVertex>& new_vertices, const PositionSample& sample,
+                  uint32_t mode, RangeEncoder& enc) {
   EncodeSide side{enc};
   PositionCoder<EncodeSide> positions(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
   size_t other = 0, vertex = 0;
-  for (const uintptr_t entry : record.bits) {
-    if (entry != 0) {
-      enc.encode(*reinterpret_cast<BitModel*>(entry & ~uintptr_t(1)), uint32_t(entry & 1));
+  PositionSetup setup;
+  for (const uint16_t entry : record.bits) {
+    if (entry > FrontRecord::kPosition) {
+      enc.encode(record.model(entry), uint32_t(entry & 1));
+      continue;
+    }
+    if (entry == FrontRecord::kPosition) {
+      const EncoderOracle::NewVertex& v = new_vertices[vertex];
+      const PositionSetup* s = sample.find(vertex++);
+      if (s == nullptr) recorded_setup(front, v, setup), s = &setup;
+      const int64_t* q = front.position(v.apex);
+      int64_t p[3] = {q[0], q[1], q[2]};
+      positions.code(side, *s, p);
       continue;
     }
     const FrontRecord::Other& o = record.others[other++];
@@ -539,12 +589,6 @@ void replay_front(const FrontRecord& record, const LargeTable<EncoderOracle::New
         encode_exp_golomb(enc, static_cast<BitModel*>(o.models), uint32_t(o.value));
         break;
       case FrontRecord::Other::kBypass: enc.encode_bypass(uint32_t(o.value), o.width); break;
-      case FrontRecord::Other::kPosition: {
-        const EncoderOracle::NewVertex& v = new_vertices[vertex++];
-        int64_t p[3] = {v.p[0], v.p[1], v.p[2]};
-        positions.code(side, v.setup, p);
-        break;
-      }
     }
   }
 }
@@ -633,16 +677,27 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // FrontRecord); the prediction mode that codes the new vertices smallest is chosen by
   // replaying only their positions in each mode; the record is then coded in that mode.
   FrontRecord record;
-  // Measured on the corpus and on grids: 5.5 decisions a triangle, one in ten not a bit.
+  // Measured on the corpus and on grids: 5.5 decisions a triangle, one in ten a position, a few
+  // in a hundred another non-binary one. (A reserve touches no page: only what is used counts.)
   record.bits.reserve(front_triangles * 6 + 64);
-  record.others.reserve(front_triangles / 2 + front_triangles / 8 + 64);
+  record.others.reserve(front_triangles / 8 + 64);
   oracle.new_vertices.reserve(reached);
   oracle.welded_of_front.reserve(reached);
   oracle.decoded_triangle.reserve(front_triangles);
   FrontPass<RecordSide> pass(RecordSide{record}, front, grid, reached, front_triangles, 0, &oracle);
   pass.run();
-  const uint32_t mode = choose_prediction_mode(oracle.new_vertices);
-  replay_front(record, oracle.new_vertices, mode, enc);
+  // The oracle's edge pairs are no longer needed: released before the replay and the rest
+  // allocate, which lowers the peak (so are the record and the new vertices after the replay).
+  LargeTable<EncoderOracle::EdgePair>().swap(oracle.pairs);
+  uint32_t prediction_mode = 0;
+  {
+    const PositionSample sample(front, oracle.new_vertices);
+    const uint32_t mode = choose_prediction_mode(front, sample);
+    replay_front(record, front, oracle.new_vertices, sample, mode, enc);
+    prediction_mode = mode;
+  }
+  LargeTable<uint16_t>().swap(record.bits);
+  LargeTable<EncoderOracle::NewVertex>().swap(oracle.new_vertices);
   const uint32_t front_vertices = front.vertex_count();
 
   // The rest: welded positions the front did not reach (only in irregular cells), and
@@ -679,12 +734,26 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   for (const uint32_t c : irregular)
     for (uint32_t j = 0; j < 3; ++j) side.bypass(position_of_welded[welded_of[cells[c * 3 + j]]], index_bits);
 
-  // The corners in decoding order, as input vertices and as positions.
+  // The corners in decoding order, as input vertices and as positions. With copies they make
+  // the corner list the copies are coded from; without, position p is decoded vertex p and the
+  // corners go straight to `order` and `decoded_cells` (the corner list and its copies were 3 + 3 +
+  // 1 + 3 words a triangle, first touched here).
+  const bool has_copies = welded_count + (vertex_count - by_position.size()) != vertex_count;
   CornerList corners;
-  corners.positions = positions;
-  corners.vertex.reserve(cell_count * 3);
-  corners.position.reserve(cell_count * 3);
-  corners.parent.reserve(cell_count);
+  order.assign(vertex_count, kNoIndex);
+  decoded_cells.resize(cell_count * 3);
+  if (has_copies) {
+    corners.positions = positions;
+    corners.vertex.reserve(cell_count * 3);
+    corners.position.reserve(cell_count * 3);
+    corners.parent.reserve(cell_count);
+  }
+  size_t corner_index = 0;
+  const auto corner = [&](uint32_t v, uint32_t p) {
+    if (has_copies) corners.vertex.push_back(v), corners.position.push_back(p);
+    else order[p] = v, decoded_cells[corner_index] = p;
+    ++corner_index;
+  };
   for (uint32_t t = 0; t < front.triangle_count(); ++t) {
     const uint32_t* tuple = front.triangle(t);
     const uint32_t c = oracle.input_triangle[oracle.decoded_triangle[t]];
@@ -693,39 +762,35 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
       uint32_t v = kNoIndex;
       for (uint32_t k = 0; k < 3; ++k)
         if (welded_of[cells[c * 3 + k]] == w) v = cells[c * 3 + k];
-      corners.vertex.push_back(v);
-      corners.position.push_back(tuple[j]);
+      corner(v, tuple[j]);
     }
-    corners.parent.push_back(front.parent(t));
+    if (has_copies) corners.parent.push_back(front.parent(t));
   }
   for (const uint32_t c : irregular) {
-    for (uint32_t j = 0; j < 3; ++j) {
-      corners.vertex.push_back(cells[c * 3 + j]);
-      corners.position.push_back(position_of_welded[welded_of[cells[c * 3 + j]]]);
-    }
-    corners.parent.push_back(kNoIndex);
+    for (uint32_t j = 0; j < 3; ++j) corner(cells[c * 3 + j], position_of_welded[welded_of[cells[c * 3 + j]]]);
+    if (has_copies) corners.parent.push_back(kNoIndex);
   }
-  const bool has_copies = welded_count + (vertex_count - by_position.size()) != vertex_count;
   std::vector<uint32_t> corner_copy;
   if (has_copies) encode_vertex_copies(enc, corners, corner_copy);
-  else corner_copy.assign(corners.vertex.size(), 0);
   enc.finish();
 
   // The decoded vertex numbering: positions in order, each position's copies in order.
-  std::vector<uint32_t> copies(positions, 0);
-  for (size_t i = 0; i < corners.vertex.size(); ++i)
-    copies[corners.position[i]] = std::max(copies[corners.position[i]], corner_copy[i] + 1);
-  for (size_t i = 0; i + 1 < lone_position.size(); i += 2) copies[lone_position[i]] = 1;
-  std::vector<uint32_t> base(positions + 1, 0);
-  for (uint32_t p = 0; p < positions; ++p) base[p + 1] = base[p] + copies[p];
-  order.assign(vertex_count, kNoIndex);
-  decoded_cells.resize(corners.vertex.size());
-  for (size_t i = 0; i < corners.vertex.size(); ++i) {
-    const uint32_t vid = base[corners.position[i]] + corner_copy[i];
-    order[vid] = corners.vertex[i];
-    decoded_cells[i] = vid;
+  std::vector<uint32_t> base;
+  if (has_copies) {
+    std::vector<uint32_t> copies(positions, 0);
+    for (size_t i = 0; i < corners.vertex.size(); ++i)
+      copies[corners.position[i]] = std::max(copies[corners.position[i]], corner_copy[i] + 1);
+    for (size_t i = 0; i + 1 < lone_position.size(); i += 2) copies[lone_position[i]] = 1;
+    base.assign(positions + 1, 0);
+    for (uint32_t p = 0; p < positions; ++p) base[p + 1] = base[p] + copies[p];
+    for (size_t i = 0; i < corners.vertex.size(); ++i) {
+      const uint32_t vid = base[corners.position[i]] + corner_copy[i];
+      order[vid] = corners.vertex[i];
+      decoded_cells[i] = vid;
+    }
   }
-  for (size_t i = 0; i + 1 < lone_position.size(); i += 2) order[base[lone_position[i]]] = lone_position[i + 1];
+  for (size_t i = 0; i + 1 < lone_position.size(); i += 2)
+    order[has_copies ? base[lone_position[i]] : lone_position[i]] = lone_position[i + 1];
 
   ByteWriter w(out);
   w.u8(kMixedMethodSurface);
@@ -736,7 +801,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   w.varint(irregular.size());
   w.u8(has_copies ? kMixedHasCopies : 0);
   w.u8(shift);
-  w.u8(mode);
+  w.u8(prediction_mode);
   w.varint(kd.size());
   w.bytes(kd.data(), kd.size());
   w.bytes(coded.data(), coded.size());
@@ -766,52 +831,68 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
     return Status::failure("mixed section: fewer new vertices than the header announces");
   const uint64_t positions = h.front_vertices + h.rest_vertices;
   DecodeSide side{dec};
-  CornerList corners;
-  corners.positions = uint32_t(positions);
-  corners.position.reserve(size_t(h.cell_count) * 3);
-  corners.parent.reserve(size_t(h.cell_count));  // (grown by doubling, its copies were 5% of a 10^7 decode)
-  for (uint32_t t = 0; t < front.triangle_count(); ++t) {
-    for (uint32_t j = 0; j < 3; ++j) corners.position.push_back(front.triangle(t)[j]);
-    corners.parent.push_back(front.parent(t));
-  }
   const uint32_t index_bits = bit_length(positions > 0 ? positions - 1 : 0);
-  for (uint64_t c = 0; c < h.irregular_cells; ++c) {
-    for (uint32_t j = 0; j < 3; ++j) {
-      const uint32_t p = side.bypass(0, index_bits);
-      if (p >= positions) return Status::failure("mixed section: irregular cell position out of range");
-      corners.position.push_back(p);
-    }
-    corners.parent.push_back(kNoIndex);
+  std::vector<uint32_t> irregular;  // the irregular cells' positions
+  irregular.reserve(size_t(h.irregular_cells) * 3);
+  for (uint64_t c = 0; c < h.irregular_cells * 3; ++c) {
+    const uint32_t p = side.bypass(0, index_bits);
+    if (p >= positions) return Status::failure("mixed section: irregular cell position out of range");
+    irregular.push_back(p);
   }
+  // Without copies every position is one vertex, of the same index, and the cells are the
+  // corners' positions: the corner list and its copies (3 + 1 + 3 words a triangle, first
+  // touched here) are built only for a stream with copies.
+  const bool has_copies = (h.flags & kMixedHasCopies) != 0;
   std::vector<uint32_t> corner_copy;
-  if (h.flags & kMixedHasCopies) {
+  CornerList corners;
+  if (has_copies) {
+    corners.positions = uint32_t(positions);
+    corners.position.reserve(size_t(h.cell_count) * 3);
+    corners.parent.reserve(size_t(h.cell_count));  // (grown by doubling, its copies were 5% of a 10^7 decode)
+    for (uint32_t t = 0; t < front.triangle_count(); ++t) {
+      for (uint32_t j = 0; j < 3; ++j) corners.position.push_back(front.triangle(t)[j]);
+      corners.parent.push_back(front.parent(t));
+    }
+    corners.position.insert(corners.position.end(), irregular.begin(), irregular.end());
+    corners.parent.resize(corners.parent.size() + size_t(h.irregular_cells), kNoIndex);
     st = decode_vertex_copies(dec, corners, corner_copy);
     if (!st) return st;
-  } else {
-    corner_copy.assign(corners.position.size(), 0);
   }
   if (dec.overrun()) return Status::failure("mixed section: truncated");
   if (!dec.consumed_all()) return Status::failure("mixed section: unused bytes at the end");
 
-  std::vector<uint32_t> copies(size_t(positions), 0);
-  for (size_t i = 0; i < corners.position.size(); ++i)
-    copies[corners.position[i]] = std::max(copies[corners.position[i]], corner_copy[i] + 1);
-  std::vector<uint64_t> base(size_t(positions) + 1, 0);
-  for (size_t p = 0; p < positions; ++p) base[p + 1] = base[p] + (copies[p] ? copies[p] : 1);
-  if (base[size_t(positions)] != vertex_count)
-    return failure(
-        {"mixed section: the copies make ", base[size_t(positions)], " vertices, the header ", vertex_count});
+  // base[p]: the first vertex of position p (p itself without copies).
+  std::vector<uint64_t> base;
+  uint64_t vertices = positions;
+  if (has_copies) {
+    std::vector<uint32_t> copies(size_t(positions), 0);
+    for (size_t i = 0; i < corners.position.size(); ++i)
+      copies[corners.position[i]] = std::max(copies[corners.position[i]], corner_copy[i] + 1);
+    base.assign(size_t(positions) + 1, 0);
+    for (size_t p = 0; p < positions; ++p) base[p + 1] = base[p] + (copies[p] ? copies[p] : 1);
+    vertices = base[size_t(positions)];
+  }
+  if (vertices != vertex_count)
+    return failure({"mixed section: the copies make ", vertices, " vertices, the header ", vertex_count});
   if (grid_coords != nullptr)
     for (size_t p = 0; p < positions; ++p) {
       uint32_t xyz[3];
       if (p < h.front_vertices)
         for (int i = 0; i < 3; ++i) xyz[i] = uint32_t(front.position(uint32_t(p))[i]);
       else std::copy(&rest[(p - h.front_vertices) * 3], &rest[(p - h.front_vertices) * 3] + 3, xyz);
-      for (uint64_t v = base[p]; v < base[p + 1]; ++v) std::copy(xyz, xyz + 3, grid_coords + v * 3);
+      const uint64_t first = has_copies ? base[p] : p, end = has_copies ? base[p + 1] : p + 1;
+      for (uint64_t v = first; v < end; ++v) std::copy(xyz, xyz + 3, grid_coords + v * 3);
     }
-  if (cells != nullptr)
-    for (size_t i = 0; i < corners.position.size(); ++i)
-      cells[i] = uint32_t(base[corners.position[i]] + corner_copy[i]);
+  if (cells != nullptr) {
+    if (has_copies) {
+      for (size_t i = 0; i < corners.position.size(); ++i)
+        cells[i] = uint32_t(base[corners.position[i]] + corner_copy[i]);
+    } else {
+      const size_t front_corners = size_t(front.triangle_count()) * 3;
+      for (uint32_t t = 0; t < front.triangle_count(); ++t) std::copy(front.triangle(t), front.triangle(t) + 3, cells + size_t(t) * 3);
+      std::copy(irregular.begin(), irregular.end(), cells + front_corners);
+    }
+  }
   return Status::success();
 }
 

@@ -22,19 +22,18 @@ uint32_t bits_for(size_t n) {
 void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_shift) {
   positions_.reserve(vertices * 3);
   triangles_.reserve(triangles * 3);
-  triangle_edges_.reserve(triangles * 3);
   parents_.reserve(triangles);
   heads_.reserve(vertices);
   bucket_next_.reserve(vertices);
   // A closed surface has 1.5 edges a triangle, a surface with a boundary a few more; separate
-  // triangles have 3. The table grows (a reallocation copies it, with prev_ and next_: about a
+  // triangles have 3. The table grows (a reallocation copies it, with links_: about a
   // tenth of the decode time of a 10^6-triangle grid when the reserve was exactly 1.5).
   const size_t edges = triangles + triangles / 2 + triangles / 8 + 64;
   edges_.reserve(edges);
-  prev_.reserve(edges * 2);
-  next_.reserve(edges * 2);
-  local_.assign(size_t(1) << bits_for(vertices * 4 + kLocalWindow), LocalSlot{0, 0});
-  local_mask_ = local_.size() - 1;
+  links_.reserve(edges * 2);
+  // (Sized exactly, not to a power of 2: at 5M vertices 160 MB instead of 268 MB, all of it
+  // written here.)
+  local_.assign(vertices * 4 + kLocalWindow, LocalSlot{0, 0});
   slot_bits_ = 4;
   slots_.assign(size_t(1) << slot_bits_, Slot{0, 0});
   search_shift_ = search_shift;
@@ -84,7 +83,7 @@ uint32_t SurfaceFront::find_edge(uint32_t a, uint32_t b) const {
   const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
   const size_t start = size_t(lo) * 4 + (hi & 3);
   for (uint32_t k = 0; k < kLocalWindow; ++k) {
-    const LocalSlot& slot = local_[(start + k) & local_mask_];
+    const LocalSlot& slot = local_[start + k];
     if (slot.id == 0) return kNoIndex;
     if (slot.hi == hi && edges_[slot.id - 1].lo == lo) return slot.id - 1;
   }
@@ -115,7 +114,7 @@ uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
   const size_t start = size_t(lo) * 4 + (hi & 3);
   bool placed = false;
   for (uint32_t k = 0; k < kLocalWindow && !placed; ++k) {
-    LocalSlot& slot = local_[(start + k) & local_mask_];
+    LocalSlot& slot = local_[start + k];
     if (slot.id == 0) {
       slot = {hi, id + 1};
       placed = true;
@@ -135,8 +134,7 @@ uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
     ++overflow_;
   }
   edges_.push_back({lo, hi, 0, 0, 0});
-  prev_.push_back(kNoIndex), prev_.push_back(kNoIndex);
-  next_.push_back(kNoIndex), next_.push_back(kNoIndex);
+  links_.push_back({kNoIndex, kNoIndex}), links_.push_back({kNoIndex, kNoIndex});
   return id;
 }
 
@@ -145,9 +143,8 @@ void SurfaceFront::link(uint32_t id) {
   e.linked = 1;
   for (uint32_t side = 0; side < 2; ++side) {
     const uint32_t v = side ? e.hi : e.lo, entry = 2 * id + side;
-    prev_[entry] = kNoIndex;
-    next_[entry] = heads_[v];
-    if (heads_[v] != kNoIndex) prev_[heads_[v]] = entry;
+    links_[entry] = {kNoIndex, heads_[v]};
+    if (heads_[v] != kNoIndex) links_[heads_[v]].prev = entry;
     heads_[v] = entry;
   }
 }
@@ -158,9 +155,10 @@ void SurfaceFront::unlink(uint32_t id) {
   e.linked = 0;
   for (uint32_t side = 0; side < 2; ++side) {
     const uint32_t v = side ? e.hi : e.lo, entry = 2 * id + side;
-    if (prev_[entry] != kNoIndex) next_[prev_[entry]] = next_[entry];
-    else heads_[v] = next_[entry];
-    if (next_[entry] != kNoIndex) prev_[next_[entry]] = prev_[entry];
+    const Links l = links_[entry];
+    if (l.prev != kNoIndex) links_[l.prev].next = l.next;
+    else heads_[v] = l.next;
+    if (l.next != kNoIndex) links_[l.next].prev = l.prev;
   }
 }
 
@@ -176,11 +174,11 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
     if (edges_[ids[s]].closed) return false;
   }
   const uint32_t index = triangle_count();
-  for (uint32_t s = 0; s < 3; ++s) triangles_.push_back(t[s]), triangle_edges_.push_back(ids[s]);
+  for (uint32_t s = 0; s < 3; ++s) triangles_.push_back(t[s]);
   parents_.push_back(parent);
   for (uint32_t s = 0; s < 3; ++s) {
     EdgeState& e = edges_[ids[s]];
-    ++e.count;
+    if (e.count < 3) ++e.count;  // (saturating: see EdgeState)
     if (e.count == 1) link(ids[s]);
     else if (e.count == 2) unlink(ids[s]);
   }
@@ -188,7 +186,7 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
   // second vertex, is popped first (measured: 0.5% smaller than the other order).
   for (uint32_t s = 0; s < 3; ++s) {
     const uint32_t slot = s == 0 ? 0 : 3 - s;
-    if (slot != 0 || gate_edge == kNoIndex) gates_.push_back({index, slot});
+    if (slot != 0 || gate_edge == kNoIndex) gates_.push_back({index, slot, ids[slot]});
   }
   return true;
 }
@@ -197,7 +195,7 @@ void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t
   out.clear();
   for (const uint32_t v : {a, b}) {
     uint32_t seen = 0;
-    for (uint32_t entry = heads_[v]; entry != kNoIndex && seen < kMaxNeighbours; entry = next_[entry], ++seen) {
+    for (uint32_t entry = heads_[v]; entry != kNoIndex && seen < kMaxNeighbours; entry = links_[entry].next, ++seen) {
       const EdgeState& e = edges_[entry >> 1];
       const uint32_t other = (entry & 1) ? e.lo : e.hi;
       if (other == a || other == b) continue;

@@ -26,7 +26,9 @@ constexpr uint32_t kMaxNearCandidates = 32;
 
 struct EdgeState {
   uint32_t lo, hi;  // vertex indices, lo < hi
-  uint32_t count;   // decoded triangles on the edge
+  // Decoded triangles on the edge, saturating at 3: the pass tells only 1, 2 and more apart
+  // (12 bytes an edge instead of 16: the table is 1.6 edges a triangle).
+  uint8_t count;
   uint8_t closed;
   uint8_t linked;  // on the front lists (count == 1 and not closed)
 };
@@ -34,6 +36,9 @@ struct EdgeState {
 struct Gate {
   uint32_t triangle;
   uint32_t slot;  // the gate edge is (t[slot], t[slot + 1]), its opposite vertex t[slot + 2]
+  // The gate edge's id, carried on the stack (a few thousand gates at a time) rather than kept
+  // for every slot of every triangle (12 bytes a triangle, read once each).
+  uint32_t edge;
 };
 
 class SurfaceFront {
@@ -50,7 +55,6 @@ class SurfaceFront {
   // seeds); gate_edge the edge of slot 0, already known (kNoIndex for seeds: every gate is
   // pushed). False, and nothing added, when one of the new edges is closed.
   bool add_triangle(const uint32_t* t, uint32_t parent, uint32_t gate_edge);
-  uint32_t triangle_edge(uint32_t i, uint32_t slot) const { return triangle_edges_[size_t(i) * 3 + slot]; }
   const uint32_t* triangle(uint32_t i) const { return &triangles_[size_t(i) * 3]; }
   uint32_t parent(uint32_t i) const { return parents_[i]; }
   uint32_t triangle_count() const { return uint32_t(parents_.size()); }
@@ -78,7 +82,7 @@ class SurfaceFront {
   bool on_front(uint32_t v) const { return heads_[v] != kNoIndex; }
   // The other end of v's newest front edge that does not lead to `other` (kNoIndex: none).
   uint32_t first_neighbour(uint32_t v, uint32_t other) const {
-    for (uint32_t entry = heads_[v]; entry != kNoIndex; entry = next_[entry]) {
+    for (uint32_t entry = heads_[v]; entry != kNoIndex; entry = links_[entry].next) {
       const EdgeState& e = edges_[entry >> 1];
       const uint32_t u = (entry & 1) ? e.lo : e.hi;
       if (u != other) return u;
@@ -110,9 +114,9 @@ class SurfaceFront {
   LargeTable<int64_t> positions_;
   LargeTable<uint32_t> triangles_, parents_;
   std::vector<Gate> gates_;
-  LargeTable<uint32_t> triangle_edges_;
   // Edges are found by (lo, hi) in two tables. The first is laid out by vertex: kLocalWindow
-  // slots from 4 lo + (hi mod 4), holding hi and edge id + 1 (0 empty), so that the edges of vertices
+  // slots from 4 lo + (hi mod 4) (4 slots a vertex and a window's overhang, exactly: lo is below
+  // the vertex count the header announces), holding hi and edge id + 1 (0 empty), so that the edges of vertices
   // decoded close together sit close together in memory (the front touches recent vertices:
   // a hashed table misses the cache on almost every lookup). An edge whose window is full goes
   // to the second, an open-addressing table on a mixed hash of (lo, hi) with its key, which
@@ -122,7 +126,6 @@ class SurfaceFront {
     uint32_t hi, id;  // id + 1, 0 empty; a match on hi is confirmed by the edge's lo
   };
   LargeTable<LocalSlot> local_;
-  size_t local_mask_ = 0;
   struct Slot {
     uint64_t key;
     uint32_t id;
@@ -131,8 +134,13 @@ class SurfaceFront {
   uint32_t slot_bits_ = 0;
   size_t overflow_ = 0;  // edges in the second table
   LargeTable<EdgeState> edges_;
-  // Front lists: entry 2 * edge + side, side 0 in lo's list, 1 in hi's.
-  LargeTable<uint32_t> heads_, prev_, next_;
+  // Front lists: entry 2 * edge + side, side 0 in lo's list, 1 in hi's; an entry's two links
+  // side by side (linking and unlinking touch both: one cache line, not two).
+  struct Links {
+    uint32_t prev, next;
+  };
+  LargeTable<uint32_t> heads_;
+  LargeTable<Links> links_;
   // Search grid: buckets of a hash of the cell, vertices chained newest first.
   uint32_t search_shift_ = 0;
   uint32_t bucket_bits_ = 0;
