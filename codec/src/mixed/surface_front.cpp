@@ -26,11 +26,10 @@ void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_sh
   heads_.reserve(vertices);
   bucket_next_.reserve(vertices);
   // A closed surface has 1.5 edges a triangle, a surface with a boundary a few more; separate
-  // triangles have 3. The table grows (a reallocation copies it, with links_: about a
+  // triangles have 3. The table grows (a reallocation copies it: about a
   // tenth of the decode time of a 10^6-triangle grid when the reserve was exactly 1.5).
   const size_t edges = triangles + triangles / 2 + triangles / 8 + 64;
   edges_.reserve(edges);
-  links_.reserve(edges * 2);
   // (Sized exactly, not to a power of 2: at 5M vertices 160 MB instead of 268 MB, all of it
   // written here.)
   local_.assign(vertices * 4 + kLocalWindow, LocalSlot{0, 0});
@@ -133,33 +132,45 @@ uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
     slots_[s] = {key, id + 1};
     ++overflow_;
   }
-  edges_.push_back({lo, hi, 0, 0, 0});
-  links_.push_back({kNoIndex, kNoIndex}), links_.push_back({kNoIndex, kNoIndex});
+  edges_.push_back({lo, hi, kNoIndex, 0, 0});
   return id;
 }
 
 void SurfaceFront::link(uint32_t id) {
+  uint32_t pair = free_links_;
+  if (pair != kNoIndex) {
+    free_links_ = links_[pair].next[0];
+  } else {
+    pair = uint32_t(links_.size());
+    links_.emplace_back();
+  }
   EdgeState& e = edges_[id];
-  e.linked = 1;
+  e.links = pair;
+  FrontLinks& l = links_[pair];
+  l.lo = e.lo, l.hi = e.hi;
   for (uint32_t side = 0; side < 2; ++side) {
-    const uint32_t v = side ? e.hi : e.lo, entry = 2 * id + side;
-    links_[entry] = {kNoIndex, heads_[v]};
-    if (heads_[v] != kNoIndex) links_[heads_[v]].prev = entry;
+    const uint32_t v = side ? e.hi : e.lo, entry = 2 * pair + side;
+    l.prev[side] = kNoIndex;
+    l.next[side] = heads_[v];
+    if (heads_[v] != kNoIndex) links_[heads_[v] >> 1].prev[heads_[v] & 1] = entry;
     heads_[v] = entry;
   }
 }
 
 void SurfaceFront::unlink(uint32_t id) {
   EdgeState& e = edges_[id];
-  if (!e.linked) return;
-  e.linked = 0;
+  const uint32_t pair = e.links;
+  if (pair == kNoIndex) return;
+  e.links = kNoIndex;
   for (uint32_t side = 0; side < 2; ++side) {
-    const uint32_t v = side ? e.hi : e.lo, entry = 2 * id + side;
-    const Links l = links_[entry];
-    if (l.prev != kNoIndex) links_[l.prev].next = l.next;
-    else heads_[v] = l.next;
-    if (l.next != kNoIndex) links_[l.next].prev = l.prev;
+    const uint32_t v = side ? e.hi : e.lo;
+    const uint32_t p = links_[pair].prev[side], n = links_[pair].next[side];
+    if (p != kNoIndex) links_[p >> 1].next[p & 1] = n;
+    else heads_[v] = n;
+    if (n != kNoIndex) links_[n >> 1].prev[n & 1] = p;
   }
+  links_[pair].next[0] = free_links_;
+  free_links_ = pair;
 }
 
 void SurfaceFront::close_edge(uint32_t id) {
@@ -195,9 +206,10 @@ void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t
   out.clear();
   for (const uint32_t v : {a, b}) {
     uint32_t seen = 0;
-    for (uint32_t entry = heads_[v]; entry != kNoIndex && seen < kMaxNeighbours; entry = links_[entry].next, ++seen) {
-      const EdgeState& e = edges_[entry >> 1];
-      const uint32_t other = (entry & 1) ? e.lo : e.hi;
+    for (uint32_t entry = heads_[v]; entry != kNoIndex && seen < kMaxNeighbours;
+         entry = links_[entry >> 1].next[entry & 1], ++seen) {
+      const FrontLinks& l = links_[entry >> 1];
+      const uint32_t other = (entry & 1) ? l.lo : l.hi;
       if (other == a || other == b) continue;
       if (std::find(out.begin(), out.end(), other) != out.end()) continue;
       out.push_back(other);

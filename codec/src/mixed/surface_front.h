@@ -26,11 +26,12 @@ constexpr uint32_t kMaxNearCandidates = 32;
 
 struct EdgeState {
   uint32_t lo, hi;  // vertex indices, lo < hi
-  // Decoded triangles on the edge, saturating at 3: the pass tells only 1, 2 and more apart
-  // (12 bytes an edge instead of 16: the table is 1.6 edges a triangle).
+  // Its entries in the front lists (a FrontLinks pair, see SurfaceFront::links_), kNoIndex when
+  // it is not on the front (count != 1 or closed).
+  uint32_t links;
+  // Decoded triangles on the edge, saturating at 3: the pass tells only 1, 2 and more apart.
   uint8_t count;
   uint8_t closed;
-  uint8_t linked;  // on the front lists (count == 1 and not closed)
 };
 
 struct Gate {
@@ -82,9 +83,9 @@ class SurfaceFront {
   bool on_front(uint32_t v) const { return heads_[v] != kNoIndex; }
   // The other end of v's newest front edge that does not lead to `other` (kNoIndex: none).
   uint32_t first_neighbour(uint32_t v, uint32_t other) const {
-    for (uint32_t entry = heads_[v]; entry != kNoIndex; entry = links_[entry].next) {
-      const EdgeState& e = edges_[entry >> 1];
-      const uint32_t u = (entry & 1) ? e.lo : e.hi;
+    for (uint32_t entry = heads_[v]; entry != kNoIndex; entry = links_[entry >> 1].next[entry & 1]) {
+      const FrontLinks& l = links_[entry >> 1];
+      const uint32_t u = (entry & 1) ? l.lo : l.hi;
       if (u != other) return u;
     }
     return kNoIndex;
@@ -134,13 +135,19 @@ class SurfaceFront {
   uint32_t slot_bits_ = 0;
   size_t overflow_ = 0;  // edges in the second table
   LargeTable<EdgeState> edges_;
-  // Front lists: entry 2 * edge + side, side 0 in lo's list, 1 in hi's; an entry's two links
-  // side by side (linking and unlinking touch both: one cache line, not two).
-  struct Links {
-    uint32_t prev, next;
+  // Front lists: entry 2 * pair + side of a front edge's FrontLinks pair, side 0 in lo's list,
+  // 1 in hi's. Pairs are taken when an edge joins the front and given back (a free list chained
+  // through next[0]) when it leaves, so the table holds the front, not every edge (links by
+  // edge id were 16 bytes an edge, 240 MB at 10^7 triangles, first touched while decoding); the
+  // pair keeps the edge's ends so that walking a list stays in this small, hot table. Which
+  // pair an edge gets changes no list's order.
+  struct FrontLinks {
+    uint32_t prev[2], next[2];
+    uint32_t lo, hi;
   };
   LargeTable<uint32_t> heads_;
-  LargeTable<Links> links_;
+  LargeTable<FrontLinks> links_;
+  uint32_t free_links_ = kNoIndex;
   // Search grid: buckets of a hash of the cell, vertices chained newest first.
   uint32_t search_shift_ = 0;
   uint32_t bucket_bits_ = 0;
