@@ -193,10 +193,11 @@ class FrontPass {
         continue;
       }
       const Gate g = front_.pop_gate();
-      const uint32_t* t = front_.triangle(g.triangle);
-      const uint32_t a = t[g.slot], b = t[(g.slot + 1) % 3], c = t[(g.slot + 2) % 3];
       const uint32_t edge = g.edge;
       if (front_.edge(edge).closed) continue;
+      const uint32_t* t = front_.triangle(g.triangle);
+      const uint32_t slot = SurfaceFront::gate_slot(t, front_.edge(edge));
+      const uint32_t a = t[slot], b = t[(slot + 1) % 3], c = t[(slot + 2) % 3];
       // Every remaining triangle on the edge, then the edge closes.
       while (front_.triangle_count() < front_triangles_) {
         const uint32_t count = front_.edge(edge).count;

@@ -23,6 +23,7 @@ void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_sh
   positions_.reserve(vertices * 3);
   triangles_.reserve(triangles * 3);
   parents_.reserve(triangles);
+  gates_.reserve(triangles + 64);
   heads_.reserve(vertices);
   bucket_next_.reserve(vertices);
   // A closed surface has 1.5 edges a triangle, a surface with a boundary a few more; separate
@@ -197,7 +198,7 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
   // second vertex, is popped first (measured: 0.5% smaller than the other order).
   for (uint32_t s = 0; s < 3; ++s) {
     const uint32_t slot = s == 0 ? 0 : 3 - s;
-    if (slot != 0 || gate_edge == kNoIndex) gates_.push_back({index, slot, ids[slot]});
+    if (slot != 0 || gate_edge == kNoIndex) gates_.push_back({index, ids[slot]});
   }
   return true;
 }

@@ -34,11 +34,12 @@ struct EdgeState {
   uint8_t closed;
 };
 
+// A gate: an edge of a decoded triangle. Its slot (the edge is (t[slot], t[slot + 1]), the
+// opposite vertex t[slot + 2]) follows from the edge's ends (gate_slot). The stack holds about
+// half a gate a triangle on grids (8.4M at 10^7 triangles): 8 bytes a gate, and the edge id
+// carried here rather than kept for every slot of every triangle (12 bytes a triangle).
 struct Gate {
   uint32_t triangle;
-  uint32_t slot;  // the gate edge is (t[slot], t[slot + 1]), its opposite vertex t[slot + 2]
-  // The gate edge's id, carried on the stack (a few thousand gates at a time) rather than kept
-  // for every slot of every triangle (12 bytes a triangle, read once each).
   uint32_t edge;
 };
 
@@ -63,6 +64,11 @@ class SurfaceFront {
   // Edges.
   uint32_t find_edge(uint32_t a, uint32_t b) const;
   const EdgeState& edge(uint32_t id) const { return edges_[id]; }
+  // The slot of edge e in triangle t (its vertices are distinct: the one not on e is opposite).
+  static uint32_t gate_slot(const uint32_t* t, const EdgeState& e) {
+    if (t[0] != e.lo && t[0] != e.hi) return 1;
+    return t[1] != e.lo && t[1] != e.hi ? 2 : 0;
+  }
   void close_edge(uint32_t id);
   bool edge_closed(uint32_t a, uint32_t b) const {
     const uint32_t id = find_edge(a, b);
@@ -114,7 +120,7 @@ class SurfaceFront {
   // The big tables are LargeTables (huge pages: see large_table.h).
   LargeTable<int64_t> positions_;
   LargeTable<uint32_t> triangles_, parents_;
-  std::vector<Gate> gates_;
+  LargeTable<Gate> gates_;  // (reserved: grown by doubling, its copies showed at 10^7 triangles)
   // Edges are found by (lo, hi) in two tables. The first is laid out by vertex: kLocalWindow
   // slots from 4 lo + (hi mod 4) (4 slots a vertex and a window's overhang, exactly: lo is below
   // the vertex count the header announces), holding hi and edge id + 1 (0 empty), so that the edges of vertices
