@@ -14,6 +14,7 @@
 #include <sys/mman.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -54,6 +55,23 @@ struct HugePageAllocator {
 template <class T>
 using LargeTable = std::vector<T, HugePageAllocator<T>>;
 
+// A plain std::vector (an API's output) resized to n with huge pages where it can have them:
+// reserved first, the 2 MiB-aligned part of its buffer marked MADV_HUGEPAGE, then filled. On
+// this kind of machine a 4 KiB page fault costs microseconds: a 10^7-triangle decode's outputs
+// (cells, grid coordinates, positions: 240 MB) were 60,000 of them.
+template <class V>
+void resize_with_huge_pages(V& v, size_t n) {
+  constexpr size_t kHugePage = size_t(2) << 20;
+  if (v.capacity() < n && n * sizeof(typename V::value_type) >= 2 * kHugePage) {
+    v.reserve(n);
+    const uintptr_t begin = reinterpret_cast<uintptr_t>(v.data());
+    const uintptr_t end = begin + n * sizeof(typename V::value_type);
+    const uintptr_t first = (begin + kHugePage - 1) & ~uintptr_t(kHugePage - 1), last = end & ~uintptr_t(kHugePage - 1);
+    if (first < last) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // advice only
+  }
+  v.resize(n);
+}
+
 }  // namespace gencode
 
 #else
@@ -63,6 +81,10 @@ namespace gencode {
 // code size).
 template <class T>
 using LargeTable = std::vector<T>;
+template <class V>
+void resize_with_huge_pages(V& v, size_t n) {
+  v.resize(n);
+}
 }  // namespace gencode
 
 #endif

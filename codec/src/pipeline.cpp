@@ -13,6 +13,7 @@
 #include "dequantize.h"
 #include "exact/int128.h"
 #include "kdtree_coder.h"
+#include "large_table.h"
 #include "message.h"
 #include "mixed/mixed_coder.h"
 #include "parallel_for.h"
@@ -329,7 +330,7 @@ Status decode_mixed_sections(const StreamInfo& info, const uint8_t* data, const 
   std::vector<uint32_t> own_cells;
   uint32_t* cells = cells_target;
   if (cells_out != nullptr) {
-    cells_out->resize(cell_values);
+    resize_with_huge_pages(*cells_out, cell_values);
     cells = cells_out->data();
   } else if (cells == nullptr && attributes_wanted) {
     own_cells.resize(cell_values);
@@ -417,8 +418,8 @@ Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& 
   Status st = read_stream_info(data, size, out.info, limits);
   if (!st) return st;
   const size_t values = out.info.vertex_count * out.info.grid.dimension;
-  out.grid_coords.resize(values);
-  out.positions.resize(values);
+  resize_with_huge_pages(out.grid_coords, values);
+  resize_with_huge_pages(out.positions, values);
   std::vector<void*> outputs;
   out.attributes.resize(out.info.attributes.size());
   for (size_t i = 0; i < out.attributes.size(); ++i) {

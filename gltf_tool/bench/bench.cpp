@@ -136,6 +136,12 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
     row.vertices = mesh.vertex_count();
     row.dimension = mesh.dimension;
     row.cells = row.cell_size ? cells.size() / row.cell_size : 0;
+    // The mesh's faces are in `cells` now: released, so that the bench's own memory (at 10^7
+    // triangles its copies and its check were as large as the codec's tables) stays out of the
+    // way of what is measured.
+    std::vector<uint32_t>().swap(mesh.polygon_offsets);
+    std::vector<uint32_t>().swap(mesh.polygon_vertices);
+    std::vector<uint32_t>().swap(mesh.simplices);
     std::vector<double> enc_ms, dec_ms;
     gencode::EncodeResult result;
     gencode::DecodedMesh decoded;
@@ -151,6 +157,9 @@ int run_mesh_bench(const std::vector<fs::path>& files, const std::vector<size_t>
       if (!st) row.error = st.message, ok = false;
     }
     if (ok) {
+      // (Only the cells are checked: the decoded positions are released first.)
+      std::vector<uint32_t>().swap(decoded.grid_coords);
+      std::vector<float>().swap(decoded.positions);
       std::vector<uint32_t> back(decoded.cells.size());
       for (size_t i = 0; i < back.size(); ++i) back[i] = result.order[decoded.cells[i]];
       if (back.size() != cells.size() ||

@@ -99,8 +99,8 @@ void sort_candidates(std::vector<Candidate>& c) {
 // triangles and positions the front has reached.
 struct EncoderOracle {
   const uint32_t* grid = nullptr;        // welded positions' grid coordinates
-  std::vector<uint32_t> triangles;       // welded ids, 3 per regular triangle
-  std::vector<uint32_t> input_triangle;  // regular triangle -> input cell index
+  LargeTable<uint32_t> triangles;       // welded ids, 3 per regular triangle
+  LargeTable<uint32_t> input_triangle;  // regular triangle -> input cell index
   // Each welded edge's triangles, as (higher end, triangle) pairs bucketed by the lower end and
   // sorted in each bucket; the first pair of an edge holds the edge's cursor (the pairs before
   // it are decoded triangles). One record a pair, so that a lookup touches few cache lines.
@@ -431,7 +431,7 @@ class FrontPass {
 // The search grid's cell: about the mean gate length (the bit length of the mean of the
 // triangles' largest coordinate differences), so that the 27 cells around a prediction hold
 // the front a few edges around it.
-uint32_t search_shift_for(const uint32_t* grid, const std::vector<uint32_t>& triangles) {
+uint32_t search_shift_for(const uint32_t* grid, const LargeTable<uint32_t>& triangles) {
   const size_t n = triangles.size() / 3;
   if (n == 0) return 0;
   uint64_t sum = 0;
@@ -601,9 +601,12 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
                   std::vector<uint32_t>& decoded_cells) {
   out.clear();
   // Weld the referenced vertices by grid position.
-  std::vector<uint8_t> referenced(vertex_count, 0);
+  // The tables by vertex and by cell are LargeTables (huge pages, large_table.h): at 10^7
+  // triangles this function's 4 KiB page faults were a tenth of its time.
+  LargeTable<uint8_t> referenced(vertex_count, 0);
   for (size_t i = 0; i < cell_count * 3; ++i) referenced[cells[i]] = 1;
-  std::vector<uint32_t> by_position;
+  LargeTable<uint32_t> by_position;
+  by_position.reserve(vertex_count);
   for (uint32_t v = 0; v < vertex_count; ++v)
     if (referenced[v]) by_position.push_back(v);
   std::sort(by_position.begin(), by_position.end(), [&](uint32_t x, uint32_t y) {
@@ -618,10 +621,10 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // by welded id (EncoderOracle) are then read with locality (numbered by position, the front's
   // lookups missed the cache on almost every triangle). Nothing coded depends on the numbering;
   // the positions the front leaves go to the kd-tree in position order, as before.
-  std::vector<uint32_t> welded_of(vertex_count, kNoIndex), welded_grid;
-  std::vector<uint32_t> welded_by_position;  // welded ids in position order
+  LargeTable<uint32_t> welded_of(vertex_count, kNoIndex), welded_grid;
+  LargeTable<uint32_t> welded_by_position;  // welded ids in position order
   {
-    std::vector<uint32_t> position_rank(vertex_count, kNoIndex);  // input vertex -> its position's rank
+    LargeTable<uint32_t> position_rank(vertex_count, kNoIndex);  // input vertex -> its position's rank
     uint32_t ranks = 0;
     for (size_t i = 0; i < by_position.size(); ++i) {
       const uint32_t v = by_position[i];
@@ -629,7 +632,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
       position_rank[v] = ranks;
     }
     const uint32_t position_count = by_position.empty() ? 0 : ranks + 1;
-    std::vector<uint32_t> welded_of_rank(position_count, kNoIndex);
+    LargeTable<uint32_t> welded_of_rank(position_count, kNoIndex);
     welded_grid.reserve(size_t(position_count) * 3);
     for (size_t i = 0; i < cell_count * 3; ++i) {
       const uint32_t v = cells[i];
@@ -666,7 +669,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // vertex count: the search grid's bucket count decides which vertices a search visits).
   size_t reached = 0;
   {
-    std::vector<uint8_t> in_front(welded_count, 0);
+    LargeTable<uint8_t> in_front(welded_count, 0);
     for (uint32_t w : oracle.triangles) in_front[w] = 1;
     for (uint8_t f : in_front) reached += f;
   }
@@ -719,7 +722,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   std::vector<uint8_t> kd;
   kdtree_encode(grid, rest_grid.data(), rest_source.size(), 0, rest_order, kd);
   // Position index of every welded id, and of the unreferenced vertices.
-  std::vector<uint32_t> position_of_welded(welded_count, kNoIndex);
+  LargeTable<uint32_t> position_of_welded(welded_count, kNoIndex);
   for (uint32_t w = 0; w < welded_count; ++w) position_of_welded[w] = oracle.front_index[w];
   std::vector<uint32_t> lone_position;  // (position, input vertex) of unreferenced vertices
   const uint32_t positions = front_vertices + uint32_t(rest_source.size());
@@ -741,8 +744,11 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // 1 + 3 words a triangle, first touched here).
   const bool has_copies = welded_count + (vertex_count - by_position.size()) != vertex_count;
   CornerList corners;
-  order.assign(vertex_count, kNoIndex);
-  decoded_cells.resize(cell_count * 3);
+  order.clear();
+  resize_with_huge_pages(order, vertex_count);
+  std::fill(order.begin(), order.end(), kNoIndex);
+  decoded_cells.clear();
+  resize_with_huge_pages(decoded_cells, cell_count * 3);
   if (has_copies) {
     corners.positions = positions;
     corners.vertex.reserve(cell_count * 3);
