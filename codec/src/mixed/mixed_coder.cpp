@@ -826,7 +826,8 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
   if (!st) return st;
 
   SurfaceFront front;
-  front.reserve(size_t(h.front_vertices), size_t(front_triangles), h.search_shift);
+  // The front's triangles go straight to the cells output, when wanted (see the end).
+  front.reserve(size_t(h.front_vertices), size_t(front_triangles), h.search_shift, cells);
   RangeDecoder dec(data + h.front_offset, size - h.front_offset);
   {
     FrontPass<DecodeSide> pass(DecodeSide{dec}, front, grid, h.front_vertices, front_triangles, h.prediction_mode,
@@ -895,9 +896,8 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
       for (size_t i = 0; i < corners.position.size(); ++i)
         cells[i] = uint32_t(base[corners.position[i]] + corner_copy[i]);
     } else {
-      const size_t front_corners = size_t(front.triangle_count()) * 3;
-      for (uint32_t t = 0; t < front.triangle_count(); ++t) std::copy(front.triangle(t), front.triangle(t) + 3, cells + size_t(t) * 3);
-      std::copy(irregular.begin(), irregular.end(), cells + front_corners);
+      // (The front part is already there: the front wrote its triangles into `cells`.)
+      std::copy(irregular.begin(), irregular.end(), cells + size_t(front.triangle_count()) * 3);
     }
   }
   return Status::success();

@@ -19,9 +19,12 @@ uint32_t bits_for(size_t n) {
 }
 }  // namespace
 
-void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_shift) {
+void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_shift, uint32_t* triangle_buffer) {
   positions_.reserve(vertices * 3);
-  triangles_.reserve(triangles * 3);
+  // Its own table is filled by push_back within the reserve, so data() stays where it is.
+  if (triangle_buffer == nullptr) triangles_.reserve(triangles * 3);
+  external_triangles_ = triangle_buffer != nullptr;
+  triangle_data_ = external_triangles_ ? triangle_buffer : triangles_.data();
   parents_.reserve(triangles);
   gates_.reserve(triangles + 64);
   heads_.reserve(vertices);
@@ -186,7 +189,11 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
     if (edges_[ids[s]].closed) return false;
   }
   const uint32_t index = triangle_count();
-  for (uint32_t s = 0; s < 3; ++s) triangles_.push_back(t[s]);
+  // (At most the reserved count: the passes stop there.)
+  for (uint32_t s = 0; s < 3; ++s) {
+    if (external_triangles_) triangle_data_[size_t(index) * 3 + s] = t[s];
+    else triangles_.push_back(t[s]);
+  }
   parents_.push_back(parent);
   for (uint32_t s = 0; s < 3; ++s) {
     EdgeState& e = edges_[ids[s]];

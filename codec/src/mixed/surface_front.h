@@ -45,8 +45,11 @@ struct Gate {
 
 class SurfaceFront {
  public:
-  // Sizes every table for the counts a (validated) header announces.
-  void reserve(size_t vertices, size_t triangles, uint32_t search_shift);
+  // Sizes every table for the counts a (validated) header announces. triangle_buffer: where the
+  // triangles go, room for 3 * triangles values (the decoder's cells output: its front part is
+  // the triangles' positions, so they are not kept a second time, 12 bytes a triangle); null:
+  // a table of its own.
+  void reserve(size_t vertices, size_t triangles, uint32_t search_shift, uint32_t* triangle_buffer = nullptr);
 
   // Positions: returns the new vertex's index.
   uint32_t add_vertex(const int64_t* p);
@@ -57,7 +60,7 @@ class SurfaceFront {
   // seeds); gate_edge the edge of slot 0, already known (kNoIndex for seeds: every gate is
   // pushed). False, and nothing added, when one of the new edges is closed.
   bool add_triangle(const uint32_t* t, uint32_t parent, uint32_t gate_edge);
-  const uint32_t* triangle(uint32_t i) const { return &triangles_[size_t(i) * 3]; }
+  const uint32_t* triangle(uint32_t i) const { return &triangle_data_[size_t(i) * 3]; }
   uint32_t parent(uint32_t i) const { return parents_[i]; }
   uint32_t triangle_count() const { return uint32_t(parents_.size()); }
 
@@ -120,6 +123,8 @@ class SurfaceFront {
   // The big tables are LargeTables (huge pages: see large_table.h).
   LargeTable<int64_t> positions_;
   LargeTable<uint32_t> triangles_, parents_;
+  uint32_t* triangle_data_ = nullptr;  // triangles_, or the buffer given to reserve
+  bool external_triangles_ = false;
   LargeTable<Gate> gates_;  // (reserved: grown by doubling, its copies showed at 10^7 triangles)
   // Edges are found by (lo, hi) in two tables. The first is laid out by vertex: kLocalWindow
   // slots from 4 lo + (hi mod 4) (4 slots a vertex and a window's overhang, exactly: lo is below
