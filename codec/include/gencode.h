@@ -30,12 +30,14 @@ namespace gencode {
 // version and a minor version up to its own; see the spec's "Versioning" section. A stream is
 // labelled with the lowest minor version that has every feature it uses: 0.4 for the classic
 // method, 0.5 when it holds a mixed section (Method::Mixed), 0.6 when a grid is written in
-// binary32 (EncodeOptions::binary32_grids), so that streams without them still decode with
+// binary32 (EncodeOptions::binary32_grids), 0.7 when its mixed section codes residuals on the
+// grid axes (EncodeOptions::axis_residuals), so that streams without them still decode with
 // older decoders.
 constexpr uint32_t kVersionMajor = 0;
-constexpr uint32_t kVersionMinor = 6;
+constexpr uint32_t kVersionMinor = 7;
 constexpr uint32_t kVersionMinorClassic = 4;
 constexpr uint32_t kVersionMinorMixed = 5;
+constexpr uint32_t kVersionMinorAxisResiduals = 7;
 
 constexpr uint32_t kMaxDimension = 16;  // ambient dimensions 1..16
 constexpr uint32_t kMinBits = 1;        // quantisation bits per coordinate
@@ -187,6 +189,10 @@ struct EncodeOptions {
   // writes every grid in binary64 as format 0.5 did (the conformance generators use it to
   // rewrite their older fixtures).
   bool binary32_grids = true;
+  // Let the mixed method code its new vertices' residuals on the grid axes instead of the gate
+  // triangle's frame when that is smaller (format 0.7): height fields, CAD and modelled meshes,
+  // whose lattice is axis-aligned, and most scanned ones. Off: streams for 0.5 and 0.6 decoders.
+  bool axis_residuals = true;
   // An executor for the encoder's independent parts: the two methods' first passes (Auto), the
   // attribute sections, and each attribute's prediction trials. Empty (the default): they run in
   // turn on the calling thread. The stream is the same byte for byte either way.

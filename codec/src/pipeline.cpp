@@ -156,10 +156,12 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   // part) is not coded at all.
   std::vector<uint32_t> kd_order;
   std::vector<uint8_t> kd_bytes;
+  uint32_t mixed_minor = kVersionMinorMixed;
   if (try_mixed) mixed_sections.push_back({uint32_t(SectionType::Mixed), {}});
   run_parts(options.parallel_for, 2, [&](size_t part) {
     if (part == 0 && try_mixed)
-      mixed_encode(grid, q.data(), vertex_count, cells, cell_count, mixed_sections[0].bytes, mixed_order, mixed_cells);
+      mixed_encode(grid, q.data(), vertex_count, cells, cell_count, options.axis_residuals, mixed_sections[0].bytes,
+                   mixed_order, mixed_cells, mixed_minor);
     if (part == 1 && try_classic) {
       kd_bytes.assign(1, kGeometryKdTree);
       kdtree_encode(grid, q.data(), vertex_count, options.context_levels, kd_order, kd_bytes);
@@ -185,6 +187,7 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
                 decoded.begin() + i * dimension);
   }
   StreamLayout layout;
+  if (result.method == Method::Mixed) layout.version_minor = mixed_minor;
   if (!mesh.attributes.empty()) {
     AttributeTopology topology;
     topology.build(vertex_count, cell_size, decoded_cells.data(), cell_count, decoded.data(), dimension);
@@ -207,7 +210,7 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
     });
     for (size_t k = 0; k < count; ++k) {
       if (!statuses[k]) return statuses[k];
-      if (used_binary32[k]) layout.version_minor = kVersionMinorBinary32Grid;
+      if (used_binary32[k]) layout.version_minor = std::max(layout.version_minor, kVersionMinorBinary32Grid);
       result.attribute_bytes.push_back(coded[k].size());
       sections.push_back({uint32_t(SectionType::Attribute), std::move(coded[k])});
     }

@@ -82,7 +82,8 @@ size_t round_trip(const Mesh& m, uint32_t bits = 12) {
   EXPECT_TRUE(quantize(m.coords.data(), n, 3, bits, grid, q));
   std::vector<uint8_t> stream;
   std::vector<uint32_t> order, reported;
-  mixed_encode(grid, q.data(), n, m.cells.data(), cells, stream, order, reported);
+  uint32_t minor = 0;
+  mixed_encode(grid, q.data(), n, m.cells.data(), cells, true, stream, order, reported, minor);
   MixedHeader header;
   EXPECT_TRUE(mixed_read_header(stream.data(), stream.size(), n, Limits{}, header));
   EXPECT_EQ(header.cell_count, cells);
@@ -268,7 +269,8 @@ TEST(MixedCoder, HostileSectionsFailCleanly) {
   ASSERT_TRUE(quantize(m.coords.data(), n, 3, 12, grid, q));
   std::vector<uint8_t> stream;
   std::vector<uint32_t> order, reported;
-  mixed_encode(grid, q.data(), n, m.cells.data(), cells, stream, order, reported);
+  uint32_t minor = 0;
+  mixed_encode(grid, q.data(), n, m.cells.data(), cells, true, stream, order, reported, minor);
   std::vector<uint32_t> out_q(n * 3), out_c(cells * 3);
   // Every truncation fails with a message.
   for (size_t len = 0; len < stream.size(); ++len) {
@@ -383,6 +385,52 @@ TEST(MixedMethod, AutoTakesTheSmallerStream) {
   ASSERT_TRUE(encode_mesh(m.coords.data(), m.vertices(), 3, 3, m.cells.data(), cells, automatic, a));
   EXPECT_EQ(a.stream.size(), std::min(c.stream.size(), x.stream.size()));
   EXPECT_EQ(a.stream, x.stream.size() < c.stream.size() ? x.stream : c.stream);
+}
+
+// A height field's lattice is exact on x and y: residuals on the grid axes cost less than
+// those in the rotated frame (a sixth less on this smooth one). The label says 0.7, the stream
+// decodes exactly; with axis residuals off, the stream is a 0.6 one of the same content.
+TEST(MixedMethod, HeightFieldTakesAxisResiduals) {
+  const Mesh m = grid_mesh(48, 0.25);
+  const size_t n = m.vertices(), cells = m.cells.size() / 3;
+  EncodeOptions axes, frame;
+  axes.method = frame.method = Method::Mixed;
+  frame.axis_residuals = false;
+  EncodeResult a, f;
+  ASSERT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, axes, a));
+  ASSERT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, frame, f));
+  StreamInfo ia, ifr;
+  ASSERT_TRUE(read_stream_info(a.stream.data(), a.stream.size(), ia));
+  ASSERT_TRUE(read_stream_info(f.stream.data(), f.stream.size(), ifr));
+  EXPECT_EQ(ia.version_minor, kVersionMinorAxisResiduals);
+  EXPECT_EQ(ifr.version_minor, 6u);  // binary32 grids, no axis residuals
+  EXPECT_LT(a.stream.size() * 10, f.stream.size() * 9) << a.stream.size() << " against " << f.stream.size();
+  DecodedMesh da, df;
+  ASSERT_TRUE(decode(a.stream.data(), a.stream.size(), da));
+  ASSERT_TRUE(decode(f.stream.data(), f.stream.size(), df));
+  EXPECT_EQ(da.grid_coords, df.grid_coords);  // the traversal does not depend on the mode
+  EXPECT_EQ(da.cells, df.cells);
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LE(std::abs(da.positions[i * 3 + k] - m.coords[a.order[i] * 3 + k]), 0.5 * ia.grid.step + 1e-6);
+}
+
+// The normal axis of a gate triangle: exact (128-bit) cross products, the lowest axis on ties,
+// axis 0 for a degenerate triangle; coordinates at the 30-bit grid's corners must not overflow.
+TEST(PositionCoder, NormalAxisIsExact) {
+  const int64_t o[3] = {0, 0, 0}, x[3] = {1, 0, 0}, y[3] = {0, 1, 0}, z[3] = {0, 0, 1};
+  EXPECT_EQ(mixed::normal_axis(o, x, y), 2u);
+  EXPECT_EQ(mixed::normal_axis(o, y, z), 0u);
+  EXPECT_EQ(mixed::normal_axis(o, z, x), 1u);
+  EXPECT_EQ(mixed::normal_axis(x, y, z), 0u);  // (1, 1, 1): a tie on every axis
+  const int64_t p[3] = {0, 5, 5}, q[3] = {0, 10, 10};
+  EXPECT_EQ(mixed::normal_axis(o, p, q), 0u);  // collinear: N = 0
+  const int64_t big = (int64_t(1) << 30) - 1;
+  const int64_t a[3] = {0, big, 0}, b[3] = {big, 0, 1}, c[3] = {0, 0, big};
+  // (b - a) x (c - a) = (big^2 - big, big^2, big^2): the y and z components tie above 2^59.
+  EXPECT_EQ(mixed::normal_axis(a, b, c), 1u);
+  const int64_t d[3] = {big, 0, 0}, e[3] = {0, big, 0}, f[3] = {0, 0, big - 1};
+  EXPECT_EQ(mixed::normal_axis(d, e, f), 2u);  // (big (big - 1), big (big - 1), big^2)
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ def encode(name, points, triangles=(), method="classic"):
         f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in points)
         f.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in triangles)
     stream_path = os.path.join(tmp, name + ".gnc")
-    subprocess.run([gencode, "encode", src, stream_path, "--bits", "11", "--method", method, "--no-checksum", "--quiet"],
+    subprocess.run([gencode, "encode", src, stream_path, "--bits", "11", "--method", method, "--no-checksum", "--no-axis-residuals", "--quiet"],
                    check=True)
     return open(stream_path, "rb").read()
 

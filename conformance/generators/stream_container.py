@@ -29,7 +29,8 @@ def parse(stream):
     d, pos = read_varint(stream, pos)
     pos += 1  # bits
     _, pos = read_varint(stream, pos)  # vertex count
-    pos += 8 + 8 * d  # step, origin
+    width = 4 if stream[6] & 1 else 8  # flag bit 0: binary32 step and origin (format 0.6)
+    pos += width * (1 + d)  # step, origin
     for _ in range(d):
         _, pos = read_varint(stream, pos)
     head = stream[:pos]

@@ -100,9 +100,13 @@ const OptionRow kOptions[] =
     {{"--weld"}, kConnectivity, false, [](Context& c) { return c.encode().weld = true; }},
     // The stream's integrity check (a checksum section, on by default): 6 bytes per stream.
     {{"--no-checksum"}, kConnectivity, false, [](Context& c) { return c.encode().checksum = false, true; }},
-    // Grids written in binary64 as format 0.5 did (16 bytes more per stream): older decoders
-    // read such streams; the conformance generators use it for their older fixtures.
-    {{"--binary64-grids"}, kConnectivity, false, [](Context& c) { return c.encode().binary32_grids = false, true; }},
+    // Streams as format 0.5 wrote them: grids in binary64 (16 bytes more per stream), the mixed
+    // method's residuals in the frame; 0.5 decoders read them, and the conformance generators use
+    // it for their older fixtures.
+    {{"--binary64-grids"}, kConnectivity, false,
+     [](Context& c) { return c.encode().binary32_grids = false, c.encode().axis_residuals = false, true; }},
+    // Streams for 0.6 decoders: the mixed method's residuals in the frame only (0.7 adds axes).
+    {{"--no-axis-residuals"}, kConnectivity, false, [](Context& c) { return c.encode().axis_residuals = false, true; }},
     // glTF: the attributes' bits, with Draco's meanings and spellings.
     {{"--normal-bits", "-qn"}, kCompress, true, attribute_bits<&CompressOptions::normal_bits, 2>},
     {{"--texcoord-bits", "-qt"}, kCompress, true, attribute_bits<&CompressOptions::texcoord_bits, 1>},

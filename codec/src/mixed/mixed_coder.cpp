@@ -30,7 +30,8 @@ constexpr uint32_t kMixedMethodSurface = 0;
 // adaptive choice among the candidate predictions.
 constexpr uint32_t kBlendMask = 3;
 constexpr uint32_t kAdaptivePrediction = 4;
-constexpr uint32_t kMaxPredictionMode = 7;
+constexpr uint32_t kAxisResiduals = 8;  // format 0.7: residuals on the grid axes, not in the frame
+constexpr uint32_t kMaxPredictionMode = 15;
 constexpr uint32_t kScoreBins = 8;     // 0..7, and kScoreBins: no front neighbour
 constexpr uint32_t kSeedContexts = 3;  // seed vertex 0, 1, 2
 
@@ -180,7 +181,8 @@ class FrontPass {
         front_vertices_(front_vertices),
         front_triangles_(front_triangles),
         oracle_(oracle),
-        positions_(prediction_mode & kBlendMask, (prediction_mode & kAdaptivePrediction) != 0) {
+        positions_(prediction_mode & kBlendMask, (prediction_mode & kAdaptivePrediction) != 0,
+                   (prediction_mode & kAxisResiduals) != 0) {
     static_assert(sizeof(FrontModels) / sizeof(BitModel) <= kMaxRecordedModels, "recorded model indices are 15-bit");
     if constexpr (Side::recording) side_.record.models = &models_.more[0];  // the first of the models
   }
@@ -280,7 +282,8 @@ class FrontPass {
         const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
         const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
         PositionSetup setup;
-        setup_position(pa, pb, pc, ppn, pnn, bin_a, bin_b, setup);
+        setup_position(pa, pb, pc, ppn, pnn, bin_a, bin_b, Side::encoding || !positions_.axes(),
+                       Side::encoding || positions_.axes(), setup);
         Status st = positions_.code(side_, setup, p);
         if (!st) return st;
       }
@@ -499,10 +502,10 @@ constexpr size_t kSampleTarget = 8192;
 void recorded_setup(const SurfaceFront& front, const EncoderOracle::NewVertex& v, PositionSetup& s) {
   setup_position(front.position(v.a), front.position(v.b), front.position(v.c),
                  v.pn == kNoIndex ? nullptr : front.position(v.pn), v.nn == kNoIndex ? nullptr : front.position(v.nn),
-                 v.bin_a, v.bin_b, s);
+                 v.bin_a, v.bin_b, true, true, s);
 }
 
-// The sampled new vertices (see kSampleRun) with their setups, computed once for the 8 modes'
+// The sampled new vertices (see kSampleRun) with their setups, computed once for the modes'
 // trials and the stream: new vertex i is in the sample when its run i / kSampleRun is a multiple
 // of `stride`, at index (i / kSampleRun / stride) kSampleRun + i mod kSampleRun.
 struct PositionSample {
@@ -533,7 +536,7 @@ size_t position_cost(const SurfaceFront& front, const PositionSample& sample, ui
   std::vector<uint8_t> scratch;
   RangeEncoder enc(scratch);
   EncodeSide side{enc};
-  PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
+  PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0, (mode & kAxisResiduals) != 0);
   for (size_t i = 0; i < sample.setups.size(); ++i) {
     // (A new run starts with the models as the previous run left them, as before.)
     const int64_t* q = front.position(sample.vertices[i]);
@@ -545,13 +548,20 @@ size_t position_cost(const SurfaceFront& front, const PositionSample& sample, ui
 }
 
 // The prediction mode that codes the sampled new vertices smallest (ties: the adaptive mode
-// without blend, then the lowest).
-uint32_t choose_prediction_mode(const SurfaceFront& front, const PositionSample& sample) {
-  const uint32_t first = kAdaptivePrediction;
-  uint32_t best = first;
-  size_t best_cost = position_cost(front, sample, first);
-  for (uint32_t mode = 0; mode <= kMaxPredictionMode; ++mode) {
-    if (mode == first) continue;
+// without blend, then the lowest). The residuals' axes are decided first, by the adaptive mode
+// without blend in the frame and on the grid axes (when allowed); the blends and the fixed
+// prediction are then tried with the axes that won: 9 trials instead of 16, the same choice on
+// every corpus mesh (codec/notes/mixed-method.md, "Axis residuals").
+uint32_t choose_prediction_mode(const SurfaceFront& front, const PositionSample& sample, bool axis_residuals) {
+  uint32_t best = kAdaptivePrediction;
+  size_t best_cost = position_cost(front, sample, best);
+  if (axis_residuals) {
+    const size_t cost = position_cost(front, sample, kAxisResiduals | kAdaptivePrediction);
+    if (cost < best_cost) best = kAxisResiduals | kAdaptivePrediction, best_cost = cost;
+  }
+  const uint32_t axes = best & kAxisResiduals;
+  for (uint32_t mode = axes; mode < axes + kAxisResiduals; ++mode) {
+    if (mode == best) continue;
     const size_t cost = position_cost(front, sample, mode);
     if (cost < best_cost) best = mode, best_cost = cost;
   }
@@ -564,7 +574,8 @@ void replay_front(const FrontRecord& record, const SurfaceFront& front,
                   const LargeTable<EncoderOracle::NewVertex>& new_vertices, const PositionSample& sample,
                   uint32_t mode, RangeEncoder& enc) {
   EncodeSide side{enc};
-  PositionCoder<EncodeSide> positions(mode & kBlendMask, (mode & kAdaptivePrediction) != 0);
+  PositionCoder<EncodeSide> positions(mode & kBlendMask, (mode & kAdaptivePrediction) != 0,
+                                      (mode & kAxisResiduals) != 0);
   size_t other = 0, vertex = 0;
   PositionSetup setup;
   for (const uint16_t entry : record.bits) {
@@ -597,8 +608,8 @@ void replay_front(const FrontRecord& record, const SurfaceFront& front,
 }  // namespace
 
 void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
-                  size_t cell_count, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
-                  std::vector<uint32_t>& decoded_cells) {
+                  size_t cell_count, bool axis_residuals, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
+                  std::vector<uint32_t>& decoded_cells, uint32_t& version_minor) {
   out.clear();
   // Weld the referenced vertices by grid position.
   // The tables by vertex and by cell are LargeTables (huge pages, large_table.h): at 10^7
@@ -696,9 +707,10 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   uint32_t prediction_mode = 0;
   {
     const PositionSample sample(front, oracle.new_vertices);
-    const uint32_t mode = choose_prediction_mode(front, sample);
+    const uint32_t mode = choose_prediction_mode(front, sample, axis_residuals);
     replay_front(record, front, oracle.new_vertices, sample, mode, enc);
     prediction_mode = mode;
+    version_minor = (mode & kAxisResiduals) != 0 ? kVersionMinorAxisResiduals : kVersionMinorMixed;
   }
   LargeTable<uint16_t>().swap(record.bits);
   LargeTable<EncoderOracle::NewVertex>().swap(oracle.new_vertices);

@@ -50,9 +50,11 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
 // grid_coords: vertex_count * 3 grid coordinates in INPUT order; cells: cell_count triangles of
 // input vertex indices. order[i] receives the input index of decoded vertex i; decoded_cells
 // the cells exactly as the decoder returns them (decoded vertex indices, decoding order).
+// axis_residuals: whether the prediction modes with residuals on the grid axes (format 0.7) may
+// be chosen; version_minor receives the lowest minor version the section needs.
 void mixed_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count, const uint32_t* cells,
-                  size_t cell_count, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
-                  std::vector<uint32_t>& decoded_cells);
+                  size_t cell_count, bool axis_residuals, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
+                  std::vector<uint32_t>& decoded_cells, uint32_t& version_minor);
 
 // Decodes vertex_count points (grid_coords, vertex_count * 3) and header.cell_count triangles
 // (cells, cell_count * 3) from a mixed section. Either output may be null when unwanted.

@@ -107,13 +107,33 @@ struct PositionSetup {
   double direction[3];
   bool direction_valid;
   LocalFrame frame;
+  uint32_t normal_axis;  // the grid axis along which the gate triangle's normal is largest
   uint32_t lbin, gctx;
 };
 
+// The grid axis of the largest component of the gate triangle's normal (b - a) x (c - a), in
+// exact integers (ties: the lowest axis; a degenerate triangle: axis 0). Axis residuals code it
+// first: it carries the surface's bending, the other two the sampling's irregularity.
+inline uint32_t normal_axis(const int64_t* a, const int64_t* b, const int64_t* c) {
+  using i128 = __int128;
+  i128 u[3], v[3];
+  for (int k = 0; k < 3; ++k) u[k] = b[k] - a[k], v[k] = c[k] - a[k];
+  const i128 n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  uint32_t best = 0;
+  i128 m = n[0] < 0 ? -n[0] : n[0];
+  for (uint32_t k = 1; k < 3; ++k) {
+    const i128 x = n[k] < 0 ? -n[k] : n[k];
+    if (x > m) m = x, best = k;
+  }
+  return best;
+}
+
 // ppn, pnn: the front neighbours at a and at b (null: none); bin_a, bin_b their gap_bin (0 when
-// there is none).
+// there is none). frame, axis: whether the frame and the normal's axis are needed (the decoder
+// knows its mode and skips the other; the encoder chooses the mode later and needs both).
 inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn,
-                           const int64_t* pnn, uint32_t bin_a, uint32_t bin_b, PositionSetup& s) {
+                           const int64_t* pnn, uint32_t bin_a, uint32_t bin_b, bool frame, bool axis,
+                           PositionSetup& s) {
   for (int i = 0; i < 3; ++i) {
     s.base[0][i] = pa[i] + pb[i] - pc[i];
     s.base[1][i] = ppn != nullptr ? pb[i] + ppn[i] - pa[i] : 0;
@@ -123,7 +143,8 @@ inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* 
   const bool have[kPredictors] = {true, h1, h2, h1, h2, h1 && h2, h1 && h2};
   std::copy(have, have + kPredictors, s.have);
   s.direction_valid = regular_apex_direction(pa, pb, pc, s.direction);
-  s.frame = local_frame(pa, pb, pc);
+  if (frame) s.frame = local_frame(pa, pb, pc);
+  s.normal_axis = axis ? normal_axis(pa, pb, pc) : 0;
   s.lbin = length_bin(pa, pb);
   s.gctx = bin_a * kGapBins + bin_b;
 }
@@ -135,7 +156,8 @@ inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* 
 template <class Side>
 class PositionCoder {
  public:
-  PositionCoder(uint32_t blend, bool adaptive) : blend_(blend), adaptive_(adaptive) {}
+  PositionCoder(uint32_t blend, bool adaptive, bool axes) : blend_(blend), adaptive_(adaptive), axes_(axes) {}
+  bool axes() const { return axes_; }
 
   // p: the encoder's position in; the decoded position out.
   // Code the position (p: the encoder's position in, the decoded position out) from its setup.
@@ -161,9 +183,16 @@ class PositionCoder {
     const LocalFrame& frame = s.frame;
     const uint32_t lbin = s.lbin;
     int64_t w[3] = {0, 0, 0};
+    // Axis residuals: the grid axes, the normal's axis first (exact where a mesh's lattice is
+    // axis-aligned: height fields, CAD and modelled grids, which a rotation would blur).
+    const uint32_t n0 = s.normal_axis, order[3] = {n0, n0 == 0 ? 1u : 0u, n0 == 2 ? 1u : 2u};
     if constexpr (Side::encoding) {
-      for (int i = 0; i < 3; ++i) w[i] = p[i] - prediction[i];
-      to_frame(frame, w);
+      if (axes_) {
+        for (int i = 0; i < 3; ++i) w[i] = p[order[i]] - prediction[order[i]];
+      } else {
+        for (int i = 0; i < 3; ++i) w[i] = p[i] - prediction[i];
+        to_frame(frame, w);
+      }
     }
     for (uint32_t r = 0; r < 3; ++r) {
       const uint32_t ctx =
@@ -174,8 +203,12 @@ class PositionCoder {
     }
     // The frame is a bijection: the encoder's p is already prediction + from_frame(w).
     if constexpr (!Side::encoding) {
-      from_frame(frame, w);
-      for (int i = 0; i < 3; ++i) p[i] = prediction[i] + w[i];
+      if (axes_) {
+        for (int i = 0; i < 3; ++i) p[order[i]] = prediction[order[i]] + w[i];
+      } else {
+        from_frame(frame, w);
+        for (int i = 0; i < 3; ++i) p[i] = prediction[i] + w[i];
+      }
     }
     // Each candidate's error, as the bit lengths of its coordinate differences (a cost, not a
     // squared error: a few outliers must not decide), halved every 64 vertices of the context.
@@ -200,6 +233,7 @@ class PositionCoder {
  private:
   const uint32_t blend_;
   const bool adaptive_;
+  const bool axes_;
   PredictorChoice choice_;
   // [normal: length bin] [along, across: normal residual's bin, length bin]
   ResidualModels residuals_{kLengthBins + 2 * kNormalBins * kLengthBins};
