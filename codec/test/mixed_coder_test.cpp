@@ -312,6 +312,7 @@ TEST(MixedMethod, ThroughThePublicApiWithAttributes) {
   for (const Method method : {Method::Mixed, Method::Auto, Method::Classic}) {
     EncodeOptions options;
     options.method = method;
+    options.axis_residuals = false;  // the labels below: without 0.7 features (see HeightFieldTakesAxisResiduals)
     EncodeResult enc;
     ASSERT_TRUE(encode(in, options, enc));
     if (method != Method::Auto) {
@@ -415,8 +416,8 @@ TEST(MixedMethod, HeightFieldTakesAxisResiduals) {
       EXPECT_LE(std::abs(da.positions[i * 3 + k] - m.coords[a.order[i] * 3 + k]), 0.5 * ia.grid.step + 1e-6);
 }
 
-// The normal axis of a gate triangle: exact (128-bit) cross products, the lowest axis on ties,
-// axis 0 for a degenerate triangle; coordinates at the 30-bit grid's corners must not overflow.
+// The normal axis of a gate triangle: exact cross products, the lowest axis on ties, axis 0 for
+// a degenerate triangle; coordinates at the 30-bit grid's corners must not overflow.
 TEST(PositionCoder, NormalAxisIsExact) {
   const int64_t o[3] = {0, 0, 0}, x[3] = {1, 0, 0}, y[3] = {0, 1, 0}, z[3] = {0, 0, 1};
   EXPECT_EQ(mixed::normal_axis(o, x, y), 2u);

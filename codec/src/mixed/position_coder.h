@@ -113,16 +113,17 @@ struct PositionSetup {
 
 // The grid axis of the largest component of the gate triangle's normal (b - a) x (c - a), in
 // exact integers (ties: the lowest axis; a degenerate triangle: axis 0). Axis residuals code it
-// first: it carries the surface's bending, the other two the sampling's irregularity.
+// first: it carries the surface's bending, the other two the sampling's irregularity. The
+// points lie in the grid (coordinates below 2^30), so each product is below 2^60 and each
+// component below 2^61: int64 is exact.
 inline uint32_t normal_axis(const int64_t* a, const int64_t* b, const int64_t* c) {
-  using i128 = __int128;
-  i128 u[3], v[3];
+  int64_t u[3], v[3];
   for (int k = 0; k < 3; ++k) u[k] = b[k] - a[k], v[k] = c[k] - a[k];
-  const i128 n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  const int64_t n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
   uint32_t best = 0;
-  i128 m = n[0] < 0 ? -n[0] : n[0];
+  int64_t m = n[0] < 0 ? -n[0] : n[0];
   for (uint32_t k = 1; k < 3; ++k) {
-    const i128 x = n[k] < 0 ? -n[k] : n[k];
+    const int64_t x = n[k] < 0 ? -n[k] : n[k];
     if (x > m) m = x, best = k;
   }
   return best;
