@@ -140,6 +140,12 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   for (const AttributeInput& in : mesh.attributes) {
     if (in.components < 1 || in.components > 16) return failure({"attribute ", in.id, ": components must be 1..16"});
     if (in.values == nullptr && vertex_count > 0) return failure({"attribute ", in.id, ": null values"});
+    // Checked here, in input order, so that the message names the caller's vertex (the
+    // attribute coder sees the values in decoded order).
+    for (size_t i = 0; i < vertex_count * in.components; ++i)
+      if (!std::isfinite(in.values[i]))
+        return failure({"attribute ", in.id, ": vertex ", i / in.components, " has a ",
+                        std::isnan(in.values[i]) ? "NaN" : "infinite", " value (component ", i % in.components, ")"});
   }
   if (options.weld) return encode_welded(mesh, options, grid, q, result);
   // Positions and cells: by the classic method (kd-tree, then the cells from the geometry),

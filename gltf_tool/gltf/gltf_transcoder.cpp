@@ -465,6 +465,7 @@ struct CodedAttribute {
   int target = -1;    // morph target index, -1 for the base attributes
   int accessor = -1;  // the accessor the decoder fills
   uint32_t id = 0;
+  int component_type = -1;  // the componentType that accessor gets (normalised), -1: its own
 };
 
 // Float values back in the domain glTF gives their semantic: quantisation can leave a colour
@@ -655,8 +656,8 @@ bool scene_grid(const Model& model, uint32_t position_bits, bool keep_quantizati
       if (keep_quantization && is_integer_position_type(model.accessors[size_t(it->second)].componentType)) continue;
       std::vector<double> v;
       if (!read_accessor(model, it->second, false, v, error)) return false;
-      for (size_t i = 0; i < v.size(); ++i)
-        lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
+      for (size_t i = 0; i < v.size(); ++i)  // a primitive with non-finite positions is not coded
+        if (std::isfinite(v[i])) lo[i % 3] = std::min(lo[i % 3], v[i]), hi[i % 3] = std::max(hi[i % 3], v[i]);
     }
   bool empty = false;
   for (int a = 0; a < 3; ++a) empty = empty || !(lo[size_t(a)] <= hi[size_t(a)]);
@@ -681,6 +682,65 @@ struct PrimitiveData {
 
 enum class Read { ok, skip, fail };
 
+// Several WEIGHTS_n sets (more than 4 influences): glTF wants each vertex's weights summed over
+// all its sets to be 1, while the codec's Weights kind makes each attribute sum to 1 on its own
+// (WEIGHTS_0 and WEIGHTS_1 would each come back summing to 1: twice the skinning). The sets are
+// put on one lattice together instead: each vertex's weights, over all sets, become whole
+// shares of M = 255 (weight bits <= 8, UNSIGNED_BYTE) or 65535 (UNSIGNED_SHORT) summing to
+// exactly M by largest remainder (ties to the earlier set and component), and each set is coded
+// as that normalised type on the type's own lattice, losslessly. The accessors become that type
+// (glTF allows both for WEIGHTS_n), so the decoded sums are exact, as with one set. False, with
+// `why`, for a negative weight.
+bool joint_weight_sets(PrimitiveData& d, size_t n, uint32_t weight_bits, std::string& why) {
+  std::vector<size_t> sets;
+  for (size_t k = 0; k < d.coded.size(); ++k)
+    if (d.coded[k].target < 0 && starts_with(d.coded[k].semantic, "WEIGHTS_")) sets.push_back(k);
+  if (sets.size() < 2) return true;
+  bool wide = weight_bits > 8;
+  for (size_t k : sets) wide = wide || d.input.attributes[k].type == gencode::ComponentType::UInt16;
+  const double total = wide ? 65535.0 : 255.0;
+  std::vector<double*> row;
+  std::vector<double> frac;
+  for (size_t i = 0; i < n; ++i) {
+    row.clear();
+    double sum = 0;
+    for (size_t k : sets) {
+      const size_t m = d.input.attributes[k].components;
+      for (size_t c = 0; c < m; ++c) {
+        double& w = d.values[k][i * m + c];
+        if (w < 0) return why = d.coded[k].semantic + " of vertex " + std::to_string(i) + " is negative", false;
+        row.push_back(&w), sum += w;
+      }
+    }
+    if (!(sum > 0)) continue;  // all zero: stays all zero
+    frac.assign(row.size(), 0.0);
+    double left = total;
+    for (size_t j = 0; j < row.size(); ++j) {
+      const double x = *row[j] / sum * total, q = std::floor(x);
+      frac[j] = *row[j] > 0 ? x - q : -1.0;  // a zero weight gets no remainder
+      *row[j] = q, left -= q;
+    }
+    for (; left > 0; --left) {
+      const size_t best = size_t(std::max_element(frac.begin(), frac.end()) - frac.begin());
+      if (frac[best] < 0) {  // rounding left more than one share per weight: the rest to the largest
+        **std::max_element(row.begin(), row.end(), [](double* a, double* b) { return *a < *b; }) += left;
+        break;
+      }
+      *row[best] += 1, frac[best] = -1.0;
+    }
+    for (double* w : row) *w /= total;
+  }
+  for (size_t k : sets) {
+    gencode::AttributeInput& in = d.input.attributes[k];
+    in.kind = gencode::AttributeKind::Generic;
+    in.type = wide ? gencode::ComponentType::UInt16 : gencode::ComponentType::UInt8;
+    in.normalized = true;
+    in.bits = wide ? 16 : 8;  // the type's own bits: its exact lattice
+    d.coded[k].component_type = wide ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  }
+  return true;
+}
+
 // The primitive's accessors: Read::skip with `why` when it cannot be coded, Read::fail with
 // `error` when the file is broken.
 Read read_primitive(const Model& model, const Primitive& p, const CompressOptions& options, PrimitiveData& d,
@@ -701,6 +761,10 @@ Read read_primitive(const Model& model, const Primitive& p, const CompressOption
   d.integer_positions = options.keep_quantization && ct != TINYGLTF_COMPONENT_TYPE_FLOAT;
   if (!read_accessor(model, pos_it->second, d.integer_positions, d.positions, error)) return Read::fail;
   if (!primitive_cells(model, p, n, d.cell_size, d.cells, mode, why)) return Read::skip;
+  // A stream without cells reads as points (its cell size is not recorded), which a decoder
+  // must refuse for a LINES or TRIANGLES primitive: one that draws nothing (no indices, a strip
+  // of fewer than 3 vertices or only degenerate triangles) stays as it is.
+  if (d.cell_size && d.cells.empty()) return why = "no " + mode + " to code (it draws nothing)", Read::skip;
 
   bool ok = true;
   auto add = [&](const std::string& semantic, int target, int accessor) {
@@ -729,6 +793,22 @@ Read read_primitive(const Model& model, const Primitive& p, const CompressOption
     for (const auto& kv : p.targets[t])
       if (!add(kv.first, int(t), kv.second)) break;
   if (!ok) return error.empty() ? Read::skip : Read::fail;
+  // NaN and infinities (invalid glTF, ACCESSOR_INVALID_FLOAT) cannot be quantised: such a
+  // primitive stays as it is, with its accessor and vertex named, and the others are coded.
+  auto not_finite = [&](const std::vector<double>& v, size_t comps, const std::string& what) {
+    for (size_t i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i]))
+        return why = what + " of vertex " + std::to_string(i / comps) + " is " + (std::isnan(v[i]) ? "NaN" : "infinite"),
+               true;
+    return false;
+  };
+  if (not_finite(d.positions, 3, "POSITION")) return Read::skip;
+  for (size_t k = 0; k < d.values.size(); ++k)
+    if (not_finite(d.values[k], d.input.attributes[k].components,
+                   d.coded[k].target < 0 ? d.coded[k].semantic
+                                         : "morph target " + std::to_string(d.coded[k].target) + " " + d.coded[k].semantic))
+      return Read::skip;
+  if (!joint_weight_sets(d, n, options.weight_bits, why)) return Read::skip;
 
   for (size_t k = 0; k < d.values.size(); ++k) d.input.attributes[k].values = d.values[k].data();
   d.input.coords = d.positions.data();
@@ -811,6 +891,10 @@ Rewired rewire_accessors(Model& model, std::vector<int>& uses, Primitive& p, Pri
   }
   for (CodedAttribute& c : d.coded) {
     c.accessor = claim_accessor(model, uses, c.accessor);
+    if (c.component_type >= 0) {
+      model.accessors[size_t(c.accessor)].componentType = c.component_type;
+      model.accessors[size_t(c.accessor)].normalized = true;
+    }
     if (c.target < 0) p.attributes[c.semantic] = c.accessor;
     else p.targets[size_t(c.target)][c.semantic] = c.accessor;
   }
@@ -1086,6 +1170,9 @@ bool compress_model(Model& model, const CompressOptions& options, Report& report
     w.report.input_compression = came_as[i].first, w.report.input_compressed_bytes = came_as[i].second;
     if (w.read == Read::skip) {
       w.report.skipped = w.why;
+      // What was read before the reason was found (nothing when POSITION is missing).
+      w.report.vertices = w.data.positions.size() / 3;
+      w.report.cells = w.data.cell_size ? w.data.cells.size() / w.data.cell_size : 0;
       report.warnings.push_back(where(w) + " left uncompressed: " + w.why);
       report.primitives.push_back(w.report);
       continue;

@@ -1149,4 +1149,151 @@ TEST(GltfTranscoder, WeldDrawsTheSameCellsWithFewerVertices) {
   }
 }
 
+// A height field of nx * ny vertices with distinct positions, and its triangles.
+void grid_primitive(Builder& b, int nx, int ny, tinygltf::Primitive& p, std::vector<double>& pos) {
+  pos.clear();
+  std::vector<double> idx;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) pos.insert(pos.end(), {double(i), double(j), 0.1 * std::sin(i + 2.0 * j)});
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const double a = j * nx + i;
+      idx.insert(idx.end(), {a, a + 1, a + nx, a + 1, a + nx + 1, a + nx});
+    }
+  p.mode = TINYGLTF_MODE_TRIANGLES;
+  p.attributes["POSITION"] = b.accessor(pos, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  p.indices = b.accessor(idx, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+}
+
+// The input vertex each decoded vertex is (positions distinct, a grid step apart or more).
+std::vector<size_t> match_by_position(const std::vector<double>& in, const std::vector<double>& out) {
+  std::vector<size_t> match;
+  for (size_t j = 0; j < out.size(); j += 3) {
+    size_t best = 0;
+    double d_best = 1e300;
+    for (size_t i = 0; i < in.size(); i += 3) {
+      const double d = std::abs(in[i] - out[j]) + std::abs(in[i + 1] - out[j + 1]) + std::abs(in[i + 2] - out[j + 2]);
+      if (d < d_best) d_best = d, best = i / 3;
+    }
+    match.push_back(best);
+  }
+  return match;
+}
+
+// Eight influences in two sets: glTF wants the weights of all sets together to sum to 1. Each set
+// coded as Weights would come back summing to 1 on its own (twice the skinning, and the
+// validator's ACCESSOR_WEIGHTS_NON_NORMALIZED); they are put on one 8-bit lattice together.
+TEST(GltfTranscoder, TwoWeightSetsSumToOneTogether) {
+  Builder b;
+  tinygltf::Primitive p;
+  std::vector<double> pos;
+  grid_primitive(b, 7, 5, p, pos);
+  const size_t n = pos.size() / 3;
+  std::vector<double> w0, w1, j0, j1;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t c = 0; c < 4; ++c) {
+      w0.push_back(double((i * 3 + c * 5) % 7 + 1) / 60.0);  // both sets sum to about 0.3 .. 0.7
+      w1.push_back(double((i + c * 3) % 5) / 40.0);
+      j0.push_back(double(c)), j1.push_back(double(4 + c));
+    }
+  for (size_t i = 0; i < n; ++i) {  // the whole set sums to 1
+    double sum = 0;
+    for (size_t c = 0; c < 4; ++c) sum += w0[i * 4 + c] + w1[i * 4 + c];
+    for (size_t c = 0; c < 4; ++c) w0[i * 4 + c] /= sum, w1[i * 4 + c] /= sum;
+  }
+  p.attributes["WEIGHTS_0"] = b.accessor(w0, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  p.attributes["WEIGHTS_1"] = b.accessor(w1, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  p.attributes["JOINTS_0"] = b.accessor(j0, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE);
+  p.attributes["JOINTS_1"] = b.accessor(j1, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE);
+  b.m.meshes.emplace_back();
+  b.m.meshes[0].primitives.push_back(p);
+  for (const uint32_t bits : {8u, 12u}) {
+    SCOPED_TRACE(bits);
+    tinygltf::Model model = b.m;
+    CompressOptions options;
+    options.weight_bits = bits;
+    Report report;
+    std::string error;
+    ASSERT_TRUE(gltf_transcoder::compress_model(model, options, report, error)) << error;
+    ASSERT_TRUE(report.primitives[0].skipped.empty()) << report.primitives[0].skipped;
+    ASSERT_TRUE(gltf_transcoder::decompress_model(model, report, error)) << error;
+    const tinygltf::Primitive& q = model.meshes[0].primitives[0];
+    const std::vector<size_t> match = match_by_position(pos, values_of(model, q.attributes.at("POSITION")));
+    const double max = bits > 8 ? 65535.0 : 255.0;
+    std::vector<double> d[2];
+    for (int set = 0; set < 2; ++set) {
+      const tinygltf::Accessor& a = model.accessors[size_t(q.attributes.at(set ? "WEIGHTS_1" : "WEIGHTS_0"))];
+      EXPECT_EQ(a.componentType, bits > 8 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE);
+      EXPECT_TRUE(a.normalized);
+      d[set] = values_of(model, q.attributes.at(set ? "WEIGHTS_1" : "WEIGHTS_0"));
+    }
+    for (size_t j = 0; j < n; ++j) {
+      double quanta = 0;
+      for (size_t c = 0; c < 4; ++c) {
+        quanta += d[0][j * 4 + c] + d[1][j * 4 + c];
+        EXPECT_NEAR(d[0][j * 4 + c] / max, w0[match[j] * 4 + c], 1.0 / max) << "vertex " << j;
+        EXPECT_NEAR(d[1][j * 4 + c] / max, w1[match[j] * 4 + c], 1.0 / max) << "vertex " << j;
+      }
+      EXPECT_EQ(quanta, max) << "the weights of vertex " << j << " over both sets";
+    }
+    // The joints are lossless, and stay with their vertex.
+    const std::vector<double> joints = values_of(model, q.attributes.at("JOINTS_1"));
+    for (size_t j = 0; j < n; ++j) EXPECT_EQ(joints[j * 4 + 2], 6.0);
+  }
+}
+
+// Primitives that cannot be coded stay as they are, named with their reason, and the rest of the
+// asset is coded: a strip that draws no triangle (a stream without cells would read as points,
+// which a decoder refuses for TRIANGLES), NaN and infinite values (invalid glTF, but met).
+TEST(GltfTranscoder, PrimitivesThatCannotBeCodedStayAsTheyAre) {
+  Builder b;
+  tinygltf::Mesh mesh;
+  tinygltf::Primitive good;
+  std::vector<double> pos;
+  grid_primitive(b, 5, 4, good, pos);
+  mesh.primitives.push_back(good);
+  tinygltf::Primitive strip;  // a strip whose one triangle is degenerate
+  strip.mode = TINYGLTF_MODE_TRIANGLE_STRIP;
+  strip.attributes["POSITION"] = good.attributes["POSITION"];
+  strip.indices = b.accessor({0, 1, 1}, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+  mesh.primitives.push_back(strip);
+  tinygltf::Primitive line = strip;  // a line strip of one vertex
+  line.mode = TINYGLTF_MODE_LINE_STRIP;
+  line.indices = b.accessor({3}, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+  mesh.primitives.push_back(line);
+  std::vector<double> normals(pos.size(), 0.0);
+  for (size_t i = 2; i < normals.size(); i += 3) normals[i] = 1.0;
+  normals[3 * 7 + 1] = std::nan("");
+  tinygltf::Primitive nan_normal = good;
+  nan_normal.attributes["NORMAL"] = b.accessor(normals, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  mesh.primitives.push_back(nan_normal);
+  std::vector<double> far = pos;
+  far[3 * 2] = HUGE_VAL;
+  tinygltf::Primitive inf_position = good;
+  inf_position.attributes["POSITION"] = b.accessor(far, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  mesh.primitives.push_back(inf_position);
+  b.m.meshes.push_back(mesh);
+  tinygltf::Model model = b.m;
+  Report report;
+  std::string error;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, CompressOptions{}, report, error)) << error;
+  ASSERT_EQ(report.primitives.size(), 5u);
+  EXPECT_TRUE(report.primitives[0].skipped.empty()) << report.primitives[0].skipped;
+  EXPECT_EQ(report.primitives[1].skipped, "no triangles to code (it draws nothing)");
+  EXPECT_EQ(report.primitives[2].skipped, "no lines to code (it draws nothing)");
+  EXPECT_EQ(report.primitives[3].skipped, "NORMAL of vertex 7 is NaN");
+  EXPECT_EQ(report.primitives[4].skipped, "POSITION of vertex 2 is infinite");
+  EXPECT_EQ(report.primitives[4].vertices, pos.size() / 3);
+  // The infinity is not in the scene grid: the coded primitive keeps a fine step.
+  EXPECT_TRUE(model.meshes[0].primitives[0].extensions.count(gltf_transcoder::kExtensionName));
+  for (size_t k = 1; k < 5; ++k) EXPECT_FALSE(model.meshes[0].primitives[k].extensions.count(gltf_transcoder::kExtensionName));
+  ASSERT_TRUE(gltf_transcoder::decompress_model(model, report, error)) << error;
+  const tinygltf::Primitive& q = model.meshes[0].primitives[0];
+  const std::vector<double> back = values_of(model, q.attributes.at("POSITION"));
+  const std::vector<size_t> match = match_by_position(pos, back);
+  for (size_t j = 0; j < match.size(); ++j)
+    for (size_t c = 0; c < 3; ++c) EXPECT_NEAR(back[j * 3 + c], pos[match[j] * 3 + c], 4.0 / ((1 << 14) - 1));
+  EXPECT_EQ(values_of(model, model.meshes[0].primitives[1].indices), (std::vector<double>{0, 1, 1}));
+}
+
 }  // namespace
