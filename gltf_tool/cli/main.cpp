@@ -10,6 +10,7 @@
 #include <tiny_gltf.h>
 
 #include <memory>
+#include <new>
 
 #include "batch.h"
 #include "dump.h"
@@ -176,11 +177,17 @@ int main(int argc, char** argv) {
   const bool gltf = command == Command::Compress || command == Command::Decompress ||
                     ((command == Command::Info || command == Command::Dump) && options.positional.size() == 1 &&
                      gltf_commands::is_gltf_path(options.positional[0]));
-  if (gltf) return run_gltf(command, options);
-  switch (command) {
-    case Command::Encode: return cli::run_encode(options);
-    case Command::Decode: return cli::run_decode(options);
-    case Command::Dump: return cli::run_dump(options);
-    default: return cli::run_info(options);
+  // Inputs are untrusted: one that asks for more memory than there is gets a message and exit
+  // status 1, not an abort (the glTF commands already fail the file itself, so a batch goes on).
+  try {
+    if (gltf) return run_gltf(command, options);
+    switch (command) {
+      case Command::Encode: return cli::run_encode(options);
+      case Command::Decode: return cli::run_decode(options);
+      case Command::Dump: return cli::run_dump(options);
+      default: return cli::run_info(options);
+    }
+  } catch (const std::bad_alloc&) {
+    return cli::fail("out of memory");
   }
 }

@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -120,6 +121,18 @@ bool load(const std::string& in, tinygltf::Model& model, Report& report, std::st
   return true;
 }
 
+// Runs one file's work; a hostile file can ask for more memory than there is (an accessor
+// without data may declare any count), which fails that file with a message rather than ending
+// the program, so that a batch goes on with the other files.
+template <class Work>
+bool out_of_memory_is_an_error(const std::string& in, std::string& error, Work work) {
+  try {
+    return work();
+  } catch (const std::bad_alloc&) {
+    return error = in + ": out of memory", false;
+  }
+}
+
 }  // namespace
 
 bool is_gltf_path(const std::string& path) {
@@ -135,22 +148,26 @@ bool is_gltf_path(const std::string& path) {
 
 bool compress_file(const std::string& in, const std::string& out, const gltf_transcoder::CompressOptions& options,
                    Report& report, std::string& error, const gltf_transcoder::Progress& progress, bool make_folder) {
-  tinygltf::Model model;
-  if (!load(in, model, report, error)) return false;
-  if (!gltf_transcoder::compress_model(model, options, report, error, progress))
-    return error = in + ": " + error, false;
-  if (!save(model, in, out, make_folder, report, error)) return false;
-  const std::string larger = gltf_transcoder::larger_output_warning(report);
-  if (!larger.empty()) report.warnings.push_back(larger);
-  return true;
+  return out_of_memory_is_an_error(in, error, [&] {
+    tinygltf::Model model;
+    if (!load(in, model, report, error)) return false;
+    if (!gltf_transcoder::compress_model(model, options, report, error, progress))
+      return error = in + ": " + error, false;
+    if (!save(model, in, out, make_folder, report, error)) return false;
+    const std::string larger = gltf_transcoder::larger_output_warning(report);
+    if (!larger.empty()) report.warnings.push_back(larger);
+    return true;
+  });
 }
 
 bool decompress_file(const std::string& in, const std::string& out, Report& report, std::string& error,
                      bool make_folder) {
-  tinygltf::Model model;
-  if (!load(in, model, report, error)) return false;
-  if (!gltf_transcoder::decompress_model(model, report, error)) return error = in + ": " + error, false;
-  return save(model, in, out, make_folder, report, error);
+  return out_of_memory_is_an_error(in, error, [&] {
+    tinygltf::Model model;
+    if (!load(in, model, report, error)) return false;
+    if (!gltf_transcoder::decompress_model(model, report, error)) return error = in + ": " + error, false;
+    return save(model, in, out, make_folder, report, error);
+  });
 }
 
 bool compress(const std::string& in, const std::string& out, const gltf_transcoder::CompressOptions& options,
@@ -166,10 +183,12 @@ bool decompress(const std::string& in, const std::string& out, const Output& out
 }
 
 bool decoded_model(const std::string& in, tinygltf::Model& model, std::string& error) {
-  Report report;
-  if (!load(in, model, report, error)) return false;
-  if (!gltf_transcoder::decompress_model(model, report, error)) return error = in + ": " + error, false;
-  return true;
+  return out_of_memory_is_an_error(in, error, [&] {
+    Report report;
+    if (!load(in, model, report, error)) return false;
+    if (!gltf_transcoder::decompress_model(model, report, error)) return error = in + ": " + error, false;
+    return true;
+  });
 }
 
 bool info(const std::string& in, bool json, std::string& error) {

@@ -138,7 +138,6 @@ bool read_accessor(const Model& model, int index, bool as_stored, std::vector<do
   const int comps = component_count(a.type), bytes = component_bytes(a.componentType);
   if (comps == 0 || bytes == 0) return error = "accessor " + std::to_string(index) + " has an unknown type", false;
   const size_t count = a.count, element = size_t(comps) * size_t(bytes);
-  values.assign(count * size_t(comps), 0.0);
   const double scale = (!as_stored && a.normalized) ? integer_max(a.componentType) : 1.0;
   auto store = [&](size_t i, const uint8_t* p) {
     for (int c = 0; c < comps; ++c) {
@@ -147,14 +146,18 @@ bool read_accessor(const Model& model, int index, bool as_stored, std::vector<do
       values[i * size_t(comps) + size_t(c)] = v;
     }
   };
-  if (a.bufferView >= 0) {
-    const uint8_t* base;
+  const uint8_t* base = nullptr;
+  if (a.bufferView >= 0) {  // the data is checked to be there before anything is allocated for it
     size_t stride;
     const size_t span = count == 0 ? 0 : element;
     if (!view_bytes(model, a.bufferView, a.byteOffset, 0, base, stride, error)) return false;
     if (stride == 0) stride = element;
     const size_t needed = count == 0 ? 0 : (count - 1) * stride + span;
     if (!view_bytes(model, a.bufferView, a.byteOffset, needed, base, stride, error)) return false;
+  }
+  values.assign(count * size_t(comps), 0.0);
+  if (base) {
+    size_t stride = model.bufferViews[size_t(a.bufferView)].byteStride;
     if (stride == 0) stride = element;
     for (size_t i = 0; i < count; ++i) store(i, base + i * stride);
   }
@@ -185,6 +188,11 @@ bool read_accessor(const Model& model, int index, bool as_stored, std::vector<do
 bool primitive_cells(const Model& model, const Primitive& p, size_t vertex_count, uint32_t& cell_size,
                      std::vector<uint32_t>& cells, std::string& mode, std::string& error) {
   std::vector<uint32_t> idx;
+  // Beyond the decoders' default limits a stream is refused anyway; an accessor without data
+  // may declare any count, so this also bounds the memory a hostile file can ask for.
+  const gencode::Limits limits;
+  if (p.indices >= 0 && model.accessors[size_t(p.indices)].count > 3 * limits.max_cells)
+    return error = "more than 2^28 cells (decoders refuse such a stream by default)", false;
   if (p.indices >= 0) {
     std::vector<double> raw;
     if (!read_accessor(model, p.indices, true, raw, error)) return false;
@@ -636,6 +644,9 @@ void drop_draco_extension(Model& model) {
   }
 }
 
+// More vertices than a decoder takes by default (gencode::Limits): the primitive is left as it is.
+bool too_many_vertices(const Accessor& position) { return position.count > gencode::Limits{}.max_vertices; }
+
 // The scene grid: the bounding box of every POSITION accessor, step = largest side / (2^bits - 1),
 // moved to binary32 values as gencode::grid_of_box does.
 struct SceneGrid {
@@ -652,8 +663,10 @@ bool scene_grid(const Model& model, uint32_t position_bits, bool keep_quantizati
       ++grid.primitives;
       auto it = p.attributes.find("POSITION");
       if (it == p.attributes.end()) continue;
-      // Integer positions kept on their own grid (--keep-quantization) are not on this one.
-      if (keep_quantization && is_integer_position_type(model.accessors[size_t(it->second)].componentType)) continue;
+      // Integer positions kept on their own grid (--keep-quantization) are not on this one, nor
+      // are positions of a primitive left uncoded for its size.
+      const Accessor& a = model.accessors[size_t(it->second)];
+      if (too_many_vertices(a) || (keep_quantization && is_integer_position_type(a.componentType))) continue;
       std::vector<double> v;
       if (!read_accessor(model, it->second, false, v, error)) return false;
       for (size_t i = 0; i < v.size(); ++i)  // a primitive with non-finite positions is not coded
@@ -758,6 +771,7 @@ Read read_primitive(const Model& model, const Primitive& p, const CompressOption
     return why = "POSITION is not a VEC3 of float, byte or short", Read::skip;
   d.position_accessor = pos_it->second;
   const size_t n = pos_acc.count;
+  if (too_many_vertices(pos_acc)) return why = "more than 2^27 vertices (decoders refuse such a stream by default)", Read::skip;
   d.integer_positions = options.keep_quantization && ct != TINYGLTF_COMPONENT_TYPE_FLOAT;
   if (!read_accessor(model, pos_it->second, d.integer_positions, d.positions, error)) return Read::fail;
   if (!primitive_cells(model, p, n, d.cell_size, d.cells, mode, why)) return Read::skip;
@@ -1494,14 +1508,19 @@ bool load_model(const std::string& path, Model& model, std::string& error, std::
   if (binary) {
     std::string text = doc.dump();
     while (text.size() % 4) text.push_back(' ');
+    // An empty BIN chunk (draco_transcoder writes one for an asset without data) is dropped:
+    // tinygltf 2.7 refuses it ("Chunk1 Must have 4 bytes or more bytes, but got 4").
+    size_t tail = bin_at;
+    if (bytes.size() >= bin_at + 8 && le32(bytes.data() + bin_at + 4) == 0x004E4942u && le32(bytes.data() + bin_at) == 0)
+      tail += 8;
     std::vector<uint8_t> glb;
     glb.insert(glb.end(), {'g', 'l', 'T', 'F'});
     put32(glb, 2);
-    put32(glb, uint32_t(12 + 8 + text.size() + (bytes.size() - bin_at)));
+    put32(glb, uint32_t(12 + 8 + text.size() + (bytes.size() - tail)));
     put32(glb, uint32_t(text.size()));
     put32(glb, 0x4E4F534Au);
     glb.insert(glb.end(), text.begin(), text.end());
-    glb.insert(glb.end(), bytes.begin() + std::ptrdiff_t(bin_at), bytes.end());
+    glb.insert(glb.end(), bytes.begin() + std::ptrdiff_t(tail), bytes.end());
     ok = loader.LoadBinaryFromMemory(&model, &err, &warn, glb.data(), unsigned(glb.size()), base_dir);
   } else {
     const std::string text = patched.empty() && !meshopt ? json_text : doc.dump();

@@ -1296,4 +1296,40 @@ TEST(GltfTranscoder, PrimitivesThatCannotBeCodedStayAsTheyAre) {
   EXPECT_EQ(values_of(model, model.meshes[0].primitives[1].indices), (std::vector<double>{0, 1, 1}));
 }
 
+// An accessor without a bufferView holds zeros, and may declare any count: a few hundred bytes of
+// JSON asking for 2^32 vertices or 3 * 10^9 indices. Beyond the decoders' default limits the
+// primitive stays as it is, before anything is allocated (this took 100 GB, or ended in
+// std::bad_alloc).
+TEST(GltfTranscoder, DatalessAccessorsBeyondTheLimitsAreNotRead) {
+  Builder b;
+  tinygltf::Primitive ok;
+  std::vector<double> pos;
+  grid_primitive(b, 4, 3, ok, pos);
+  tinygltf::Accessor zeros;
+  zeros.bufferView = -1;
+  zeros.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  zeros.type = TINYGLTF_TYPE_VEC3;
+  zeros.count = size_t(1) << 32;
+  b.m.accessors.push_back(zeros);
+  tinygltf::Primitive many_vertices;
+  many_vertices.mode = TINYGLTF_MODE_POINTS;
+  many_vertices.attributes["POSITION"] = int(b.m.accessors.size() - 1);
+  zeros.type = TINYGLTF_TYPE_SCALAR;
+  zeros.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  zeros.count = 3000000000;
+  b.m.accessors.push_back(zeros);
+  tinygltf::Primitive many_cells = ok;
+  many_cells.indices = int(b.m.accessors.size() - 1);
+  b.m.meshes.emplace_back();
+  b.m.meshes[0].primitives = {ok, many_vertices, many_cells};
+  tinygltf::Model model = b.m;
+  Report report;
+  std::string error;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, CompressOptions{}, report, error)) << error;
+  ASSERT_EQ(report.primitives.size(), 3u);
+  EXPECT_TRUE(report.primitives[0].skipped.empty()) << report.primitives[0].skipped;
+  EXPECT_EQ(report.primitives[1].skipped, "more than 2^27 vertices (decoders refuse such a stream by default)");
+  EXPECT_EQ(report.primitives[2].skipped, "more than 2^28 cells (decoders refuse such a stream by default)");
+}
+
 }  // namespace
