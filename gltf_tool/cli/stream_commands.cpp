@@ -1,12 +1,14 @@
 // gencode encode / decode / info / dump on mesh files and raw GEncode streams.
 #include "stream_commands.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -167,7 +169,14 @@ int run_decode(const Options& args) {
     mesh.positions[i] = gencode::dequantize(info.grid, uint32_t(i % mesh.dimension), grid_coords[i]);
   mesh.simplex_size = info.cell_size;
   const size_t cell_count = size_t(info.cell_count);
-  if (!gencode::io::write_mesh(args.positional[1], mesh, error, info.grid.bits > 24)) return fail(error);
+  // PLY gets float64 coordinates when float32 would move a position by more than half a grid
+  // step (more than 24 bits, or a grid far from the origin: at 2e6 float32 has a spacing of
+  // 0.125, far coarser than a step of 5e-8 there) or cannot hold it at all.
+  double largest = 0;
+  for (double x : mesh.positions) largest = std::max(largest, std::fabs(x));
+  const bool double_precision = info.grid.bits > 24 || largest > double(std::numeric_limits<float>::max()) ||
+                                largest * 0x1p-24 > info.grid.step / 2;
+  if (!gencode::io::write_mesh(args.positional[1], mesh, error, double_precision)) return fail(error);
   if (!args.quiet)
     std::printf("%s -> %s: %" PRIu64 " vertices, dimension %u, %zu cells, decoded in %.1f ms\n",
                 args.positional[0].c_str(), args.positional[1].c_str(), info.vertex_count, mesh.dimension, cell_count,

@@ -116,6 +116,14 @@ check encode-4d 0 "$bin" encode "$tmp/p4.node" "$tmp/p4.gnc" --bits 16
 check decode-4d 0 "$bin" decode "$tmp/p4.gnc" "$tmp/p4_back.node"
 check info-4d 0 "$bin" info "$tmp/p4.gnc" --json
 expect_text info-4d "$tmp/out" '"ambient_dimension": 4'
+# A grid far from the origin (steps of 1.5e-8 at 2e6): float32 PLY coordinates would collapse it
+# (spacing 0.125 there), so decode writes float64 and the round trip through .ply is exact.
+printf 'v 2000000 2000000 0\nv 2000000.001 2000000 0\nv 2000000 2000000.001 0\nv 2000000.001 2000000.001 0.0001\nf 1 2 3\nf 2 4 3\n' >"$tmp/far.obj"
+check encode-far 0 "$bin" encode "$tmp/far.obj" "$tmp/far.gnc" --bits 16
+check decode-far-ply 0 "$bin" decode "$tmp/far.gnc" "$tmp/far.ply"
+expect_text decode-far-ply "$tmp/far.ply" "property double x"
+check encode-far-ply 0 "$bin" encode "$tmp/far.ply" "$tmp/far2.gnc" --bits 16 --verify
+expect_text encode-far-ply "$tmp/out" "max error 0 (0.000 steps)"
 printf 'v 0 nan 0\n' >"$tmp/nan.obj"
 check encode-nan 1 "$bin" encode "$tmp/nan.obj" "$tmp/nan.gnc"
 # glTF: compress, info, dump, decompress; options and their errors.
