@@ -400,14 +400,15 @@ TEST(AttributeCoder, EmptyAndSingleVertex) {
 
 TEST(AttributeCoder, EncoderRefusesBadInput) {
   const auto p = testing::sphere_points(50, 1);
-  std::vector<double> big(50, 256.0), frac(50, 0.5), nan(100, 0.0), neg(50, -0.5);
+  std::vector<double> big(50, 256.0), frac(50, 0.5), nan(100, 0.0), zeros(100, 0.0), neg(50, -0.5);
   nan[17] = std::nan("");
   const std::vector<std::pair<AttributeInput, const char*>> bad = {
       {attribute(1, AttributeKind::Integer, 1, big, 0, ComponentType::UInt8), "range"},
       {attribute(1, AttributeKind::Integer, 1, frac, 0, ComponentType::Int16), "non-integer"},
-      {attribute(1, AttributeKind::Generic, 2, nan, 12), "non-finite"},
+      // Named in input order (value 17: vertex 8, its second component), before any reordering.
+      {attribute(1, AttributeKind::Generic, 2, nan, 12), "vertex 8 has a NaN value (component 1)"},
       {attribute(1, AttributeKind::Weights, 1, neg, 8), "negative"},
-      {attribute(1, AttributeKind::Normal, 2, nan, 8), "3 components"},
+      {attribute(1, AttributeKind::Normal, 2, zeros, 8), "3 components"},
       {attribute(1, AttributeKind::Generic, 1, big, 0), "bits"},
       {attribute(1, AttributeKind::Normal, 3, p, 8, ComponentType::UInt8), "normalized"},
   };

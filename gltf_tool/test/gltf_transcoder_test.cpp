@@ -1242,6 +1242,21 @@ TEST(GltfTranscoder, TwoWeightSetsSumToOneTogether) {
   }
 }
 
+// Compresses with the default options: the first of `primitives` primitives is coded, the
+// others' reasons for staying as they are come back, in order.
+void compress_expecting_skips(tinygltf::Model& model, size_t primitives, Report& report,
+                              std::vector<std::string>& skipped) {
+  std::string error;
+  ASSERT_TRUE(gltf_transcoder::compress_model(model, CompressOptions{}, report, error)) << error;
+  ASSERT_EQ(report.primitives.size(), primitives);
+  EXPECT_TRUE(report.primitives[0].skipped.empty()) << report.primitives[0].skipped;
+  EXPECT_TRUE(model.meshes[0].primitives[0].extensions.count(gltf_transcoder::kExtensionName));
+  for (size_t k = 1; k < primitives; ++k) {
+    skipped.push_back(report.primitives[k].skipped);
+    EXPECT_FALSE(model.meshes[0].primitives[k].extensions.count(gltf_transcoder::kExtensionName));
+  }
+}
+
 // Primitives that cannot be coded stay as they are, named with their reason, and the rest of the
 // asset is coded: a strip that draws no triangle (a stream without cells would read as points,
 // which a decoder refuses for TRIANGLES), NaN and infinite values (invalid glTF, but met).
@@ -1275,18 +1290,14 @@ TEST(GltfTranscoder, PrimitivesThatCannotBeCodedStayAsTheyAre) {
   b.m.meshes.push_back(mesh);
   tinygltf::Model model = b.m;
   Report report;
-  std::string error;
-  ASSERT_TRUE(gltf_transcoder::compress_model(model, CompressOptions{}, report, error)) << error;
-  ASSERT_EQ(report.primitives.size(), 5u);
-  EXPECT_TRUE(report.primitives[0].skipped.empty()) << report.primitives[0].skipped;
-  EXPECT_EQ(report.primitives[1].skipped, "no triangles to code (it draws nothing)");
-  EXPECT_EQ(report.primitives[2].skipped, "no lines to code (it draws nothing)");
-  EXPECT_EQ(report.primitives[3].skipped, "NORMAL of vertex 7 is NaN");
-  EXPECT_EQ(report.primitives[4].skipped, "POSITION of vertex 2 is infinite");
+  std::vector<std::string> skipped;
+  ASSERT_NO_FATAL_FAILURE(compress_expecting_skips(model, 5, report, skipped));
+  EXPECT_EQ(skipped, (std::vector<std::string>{"no triangles to code (it draws nothing)",
+                                               "no lines to code (it draws nothing)", "NORMAL of vertex 7 is NaN",
+                                               "POSITION of vertex 2 is infinite"}));
   EXPECT_EQ(report.primitives[4].vertices, pos.size() / 3);
-  // The infinity is not in the scene grid: the coded primitive keeps a fine step.
-  EXPECT_TRUE(model.meshes[0].primitives[0].extensions.count(gltf_transcoder::kExtensionName));
-  for (size_t k = 1; k < 5; ++k) EXPECT_FALSE(model.meshes[0].primitives[k].extensions.count(gltf_transcoder::kExtensionName));
+  // The infinity is not in the scene grid: the coded primitive keeps a fine step (below).
+  std::string error;
   ASSERT_TRUE(gltf_transcoder::decompress_model(model, report, error)) << error;
   const tinygltf::Primitive& q = model.meshes[0].primitives[0];
   const std::vector<double> back = values_of(model, q.attributes.at("POSITION"));
@@ -1324,12 +1335,10 @@ TEST(GltfTranscoder, DatalessAccessorsBeyondTheLimitsAreNotRead) {
   b.m.meshes[0].primitives = {ok, many_vertices, many_cells};
   tinygltf::Model model = b.m;
   Report report;
-  std::string error;
-  ASSERT_TRUE(gltf_transcoder::compress_model(model, CompressOptions{}, report, error)) << error;
-  ASSERT_EQ(report.primitives.size(), 3u);
-  EXPECT_TRUE(report.primitives[0].skipped.empty()) << report.primitives[0].skipped;
-  EXPECT_EQ(report.primitives[1].skipped, "more than 2^27 vertices (decoders refuse such a stream by default)");
-  EXPECT_EQ(report.primitives[2].skipped, "more than 2^28 cells (decoders refuse such a stream by default)");
+  std::vector<std::string> skipped;
+  ASSERT_NO_FATAL_FAILURE(compress_expecting_skips(model, 3, report, skipped));
+  EXPECT_EQ(skipped, (std::vector<std::string>{"more than 2^27 vertices (decoders refuse such a stream by default)",
+                                               "more than 2^28 cells (decoders refuse such a stream by default)"}));
 }
 
 }  // namespace
