@@ -30,6 +30,14 @@ if(GENCODE_WASM_BULK_MEMORY)
   add_compile_options(-mbulk-memory)
   add_link_options(-mbulk-memory)
 endif()
+# Saturating float-to-integer conversions (every browser since 2021, node 12+): without them
+# each conversion of a double to an integer is a range check and a branch around the trapping
+# instruction (the dequantisation, the octahedral maps, the attribute stores, the limits).
+option(GENCODE_WASM_NONTRAPPING_FPTOINT "Compile and link with -mnontrapping-fptoint" ON)
+if(GENCODE_WASM_NONTRAPPING_FPTOINT)
+  add_compile_options(-mnontrapping-fptoint)
+  add_link_options(-mnontrapping-fptoint)
+endif()
 set(CMAKE_CXX_FLAGS_RELEASE "")
 set(CMAKE_C_FLAGS_RELEASE "")
 
@@ -57,7 +65,7 @@ foreach(h ${codec_headers})
 endforeach()
 list(REMOVE_DUPLICATES codec_includes)
 
-set(exports _gc_malloc _gc_free _gc_error _gc_table _gc_outputs _gc_version _gc_is_core _gc_info _gc_decode)
+set(exports _gc_limits _gc_input _gc_error _gc_table _gc_outputs _gc_version _gc_is_core _gc_decode)
 string(REPLACE ";" "," exports "${exports}")
 set(link_options --no-entry -sSTANDALONE_WASM=1 -sEXPORTED_FUNCTIONS=${exports} -sALLOW_MEMORY_GROWTH=1
   -sMAXIMUM_MEMORY=4GB -sINITIAL_MEMORY=1MB -sTOTAL_STACK=256KB -sMALLOC=${GENCODE_WASM_MALLOC} -sFILESYSTEM=0

@@ -230,12 +230,12 @@ class AttributeLoop {
     for (uint32_t u = run; u < n && u - run < kScanCells && topo_.run_start(u) == run && count < 4; ++u) {
       if (!topo_.before(u, v)) continue;
       bool fresh = true;
-      for (uint32_t i = 0; i < count && fresh; ++i) fresh = !std::equal(at(u), at(u) + stride_, at(candidates[i]));
+      for (uint32_t i = 0; i < count && fresh; ++i) fresh = !same_values(at(u), at(candidates[i]), stride_);
       if (fresh) candidates[count++] = u;
     }
     for (uint32_t i = 0; i < count; ++i) {
       const uint32_t c = candidates[i];
-      if (io.bit(copy_models_[copy_context_][i], std::equal(at(v), at(v) + stride_, at(c)))) {
+      if (io.bit(copy_models_[copy_context_][i], same_values(at(v), at(c), stride_))) {
         std::copy(at(c), at(c) + stride_, at(v));
         copy_context_ = 1;
         return true;

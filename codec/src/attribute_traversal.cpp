@@ -8,8 +8,7 @@ void AttributeTopology::build(size_t vertex_count, uint32_t cell_size, const uin
                               const uint32_t* grid_coords, uint32_t dimension) {
   run_start_.resize(vertex_count);
   for (size_t v = 0; v < vertex_count; ++v) {
-    const bool same = v > 0 && std::equal(grid_coords + v * dimension, grid_coords + (v + 1) * dimension,
-                                          grid_coords + (v - 1) * dimension);
+    const bool same = v > 0 && same_values(grid_coords + v * dimension, grid_coords + (v - 1) * dimension, dimension);
     run_start_[v] = same ? run_start_[v - 1] : uint32_t(v);
   }
   cell_size_ = cell_count > 0 ? cell_size : 0;

@@ -21,6 +21,17 @@ constexpr uint32_t kNoVertex = 0xFFFFFFFFu;
 // of any valence.
 constexpr uint32_t kScanCells = 32;
 
+// Whether the n values at a and at b are equal. A plain loop rather than std::equal, which the
+// compilers turn into a call to memcmp: in WebAssembly that is libc's byte-by-byte loop, and the
+// attribute decoder compares a vertex's few values with its coincident vertices' per vertex
+// (web/README.md, "Speed": a sixth of a skinned, textured stream's decode in node).
+template <typename T>
+inline bool same_values(const T* a, const T* b, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+
 class AttributeTopology {
  public:
   // cells: cell_count * cell_size indices < vertex_count (checked by the caller); grid_coords:

@@ -418,6 +418,10 @@ Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& target
   StreamInfo info;
   Status st = read_stream_info(data, size, info, limits);
   if (!st) return st;
+  return decode_into(data, info, targets, limits);
+}
+
+Status decode_into(const uint8_t* data, const StreamInfo& info, const DecodeTargets& targets, const Limits& limits) {
   return decode_sections(info, data, limits, targets.grid_coords, targets.positions, nullptr, targets.cells,
                          targets.attribute_outputs);
 }

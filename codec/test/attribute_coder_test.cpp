@@ -241,6 +241,18 @@ TEST(AttributeCoder, DecodeIntoEqualsDecode) {
   one.attribute_outputs = {nullptr, uv.data()};
   ASSERT_TRUE(decode_into(s.data(), s.size(), one));
   EXPECT_EQ(uv, out.attributes[1]);
+  // Given the info read above (the header not read again): the same outputs.
+  std::vector<float> positions2(positions.size());
+  std::vector<uint32_t> cells2(cells.size());
+  std::vector<uint8_t> uv2(uv.size());
+  DecodeTargets again;
+  again.positions = positions2.data();
+  again.cells = cells2.data();
+  again.attribute_outputs = {nullptr, uv2.data()};
+  ASSERT_TRUE(decode_into(s.data(), info, again));
+  EXPECT_EQ(positions2, out.positions);
+  EXPECT_EQ(cells2, out.cells);
+  EXPECT_EQ(uv2, out.attributes[1]);
 }
 
 // An executor (EncodeOptions::parallel_for) changes nothing in what is coded: here every part runs on a thread of its

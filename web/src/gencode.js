@@ -125,9 +125,12 @@ export class Decoder {
   }
 
   _attach(instance) {
-    this._x = instance.exports;
-    if (this._x._initialize) this._x._initialize();
-    this._limitsPtr = this._x.gc_malloc(8 * LIMIT_KEYS.length) >>> 0;
+    const x = this._x = instance.exports;
+    if (x._initialize) x._initialize();
+    this._limitsPtr = x.gc_limits() >>> 0;
+    this._tablePtr = x.gc_table() >>> 0;
+    this._outputsPtr = x.gc_outputs() >>> 0;
+    this._written = null; // the limits object whose values the module holds
   }
 
   /** The format version this decoder implements, as [major, minor]. */
@@ -138,12 +141,16 @@ export class Decoder {
 
   _writeLimits(limits) {
     const l = limits ? { ...this._limits, ...limits } : this._limits;
+    // The defaults stay written from one call to the next.
+    if (l === this._written) return this._limitsPtr;
+    this._written = null;
     const f = new Float64Array(this._x.memory.buffer, this._limitsPtr, LIMIT_KEYS.length);
     LIMIT_KEYS.forEach((k, i) => {
       const v = Number(l[k]);
       if (!(v >= 0)) throw new GencodeError(`limit ${k} must be a number >= 0`);
       f[i] = Math.min(Math.floor(v), 2 ** 53);
     });
+    if (!limits) this._written = l;
     return this._limitsPtr;
   }
 
@@ -156,17 +163,22 @@ export class Decoder {
     return new TextDecoder().decode(m.subarray(p, e));
   }
 
+  // The module's table, as a view made again only when the memory has grown.
+  _table() {
+    const b = this._x.memory.buffer;
+    if (this._t?.buffer !== b) this._t = new Float64Array(b, this._tablePtr, 16 + 32 + 8 * 256);
+    return this._t;
+  }
+
   _readTable() {
-    const t = new Float64Array(this._x.memory.buffer, this._x.gc_table() >>> 0, 16 + 32 + 8 * 256);
-    const d = t[4];
+    const t = this._table();
+    const d = t[4], origin = [], extent = [];
+    for (let a = 0; a < d; a++) origin.push(t[16 + a]), extent.push(t[16 + d + a]);
     const info = {
       versionMajor: t[0], versionMinor: t[1], flags: t[2], vertexCount: t[3], dimension: d, bits: t[5],
-      step: t[6], cellSize: t[7], cellCount: t[8], headerBytes: t[10], totalBytes: t[11],
-      origin: Array.from(t.subarray(16, 16 + d)), extent: Array.from(t.subarray(16 + d, 16 + 2 * d)),
+      step: t[6], cellSize: t[7], cellCount: t[8], headerBytes: t[10], totalBytes: t[11], origin, extent,
       attributes: [],
     };
-    // A stream with a connectivity section, read by the core module: only the full one decodes it.
-    Object.defineProperty(info, '_needsFull', { value: t[12] > 0 && t[13] === 1 });
     for (let k = 0, r = 16 + 2 * d; k < t[9]; k++, r += 8) {
       info.attributes.push({
         id: t[r], kind: t[r + 1], kindName: ATTRIBUTE_KINDS[t[r + 1]], components: t[r + 2], type: t[r + 3],
@@ -177,15 +189,21 @@ export class Decoder {
     return info;
   }
 
-  _copyIn(bytes) {
+  // Copies the stream into the module's input buffer (kept from call to call), and after it
+  // (8-byte aligned) the float64 values `ids`; returns the stream's length.
+  _copyIn(bytes, ids = []) {
     if (ArrayBuffer.isView(bytes)) bytes = new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength);
     else if (bytes instanceof ArrayBuffer) bytes = new Uint8Array(bytes);
     else throw new GencodeError('the stream must be an ArrayBuffer or a typed array');
-    if (bytes.length > MAX_ALLOCATION) throw new GencodeError(`a stream of ${bytes.length} bytes does not fit the decoder's 4 GB memory`);
-    const p = this._x.gc_malloc(bytes.length) >>> 0;
-    if (!p) throw new GencodeError(`cannot allocate ${bytes.length} bytes for the stream`);
-    new Uint8Array(this._x.memory.buffer, p, bytes.length).set(bytes);
-    return [p, bytes.length];
+    const n = bytes.length, at = (n + 7) & ~7;
+    if (n > MAX_ALLOCATION) throw new GencodeError(`a stream of ${n} bytes does not fit the decoder's 4 GB memory`);
+    const p = this._x.gc_input(at + 8 * ids.length) >>> 0;
+    if (!p) throw new GencodeError(`cannot allocate ${n} bytes for the stream`);
+    const buf = this._x.memory.buffer;
+    new Uint8Array(buf, p, n).set(bytes);
+    new Float64Array(buf, p + at, ids.length).set(ids);
+    this._idsPtr = p + at;
+    return n;
   }
 
   // A trap (out of memory, a decoder bug) leaves the instance's memory in an unknown state: it
@@ -210,13 +228,8 @@ export class Decoder {
    */
   readInfo(bytes, limits) {
     return this._guard(() => {
-      const [p, n] = this._copyIn(bytes);
-      try {
-        if (!this._x.gc_info(p, n, this._writeLimits(limits))) throw new GencodeError(this._message());
-        return this._readTable();
-      } finally {
-        this._x.gc_free(p);
-      }
+      if (!this._x.gc_decode(this._copyIn(bytes), this._writeLimits(limits), 16)) throw new GencodeError(this._message());
+      return this._readTable();
     });
   }
 
@@ -233,7 +246,8 @@ export class Decoder {
   async prepare(bytes) {
     if (this._full || !this.isCore) return;
     let needs = false;
-    try { needs = this.readInfo(bytes)._needsFull; } catch { return; }
+    // A stream with a connectivity section, read by the core module: only the full one decodes it.
+    try { this.readInfo(bytes); needs = this._t[12] > 0; } catch { return; }
     if (needs) this._full = await createDecoder({ wasm: this._fullWasm, limits: this._limits });
   }
 
@@ -262,53 +276,37 @@ export class Decoder {
   decode(bytes, options = {}) {
     return this._guard(() => {
       const x = this._x;
-      const [p, n] = this._copyIn(bytes);
-      const owned = [p];
-      try {
-        const limitsPtr = this._writeLimits(options.limits);
-        if (!x.gc_info(p, n, limitsPtr)) throw new GencodeError(this._message());
-        const info = this._readTable();
-        if (info._needsFull) {
-          if (this._full) return this._full.decode(bytes, options);
-          throw new GencodeError('the core module does not decode the classic method\'s cells (a connectivity ' +
-            'section): await decoder.prepare(bytes) first, which loads the full module, or createDecoder({ module: \'full\' })');
-        }
-        const values = info.vertexCount * info.dimension;
-        const alloc = (bytesNeeded) => {
-          if (bytesNeeded > MAX_ALLOCATION) throw new GencodeError(`${bytesNeeded} bytes of output do not fit the decoder's 4 GB memory`);
-          const q = x.gc_malloc(bytesNeeded) >>> 0;
-          if (!q) throw new GencodeError(`cannot allocate ${bytesNeeded} bytes of output`);
-          owned.push(q);
-          return q;
-        };
-        const wantAttr = options.attributes === undefined ? true : options.attributes;
-        const posPtr = options.positions === false ? 0 : alloc(4 * values);
-        const gridPtr = options.gridCoords ? alloc(4 * values) : 0;
-        const cellValues = info.cellSize * info.cellCount;
-        const cellPtr = options.cells === false || info.cellSize === 0 ? 0 : alloc(4 * cellValues);
-        const attrPtrs = info.attributes.map((a) =>
-          wantAttr === true || (Array.isArray(wantAttr) && wantAttr.includes(a.id)) ? alloc(a.outputBytes) : 0);
-        new Uint32Array(x.memory.buffer, x.gc_outputs() >>> 0, attrPtrs.length).set(attrPtrs);
-        if (!x.gc_decode(p, n, posPtr, gridPtr, cellPtr, attrPtrs.length, limitsPtr))
-          throw new GencodeError(this._message());
-        const buf = x.memory.buffer;
-        const out = {
-          info,
-          positions: posPtr ? new Float32Array(buf, posPtr, values).slice() : null,
-          gridCoords: gridPtr ? new Uint32Array(buf, gridPtr, values).slice() : null,
-          cells: cellPtr ? new Uint32Array(buf, cellPtr, cellValues).slice() : null,
-          attributes: info.attributes.map((a, k) => {
-            const T = ARRAY_TYPES[a.type];
-            const array = attrPtrs[k]
-              ? new T(buf.slice(attrPtrs[k], attrPtrs[k] + a.outputBytes)) : null;
-            return { ...a, array };
-          }),
-          attribute(id) { return this.attributes.find((a) => a.id === id) || null; },
-        };
-        return out;
-      } finally {
-        for (const q of owned) x.gc_free(q);
+      const want = options.attributes === undefined ? true : options.attributes;
+      // One call reads the header and decodes into the module's own output buffers; the ids
+      // wanted go in as float64 (a value that is not a number matches no id, as before).
+      const ids = Array.isArray(want) ? want.map((v) => (typeof v === 'number' ? v : NaN)) : [];
+      const n = this._copyIn(bytes, ids);
+      const r = x.gc_decode(n, this._writeLimits(options.limits), (options.positions === false ? 0 : 1) |
+        (options.gridCoords ? 2 : 0) | (options.cells === false ? 0 : 4) | (want === true ? 8 : 0), this._idsPtr, ids.length);
+      if (!r) throw new GencodeError(this._message());
+      if (r === 2) {
+        // A stream with a connectivity section, read by the core module: only the full one decodes it.
+        if (this._full) return this._full.decode(bytes, options);
+        throw new GencodeError('the core module does not decode the classic method\'s cells (a connectivity ' +
+          'section): await decoder.prepare(bytes) first, which loads the full module, or createDecoder({ module: \'full\' })');
       }
+      const info = this._readTable();
+      const buf = x.memory.buffer;
+      const o = new Uint32Array(buf, this._outputsPtr, 3 + info.attributes.length);
+      const values = info.vertexCount * info.dimension;
+      // Fresh copies, not views of the module's memory (the next call reuses it).
+      const copy = (T, p, count) => (p ? new T(buf, p, count).slice() : null);
+      return {
+        info,
+        positions: copy(Float32Array, o[0], values),
+        gridCoords: copy(Uint32Array, o[1], values),
+        cells: copy(Uint32Array, o[2], info.cellSize * info.cellCount),
+        attributes: info.attributes.map((a, k) => {
+          const T = ARRAY_TYPES[a.type];
+          return { ...a, array: copy(T, o[3 + k], a.outputBytes / T.BYTES_PER_ELEMENT) };
+        }),
+        attribute(id) { return this.attributes.find((a) => a.id === id) || null; },
+      };
     });
   }
 }

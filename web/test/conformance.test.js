@@ -93,3 +93,29 @@ test('readInfo reads the sizes and refuses a stream beyond the limits', () => {
   assert.throws(() => decoder.decode(bytes.subarray(0, 40)), GencodeError);
   assert.throws(() => decoder.decode('not bytes'), GencodeError);
 });
+
+// The module keeps its input and output buffers from call to call (web/README.md, "Speed"):
+// what decode returns must still be the caller's own arrays.
+test('each decode gives its own arrays: later decodes (larger, smaller, other limits, some ids) leave them as they were', () => {
+  const dir = join(repoDir, 'conformance/attributes/valid');
+  const streams = readdirSync(dir).filter((f) => f.endsWith('.gnc')).map((f) => readFileSync(join(dir, f)))
+    .filter((b) => decoder.readInfo(b).attributes.length > 0).sort((x, y) => x.length - y.length);
+  const small = streams[0], large = streams[streams.length - 1];
+  const a = decoder.decode(small, { gridCoords: true }), dumpA = canonicalDump(a);
+  const b = decoder.decode(large, { gridCoords: true }), dumpB = canonicalDump(b);
+  assert.notEqual(dumpA, dumpB);
+  decoder.decode(small);
+  decoder.decode(large);
+  assert.equal(canonicalDump(a), dumpA);
+  assert.equal(canonicalDump(b), dumpB);
+  assert.equal(canonicalDump(decoder.decode(small, { gridCoords: true })), dumpA);
+  // A limit given for one call only: the next call has the defaults again.
+  assert.throws(() => decoder.decode(large, { limits: { maxVertices: 1 } }), GencodeError);
+  assert.equal(canonicalDump(decoder.decode(large, { gridCoords: true })), dumpB);
+  // Attributes by id: only those, the others null; an id that is not a number matches none.
+  const ids = b.info.attributes.map((x) => x.id);
+  const one = decoder.decode(large, { attributes: [ids[0]] });
+  assert.deepEqual(one.attributes.map((x) => x.array !== null), ids.map((_, k) => k === 0));
+  assert.deepEqual(one.attributes[0].array, b.attributes[0].array);
+  assert.ok(decoder.decode(large, { attributes: [String(ids[0])] }).attributes.every((x) => x.array === null));
+});

@@ -53,7 +53,9 @@ u128 squared_distance(const int64_t* p, const int64_t* q) {
   for (int i = 0; i < 3; ++i) {
     const int64_t d = p[i] - q[i];
     const uint64_t m = uint64_t(d < 0 ? -d : d);
-    s += u128(m) * m;
+    // The same square in 64 bits when it fits (every grid up to 32 bits per coordinate): a
+    // 64 x 64 -> 128-bit product is a library call in WebAssembly (__multi3).
+    s += m >> 32 ? u128(m) * m : u128(m * m);
   }
   return s;
 }

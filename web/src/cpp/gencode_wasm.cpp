@@ -3,15 +3,18 @@
 // exceptions, no file system: the module imports almost nothing, so the JS side instantiates it
 // itself, the same way in browsers, workers and node.
 //
-// The caller copies a stream into memory from gc_malloc, calls gc_info (which fills a table of
-// float64 words, layout below), allocates the outputs it wants from the sizes in that table and
-// calls gc_decode. On failure both return 0 and gc_error() is the decoder's message.
+// The caller copies a stream into the input buffer from gc_input (kept between calls) and calls
+// gc_decode, which reads the header once into a table of float64 words (layout below) and then,
+// unless only the header is wanted, decodes every wanted output into buffers this module
+// allocates and keeps for the next call. On failure it returns 0 and gc_error() is the
+// decoder's message.
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 
 #include "gencode.h"
+#include "message.h"
 
 // Defined by classic_connectivity_stub.cpp in the core module (1), weak here for the full one.
 extern "C" __attribute__((weak)) int gc_is_core() { return 0; }
@@ -19,7 +22,26 @@ extern "C" __attribute__((weak)) int gc_is_core() { return 0; }
 namespace {
 std::string g_error;
 double g_table[16 + 2 * gencode::kMaxDimension + 8 * 256];
-void* g_outputs[256];
+double g_limits[6];
+// gc_decode's output pointers: [0] positions [1] grid coordinates [2] cells [3 + k] attribute k.
+void* g_outputs[3 + 256];
+// The input and the outputs: grown when a stream needs more, else reused (a malloc and a free
+// per call and per output were a tenth of a small stream's decode in node).
+struct Buffer {
+  uint8_t* data = nullptr;
+  size_t capacity = 0;
+  uint8_t* reserve(size_t n) {
+    if (n > capacity) {
+      std::free(data);
+      // With a quarter more, a series of growing streams reallocates a few times only.
+      capacity = n <= SIZE_MAX - n / 4 ? n + n / 4 : n;
+      data = static_cast<uint8_t*>(std::malloc(capacity));
+      if (!data) capacity = 0;
+    }
+    return data;
+  }
+};
+Buffer g_input, g_output;
 
 gencode::Limits limits_from(const double* l) {
   gencode::Limits limits;
@@ -33,30 +55,42 @@ gencode::Limits limits_from(const double* l) {
   }
   return limits;
 }
+
 }  // namespace
 
 extern "C" {
 
-void* gc_malloc(size_t n) { return std::malloc(n ? n : 1); }
-void gc_free(void* p) { std::free(p); }
+// The limits' 6 words (gencode::Limits' field order), written by the caller.
+double* gc_limits() { return g_limits; }
 const char* gc_error() { return g_error.c_str(); }
 double* gc_table() { return g_table; }
 void** gc_outputs() { return g_outputs; }
 uint32_t gc_version() { return gencode::kVersionMajor * 1000 + gencode::kVersionMinor; }
+// The input buffer, for a stream of n bytes (and what follows it: gc_decode's ids); null when
+// the memory cannot grow so far.
+uint8_t* gc_input(size_t n) { return g_input.reserve(n ? n : 1); }
 
-// Table layout (float64 words; every integer is exact):
+// Reads the header and the section table, and fills a table of float64 words (every integer
+// is exact):
 //  [0] version_major  [1] version_minor  [2] flags  [3] vertex_count  [4] dimension  [5] bits
 //  [6] step  [7] cell_size  [8] cell_count  [9] attribute count A  [10] header_bytes
 //  [11] total_bytes  [12] connectivity sections (the classic method's cells, which the core
 //  module does not decode: src/cpp/classic_connectivity_stub.cpp)  [13] 1 in the core module
 //  [14..15] unused  [16 .. 16+D) origin  [16+D .. 16+2D) extent
 //  then A records of 8 words: id kind components type normalized bits output_bytes section
-// limits: null (the codec's defaults) or 6 words in gencode::Limits' field order.
-int gc_info(const uint8_t* data, size_t size, const double* limits) {
+// limits: null (the codec's defaults) or 6 words in gencode::Limits' field order. Then, unless
+// want has bit 16 (the header only) or the core module meets a connectivity section (returns 2:
+// the full module decodes it), decodes the stream (read once: not again by decode_into) into
+// this module's output buffers, whose addresses it leaves in gc_outputs() (null: not wanted).
+// want: 1 positions, 2 grid coordinates, 4 cells, 8 every attribute (else those whose id is one
+// of the id_count float64 values at ids).
+int gc_decode(size_t size, const double* limits, uint32_t want, const double* ids, uint32_t id_count) {
+  const gencode::Limits l = limits_from(limits);
   gencode::StreamInfo info;
-  gencode::Status st = gencode::read_stream_info(data, size, info, limits_from(limits));
+  gencode::Status st = gencode::read_stream_info(g_input.data, size, info, l);
   if (!st) return g_error = st.message, 0;
-  if (info.attributes.size() > 256) return g_error = "more than 256 attributes", 0;
+  const size_t count = 3 + info.attributes.size();
+  if (count > 3 + 256) return g_error = "more than 256 attributes", 0;
   const uint32_t d = info.grid.dimension;
   double* t = g_table;
   t[0] = info.version_major, t[1] = info.version_minor, t[2] = info.flags;
@@ -76,20 +110,36 @@ int gc_info(const uint8_t* data, size_t size, const double* limits) {
     r[4] = a.normalized ? 1 : 0, r[5] = a.bits, r[6] = double(a.output_bytes), r[7] = a.section;
     r += 8;
   }
-  return 1;
-}
-
-// Decodes into the given buffers (null = not wanted); gc_outputs()[0 .. attribute_count) are the
-// attribute buffers, in the order of gc_info's records.
-int gc_decode(const uint8_t* data, size_t size, float* positions, uint32_t* grid_coords, uint32_t* cells,
-              uint32_t attribute_count, const double* limits) {
+  if (want & 16) return 1;
+  if (t[12] > 0 && t[13] == 1) return 2;
+  // Output k's bytes (8-byte aligned, for typed-array views of any type), or ~0 when it is not
+  // wanted (wanted and empty, no vertices or no cells: an address all the same, an empty
+  // array). Within the limits already; their sum is checked against the 32-bit address space.
+  const auto bytes = [&](size_t k) -> uint64_t {
+    const uint64_t values = info.vertex_count * d;
+    if (k < 3)
+      return k == 2 ? (want & 4 && info.cell_size ? (4 * info.cell_count * info.cell_size + 7) & ~7ull : ~0ull)
+                    : (want & (k + 1) ? 8 * ((values + 1) / 2) : ~0ull);
+    const gencode::AttributeInfo& a = info.attributes[k - 3];
+    bool wanted = want & 8;
+    for (uint32_t j = 0; j < id_count; ++j) wanted = wanted || ids[j] == a.id;
+    return wanted ? (a.output_bytes + 7) & ~7ull : ~0ull;
+  };
+  uint64_t total = 0;
+  for (size_t k = 0; k < count; ++k) total += bytes(k) + 1 ? bytes(k) : 0;
+  uint8_t* base = total < (uint64_t(1) << 32) - (uint64_t(1) << 24) ? g_output.reserve(size_t(total)) : nullptr;
+  if (!base) return g_error = gencode::failure({"cannot allocate ", total, " bytes of output"}).message, 0;
+  for (size_t k = 0; k < count; ++k) {
+    const uint64_t n = bytes(k);
+    g_outputs[k] = n + 1 ? base : nullptr;
+    base += n + 1 ? n : 0;
+  }
   gencode::DecodeTargets targets;
-  targets.positions = positions;
-  targets.grid_coords = grid_coords;
-  targets.cells = cells;
-  if (attribute_count > 256) attribute_count = 256;
-  targets.attribute_outputs.assign(g_outputs, g_outputs + attribute_count);
-  gencode::Status st = gencode::decode_into(data, size, targets, limits_from(limits));
+  targets.positions = static_cast<float*>(g_outputs[0]);
+  targets.grid_coords = static_cast<uint32_t*>(g_outputs[1]);
+  targets.cells = static_cast<uint32_t*>(g_outputs[2]);
+  targets.attribute_outputs.assign(g_outputs + 3, g_outputs + count);
+  st = gencode::decode_into(g_input.data, info, targets, l);
   if (!st) return g_error = st.message, 0;
   return 1;
 }
