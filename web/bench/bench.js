@@ -144,9 +144,13 @@ async function chromiumDecoder(rows) {
 if (!nativeGencode()) throw new Error('no native gencode: set GENCODE or build it');
 const exe = buildNative();
 const rows = streams();
-// A native run of one row: a process of its own (its CPU time only, measured inside it).
+// A native run of one row: a process of its own (its CPU time only, measured inside it), with
+// glibc's heap kept as a long-running process's is (and as the wasm module's memory is): by
+// default glibc gives back each decode's working memory above 128 KB, and the next decode
+// faults it in again, 2 to 2.5x the time of Lantern and elephant.
+const nativeEnv = { ...process.env, MALLOC_TRIM_THRESHOLD_: String(2 ** 30), MALLOC_MMAP_THRESHOLD_: String(2 ** 30) };
 const nativeRow = (i) => {
-  const out = execFileSync(exe, [String(inner), String(runMs), ...rows[i].files]).toString().trim().split('\n');
+  const out = execFileSync(exe, [String(inner), String(runMs), ...rows[i].files], { env: nativeEnv }).toString().trim().split('\n');
   return out.reduce((t, l) => t + Number(l.split(' ')[2]), 0);
 };
 const nodeRow = await nodeDecoder(rows);
