@@ -179,14 +179,18 @@ export class Decoder {
       step: t[6], cellSize: t[7], cellCount: t[8], headerBytes: t[10], totalBytes: t[11], origin, extent,
       attributes: [],
     };
-    for (let k = 0, r = 16 + 2 * d; k < t[9]; k++, r += 8) {
-      info.attributes.push({
-        id: t[r], kind: t[r + 1], kindName: ATTRIBUTE_KINDS[t[r + 1]], components: t[r + 2], type: t[r + 3],
-        componentType: GLTF_COMPONENT_TYPES[t[r + 3]], normalized: t[r + 4] === 1, bits: t[r + 5],
-        outputBytes: t[r + 6], section: t[r + 7],
-      });
-    }
+    for (let k = 0; k < t[9]; k++) info.attributes.push(this._attribute(k, d));
     return info;
+  }
+
+  // Attribute record k of the table (a fresh object each call).
+  _attribute(k, d) {
+    const t = this._t, r = 16 + 2 * d + 8 * k;
+    return {
+      id: t[r], kind: t[r + 1], kindName: ATTRIBUTE_KINDS[t[r + 1]], components: t[r + 2], type: t[r + 3],
+      componentType: GLTF_COMPONENT_TYPES[t[r + 3]], normalized: t[r + 4] === 1, bits: t[r + 5],
+      outputBytes: t[r + 6], section: t[r + 7],
+    };
   }
 
   // Copies the stream into the module's input buffer (kept from call to call), and after it
@@ -301,9 +305,12 @@ export class Decoder {
         positions: copy(Float32Array, o[0], values),
         gridCoords: copy(Uint32Array, o[1], values),
         cells: copy(Uint32Array, o[2], info.cellSize * info.cellCount),
+        // The info's records again with their arrays (an object spread of each was a seventh of a
+        // small stream's decode in node).
         attributes: info.attributes.map((a, k) => {
-          const T = ARRAY_TYPES[a.type];
-          return { ...a, array: copy(T, o[3 + k], a.outputBytes / T.BYTES_PER_ELEMENT) };
+          const T = ARRAY_TYPES[a.type], r = this._attribute(k, info.dimension);
+          r.array = copy(T, o[3 + k], a.outputBytes / T.BYTES_PER_ELEMENT);
+          return r;
         }),
         attribute(id) { return this.attributes.find((a) => a.id === id) || null; },
       };
