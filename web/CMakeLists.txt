@@ -104,6 +104,9 @@ target_compile_options(gencode_core_cold PRIVATE -O2 -fno-unroll-loops -fno-vect
 add_executable(gencode_core src/cpp/classic_connectivity_stub.cpp ${core_sources} $<TARGET_OBJECTS:gencode_core_cold>)
 target_include_directories(gencode_core PRIVATE ${codec_includes})
 target_compile_options(gencode_core PRIVATE ${GENCODE_WASM_CORE_OPT})
+# Size-first choices in the codec's sources (codec/src/range_coder.h): the same decoding.
+target_compile_definitions(gencode_core PRIVATE GENCODE_SMALL_DECODER)
+target_compile_definitions(gencode_core_cold PRIVATE GENCODE_SMALL_DECODER)
 set_target_properties(gencode_core PROPERTIES SUFFIX ".wasm")
 # binaryen's -Oz run until it converges: 140 bytes less.
 target_link_options(gencode_core PRIVATE -Oz -sBINARYEN_EXTRA_PASSES=--converge ${link_options})

@@ -94,13 +94,28 @@ class RangeDecoder {
     code_ -= bit ? bound : 0;
     range_ = bit ? range_ - bound : bound;
     adapt(m, bit);
+#ifdef GENCODE_SMALL_DECODER
+    if (range_ < (1u << 24)) renormalize();
+#else
     while (range_ < (1u << 24)) {
       range_ <<= 8;
       code_ = ((code_ << 8) | next_byte()) & 0xFFFFFFFFu;
     }
+#endif
     return bit;
   }
   uint32_t decode_bypass(uint32_t bit_count);
+#ifdef GENCODE_SMALL_DECODER
+  // The size-first build (the core WebAssembly module, web/CMakeLists.txt): the byte input out
+  // of line, once instead of at every inlined decode (about 190 bytes brotli); natively it costs
+  // 1-2% more instructions, so the native library keeps it inline.
+  __attribute__((noinline)) void renormalize() {
+    do {
+      range_ <<= 8;
+      code_ = ((code_ << 8) | next_byte()) & 0xFFFFFFFFu;
+    } while (range_ < (1u << 24));
+  }
+#endif
   bool overrun() const { return overrun_; }
   // Whether every byte of the input has been read (streams must not carry unused bytes).
   bool consumed_all() const { return pos_ >= size_; }
