@@ -4,12 +4,9 @@
 # steps), deciles. Usage: leftovers.py MESH.obj (stanford-bunny's 1,113). Decision in
 # ../mixed-method.md.
 import sys, math, collections
-V=[];F=[]
-for line in open(sys.argv[1]):
-    if line.startswith('v '): V.append(tuple(float(x) for x in line.split()[1:4]))
-    elif line.startswith('f '): F.append([int(t.split('/')[0])-1 for t in line.split()[1:]])
-lo=[min(v[i] for v in V) for i in range(3)]; ext=max(max(v[i] for v in V)-lo[i] for i in range(3)); step=ext/4095
-Q=[tuple(round((v[i]-lo[i])/step) for i in range(3)) for v in V]
+from mesh_estimates import load_obj, quantize
+V,F=load_obj(sys.argv[1])
+Q=quantize(V, 12)
 used=set(i for f in F for i in f); left=[i for i in range(len(V)) if i not in used]
 print(len(left), 'leftovers; index range', min(left), max(left))
 # grid hash

@@ -5,19 +5,7 @@
 # (one histogram a component, no contexts) of the residuals in the gate triangle's frame, on
 # the 12-bit grid. Usage: ring_oracle.py MESH.obj [BITS]. Decision in ../mixed-method.md.
 import sys, math, collections
-def load(path):
-    V=[];F=[]
-    for line in open(path):
-        if line.startswith('v '):
-            V.append(tuple(float(x) for x in line.split()[1:4]))
-        elif line.startswith('f '):
-            idx=[int(t.split('/')[0]) for t in line.split()[1:]]
-            idx=[i-1 if i>0 else len(V)+i for i in idx]
-            for k in range(1,len(idx)-1): F.append((idx[0],idx[k],idx[k+1]))
-    return V,F
-def H(vals):
-    c=collections.Counter(vals); n=len(vals)
-    return -sum(k/n*math.log2(k/n) for k in c.values())
+from mesh_estimates import load_obj, quantize, entropy as H, edge_triangles, breadth_first
 def sub(a,b): return [a[i]-b[i] for i in range(3)]
 def cross(u,v): return [u[1]*v[2]-u[2]*v[1],u[2]*v[0]-u[0]*v[2],u[0]*v[1]-u[1]*v[0]]
 def dot(u,v): return sum(u[i]*v[i] for i in range(3))
@@ -26,35 +14,19 @@ def norm(u):
 def frame(a,b,c):
     n=norm(cross(sub(b,a),sub(c,a))); t=norm(sub(b,a)); s=cross(n,t); return n,t,s
 def comps(r,fr): return [round(dot(r,ax)) for ax in fr]
-V,F=load(sys.argv[1])
-bits=int(sys.argv[2]) if len(sys.argv)>2 else 12
-lo=[min(v[i] for v in V) for i in range(3)]; ext=max(max(v[i] for v in V)-lo[i] for i in range(3))
-step=ext/((1<<bits)-1)
-Q=[[round((v[i]-lo[i])/step) for i in range(3)] for v in V]
-used=set(i for f in F for i in f)
-# edge -> triangles
-E=collections.defaultdict(list)
-for t,f in enumerate(F):
-    for k in range(3): E[frozenset((f[k],f[(k+1)%3]))].append(t)
-# BFS traversal
-seen=[False]*len(F); done=[False]*len(V); order=[]; gate={}
-from collections import deque
-for s in range(len(F)):
-    if seen[s]: continue
-    seen[s]=True; dq=deque([s])
-    for v in F[s]: done[v]=True
-    while dq:
-        t=dq.popleft(); f=F[t]
-        for k in range(3):
-            a,b,c=f[k],f[(k+1)%3],f[(k+2)%3]
-            for u in E[frozenset((a,b))]:
-                if seen[u]: continue
-                seen[u]=True; dq.append(u)
-                w=[x for x in F[u] if x!=a and x!=b]
-                if not w: continue
-                w=w[0]
-                if not done[w]:
-                    done[w]=True; order.append(w); gate[w]=(a,b,c)
+V,F=load_obj(sys.argv[1])
+Q=quantize(V, int(sys.argv[2]) if len(sys.argv)>2 else 12)
+E=edge_triangles(F)
+# the breadth-first front: each vertex first reached across a gate (a, b) of triangle (a, b, c)
+done=[False]*len(V); order=[]; gate={}
+for ev in breadth_first(F, E):
+    if ev[0]=='seed':
+        for v in F[ev[1]]: done[v]=True
+        continue
+    _,u,a,b,c=ev
+    w=[x for x in F[u] if x!=a and x!=b]
+    if w and not done[w[0]]:
+        done[w[0]]=True; order.append(w[0]); gate[w[0]]=(a,b,c)
 # residuals
 R1=[[],[],[]]; R2=[[],[],[]]; R3=[[],[],[]]
 vt=collections.defaultdict(list)
