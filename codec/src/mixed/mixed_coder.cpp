@@ -550,20 +550,16 @@ size_t position_cost(const SurfaceFront& front, const PositionSample& sample, ui
 }
 
 // The prediction mode that codes the sampled new vertices smallest (ties: the adaptive mode
-// without blend, then the lowest). The residuals' axes are decided first, by the adaptive mode
-// without blend in the frame and on the grid axes (when allowed); the blends and the fixed
-// prediction are then tried with the axes that won: 9 trials instead of 16, the same choice on
-// every corpus mesh (codec/notes/mixed-method.md, "Axis residuals").
+// without blend, then the lowest), among the frame's 8 modes and, when allowed, the axes' 8.
+// (Deciding the axes first and trying the blends with the winner only, 9 trials, lost 1% on a
+// glTF corpus asset: codec/notes/mixed-method.md, "Axis residuals".)
 uint32_t choose_prediction_mode(const SurfaceFront& front, const PositionSample& sample, bool axis_residuals) {
-  uint32_t best = kAdaptivePrediction;
-  size_t best_cost = position_cost(front, sample, best);
-  if (axis_residuals) {
-    const size_t cost = position_cost(front, sample, kAxisResiduals | kAdaptivePrediction);
-    if (cost < best_cost) best = kAxisResiduals | kAdaptivePrediction, best_cost = cost;
-  }
-  const uint32_t axes = best & kAxisResiduals;
-  for (uint32_t mode = axes; mode < axes + kAxisResiduals; ++mode) {
-    if (mode == best) continue;
+  const uint32_t first = kAdaptivePrediction;
+  uint32_t best = first;
+  size_t best_cost = position_cost(front, sample, first);
+  const uint32_t last = axis_residuals ? kMaxPredictionMode : kAxisResiduals - 1;
+  for (uint32_t mode = 0; mode <= last; ++mode) {
+    if (mode == first) continue;
     const size_t cost = position_cost(front, sample, mode);
     if (cost < best_cost) best = mode, best_cost = cost;
   }
