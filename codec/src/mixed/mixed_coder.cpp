@@ -494,10 +494,11 @@ namespace {
 // The prediction mode is chosen on a sample of the new vertices: runs of kSampleRun consecutive
 // ones (along a run the adaptive choice and the models learn as in the stream), one run in
 // `stride`, so that the sample spans the whole front and holds about kSampleTarget vertices.
-// Coding all of them in each of the 8 modes was a third of the encoder's instructions; the
-// sample chooses the same mode on almost every mesh (codec/notes/mixed-method.md, "Speed").
+// Coding all of them in each mode was a third of the encoder's instructions; the sample chooses
+// the same mode on almost every mesh (codec/notes/mixed-method.md, "Speed"). 4096 since the 16
+// modes of format 0.7 (8192 with 8 modes): the same streams on every corpus mesh and asset.
 constexpr size_t kSampleRun = 512;
-constexpr size_t kSampleTarget = 8192;
+constexpr size_t kSampleTarget = 4096;
 
 // The setup of a recorded new vertex, computed as the front pass computed it (same positions,
 // same neighbours and bins).
