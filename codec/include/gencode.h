@@ -379,7 +379,8 @@ Status decode_into(const uint8_t* data, size_t size, const DecodeTargets& target
 // The same for a caller that has just read `info` from these very bytes with read_stream_info
 // (and the same limits), as an engine does for the sizes: the header and the section table are
 // not parsed (nor the checksum computed) a second time.
-Status decode_into(const uint8_t* data, const StreamInfo& info, const DecodeTargets& targets, const Limits& limits = {});
+Status decode_into(const uint8_t* data, const StreamInfo& info, const DecodeTargets& targets,
+                   const Limits& limits = {});
 
 // Convenience: reads the info, allocates and decodes every section.
 Status decode(const uint8_t* data, size_t size, DecodedMesh& out, const Limits& limits = {});

@@ -62,7 +62,8 @@ Status quantize(const double* coords, size_t vertex_count, uint32_t dimension, u
     for (uint32_t a = 0; a < dimension; ++a) {
       const double x = coords[i * dimension + a];
       if (!std::isfinite(x))
-        return failure({"vertex ", i, " has ", (std::isnan(x) ? "a NaN" : "an infinite"), " coordinate (axis ", a, ")"});
+        return failure(
+            {"vertex ", i, " has ", (std::isnan(x) ? "a NaN" : "an infinite"), " coordinate (axis ", a, ")"});
       if (i == 0 || x < lo[a]) lo[a] = x;
       if (i == 0 || x > hi[a]) hi[a] = x;
     }
@@ -106,7 +107,8 @@ Status quantize_on_grid(const double* coords, size_t vertex_count, Quantization&
     for (uint32_t a = 0; a < dimension; ++a) {
       const double x = coords[i * dimension + a];
       if (!std::isfinite(x))
-        return failure({"vertex ", i, " has ", (std::isnan(x) ? "a NaN" : "an infinite"), " coordinate (axis ", a, ")"});
+        return failure(
+            {"vertex ", i, " has ", (std::isnan(x) ? "a NaN" : "an infinite"), " coordinate (axis ", a, ")"});
       const double r = std::floor((x - grid.origin[a]) / grid.step + 0.5);
       if (!(r >= 0.0) || !(r <= max_q)) return failure({"vertex ", i, " lies outside the given grid (axis ", a, ")"});
       const uint32_t q = uint32_t(r);

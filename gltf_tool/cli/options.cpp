@@ -103,7 +103,9 @@ const OptionRow kOptions[] =
     // Streams as format 0.5 wrote them: grids in binary64 (16 bytes more per stream), the mixed
     // method's residuals in the frame; 0.5 decoders read them, and the conformance generators use
     // it for their older fixtures.
-    {{"--binary64-grids"}, kConnectivity, false,
+    {{"--binary64-grids"},
+     kConnectivity,
+     false,
      [](Context& c) { return c.encode().binary32_grids = false, c.encode().axis_residuals = false, true; }},
     // Streams for 0.6 decoders: the mixed method's residuals in the frame only (0.7 adds axes).
     {{"--no-axis-residuals"}, kConnectivity, false, [](Context& c) { return c.encode().axis_residuals = false, true; }},

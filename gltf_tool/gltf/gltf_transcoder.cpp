@@ -771,7 +771,8 @@ Read read_primitive(const Model& model, const Primitive& p, const CompressOption
     return why = "POSITION is not a VEC3 of float, byte or short", Read::skip;
   d.position_accessor = pos_it->second;
   const size_t n = pos_acc.count;
-  if (too_many_vertices(pos_acc)) return why = "more than 2^27 vertices (decoders refuse such a stream by default)", Read::skip;
+  if (too_many_vertices(pos_acc))
+    return why = "more than 2^27 vertices (decoders refuse such a stream by default)", Read::skip;
   d.integer_positions = options.keep_quantization && ct != TINYGLTF_COMPONENT_TYPE_FLOAT;
   if (!read_accessor(model, pos_it->second, d.integer_positions, d.positions, error)) return Read::fail;
   if (!primitive_cells(model, p, n, d.cell_size, d.cells, mode, why)) return Read::skip;
@@ -812,15 +813,17 @@ Read read_primitive(const Model& model, const Primitive& p, const CompressOption
   auto not_finite = [&](const std::vector<double>& v, size_t comps, const std::string& what) {
     for (size_t i = 0; i < v.size(); ++i)
       if (!std::isfinite(v[i]))
-        return why = what + " of vertex " + std::to_string(i / comps) + " is " + (std::isnan(v[i]) ? "NaN" : "infinite"),
+        return why =
+                   what + " of vertex " + std::to_string(i / comps) + " is " + (std::isnan(v[i]) ? "NaN" : "infinite"),
                true;
     return false;
   };
   if (not_finite(d.positions, 3, "POSITION")) return Read::skip;
   for (size_t k = 0; k < d.values.size(); ++k)
     if (not_finite(d.values[k], d.input.attributes[k].components,
-                   d.coded[k].target < 0 ? d.coded[k].semantic
-                                         : "morph target " + std::to_string(d.coded[k].target) + " " + d.coded[k].semantic))
+                   d.coded[k].target < 0
+                       ? d.coded[k].semantic
+                       : "morph target " + std::to_string(d.coded[k].target) + " " + d.coded[k].semantic))
       return Read::skip;
   if (!joint_weight_sets(d, n, options.weight_bits, why)) return Read::skip;
 
@@ -1511,7 +1514,8 @@ bool load_model(const std::string& path, Model& model, std::string& error, std::
     // An empty BIN chunk (draco_transcoder writes one for an asset without data) is dropped:
     // tinygltf 2.7 refuses it ("Chunk1 Must have 4 bytes or more bytes, but got 4").
     size_t tail = bin_at;
-    if (bytes.size() >= bin_at + 8 && le32(bytes.data() + bin_at + 4) == 0x004E4942u && le32(bytes.data() + bin_at) == 0)
+    if (bytes.size() >= bin_at + 8 && le32(bytes.data() + bin_at + 4) == 0x004E4942u &&
+        le32(bytes.data() + bin_at) == 0)
       tail += 8;
     std::vector<uint8_t> glb;
     glb.insert(glb.end(), {'g', 'l', 'T', 'F'});

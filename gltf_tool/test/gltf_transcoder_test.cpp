@@ -1223,7 +1223,8 @@ TEST(GltfTranscoder, TwoWeightSetsSumToOneTogether) {
     std::vector<double> d[2];
     for (int set = 0; set < 2; ++set) {
       const tinygltf::Accessor& a = model.accessors[size_t(q.attributes.at(set ? "WEIGHTS_1" : "WEIGHTS_0"))];
-      EXPECT_EQ(a.componentType, bits > 8 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE);
+      EXPECT_EQ(a.componentType,
+                bits > 8 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE);
       EXPECT_TRUE(a.normalized);
       d[set] = values_of(model, q.attributes.at(set ? "WEIGHTS_1" : "WEIGHTS_0"));
     }
@@ -1292,9 +1293,9 @@ TEST(GltfTranscoder, PrimitivesThatCannotBeCodedStayAsTheyAre) {
   Report report;
   std::vector<std::string> skipped;
   ASSERT_NO_FATAL_FAILURE(compress_expecting_skips(model, 5, report, skipped));
-  EXPECT_EQ(skipped, (std::vector<std::string>{"no triangles to code (it draws nothing)",
-                                               "no lines to code (it draws nothing)", "NORMAL of vertex 7 is NaN",
-                                               "POSITION of vertex 2 is infinite"}));
+  EXPECT_EQ(skipped,
+            (std::vector<std::string>{"no triangles to code (it draws nothing)", "no lines to code (it draws nothing)",
+                                      "NORMAL of vertex 7 is NaN", "POSITION of vertex 2 is infinite"}));
   EXPECT_EQ(report.primitives[4].vertices, pos.size() / 3);
   // The infinity is not in the scene grid: the coded primitive keeps a fine step (below).
   std::string error;

@@ -101,7 +101,7 @@ void sort_candidates(std::vector<Candidate>& c) {
 // What the encoder knows: the welded regular triangles, each edge's triangles, and which
 // triangles and positions the front has reached.
 struct EncoderOracle {
-  const uint32_t* grid = nullptr;        // welded positions' grid coordinates
+  const uint32_t* grid = nullptr;       // welded positions' grid coordinates
   LargeTable<uint32_t> triangles;       // welded ids, 3 per regular triangle
   LargeTable<uint32_t> input_triangle;  // regular triangle -> input cell index
   // Each welded edge's triangles, as (higher end, triangle) pairs bucketed by the lower end and
@@ -278,8 +278,7 @@ class FrontPass {
         // Coded when the record is replayed, in the mode chosen then, from a setup computed
         // then (the front's positions do not change).
         side_.position();
-        oracle_->new_vertices.push_back(
-            {a, b, c, pn, nn, front_.vertex_count(), uint8_t(bin_a), uint8_t(bin_b)});
+        oracle_->new_vertices.push_back({a, b, c, pn, nn, front_.vertex_count(), uint8_t(bin_a), uint8_t(bin_b)});
       } else {
         const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
         const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
@@ -570,8 +569,8 @@ uint32_t choose_prediction_mode(const SurfaceFront& front, const PositionSample&
 // Codes a front pass's record: every decision as recorded, the new vertices' positions in
 // prediction mode `mode`. The same symbols as a front pass coding directly in that mode.
 void replay_front(const FrontRecord& record, const SurfaceFront& front,
-                  const LargeTable<EncoderOracle::NewVertex>& new_vertices, const PositionSample& sample,
-                  uint32_t mode, RangeEncoder& enc) {
+                  const LargeTable<EncoderOracle::NewVertex>& new_vertices, const PositionSample& sample, uint32_t mode,
+                  RangeEncoder& enc) {
   EncodeSide side{enc};
   PositionCoder<EncodeSide> positions(mode & kBlendMask, (mode & kAdaptivePrediction) != 0,
                                       (mode & kAxisResiduals) != 0);
