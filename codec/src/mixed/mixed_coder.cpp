@@ -501,10 +501,12 @@ constexpr size_t kSampleTarget = 4096;
 
 // The setup of a recorded new vertex, computed as the front pass computed it (same positions,
 // same neighbours and bins).
-void recorded_setup(const SurfaceFront& front, const EncoderOracle::NewVertex& v, PositionSetup& s) {
+// frame, axis: as setup_position's (the sample's setups serve every mode's trial: both).
+void recorded_setup(const SurfaceFront& front, const EncoderOracle::NewVertex& v, bool frame, bool axis,
+                    PositionSetup& s) {
   setup_position(front.position(v.a), front.position(v.b), front.position(v.c),
                  v.pn == kNoIndex ? nullptr : front.position(v.pn), v.nn == kNoIndex ? nullptr : front.position(v.nn),
-                 v.bin_a, v.bin_b, true, true, s);
+                 v.bin_a, v.bin_b, frame, axis, s);
 }
 
 // The sampled new vertices (see kSampleRun) with their setups, computed once for the modes'
@@ -521,7 +523,7 @@ struct PositionSample {
       const size_t end = std::min(new_vertices.size(), (run + 1) * kSampleRun);
       for (size_t i = run * kSampleRun; i < end; ++i) {
         setups.emplace_back();
-        recorded_setup(front, new_vertices[i], setups.back());
+        recorded_setup(front, new_vertices[i], true, true, setups.back());
         vertices.push_back(new_vertices[i].apex);
       }
     }
@@ -584,7 +586,7 @@ void replay_front(const FrontRecord& record, const SurfaceFront& front,
     if (entry == FrontRecord::kPosition) {
       const EncoderOracle::NewVertex& v = new_vertices[vertex];
       const PositionSetup* s = sample.find(vertex++);
-      if (s == nullptr) recorded_setup(front, v, setup), s = &setup;
+      if (s == nullptr) recorded_setup(front, v, !positions.axes(), positions.axes(), setup), s = &setup;
       const int64_t* q = front.position(v.apex);
       int64_t p[3] = {q[0], q[1], q[2]};
       positions.code(side, *s, p);
