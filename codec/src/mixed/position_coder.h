@@ -131,7 +131,7 @@ inline uint32_t normal_axis(const int64_t* a, const int64_t* b, const int64_t* c
 
 // ppn, pnn: the front neighbours at a and at b (null: none); bin_a, bin_b their gap_bin (0 when
 // there is none). frame, axis: whether the frame and the normal's axis are needed (the decoder
-// knows its mode and skips the other; the encoder chooses the mode later and needs both).
+// knows its mode and skips the other; the encoder's sample serves every mode's trial: both).
 inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn,
                            const int64_t* pnn, uint32_t bin_a, uint32_t bin_b, bool frame, bool axis,
                            PositionSetup& s) {
