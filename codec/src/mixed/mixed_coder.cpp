@@ -241,7 +241,8 @@ class FrontPass {
     u128 len2 = squared_distance(pa, pb);
     if (len2 == 0) len2 = 1;
 
-    front_.front_neighbours(a, b, neighbours_);
+    uint32_t first[2];
+    front_.front_neighbours(a, b, neighbours_, first);
     ranked_.resize(neighbours_.size());  // filled by index: a push_back a candidate was not inlined
     for (size_t i = 0; i < neighbours_.size(); ++i)
       ranked_[i] = {squared_distance(front_.position(neighbours_[i]), prediction), neighbours_[i]};
@@ -256,15 +257,15 @@ class FrontPass {
     }
     // The sharper of the two front angles at the gate's ends: a sharp one is usually closed by
     // the next triangle (its apex the front neighbour), a wide one takes a new vertex.
-    const uint32_t pn = front_.first_neighbour(a, b), nn = front_.first_neighbour(b, a);
+    const uint32_t pn = first[0], nn = first[1];
     uint32_t gap = kGapClasses, bin_a = 0, bin_b = 0;
     if (pn != kNoIndex) {
-      const FrontAngle g = front_angle(pa, pb, front_.position(pn), pc);
-      gap = gap_class(g), bin_a = gap_bin(g);
+      const FrontGap g = front_gap(pa, pb, front_.position(pn), pc);
+      gap = g.cls, bin_a = g.bin;
     }
     if (nn != kNoIndex) {
-      const FrontAngle g = front_angle(pb, pa, front_.position(nn), pc);
-      gap = std::min(gap, gap_class(g)), bin_b = gap_bin(g);
+      const FrontGap g = front_gap(pb, pa, front_.position(nn), pc);
+      gap = std::min(gap, g.cls), bin_b = g.bin;
     }
     if (gap == kGapClasses) gap = 0;
     is_new = side_.bit(models_.is_new[bin * kGapClasses + gap], is_new);
@@ -284,7 +285,7 @@ class FrontPass {
         const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
         PositionSetup setup;
         setup_position(pa, pb, pc, ppn, pnn, bin_a, bin_b, Side::encoding || !positions_.axes(),
-                       Side::encoding || positions_.axes(), setup);
+                       Side::encoding || positions_.axes(), setup, Side::encoding || positions_.blend() != 0);
         Status st = positions_.code(side_, setup, p);
         if (!st) return st;
       }

@@ -22,8 +22,8 @@ constexpr uint32_t kNormalBins = 3;   // the normal residual's bit length, 0, 1,
 // A frame residual never exceeds a few grid sides (2^30 each): larger ones are corrupt.
 constexpr int64_t kMaxFrameResidual = int64_t(1) << 33;
 
-constexpr uint32_t kGapBins = 6;     // see gap_bin
-constexpr uint32_t kGapClasses = 8;  // see gap_class
+constexpr uint32_t kGapBins = 6;     // see front_gap: bin
+constexpr uint32_t kGapClasses = 8;  // see front_gap: cls
 
 inline uint32_t bit_length(uint64_t v) { return v == 0 ? 0 : 64u - uint32_t(__builtin_clzll(v)); }
 
@@ -40,41 +40,34 @@ inline uint32_t length_bin(const int64_t* a, const int64_t* b) {
 }
 
 // The front angle at a vertex v between the gate edge v -> w and its front neighbour u, on the
-// side away from the gate triangle's third vertex c: reflex when u lies on c's side of the edge
-// (the sign of (e x f) . (e x g)); else the angle's cosine is dot / norm.
-struct FrontAngle {
-  bool reflex;
-  double dot, norm;
+// side away from the gate triangle's third vertex c, classified twice: `cls` for the new-vertex
+// decision, 1 .. 6 an angle below 45, 60, 75, 90, 120, 180 degrees, 7 reflex; `bin` for the
+// choice among the predictions, 1 .. 4 below 75, 105, 135, 180 degrees, 5 reflex (0, no
+// neighbour, is the caller's). Reflex when u lies on c's side of the edge (the sign of
+// (e x f) . (e x g)); else the class of the cosine dot / norm, norm = sqrt(|e|^2 |f|^2): the
+// first threshold t (in decreasing order) with dot > t * norm. IEEE multiplication by the same
+// norm >= 0 is monotonic and no value is NaN (coordinates below 2^31), so the tests that fail
+// are a prefix of the list and the class is one plus their count.
+struct FrontGap {
+  uint32_t cls, bin;
 };
 
-inline FrontAngle front_angle(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
+inline FrontGap front_gap(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
   double e[3], f[3], g[3];
   for (int i = 0; i < 3; ++i) e[i] = double(w[i] - v[i]), f[i] = double(u[i] - v[i]), g[i] = double(c[i] - v[i]);
   const double ef[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
   const double eg[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
   const double side = ef[0] * eg[0] + ef[1] * eg[1] + ef[2] * eg[2];
+  if (side > 0.0) return {7, 5};
   const double dot = e[0] * f[0] + e[1] * f[1] + e[2] * f[2];
   const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
-  return {side > 0.0, dot, std::sqrt(ee * ff)};
-}
-
-// For the choice among the predictions: 1 .. 4 an angle below 75, 105, 135, 180 degrees, 5 a
-// reflex gap (0, no neighbour, is the caller's).
-inline uint32_t gap_bin(const FrontAngle& g) {
-  if (g.reflex) return 5;
-  if (g.dot > 0.25881904510252074 * g.norm) return 1;
-  if (g.dot > -0.25881904510252074 * g.norm) return 2;
-  if (g.dot > -0.7071067811865476 * g.norm) return 3;
-  return 4;
-}
-
-// Finer, for the new-vertex decision: 1 .. 6 below 45, 60, 75, 90, 120, 180 degrees, 7 reflex.
-inline uint32_t gap_class(const FrontAngle& g) {
-  if (g.reflex) return 7;
-  static const double cosines[5] = {0.7071067811865476, 0.5, 0.25881904510252074, 0.0, -0.5};
-  for (uint32_t k = 0; k < 5; ++k)
-    if (g.dot > cosines[k] * g.norm) return k + 1;
-  return 6;
+  const double norm = std::sqrt(ee * ff);
+  const double c75 = 0.25881904510252074 * norm;
+  const uint32_t cls = 1 + uint32_t(!(dot > 0.7071067811865476 * norm)) + uint32_t(!(dot > 0.5 * norm)) +
+                       uint32_t(!(dot > c75)) + uint32_t(!(dot > 0.0 * norm)) + uint32_t(!(dot > -0.5 * norm));
+  const uint32_t bin = 1 + uint32_t(!(dot > c75)) + uint32_t(!(dot > -0.25881904510252074 * norm)) +
+                       uint32_t(!(dot > -0.7071067811865476 * norm));
+  return {cls, bin};
 }
 
 constexpr uint32_t kPredictors = 7;
@@ -129,12 +122,13 @@ inline uint32_t normal_axis(const int64_t* a, const int64_t* b, const int64_t* c
   return best;
 }
 
-// ppn, pnn: the front neighbours at a and at b (null: none); bin_a, bin_b their gap_bin (0 when
-// there is none). frame, axis: whether the frame and the normal's axis are needed (the decoder
-// knows its mode and skips the other; the encoder's sample serves every mode's trial: both).
+// ppn, pnn: the front neighbours at a and at b (null: none); bin_a, bin_b their front_gap bins
+// (0 when there is none). frame, axis, direction: whether the frame, the normal's axis and the
+// regular apex's direction are needed (the decoder knows its mode and skips what it does not
+// read; the encoder's sample serves every mode's trial: all).
 inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* pc, const int64_t* ppn,
-                           const int64_t* pnn, uint32_t bin_a, uint32_t bin_b, bool frame, bool axis,
-                           PositionSetup& s) {
+                           const int64_t* pnn, uint32_t bin_a, uint32_t bin_b, bool frame, bool axis, PositionSetup& s,
+                           bool direction = true) {
   for (int i = 0; i < 3; ++i) {
     s.base[0][i] = pa[i] + pb[i] - pc[i];
     s.base[1][i] = ppn != nullptr ? pb[i] + ppn[i] - pa[i] : 0;
@@ -143,7 +137,7 @@ inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* 
   const bool h1 = ppn != nullptr, h2 = pnn != nullptr;
   const bool have[kPredictors] = {true, h1, h2, h1, h2, h1 && h2, h1 && h2};
   std::copy(have, have + kPredictors, s.have);
-  s.direction_valid = regular_apex_direction(pa, pb, pc, s.direction);
+  s.direction_valid = direction && regular_apex_direction(pa, pb, pc, s.direction);
   if (frame) s.frame = local_frame(pa, pb, pc);
   s.normal_axis = axis ? normal_axis(pa, pb, pc) : 0;
   s.lbin = length_bin(pa, pb);
@@ -159,6 +153,7 @@ class PositionCoder {
  public:
   PositionCoder(uint32_t blend, bool adaptive, bool axes) : blend_(blend), adaptive_(adaptive), axes_(axes) {}
   bool axes() const { return axes_; }
+  uint32_t blend() const { return blend_; }
 
   // p: the encoder's position in; the decoded position out.
   // Code the position (p: the encoder's position in, the decoded position out) from its setup.
@@ -220,7 +215,9 @@ class PositionCoder {
       uint32_t e = 0;
       for (int i = 0; i < 3; ++i) {
         const int64_t d = p[i] - cand[k][i];
-        e += bit_length(std::min(uint64_t(d < 0 ? -d : d), uint64_t(1) << 40));
+        // bit_length(m) as the index of the top bit of 2 m + 1: no test for 0 (m < 2^41).
+        const uint64_t m = std::min(uint64_t(d < 0 ? -d : d), uint64_t(1) << 40);
+        e += 63u ^ uint32_t(__builtin_clzll(2 * m + 1));
       }
       choice_.error[gctx][k] += e;
     }

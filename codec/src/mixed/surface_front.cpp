@@ -210,15 +210,18 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
   return true;
 }
 
-void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
+void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out, uint32_t* first) const {
   out.clear();
-  for (const uint32_t v : {a, b}) {
+  for (uint32_t side = 0; side < 2; ++side) {
+    const uint32_t v = side ? b : a;
+    first[side] = kNoIndex;
     uint32_t seen = 0;
     for (uint32_t entry = heads_[v]; entry != kNoIndex && seen < kMaxNeighbours;
          entry = links_[entry >> 1].next[entry & 1], ++seen) {
       const FrontLinks& l = links_[entry >> 1];
       const uint32_t other = (entry & 1) ? l.lo : l.hi;
       if (other == a || other == b) continue;
+      if (first[side] == kNoIndex) first[side] = other;
       if (std::find(out.begin(), out.end(), other) != out.end()) continue;
       out.push_back(other);
     }

@@ -87,19 +87,12 @@ class SurfaceFront {
   }
 
   // The front neighbours of a gate (a, b): the other ends of the front edges at a, then at b,
-  // at most kMaxNeighbours each, without a, b or repeats, in list order (newest first).
-  void front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const;
+  // at most kMaxNeighbours each, without a, b or repeats, in list order (newest first); and in
+  // first[0] the other end of a's newest front edge that does not lead to b, first[1] the same
+  // at b (kNoIndex: none), whether or not it repeats (a list holds an edge once, so it is among
+  // the first two entries).
+  void front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out, uint32_t* first) const;
   bool on_front(uint32_t v) const { return heads_[v] != kNoIndex; }
-  // The other end of v's newest front edge that does not lead to `other` (kNoIndex: none).
-  uint32_t first_neighbour(uint32_t v, uint32_t other) const {
-    for (uint32_t entry = heads_[v]; entry != kNoIndex; entry = links_[entry >> 1].next[entry & 1]) {
-      const FrontLinks& l = links_[entry >> 1];
-      const uint32_t u = (entry & 1) ? l.lo : l.hi;
-      if (u != other) return u;
-    }
-    return kNoIndex;
-  }
-
   // Front vertices in the 27 search cells around p, visited in a fixed order, at most
   // kMaxNearVisits positions looked at, without a, b and `exclude`.
   // (Not const: it first files the vertices added since the last search, see index_pending.)
