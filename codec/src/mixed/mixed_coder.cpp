@@ -48,23 +48,33 @@ struct FrontModels {
   ResidualModels seed_residuals{kSeedContexts};  // [seed vertex]
 };
 
-u128 squared_distance(const int64_t* p, const int64_t* q) {
+[[gnu::noinline]] u128 wide_squared_sum(uint64_t m0, uint64_t m1, uint64_t m2) {
   u128 s = 0;
-  for (int i = 0; i < 3; ++i) {
-    const int64_t d = p[i] - q[i];
-    const uint64_t m = uint64_t(d < 0 ? -d : d);
-    // The same square in 64 bits when it fits (every grid up to 32 bits per coordinate): a
-    // 64 x 64 -> 128-bit product is a library call in WebAssembly (__multi3).
-    s += m >> 32 ? u128(m) * m : u128(m * m);
-  }
+  for (const uint64_t m : {m0, m1, m2}) s += m >> 32 ? u128(m) * m : u128(m * m);
   return s;
+}
+
+[[gnu::always_inline]] inline u128 squared_distance(const int64_t* p, const int64_t* q) {
+  const int64_t d0 = p[0] - q[0], d1 = p[1] - q[1], d2 = p[2] - q[2];
+  const uint64_t m0 = uint64_t(d0 < 0 ? -d0 : d0), m1 = uint64_t(d1 < 0 ? -d1 : d1), m2 = uint64_t(d2 < 0 ? -d2 : d2);
+  // The whole sum in 64 bits when every difference is below 2^31 (3 squares below 2^62 each:
+  // every grid up to 30 bits): 128-bit arithmetic is two words an operation, and a
+  // 64 x 64 -> 128-bit product a library call in WebAssembly (__multi3).
+  if (((m0 | m1 | m2) >> 31) == 0) return u128(m0 * m0 + m1 * m1 + m2 * m2);
+  return wide_squared_sum(m0, m1, m2);
 }
 
 // 16 |u - P|^2 against t |b - a|^2 for t = 1, 2, 4, ..., 64: how far a neighbour lies from the
 // prediction, in units of the gate's length (bin 0 within a quarter of it).
 // The comparisons hold for every t up to the first that fails: the count stops there, and
 // t |b - a|^2 is a shift (a 128-bit multiply each was a tenth of the front's decode time).
-uint32_t score_bin(u128 d2, u128 len2) {
+inline uint32_t score_bin(u128 d2, u128 len2) {
+  if ((d2 >> 59) == 0 && (len2 >> 56) == 0) {  // the same in 64 bits: no shift overflows
+    const uint64_t d16 = uint64_t(d2) << 4;
+    uint32_t bin = 0;
+    for (uint64_t l = uint64_t(len2); bin < kScoreBins - 1 && d16 >= l; l <<= 1) ++bin;
+    return bin;
+  }
   const u128 d16 = d2 << 4;
   uint32_t bin = 0;
   for (u128 l = len2; bin < kScoreBins - 1 && d16 >= l; l <<= 1) ++bin;
@@ -78,12 +88,21 @@ struct Candidate {
 };
 
 // Candidates in increasing order. The order is total (no two candidates share a vertex), so any
-// correct sort gives the same list. A heap sort written out: std::sort's introsort (its
-// partitioning, insertion and heap phases, inlined for 128-bit keys) was the largest single piece
-// of the WebAssembly decoder's mixed code, and the lists are short (front neighbours, or the near
-// vertices of one search) so its speed does not show.
+// correct sort gives the same list. Short lists by insertion, longer ones by a heap sort written out: std::sort's
+// introsort (its partitioning, insertion and heap phases, inlined for 128-bit keys) was the largest single piece of the
+// WebAssembly decoder's mixed code, and the lists are short (front neighbours, or the near vertices of one search) so
+// its speed does not show.
 void sort_candidates(std::vector<Candidate>& c) {
   const size_t n = c.size();
+  if (n <= 8) {  // most lists (a gate's front neighbours: two or three): an insertion sort
+    for (size_t i = 1; i < n; ++i) {
+      const Candidate x = c[i];
+      size_t j = i;
+      for (; j > 0 && x < c[j - 1]; --j) c[j] = c[j - 1];
+      c[j] = x;
+    }
+    return;
+  }
   auto sift_down = [&c](size_t root, size_t end) {
     for (size_t child; (child = 2 * root + 1) < end; root = child) {
       if (child + 1 < end && c[child] < c[child + 1]) ++child;

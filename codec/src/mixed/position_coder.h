@@ -52,15 +52,19 @@ struct FrontGap {
   uint32_t cls, bin;
 };
 
-inline FrontGap front_gap(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
-  double e[3], f[3], g[3];
-  for (int i = 0; i < 3; ++i) e[i] = double(w[i] - v[i]), f[i] = double(u[i] - v[i]), g[i] = double(c[i] - v[i]);
-  const double ef[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
-  const double eg[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
-  const double side = ef[0] * eg[0] + ef[1] * eg[1] + ef[2] * eg[2];
+// (Scalars, not arrays, and inlined: both calls of a gate then overlap, and the differences
+// stay in registers; as a loop over arrays it was a tenth of the decode.)
+[[gnu::always_inline]] inline FrontGap front_gap(const int64_t* v, const int64_t* w, const int64_t* u,
+                                                 const int64_t* c) {
+  const double e0 = double(w[0] - v[0]), e1 = double(w[1] - v[1]), e2 = double(w[2] - v[2]);
+  const double f0 = double(u[0] - v[0]), f1 = double(u[1] - v[1]), f2 = double(u[2] - v[2]);
+  const double g0 = double(c[0] - v[0]), g1 = double(c[1] - v[1]), g2 = double(c[2] - v[2]);
+  const double ef0 = e1 * f2 - e2 * f1, ef1 = e2 * f0 - e0 * f2, ef2 = e0 * f1 - e1 * f0;
+  const double eg0 = e1 * g2 - e2 * g1, eg1 = e2 * g0 - e0 * g2, eg2 = e0 * g1 - e1 * g0;
+  const double side = ef0 * eg0 + ef1 * eg1 + ef2 * eg2;
   if (side > 0.0) return {7, 5};
-  const double dot = e[0] * f[0] + e[1] * f[1] + e[2] * f[2];
-  const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+  const double dot = e0 * f0 + e1 * f1 + e2 * f2;
+  const double ee = e0 * e0 + e1 * e1 + e2 * e2, ff = f0 * f0 + f1 * f1 + f2 * f2;
   const double norm = std::sqrt(ee * ff);
   const double c75 = 0.25881904510252074 * norm;
   const uint32_t cls = 1 + uint32_t(!(dot > 0.7071067811865476 * norm)) + uint32_t(!(dot > 0.5 * norm)) +

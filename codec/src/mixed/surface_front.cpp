@@ -111,7 +111,7 @@ void SurfaceFront::grow_edges() {
   }
 }
 
-uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
+[[gnu::always_inline]] inline uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
   const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
   const uint32_t id = uint32_t(edges_.size());
   const size_t start = size_t(lo) * 4 + (hi & 3);
@@ -140,7 +140,7 @@ uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
   return id;
 }
 
-void SurfaceFront::link(uint32_t id) {
+[[gnu::always_inline]] inline void SurfaceFront::link(uint32_t id) {
   uint32_t pair = free_links_;
   if (pair != kNoIndex) {
     free_links_ = links_[pair].next[0];
@@ -161,7 +161,7 @@ void SurfaceFront::link(uint32_t id) {
   }
 }
 
-void SurfaceFront::unlink(uint32_t id) {
+[[gnu::always_inline]] inline void SurfaceFront::unlink(uint32_t id) {
   EdgeState& e = edges_[id];
   const uint32_t pair = e.links;
   if (pair == kNoIndex) return;
