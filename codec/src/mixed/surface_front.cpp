@@ -20,28 +20,35 @@ uint32_t bits_for(size_t n) {
 }  // namespace
 
 void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_shift, uint32_t* triangle_buffer) {
-  positions_.reserve(vertices * 3);
-  // Its own table is filled by push_back within the reserve, so data() stays where it is.
-  if (triangle_buffer == nullptr) triangles_.reserve(triangles * 3);
-  external_triangles_ = triangle_buffer != nullptr;
-  triangle_data_ = external_triangles_ ? triangle_buffer : triangles_.data();
-  parents_.reserve(triangles);
-  gates_.reserve(triangles + 64);
-  heads_.reserve(vertices);
-  bucket_next_.reserve(vertices);
   // A closed surface has 1.5 edges a triangle, a surface with a boundary a few more; separate
   // triangles have 3. The table grows (a reallocation copies it: about a
   // tenth of the decode time of a 10^6-triangle grid when the reserve was exactly 1.5).
   const size_t edges = triangles + triangles / 2 + triangles / 8 + 64;
+  const size_t local_slots = vertices * 4 + kLocalWindow;
+  bucket_bits_ = bits_for(vertices + 1);
+  external_triangles_ = triangle_buffer != nullptr;
+  // The block for every table below, each slice rounded to 64 bytes; the gates last, since
+  // only the stack's deepest point is ever touched.
+  arena_.reserve(vertices * 3 * sizeof(int64_t) + (external_triangles_ ? 0 : triangles * 3 * sizeof(uint32_t)) +
+                 triangles * sizeof(uint32_t) + 2 * vertices * sizeof(uint32_t) + edges * sizeof(EdgeState) +
+                 local_slots * sizeof(LocalSlot) + (size_t(1) << bucket_bits_) * sizeof(uint32_t) +
+                 (triangles + 64) * sizeof(Gate) + 10 * 64);
+  positions_.reserve(vertices * 3);
+  // Its own table is filled by push_back within the reserve, so data() stays where it is.
+  if (!external_triangles_) triangles_.reserve(triangles * 3);
+  triangle_data_ = external_triangles_ ? triangle_buffer : triangles_.data();
+  parents_.reserve(triangles);
+  heads_.reserve(vertices);
+  bucket_next_.reserve(vertices);
   edges_.reserve(edges);
   // (Sized exactly, not to a power of 2: at 5M vertices 160 MB instead of 268 MB, all of it
   // written here.)
-  local_.assign(vertices * 4 + kLocalWindow, LocalSlot{0, 0});
+  local_.assign(local_slots, LocalSlot{0, 0});
   slot_bits_ = 4;
   slots_.assign(size_t(1) << slot_bits_, Slot{0, 0});
   search_shift_ = search_shift;
-  bucket_bits_ = bits_for(vertices + 1);
   bucket_heads_.assign(size_t(1) << bucket_bits_, kNoIndex);
+  gates_.reserve(triangles + 64);
 }
 
 size_t SurfaceFront::bucket(int64_t cx, int64_t cy, int64_t cz) const {

@@ -113,12 +113,18 @@ class SurfaceFront {
   // vertex at once was a sixth of the decode).
   void index_pending();
 
-  // The big tables are LargeTables (huge pages: see large_table.h).
-  LargeTable<int64_t> positions_;
-  LargeTable<uint32_t> triangles_, parents_;
+  // The tables sized by reserve() are slices of one block (huge pages for all of them
+  // together: see TableArena in large_table.h); the others, LargeTables.
+  TableArena arena_;
+  template <class T>
+  ArenaTable<T> table() {
+    return ArenaTable<T>(arena_allocator<T>(arena_));
+  }
+  ArenaTable<int64_t> positions_ = table<int64_t>();
+  ArenaTable<uint32_t> triangles_ = table<uint32_t>(), parents_ = table<uint32_t>();
   uint32_t* triangle_data_ = nullptr;  // triangles_, or the buffer given to reserve
   bool external_triangles_ = false;
-  LargeTable<Gate> gates_;  // (reserved: grown by doubling, its copies showed at 10^7 triangles)
+  ArenaTable<Gate> gates_ = table<Gate>();  // (reserved: grown by doubling, its copies showed at 10^7 triangles)
   // Edges are found by (lo, hi) in two tables. The first is laid out by vertex: kLocalWindow
   // slots from 4 lo + (hi mod 4) (4 slots a vertex and a window's overhang, exactly: lo is below
   // the vertex count the header announces), holding hi and edge id + 1 (0 empty), so that the edges of vertices
@@ -130,7 +136,7 @@ class SurfaceFront {
   struct LocalSlot {
     uint32_t hi, id;  // id + 1, 0 empty; a match on hi is confirmed by the edge's lo
   };
-  LargeTable<LocalSlot> local_;
+  ArenaTable<LocalSlot> local_ = table<LocalSlot>();
   struct Slot {
     uint64_t key;
     uint32_t id;
@@ -138,7 +144,7 @@ class SurfaceFront {
   LargeTable<Slot> slots_;
   uint32_t slot_bits_ = 0;
   size_t overflow_ = 0;  // edges in the second table
-  LargeTable<EdgeState> edges_;
+  ArenaTable<EdgeState> edges_ = table<EdgeState>();
   // Front lists: entry 2 * pair + side of a front edge's FrontLinks pair, side 0 in lo's list,
   // 1 in hi's. Pairs are taken when an edge joins the front and given back (a free list chained
   // through next[0]) when it leaves, so the table holds the front, not every edge (links by
@@ -149,13 +155,13 @@ class SurfaceFront {
     uint32_t prev[2], next[2];
     uint32_t lo, hi;
   };
-  LargeTable<uint32_t> heads_;
+  ArenaTable<uint32_t> heads_ = table<uint32_t>();
   LargeTable<FrontLinks> links_;
   uint32_t free_links_ = kNoIndex;
   // Search grid: buckets of a hash of the cell, vertices chained newest first.
   uint32_t search_shift_ = 0;
   uint32_t bucket_bits_ = 0;
-  LargeTable<uint32_t> bucket_heads_, bucket_next_;
+  ArenaTable<uint32_t> bucket_heads_ = table<uint32_t>(), bucket_next_ = table<uint32_t>();
   uint32_t indexed_ = 0;  // vertices filed in the buckets: 0 .. indexed_ - 1
 };
 
