@@ -128,44 +128,6 @@ TEST(PositionCoder, IntegerThirdMatchesTheSpecsBinary64Form) {
     EXPECT_EQ(gencode::mixed::third_rounded(edge), spec(edge)) << edge;
 }
 
-// The lifting steps round with floor(x + 0.5) in binary64 (the spec's form); the coder
-// computes it without a library floor: the same integer on halves, negatives, values near
-// integers and beyond 2^53, where every binary64 is an integer.
-TEST(LocalFrame, RoundHalfUpMatchesTheSpecsFloor) {
-  using gencode::frame_detail::round_half_up;
-  const auto spec = [](double x) { return int64_t(std::floor(x + 0.5)); };
-  for (const double x : {0.0,
-                         -0.0,
-                         0.5,
-                         -0.5,
-                         1.5,
-                         -1.5,
-                         2.5,
-                         -2.5,
-                         0.49999999999999994,
-                         -0.49999999999999994,
-                         1e-300,
-                         -1e-300,
-                         4503599627370495.5,
-                         -4503599627370495.5,
-                         4503599627370497.0,
-                         -4503599627370497.0,
-                         9007199254740993.0,
-                         -9007199254740993.0,
-                         1e18,
-                         -1e18})
-    EXPECT_EQ(round_half_up(x), spec(x)) << x;
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> any(-1e6, 1e6);
-  std::uniform_int_distribution<int64_t> integer(-1000000, 1000000);
-  for (int trial = 0; trial < 1000000; ++trial) {
-    const double x = any(rng), h = double(integer(rng)) + 0.5;  // halves: the ties
-    ASSERT_EQ(round_half_up(x), spec(x)) << x;
-    ASSERT_EQ(round_half_up(h), spec(h)) << h;
-    ASSERT_EQ(round_half_up(std::nextafter(h, 0.0)), spec(std::nextafter(h, 0.0))) << h;
-  }
-}
-
 TEST(LocalFrame, LiftingIsABijectionAndCloseToTheRotation) {
   std::mt19937_64 rng(7);
   std::uniform_int_distribution<int64_t> coord(0, 4095), small(-300, 300);

@@ -25,15 +25,7 @@ struct LocalFrame {
 };
 
 namespace frame_detail {
-// floor(x + 0.5) as an integer, without a library call (floor is one on the x86-64 baseline,
-// which lacks SSE4.1's roundsd): truncation, then one less where it rounded up (negative
-// non-integers). The same value wherever the conversion is defined (|x| < 2^63): beyond 2^53
-// every binary64 is an integer, and below it int64 -> binary64 is exact.
-inline int64_t round_half_up(double x) {
-  const double y = x + 0.5;
-  const int64_t t = int64_t(y);
-  return t - int64_t(double(t) > y);
-}
+inline int64_t round_half_up(double x) { return int64_t(std::floor(x + 0.5)); }
 
 // The rotation in plane (i, j) that takes (vi, vj) onto the +i axis: cos = vi / r, sin = -vj / r.
 inline PlaneRotation aligning(uint32_t i, uint32_t j, double vi, double vj) {
