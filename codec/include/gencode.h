@@ -31,13 +31,15 @@ namespace gencode {
 // labelled with the lowest minor version that has every feature it uses: 0.4 for the classic
 // method, 0.5 when it holds a mixed section (Method::Mixed), 0.6 when a grid is written in
 // binary32 (EncodeOptions::binary32_grids), 0.7 when its mixed section codes residuals on the
-// grid axes (EncodeOptions::axis_residuals), so that streams without them still decode with
-// older decoders.
+// grid axes (EncodeOptions::axis_residuals), 0.8 when it takes their contexts on the previous
+// residuals' magnitudes (EncodeOptions::magnitude_contexts), so that streams without them still
+// decode with older decoders.
 constexpr uint32_t kVersionMajor = 0;
-constexpr uint32_t kVersionMinor = 7;
+constexpr uint32_t kVersionMinor = 8;
 constexpr uint32_t kVersionMinorClassic = 4;
 constexpr uint32_t kVersionMinorMixed = 5;
 constexpr uint32_t kVersionMinorAxisResiduals = 7;
+constexpr uint32_t kVersionMinorMagnitudeContexts = 8;
 
 constexpr uint32_t kMaxDimension = 16;  // ambient dimensions 1..16
 constexpr uint32_t kMinBits = 1;        // quantisation bits per coordinate
@@ -193,6 +195,11 @@ struct EncodeOptions {
   // triangle's frame when that is smaller (format 0.7): height fields, CAD and modelled meshes,
   // whose lattice is axis-aligned, and most scanned ones. Off: streams for 0.5 and 0.6 decoders.
   bool axis_residuals = true;
+  // Let the mixed method take each residual's context on the sizes of the residuals coded
+  // before it for that vertex, when that is smaller (format 0.8): scanned surfaces, whose
+  // prediction errors are large on all axes at once. Off: streams for 0.7 decoders (and, with
+  // axis_residuals off too, for older ones).
+  bool magnitude_contexts = true;
   // An executor for the encoder's independent parts: the two methods' first passes (Auto), the
   // attribute sections, and each attribute's prediction trials. Empty (the default): they run in
   // turn on the calling thread. The stream is the same byte for byte either way.

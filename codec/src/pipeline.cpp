@@ -166,8 +166,8 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   if (try_mixed) mixed_sections.push_back({uint32_t(SectionType::Mixed), {}});
   run_parts(options.parallel_for, 2, [&](size_t part) {
     if (part == 0 && try_mixed)
-      mixed_encode(grid, q.data(), vertex_count, cells, cell_count, options.axis_residuals, mixed_sections[0].bytes,
-                   mixed_order, mixed_cells, mixed_minor);
+      mixed_encode(grid, q.data(), vertex_count, cells, cell_count, options.axis_residuals, options.magnitude_contexts,
+                   mixed_sections[0].bytes, mixed_order, mixed_cells, mixed_minor);
     if (part == 1 && try_classic) {
       kd_bytes.assign(1, kGeometryKdTree);
       kdtree_encode(grid, q.data(), vertex_count, options.context_levels, kd_order, kd_bytes);

@@ -83,7 +83,7 @@ size_t round_trip(const Mesh& m, uint32_t bits = 12) {
   std::vector<uint8_t> stream;
   std::vector<uint32_t> order, reported;
   uint32_t minor = 0;
-  mixed_encode(grid, q.data(), n, m.cells.data(), cells, true, stream, order, reported, minor);
+  mixed_encode(grid, q.data(), n, m.cells.data(), cells, true, true, stream, order, reported, minor);
   MixedHeader header;
   EXPECT_TRUE(mixed_read_header(stream.data(), stream.size(), n, Limits{}, header));
   EXPECT_EQ(header.cell_count, cells);
@@ -270,7 +270,7 @@ TEST(MixedCoder, HostileSectionsFailCleanly) {
   std::vector<uint8_t> stream;
   std::vector<uint32_t> order, reported;
   uint32_t minor = 0;
-  mixed_encode(grid, q.data(), n, m.cells.data(), cells, true, stream, order, reported, minor);
+  mixed_encode(grid, q.data(), n, m.cells.data(), cells, true, true, stream, order, reported, minor);
   std::vector<uint32_t> out_q(n * 3), out_c(cells * 3);
   // Every truncation fails with a message.
   for (size_t len = 0; len < stream.size(); ++len) {
@@ -312,7 +312,8 @@ TEST(MixedMethod, ThroughThePublicApiWithAttributes) {
   for (const Method method : {Method::Mixed, Method::Auto, Method::Classic}) {
     EncodeOptions options;
     options.method = method;
-    options.axis_residuals = false;  // the labels below: without 0.7 features (see HeightFieldTakesAxisResiduals)
+    // The labels below: without 0.7 and 0.8 features (see HeightFieldTakesAxisResiduals).
+    options.axis_residuals = options.magnitude_contexts = false;
     EncodeResult enc;
     ASSERT_TRUE(encode(in, options, enc));
     if (method != Method::Auto) {
@@ -396,6 +397,7 @@ TEST(MixedMethod, HeightFieldTakesAxisResiduals) {
   const size_t n = m.vertices(), cells = m.cells.size() / 3;
   EncodeOptions axes, frame;
   axes.method = frame.method = Method::Mixed;
+  axes.magnitude_contexts = frame.magnitude_contexts = false;  // the labels: 0.7 and 0.6
   frame.axis_residuals = false;
   EncodeResult a, f;
   ASSERT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, axes, a));
@@ -411,6 +413,44 @@ TEST(MixedMethod, HeightFieldTakesAxisResiduals) {
   ASSERT_TRUE(decode(f.stream.data(), f.stream.size(), df));
   EXPECT_EQ(da.grid_coords, df.grid_coords);  // the traversal does not depend on the mode
   EXPECT_EQ(da.cells, df.cells);
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LE(std::abs(da.positions[i * 3 + k] - m.coords[a.order[i] * 3 + k]), 0.5 * ia.grid.step + 1e-6);
+}
+
+// Magnitude contexts (format 0.8): a height field sampled with a scan's noise (displacements in
+// random directions whose size varies from calm to rough regions: large on every axis at once)
+// takes them, and decodes to what its 0.7 twin decodes to.
+TEST(MixedMethod, ScanNoiseTakesMagnitudeContexts) {
+  Mesh m = grid_mesh(40, 0.05);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (size_t v = 0; v < m.vertices(); ++v) {
+    double u[3], norm = 0;
+    for (double& c : u) c = unit(rng) - 0.5, norm += c * c;
+    const double x = m.coords[v * 3], y = m.coords[v * 3 + 1];
+    const double region = 0.01 * (0.05 + std::pow(std::sin(12 * x + 8 * y), 8));
+    const double length = -region * std::log(1.0 - unit(rng));
+    for (int k = 0; k < 3; ++k) m.coords[v * 3 + k] += length * u[k] / std::sqrt(norm);
+  }
+  const size_t n = m.vertices(), cells = m.cells.size() / 3;
+  EncodeOptions with, without;
+  with.method = without.method = Method::Mixed;
+  without.magnitude_contexts = false;
+  EncodeResult a, b;
+  ASSERT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, with, a));
+  ASSERT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, without, b));
+  StreamInfo ia, ib;
+  ASSERT_TRUE(read_stream_info(a.stream.data(), a.stream.size(), ia));
+  ASSERT_TRUE(read_stream_info(b.stream.data(), b.stream.size(), ib));
+  EXPECT_EQ(ia.version_minor, kVersionMinorMagnitudeContexts);
+  EXPECT_LE(ib.version_minor, kVersionMinorAxisResiduals);
+  EXPECT_LT(a.stream.size(), b.stream.size());
+  DecodedMesh da, db;
+  ASSERT_TRUE(decode(a.stream.data(), a.stream.size(), da));
+  ASSERT_TRUE(decode(b.stream.data(), b.stream.size(), db));
+  EXPECT_EQ(da.grid_coords, db.grid_coords);  // only the residuals' contexts differ
+  EXPECT_EQ(da.cells, db.cells);
   for (size_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k)
       EXPECT_LE(std::abs(da.positions[i * 3 + k] - m.coords[a.order[i] * 3 + k]), 0.5 * ia.grid.step + 1e-6);

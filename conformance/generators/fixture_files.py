@@ -21,6 +21,11 @@ def arguments(doc):
     return os.path.abspath(args.gencode), os.path.abspath(args.out)
 
 
+def content(text):
+    """A dump without its version line: what two labels of one stream share."""
+    return [line for line in text.split(b"\n") if not line.startswith(b"version ")]
+
+
 class Fixtures:
     """Writes fixtures under out/SUITE/valid and out/SUITE/invalid (SUITE: streams, attributes,
     gltf), and reads committed ones from conformance/."""
@@ -63,6 +68,18 @@ class Fixtures:
         assert expect in r.stderr.decode(), (name, r.stderr.decode())
         open(path[: -len(ext)] + ".err", "w").write(expect)
         self.written.append((suite, "invalid", name, ext, data, expect))
+
+    def encode_mesh(self, name, points, triangles, *extra):
+        """The stream of a triangle mesh (points, 0-based triangles) by the mixed method at 10 bits
+        without a checksum, with `extra` encoder options."""
+        src = os.path.join(self.tmp, name + ".obj")
+        with open(src, "w") as f:
+            f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in points)
+            f.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in triangles)
+        stream_path = os.path.join(self.tmp, name + ".gnc")
+        subprocess.run([self.gencode, "encode", src, stream_path, "--bits", "10", "--method", "mixed",
+                        "--no-checksum", "--quiet", *extra], check=True)
+        return open(stream_path, "rb").read()
 
     def refusal(self, data):
         """The reference decoder's error text for data, or None when it decodes."""

@@ -4,61 +4,29 @@
 extension_spec/bitstream.md, "New apex" and "Axis residuals"), and only those
 (`streams/valid/axis_residuals_*`): run from the repository root after a build,
     python3 conformance/generators/make_axis_residual_fixtures.py build/gltf_tool/gencode [--out DIR]
-Each mesh is written by the reference encoder twice: by default (it must pick an axis mode, and
-label the stream 0.7) and with --no-axis-residuals (a frame mode, labelled 0.6); both must decode
+Each mesh is written by the reference encoder twice: with --no-magnitude-contexts (it must pick an
+axis mode, and label the stream 0.7) and with --no-axis-residuals (a frame mode, labelled 0.6); both must decode
 to the same content. The meshes are chosen for the decoder's branches: a height field (the normal
 along z), the six faces of a subdivided box (the normal along each axis, both signs), an octahedron's
 faces (|n| equal on all three axes: the tie rule) and a sliver of collinear points (a zero normal).
 Modes the encoder does not pick on them are written by editing the mode byte of the box stream (a
 stream that decodes is valid whatever wrote it: its expected output is the reference decoder's)."""
-import math, os, subprocess
+import math
 
-from fixture_files import Fixtures, arguments
-from stream_container import build, parse, read_varint
+from fixture_files import Fixtures, arguments, content
+from stream_container import mixed_mode_at
 
 gencode, out = arguments(__doc__)
 fixtures = Fixtures(gencode, out)
-tmp = fixtures.tmp
-
-
-def content(text):
-    """A dump without its version line: what two labels of one stream share."""
-    return [line for line in text.split(b"\n") if not line.startswith(b"version ")]
-
-
-def encode(name, points, triangles, *extra):
-    src = os.path.join(tmp, name + ".obj")
-    with open(src, "w") as f:
-        f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in points)
-        f.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in triangles)
-    stream_path = os.path.join(tmp, name + ".gnc")
-    subprocess.run([gencode, "encode", src, stream_path, "--bits", "10", "--method", "mixed", "--no-checksum",
-                    "--quiet", *extra], check=True)
-    return open(stream_path, "rb").read()
-
-
-def mode_at(stream):
-    """(offset of the prediction mode byte in the stream, its value)."""
-    _, sections = parse(stream)
-    start = len(stream) - sum(len(p) for _, p in sections)
-    for t, p in sections:
-        if t == 4:
-            pos = 1  # method
-            for _ in range(5):  # cell_size, cell_count, front_vertices, rest_vertices, irregular_cells
-                _, pos = read_varint(p, pos)
-            pos += 2  # flags, search_shift
-            return start + pos, p[pos]
-        start += len(p)
-    raise AssertionError("no mixed section")
 
 
 def pair(name, points, triangles):
     """The stream in its axis mode (checked) and its frame twin; returns the axis stream."""
-    axes = encode(name, points, triangles)
-    frame = encode(name + "_frame", points, triangles, "--no-axis-residuals")
-    _, mode = mode_at(axes)
+    axes = fixtures.encode_mesh(name, points, triangles, "--no-magnitude-contexts")  # 0.7 streams (0.8 adds magnitudes)
+    frame = fixtures.encode_mesh(name + "_frame", points, triangles, "--no-axis-residuals")
+    _, mode = mixed_mode_at(axes)
     assert mode & 8 and axes[5] == 7, (name, mode, axes[5])
-    assert not mode_at(frame)[1] & 8 and frame[5] == 6, name
+    assert not mixed_mode_at(frame)[1] & 8 and frame[5] == 6, name
     assert len(axes) < len(frame), (name, len(axes), len(frame))
     text = fixtures.valid("streams", "axis_residuals_" + name, axes)
     twin = fixtures.valid("streams", "axis_residuals_" + name + "_in_the_frame", frame)
@@ -154,7 +122,7 @@ for y in range(side - 1):
 pair("octahedron_ties_and_a_sliver", points, octa)
 
 # The axis modes the encoder did not pick above, by editing the box stream's mode byte.
-at, picked = mode_at(box_stream)
+at, picked = mixed_mode_at(box_stream)
 for mode in range(8, 16):
     if mode == picked:
         continue

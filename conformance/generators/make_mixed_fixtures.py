@@ -279,7 +279,7 @@ invalid("mixed_unknown_method", edit_field(src, "method", 1), "mixed section: un
 invalid("mixed_cell_size_4", edit_field(src, "cell_size", 4), "mixed section: cells of 4 vertices (3 expected)")
 invalid("mixed_unknown_flags", edit_field(src, "flags", 2), "mixed section: unknown flags")
 invalid("mixed_search_shift_31", edit_field(src, "search_shift", 31), "mixed section: search shift above 30")
-invalid("mixed_prediction_mode_16", edit_field(src, "prediction_mode", 16), "mixed section: unknown prediction mode")
+invalid("mixed_prediction_mode_32", edit_field(src, "prediction_mode", 32), "mixed section: unknown prediction mode")
 invalid("mixed_more_positions_than_vertices",
         edit_field(src, "rest_vertices", values["rest_vertices"] + 30), "mixed section: more positions than vertices")
 invalid("mixed_more_irregular_cells_than_cells",

@@ -74,3 +74,18 @@ def with_checksum(head, sections):
     """The stream of these sections followed by a checksum section over all of it."""
     body = build(head, list(sections) + [(CHECKSUM, b"\0\0\0\0")])[:-4]
     return body + crc32c(body).to_bytes(4, "little")
+
+
+def mixed_mode_at(stream):
+    """(offset of the mixed section's prediction mode byte in the stream, its value)."""
+    _, sections = parse(stream)
+    start = len(stream) - sum(len(p) for _, p in sections)
+    for t, p in sections:
+        if t == 4:
+            pos = 1  # method
+            for _ in range(5):  # cell_size, cell_count, front_vertices, rest_vertices, irregular_cells
+                _, pos = read_varint(p, pos)
+            pos += 2  # flags, search_shift
+            return start + pos, p[pos]
+        start += len(p)
+    raise AssertionError("no mixed section")

@@ -66,9 +66,7 @@ const OptionRow kOptions[] =
         {{"--bits", "--position-bits", "-qp"},
          kConnectivity | kAttributeBench,
          true,
-         [](Context& c) {
-  return bits_value(c.name, c.value, 1, c.encode().bits, c.error);
-         }},
+         [](Context& c) { return bits_value(c.name, c.value, 1, c.encode().bits, c.error); }},
         {{"--context-levels"},
          kEncode | kBench,
          true,
@@ -78,37 +76,49 @@ const OptionRow kOptions[] =
   c.encode().context_levels = uint32_t(n);
   return true;
          }},
-                {{"--method"},
-                 kConnectivity,
-                 true,
-                 [](Context& c) { return parse_method(c.value, c.encode().method, c.error); }},
-                {{"--prior"},
-                 kConnectivity,
-                 true,
-                 [](Context& c) { return parse_prior(c.value, c.encode().connectivity.prior, c.error); }},
-                {{"--range"},
-                 kConnectivity,
-                 true,
-                 [](Context& c) { return parse_range_kind(c.value, c.encode().connectivity.range_kind, c.error); }},
-                {{"--range-precision"},
-                 kConnectivity,
-                 true,
-                 [](Context& c) {
+        {{"--method"},
+         kConnectivity,
+         true,
+         [](Context& c) { return parse_method(c.value, c.encode().method, c.error); }},
+        {{"--prior"},
+         kConnectivity,
+         true,
+         [](Context& c) { return parse_prior(c.value, c.encode().connectivity.prior, c.error); }},
+        {{"--range"},
+         kConnectivity,
+         true,
+         [](Context& c) { return parse_range_kind(c.value, c.encode().connectivity.range_kind, c.error); }},
+        {{"--range-precision"},
+         kConnectivity,
+         true,
+         [](Context& c) {
   gencode::ConnectivityOptions& k = c.encode().connectivity;
   return parse_range_precision(c.value, k.range_precision, k.range_step, c.error, &c.o.note);
-                 }},
-    {{"--weld"}, kConnectivity, false, [](Context& c) { return c.encode().weld = true; }},
-    // The stream's integrity check (a checksum section, on by default): 6 bytes per stream.
+         }},
+                {{"--weld"}, kConnectivity, false, [](Context& c) { return c.encode().weld = true; }},
+                // The stream's integrity check (a checksum section, on by default): 6 bytes per stream.
     {{"--no-checksum"}, kConnectivity, false, [](Context& c) { return c.encode().checksum = false, true; }},
-    // Streams as format 0.5 wrote them: grids in binary64 (16 bytes more per stream), the mixed
-    // method's residuals in the frame; 0.5 decoders read them, and the conformance generators use
-    // it for their older fixtures.
+                // Streams as format 0.5 wrote them: grids in binary64 (16 bytes more per stream), the mixed
+    // method's residuals in the frame and on the normal's contexts; 0.5 decoders read them, and
+    // the conformance generators use it for their older fixtures.
     {{"--binary64-grids"},
      kConnectivity,
      false,
-     [](Context& c) { return c.encode().binary32_grids = false, c.encode().axis_residuals = false, true; }},
-    // Streams for 0.6 decoders: the mixed method's residuals in the frame only (0.7 adds axes).
-    {{"--no-axis-residuals"}, kConnectivity, false, [](Context& c) { return c.encode().axis_residuals = false, true; }},
+     [](Context& c) {
+  gencode::EncodeOptions& e = c.encode();
+  return e.binary32_grids = e.axis_residuals = e.magnitude_contexts = false, true;
+     }},
+    // Streams for 0.6 decoders: the mixed method's residuals in the frame only (0.7 adds axes),
+    // on the normal's contexts (0.8 adds magnitudes).
+    {{"--no-axis-residuals"},
+     kConnectivity,
+     false,
+     [](Context& c) { return c.encode().axis_residuals = c.encode().magnitude_contexts = false, true; }},
+    // Streams for 0.7 decoders: the mixed method's residuals on the normal's contexts only.
+    {{"--no-magnitude-contexts"},
+     kConnectivity,
+     false,
+     [](Context& c) { return c.encode().magnitude_contexts = false, true; }},
     // glTF: the attributes' bits, with Draco's meanings and spellings.
     {{"--normal-bits", "-qn"}, kCompress, true, attribute_bits<&CompressOptions::normal_bits, 2>},
     {{"--texcoord-bits", "-qt"}, kCompress, true, attribute_bits<&CompressOptions::texcoord_bits, 1>},

@@ -11,6 +11,7 @@
 #endif
 
 #include "byte_io.h"
+#include "hot_inline.h"
 #include "kdtree_coder.h"
 #include "message.h"
 #include "mixed/coding_sides.h"
@@ -27,11 +28,13 @@ using namespace mixed;
 
 constexpr uint32_t kMixedMethodSurface = 0;
 // The prediction mode byte: bits 0-1 the blend toward the regular apex in quarters, bit 2 the
-// adaptive choice among the candidate predictions.
+// adaptive choice among the candidate predictions, bit 3 axis residuals, bit 4 magnitude
+// contexts.
 constexpr uint32_t kBlendMask = 3;
 constexpr uint32_t kAdaptivePrediction = 4;
-constexpr uint32_t kAxisResiduals = 8;  // format 0.7: residuals on the grid axes, not in the frame
-constexpr uint32_t kMaxPredictionMode = 15;
+constexpr uint32_t kAxisResiduals = 8;       // format 0.7: residuals on the grid axes, not in the frame
+constexpr uint32_t kMagnitudeContexts = 16;  // format 0.8: the residuals' contexts on the previous ones' sizes
+constexpr uint32_t kMaxPredictionMode = 31;
 constexpr uint32_t kScoreBins = 8;     // 0..7, and kScoreBins: no front neighbour
 constexpr uint32_t kSeedContexts = 3;  // seed vertex 0, 1, 2
 
@@ -54,7 +57,7 @@ struct FrontModels {
   return s;
 }
 
-[[gnu::always_inline]] inline u128 squared_distance(const int64_t* p, const int64_t* q) {
+GENCODE_HOT u128 squared_distance(const int64_t* p, const int64_t* q) {
   const int64_t d0 = p[0] - q[0], d1 = p[1] - q[1], d2 = p[2] - q[2];
   const uint64_t m0 = uint64_t(d0 < 0 ? -d0 : d0), m1 = uint64_t(d1 < 0 ? -d1 : d1), m2 = uint64_t(d2 < 0 ? -d2 : d2);
   // The whole sum in 64 bits when every difference is below 2^31 (3 squares below 2^62 each:
@@ -69,12 +72,14 @@ struct FrontModels {
 // The comparisons hold for every t up to the first that fails: the count stops there, and
 // t |b - a|^2 is a shift (a 128-bit multiply each was a tenth of the front's decode time).
 inline uint32_t score_bin(u128 d2, u128 len2) {
+#ifndef GENCODE_SMALL_DECODER
   if ((d2 >> 59) == 0 && (len2 >> 56) == 0) {  // the same in 64 bits: no shift overflows
     const uint64_t d16 = uint64_t(d2) << 4;
     uint32_t bin = 0;
     for (uint64_t l = uint64_t(len2); bin < kScoreBins - 1 && d16 >= l; l <<= 1) ++bin;
     return bin;
   }
+#endif
   const u128 d16 = d2 << 4;
   uint32_t bin = 0;
   for (u128 l = len2; bin < kScoreBins - 1 && d16 >= l; l <<= 1) ++bin;
@@ -94,6 +99,7 @@ struct Candidate {
 // its speed does not show.
 void sort_candidates(std::vector<Candidate>& c) {
   const size_t n = c.size();
+#ifndef GENCODE_SMALL_DECODER
   if (n <= 8) {  // most lists (a gate's front neighbours: two or three): an insertion sort
     for (size_t i = 1; i < n; ++i) {
       const Candidate x = c[i];
@@ -103,6 +109,7 @@ void sort_candidates(std::vector<Candidate>& c) {
     }
     return;
   }
+#endif
   auto sift_down = [&c](size_t root, size_t end) {
     for (size_t child; (child = 2 * root + 1) < end; root = child) {
       if (child + 1 < end && c[child] < c[child + 1]) ++child;
@@ -203,7 +210,7 @@ class FrontPass {
         front_triangles_(front_triangles),
         oracle_(oracle),
         positions_(prediction_mode & kBlendMask, (prediction_mode & kAdaptivePrediction) != 0,
-                   (prediction_mode & kAxisResiduals) != 0) {
+                   (prediction_mode & kAxisResiduals) != 0, (prediction_mode & kMagnitudeContexts) != 0) {
     static_assert(sizeof(FrontModels) / sizeof(BitModel) <= kMaxRecordedModels, "recorded model indices are 15-bit");
     if constexpr (Side::recording) side_.record.models = &models_.more[0];  // the first of the models
   }
@@ -560,7 +567,8 @@ size_t position_cost(const SurfaceFront& front, const PositionSample& sample, ui
   std::vector<uint8_t> scratch;
   RangeEncoder enc(scratch);
   EncodeSide side{enc};
-  PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0, (mode & kAxisResiduals) != 0);
+  PositionCoder<EncodeSide> coder(mode & kBlendMask, (mode & kAdaptivePrediction) != 0, (mode & kAxisResiduals) != 0,
+                                  (mode & kMagnitudeContexts) != 0);
   for (size_t i = 0; i < sample.setups.size(); ++i) {
     // (A new run starts with the models as the previous run left them, as before.)
     const int64_t* q = front.position(sample.vertices[i]);
@@ -572,19 +580,24 @@ size_t position_cost(const SurfaceFront& front, const PositionSample& sample, ui
 }
 
 // The prediction mode that codes the sampled new vertices smallest (ties: the adaptive mode
-// without blend, then the lowest), among the frame's 8 modes and, when allowed, the axes' 8.
+// without blend, then the lowest), among the frame's 8 modes and, when allowed, the axes' 8;
+// then the winner with magnitude contexts, when allowed (they change only the contexts, not
+// which prediction wins: one trial more, not 16).
 // (Deciding the axes first and trying the blends with the winner only, 9 trials, lost 1% on a
 // glTF corpus asset: codec/notes/mixed-method.md, "Axis residuals".)
-uint32_t choose_prediction_mode(const SurfaceFront& front, const PositionSample& sample, bool axis_residuals) {
+uint32_t choose_prediction_mode(const SurfaceFront& front, const PositionSample& sample, bool axis_residuals,
+                                bool magnitude_contexts) {
   const uint32_t first = kAdaptivePrediction;
   uint32_t best = first;
   size_t best_cost = position_cost(front, sample, first);
-  const uint32_t last = axis_residuals ? kMaxPredictionMode : kAxisResiduals - 1;
+  const uint32_t last = axis_residuals ? kAxisResiduals * 2 - 1 : kAxisResiduals - 1;
   for (uint32_t mode = 0; mode <= last; ++mode) {
     if (mode == first) continue;
     const size_t cost = position_cost(front, sample, mode);
     if (cost < best_cost) best = mode, best_cost = cost;
   }
+  if (magnitude_contexts && position_cost(front, sample, best | kMagnitudeContexts) < best_cost)
+    best |= kMagnitudeContexts;
   return best;
 }
 
@@ -595,7 +608,7 @@ void replay_front(const FrontRecord& record, const SurfaceFront& front,
                   RangeEncoder& enc) {
   EncodeSide side{enc};
   PositionCoder<EncodeSide> positions(mode & kBlendMask, (mode & kAdaptivePrediction) != 0,
-                                      (mode & kAxisResiduals) != 0);
+                                      (mode & kAxisResiduals) != 0, (mode & kMagnitudeContexts) != 0);
   size_t other = 0, vertex = 0;
   PositionSetup setup;
   for (const uint16_t entry : record.bits) {
@@ -628,8 +641,8 @@ void replay_front(const FrontRecord& record, const SurfaceFront& front,
 }  // namespace
 
 void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
-                  size_t cell_count, bool axis_residuals, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
-                  std::vector<uint32_t>& decoded_cells, uint32_t& version_minor) {
+                  size_t cell_count, bool axis_residuals, bool magnitude_contexts, std::vector<uint8_t>& out,
+                  std::vector<uint32_t>& order, std::vector<uint32_t>& decoded_cells, uint32_t& version_minor) {
   out.clear();
   // Weld the referenced vertices by grid position.
   // The tables by vertex and by cell are LargeTables (huge pages, large_table.h): at 10^7
@@ -727,10 +740,12 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   uint32_t prediction_mode = 0;
   {
     const PositionSample sample(front, oracle.new_vertices);
-    const uint32_t mode = choose_prediction_mode(front, sample, axis_residuals);
+    const uint32_t mode = choose_prediction_mode(front, sample, axis_residuals, magnitude_contexts);
     replay_front(record, front, oracle.new_vertices, sample, mode, enc);
     prediction_mode = mode;
-    version_minor = (mode & kAxisResiduals) != 0 ? kVersionMinorAxisResiduals : kVersionMinorMixed;
+    version_minor = (mode & kMagnitudeContexts) != 0 ? kVersionMinorMagnitudeContexts
+                    : (mode & kAxisResiduals) != 0   ? kVersionMinorAxisResiduals
+                                                     : kVersionMinorMixed;
   }
   LargeTable<uint16_t>().swap(record.bits);
   LargeTable<EncoderOracle::NewVertex>().swap(oracle.new_vertices);

@@ -33,7 +33,8 @@ struct MixedHeader {
   uint32_t flags = 0;            // bit 0: some position has several copies
   uint32_t search_shift = 0;     // log2 of the near-vertex search grid's cell side
   uint32_t prediction_mode = 0;  // bits 0-1: quarters of the way from the parallelogram to the
-                                 // regular apex; bit 2: adaptive choice among the predictions
+                                 // regular apex; bit 2: adaptive choice among the predictions;
+                                 // bit 3: axis residuals (0.7); bit 4: magnitude contexts (0.8)
   uint64_t kdtree_bytes = 0;
   size_t kdtree_offset = 0;  // from the start of the section
   size_t front_offset = 0;
@@ -50,11 +51,12 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
 // grid_coords: vertex_count * 3 grid coordinates in INPUT order; cells: cell_count triangles of
 // input vertex indices. order[i] receives the input index of decoded vertex i; decoded_cells
 // the cells exactly as the decoder returns them (decoded vertex indices, decoding order).
-// axis_residuals: whether the prediction modes with residuals on the grid axes (format 0.7) may
-// be chosen; version_minor receives the lowest minor version the section needs.
+// axis_residuals, magnitude_contexts: whether the prediction modes with residuals on the grid
+// axes (format 0.7), with magnitude contexts (format 0.8) may be chosen; version_minor receives
+// the lowest minor version the section needs.
 void mixed_encode(const Quantization& grid, const uint32_t* grid_coords, size_t vertex_count, const uint32_t* cells,
-                  size_t cell_count, bool axis_residuals, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
-                  std::vector<uint32_t>& decoded_cells, uint32_t& version_minor);
+                  size_t cell_count, bool axis_residuals, bool magnitude_contexts, std::vector<uint8_t>& out,
+                  std::vector<uint32_t>& order, std::vector<uint32_t>& decoded_cells, uint32_t& version_minor);
 
 // Decodes vertex_count points (grid_coords, vertex_count * 3) and header.cell_count triangles
 // (cells, cell_count * 3) from a mixed section. Either output may be null when unwanted.

@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "gencode.h"
+#include "hot_inline.h"
 #include "mixed/local_frame.h"
 #include "mixed/residual_coder.h"
 
@@ -29,6 +30,15 @@ inline uint32_t bit_length(uint64_t v) { return v == 0 ? 0 : 64u - uint32_t(__bu
 
 // A bumpy region (a large normal residual) has large tangential residuals too.
 inline uint32_t normal_bin(int64_t w) { return std::min(bit_length(uint64_t(w < 0 ? -w : w)), kNormalBins - 1); }
+
+// Magnitude contexts (prediction mode bit 4, format 0.8): the third residual's context is the
+// bit length of |first| + |second| (0 .. 5+) instead of the first's class. A vertex the
+// prediction missed misses it on every axis: on scanned surfaces the two tangential errors grow
+// together, which the normal's 3 classes alone do not see (codec/notes/mixed-method.md,
+// "Magnitude contexts"). |w| <= 2^33 each, so the sum cannot overflow.
+constexpr uint32_t kMagnitudeClasses = 6;
+inline uint64_t magnitude(int64_t w) { return uint64_t(w < 0 ? -w : w); }
+inline uint32_t magnitude_class(uint64_t m) { return std::min(bit_length(m), kMagnitudeClasses - 1); }
 
 inline uint32_t length_bin(const int64_t* a, const int64_t* b) {
   uint64_t m = 0;
@@ -54,8 +64,7 @@ struct FrontGap {
 
 // (Scalars, not arrays, and inlined: both calls of a gate then overlap, and the differences
 // stay in registers; as a loop over arrays it was a tenth of the decode.)
-[[gnu::always_inline]] inline FrontGap front_gap(const int64_t* v, const int64_t* w, const int64_t* u,
-                                                 const int64_t* c) {
+GENCODE_HOT FrontGap front_gap(const int64_t* v, const int64_t* w, const int64_t* u, const int64_t* c) {
   const double e0 = double(w[0] - v[0]), e1 = double(w[1] - v[1]), e2 = double(w[2] - v[2]);
   const double f0 = double(u[0] - v[0]), f1 = double(u[1] - v[1]), f2 = double(u[2] - v[2]);
   const double g0 = double(c[0] - v[0]), g1 = double(c[1] - v[1]), g2 = double(c[2] - v[2]);
@@ -155,7 +164,8 @@ inline void setup_position(const int64_t* pa, const int64_t* pb, const int64_t* 
 template <class Side>
 class PositionCoder {
  public:
-  PositionCoder(uint32_t blend, bool adaptive, bool axes) : blend_(blend), adaptive_(adaptive), axes_(axes) {}
+  PositionCoder(uint32_t blend, bool adaptive, bool axes, bool magnitudes)
+      : blend_(blend), adaptive_(adaptive), axes_(axes), magnitudes_(magnitudes) {}
   bool axes() const { return axes_; }
   uint32_t blend() const { return blend_; }
 
@@ -195,8 +205,11 @@ class PositionCoder {
       }
     }
     for (uint32_t r = 0; r < 3; ++r) {
-      const uint32_t ctx =
-          r == 0 ? lbin : kLengthBins + ((r - 1) * kNormalBins + normal_bin(w[0])) * kLengthBins + lbin;
+      uint32_t ctx = lbin;
+      if (r == 1 || (r == 2 && !magnitudes_))
+        ctx = kLengthBins + ((r - 1) * kNormalBins + normal_bin(w[0])) * kLengthBins + lbin;
+      else if (r == 2)
+        ctx = kLengthBins * (1 + kNormalBins) + magnitude_class(magnitude(w[0]) + magnitude(w[1])) * kLengthBins + lbin;
       if (!side.residual(residuals_[ctx], w[r])) return Status::failure("mixed section: corrupt residual");
       if (w[r] > kMaxFrameResidual || w[r] < -kMaxFrameResidual)
         return Status::failure("mixed section: residual out of range");
@@ -236,9 +249,11 @@ class PositionCoder {
   const uint32_t blend_;
   const bool adaptive_;
   const bool axes_;
+  const bool magnitudes_;
   PredictorChoice choice_;
-  // [normal: length bin] [along, across: normal residual's bin, length bin]
-  ResidualModels residuals_{kLengthBins + 2 * kNormalBins * kLengthBins};
+  // [normal: length bin] [along, across: normal residual's bin, length bin]; with magnitudes
+  // the third residual's [the first two's magnitude class, length bin] after them instead.
+  ResidualModels residuals_{kLengthBins * (1 + kNormalBins + kMagnitudeClasses)};
 };
 
 }  // namespace gencode::mixed

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "hot_inline.h"
+
 namespace gencode {
 
 namespace {
@@ -118,7 +120,7 @@ void SurfaceFront::grow_edges() {
   }
 }
 
-[[gnu::always_inline]] inline uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
+GENCODE_HOT uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
   const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
   const uint32_t id = uint32_t(edges_.size());
   const size_t start = size_t(lo) * 4 + (hi & 3);
@@ -147,7 +149,7 @@ void SurfaceFront::grow_edges() {
   return id;
 }
 
-[[gnu::always_inline]] inline void SurfaceFront::link(uint32_t id) {
+GENCODE_HOT void SurfaceFront::link(uint32_t id) {
   uint32_t pair = free_links_;
   if (pair != kNoIndex) {
     free_links_ = links_[pair].next[0];
@@ -168,7 +170,7 @@ void SurfaceFront::grow_edges() {
   }
 }
 
-[[gnu::always_inline]] inline void SurfaceFront::unlink(uint32_t id) {
+GENCODE_HOT void SurfaceFront::unlink(uint32_t id) {
   EdgeState& e = edges_[id];
   const uint32_t pair = e.links;
   if (pair == kNoIndex) return;
