@@ -14,7 +14,6 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(GENCODE_WASM_OPT "-O2" CACHE STRING "Optimisation level of the wasm build (-O2, -O3, -Os, -Oz)")
 option(GENCODE_WASM_SIMD "Compile with -msimd128" OFF)
-set(GENCODE_WASM_MALLOC "emmalloc" CACHE STRING "Emscripten allocator (emmalloc, dlmalloc)")
 
 # As the native build (../CMakeLists.txt): bit-exact float arithmetic, no contraction.
 add_compile_options(-ffp-contract=off -fno-fast-math -fno-exceptions -fno-rtti)
@@ -38,6 +37,9 @@ if(GENCODE_WASM_NONTRAPPING_FPTOINT)
   add_compile_options(-mnontrapping-fptoint)
   add_link_options(-mnontrapping-fptoint)
 endif()
+# The range coder's models all zero bytes when new (codec/src/range_coder.h): their tables are
+# cleared by memory.fill, not by a loop of stores (most of a small stream's decode in V8).
+add_compile_definitions(GENCODE_ZEROED_MODELS)
 set(CMAKE_CXX_FLAGS_RELEASE "")
 set(CMAKE_C_FLAGS_RELEASE "")
 
@@ -68,11 +70,11 @@ list(REMOVE_DUPLICATES codec_includes)
 set(exports _gc_limits _gc_input _gc_error _gc_table _gc_outputs _gc_version _gc_is_core _gc_decode)
 string(REPLACE ";" "," exports "${exports}")
 set(link_options --no-entry -sSTANDALONE_WASM=1 -sEXPORTED_FUNCTIONS=${exports} -sALLOW_MEMORY_GROWTH=1
-  -sMAXIMUM_MEMORY=4GB -sINITIAL_MEMORY=1MB -sTOTAL_STACK=256KB -sMALLOC=${GENCODE_WASM_MALLOC} -sFILESYSTEM=0
+  -sMAXIMUM_MEMORY=4GB -sINITIAL_MEMORY=1MB -sTOTAL_STACK=256KB -sMALLOC=none -sFILESYSTEM=0
   -sERROR_ON_UNDEFINED_SYMBOLS=1)
 
 # The full module: every stream.
-add_executable(gencode_decoder src/cpp/gencode_wasm.cpp ${codec_sources})
+add_executable(gencode_decoder src/cpp/gencode_wasm.cpp src/cpp/arena.cpp ${codec_sources})
 target_include_directories(gencode_decoder PRIVATE ${codec_includes})
 target_compile_options(gencode_decoder PRIVATE ${GENCODE_WASM_OPT})
 set_target_properties(gencode_decoder PROPERTIES SUFFIX ".wasm")
@@ -96,17 +98,30 @@ set(GENCODE_WASM_CORE_OPT "-O2;-fno-unroll-loops;-fno-vectorize;SHELL:-mllvm -in
   CACHE STRING "Compile options of the core module")
 # The wrapper and the connectivity header (each run once per stream) with almost no inlining:
 # 200 bytes less.
-set(core_cold src/cpp/gencode_wasm.cpp ${codec_dir}/src/connectivity/header.cpp)
+set(core_cold src/cpp/gencode_wasm.cpp src/cpp/arena.cpp ${codec_dir}/src/connectivity/header.cpp)
 list(REMOVE_ITEM core_sources ${codec_dir}/src/connectivity/header.cpp)
 add_library(gencode_core_cold OBJECT ${core_cold})
 target_include_directories(gencode_core_cold PRIVATE ${codec_includes})
 target_compile_options(gencode_core_cold PRIVATE -O2 -fno-unroll-loops -fno-vectorize "SHELL:-mllvm -inline-threshold=5")
-add_executable(gencode_core src/cpp/classic_connectivity_stub.cpp ${core_sources} $<TARGET_OBJECTS:gencode_core_cold>)
+# The two files whose loops the mixed method's decode spends its time in (the front pass, the
+# attribute loop) with -O2's loop unrolling: 6 to 10% faster in node for about 650 bytes brotli;
+# unrolling everywhere was no faster and 550 bytes more, -O2 for the mixed coder 1,400 more.
+set(core_unrolled mixed/mixed_coder.cpp attribute_coder.cpp)
+list(TRANSFORM core_unrolled PREPEND ${codec_dir}/src/)
+list(REMOVE_ITEM core_sources ${core_unrolled})
+add_library(gencode_core_unrolled OBJECT ${core_unrolled})
+target_include_directories(gencode_core_unrolled PRIVATE ${codec_includes})
+set(core_unrolled_opt ${GENCODE_WASM_CORE_OPT})
+list(REMOVE_ITEM core_unrolled_opt -fno-unroll-loops)
+target_compile_options(gencode_core_unrolled PRIVATE ${core_unrolled_opt})
+add_executable(gencode_core src/cpp/classic_connectivity_stub.cpp ${core_sources} $<TARGET_OBJECTS:gencode_core_cold>
+  $<TARGET_OBJECTS:gencode_core_unrolled>)
 target_include_directories(gencode_core PRIVATE ${codec_includes})
 target_compile_options(gencode_core PRIVATE ${GENCODE_WASM_CORE_OPT})
 # Size-first choices in the codec's sources (codec/src/range_coder.h): the same decoding.
 target_compile_definitions(gencode_core PRIVATE GENCODE_SMALL_DECODER)
 target_compile_definitions(gencode_core_cold PRIVATE GENCODE_SMALL_DECODER)
+target_compile_definitions(gencode_core_unrolled PRIVATE GENCODE_SMALL_DECODER)
 set_target_properties(gencode_core PROPERTIES SUFFIX ".wasm")
 # binaryen's -Oz run until it converges: 140 bytes less.
 target_link_options(gencode_core PRIVATE -Oz -sBINARYEN_EXTRA_PASSES=--converge ${link_options})

@@ -15,10 +15,26 @@ namespace gencode {
 
 // Probability that the next bit is 0, in units of 2^-16, and how many bits it has seen.
 // The adaptation shift grows with the count (fast learning first, stable estimates later).
+#ifdef GENCODE_ZEROED_MODELS
+// The WebAssembly builds (web/CMakeLists.txt): p0 held xor 2^15, so that a new model is all zero
+// bytes and a table of them (the mixed coder's residual contexts: 64 KB per stream) is cleared by
+// one memset, memory.fill, instead of a loop of stores, which V8 runs several times slower than
+// native code runs its vectorised one (most of a small stream's decode).
+struct BitModel {
+  uint16_t p0_xor = 0;
+  uint16_t count = 0;
+};
+#define GENCODE_MODEL_P0(m) uint32_t((m).p0_xor ^ 0x8000u)
+#define GENCODE_SET_MODEL_P0(m, p) ((m).p0_xor = uint16_t((p) ^ 0x8000u))
+#else
 struct BitModel {
   uint16_t p0 = 1u << 15;
   uint16_t count = 0;
 };
+// (Macros, not functions: the native build's code stays exactly what it was.)
+#define GENCODE_MODEL_P0(m) (m).p0
+#define GENCODE_SET_MODEL_P0(m, p) ((m).p0 = uint16_t(p))
+#endif
 
 constexpr uint32_t kProbBits = 16;
 constexpr uint32_t kMaxAdaptShift = 7;
@@ -33,9 +49,9 @@ inline uint32_t adapt_shift(uint32_t count) {
 // mispredict about half the time in the hot loops.
 inline void adapt(BitModel& m, uint32_t bit) {
   const uint32_t s = adapt_shift(m.count);
-  const uint32_t p = m.p0;
+  const uint32_t p = GENCODE_MODEL_P0(m);
   const uint32_t up = p + ((65536u - p) >> s), down = p - (p >> s);
-  m.p0 = uint16_t(bit ? down : up);
+  GENCODE_SET_MODEL_P0(m, bit ? down : up);
   m.count = uint16_t(m.count + (m.count < 255));
 }
 
@@ -48,7 +64,7 @@ class RangeEncoder {
   explicit RangeEncoder(std::vector<uint8_t>& out) : out_(out) {}
   // Inline: it is the encoders' innermost call; the rare byte output stays out of line.
   inline void encode(BitModel& m, uint32_t bit) {
-    const uint32_t bound = (range_ >> kProbBits) * m.p0;
+    const uint32_t bound = (range_ >> kProbBits) * GENCODE_MODEL_P0(m);
     if (bit == 0) {
       range_ = bound;
     } else {
@@ -89,7 +105,7 @@ class RangeDecoder {
   // every section but the connectivity section's method 1, kVirtualZeros there).
   RangeDecoder(const uint8_t* data, size_t size, uint32_t virtual_zeros = 0);
   inline uint32_t decode(BitModel& m) {
-    const uint64_t bound = (range_ >> kProbBits) * m.p0;
+    const uint64_t bound = (range_ >> kProbBits) * GENCODE_MODEL_P0(m);
     const uint32_t bit = code_ >= bound;
     code_ -= bit ? bound : 0;
     range_ = bit ? range_ - bound : bound;

@@ -3,11 +3,11 @@
 // exceptions, no file system: the module imports almost nothing, so the JS side instantiates it
 // itself, the same way in browsers, workers and node.
 //
-// The caller copies a stream into the input buffer from gc_input (kept between calls) and calls
-// gc_decode, which reads the header once into a table of float64 words (layout below) and then,
-// unless only the header is wanted, decodes every wanted output into buffers this module
-// allocates and keeps for the next call. On failure it returns 0 and gc_error() is the
-// decoder's message.
+// The caller copies a stream into the input buffer from gc_input and calls gc_decode, which
+// reads the header once into a table of float64 words (layout below) and then, unless only the
+// header is wanted, decodes every wanted output into buffers that stay valid until the next
+// gc_input, which gives back everything a call allocated (arena.cpp). On failure it returns 0
+// and gc_error() is the decoder's message.
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -19,29 +19,24 @@
 // Defined by classic_connectivity_stub.cpp in the core module (1), weak here for the full one.
 extern "C" __attribute__((weak)) int gc_is_core() { return 0; }
 
+void arena_reset();  // arena.cpp
+
 namespace {
-std::string g_error;
+// The last refusal's message: not a std::string, whose buffer would be in the arena that the
+// next call empties.
+char g_error[1024];
 double g_table[16 + 2 * gencode::kMaxDimension + 8 * 256];
 double g_limits[6];
 // gc_decode's output pointers: [0] positions [1] grid coordinates [2] cells [3 + k] attribute k.
 void* g_outputs[3 + 256];
-// The input and the outputs: grown when a stream needs more, else reused (a malloc and a free
-// per call and per output were a tenth of a small stream's decode in node).
-struct Buffer {
-  uint8_t* data = nullptr;
-  size_t capacity = 0;
-  uint8_t* reserve(size_t n) {
-    if (n > capacity) {
-      std::free(data);
-      // With a quarter more, a series of growing streams reallocates a few times only.
-      capacity = n <= SIZE_MAX - n / 4 ? n + n / 4 : n;
-      data = static_cast<uint8_t*>(std::malloc(capacity));
-      if (!data) capacity = 0;
-    }
-    return data;
-  }
-};
-Buffer g_input, g_output;
+uint8_t* g_input = nullptr;
+
+int fail(const std::string& message) {
+  const size_t n = message.size() < sizeof g_error - 1 ? message.size() : sizeof g_error - 1;
+  std::memcpy(g_error, message.data(), n);
+  g_error[n] = 0;
+  return 0;
+}
 
 gencode::Limits limits_from(const double* l) {
   gencode::Limits limits;
@@ -62,13 +57,17 @@ extern "C" {
 
 // The limits' 6 words (gencode::Limits' field order), written by the caller.
 double* gc_limits() { return g_limits; }
-const char* gc_error() { return g_error.c_str(); }
+const char* gc_error() { return g_error; }
 double* gc_table() { return g_table; }
 void** gc_outputs() { return g_outputs; }
 uint32_t gc_version() { return gencode::kVersionMajor * 1000 + gencode::kVersionMinor; }
 // The input buffer, for a stream of n bytes (and what follows it: gc_decode's ids); null when
-// the memory cannot grow so far.
-uint8_t* gc_input(size_t n) { return g_input.reserve(n ? n : 1); }
+// the memory cannot grow so far. It starts a call: everything the previous one allocated, its
+// outputs too, is given back (arena.cpp).
+uint8_t* gc_input(size_t n) {
+  arena_reset();
+  return g_input = static_cast<uint8_t*>(std::malloc(n ? n : 1));
+}
 
 // Reads the header and the section table, and fills a table of float64 words (every integer
 // is exact):
@@ -87,10 +86,10 @@ uint8_t* gc_input(size_t n) { return g_input.reserve(n ? n : 1); }
 int gc_decode(size_t size, const double* limits, uint32_t want, const double* ids, uint32_t id_count) {
   const gencode::Limits l = limits_from(limits);
   gencode::StreamInfo info;
-  gencode::Status st = gencode::read_stream_info(g_input.data, size, info, l);
-  if (!st) return g_error = st.message, 0;
+  gencode::Status st = gencode::read_stream_info(g_input, size, info, l);
+  if (!st) return fail(st.message);
   const size_t count = 3 + info.attributes.size();
-  if (count > 3 + 256) return g_error = "more than 256 attributes", 0;
+  if (count > 3 + 256) return fail("more than 256 attributes");
   const uint32_t d = info.grid.dimension;
   double* t = g_table;
   t[0] = info.version_major, t[1] = info.version_minor, t[2] = info.flags;
@@ -127,8 +126,9 @@ int gc_decode(size_t size, const double* limits, uint32_t want, const double* id
   };
   uint64_t total = 0;
   for (size_t k = 0; k < count; ++k) total += bytes(k) + 1 ? bytes(k) : 0;
-  uint8_t* base = total < (uint64_t(1) << 32) - (uint64_t(1) << 24) ? g_output.reserve(size_t(total)) : nullptr;
-  if (!base) return g_error = gencode::failure({"cannot allocate ", total, " bytes of output"}).message, 0;
+  uint8_t* base =
+      total < (uint64_t(1) << 32) - (uint64_t(1) << 24) ? static_cast<uint8_t*>(std::malloc(size_t(total))) : nullptr;
+  if (!base) return fail(gencode::failure({"cannot allocate ", total, " bytes of output"}).message);
   for (size_t k = 0; k < count; ++k) {
     const uint64_t n = bytes(k);
     g_outputs[k] = n + 1 ? base : nullptr;
@@ -139,8 +139,8 @@ int gc_decode(size_t size, const double* limits, uint32_t want, const double* id
   targets.grid_coords = static_cast<uint32_t*>(g_outputs[1]);
   targets.cells = static_cast<uint32_t*>(g_outputs[2]);
   targets.attribute_outputs.assign(g_outputs + 3, g_outputs + count);
-  st = gencode::decode_into(g_input.data, info, targets, l);
-  if (!st) return g_error = st.message, 0;
+  st = gencode::decode_into(g_input, info, targets, l);
+  if (!st) return fail(st.message);
   return 1;
 }
 
