@@ -77,6 +77,8 @@ export interface DecodeOptions {
   cells?: boolean;
   /** true (all), false (none), or the attribute ids wanted. */
   attributes?: boolean | number[];
+  /** The arrays as views of one fresh ArrayBuffer (one allocation per call): faster for small streams. */
+  sharedBuffer?: boolean;
 }
 
 export type Bytes = ArrayBuffer | ArrayBufferView;

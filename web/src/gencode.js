@@ -271,6 +271,8 @@ export class Decoder {
    * @param {boolean} [options.positions=true]
    * @param {boolean} [options.cells=true]
    * @param {boolean|number[]} [options.attributes=true]  true, false, or the ids wanted
+   * @param {boolean} [options.sharedBuffer=false]  the arrays as views of one fresh ArrayBuffer
+   *   (one allocation per call, not one per array: faster for small streams)
    * @returns {{ info: object, positions: Float32Array|null, gridCoords: Uint32Array|null,
    *   cells: Uint32Array|null, attributes: Array<object> }} positions: vertexCount x dimension,
    *   cells: cellCount x cellSize vertex indices (null for a point set), attributes: the info's
@@ -298,8 +300,10 @@ export class Decoder {
       const buf = x.memory.buffer;
       const o = new Uint32Array(buf, this._outputsPtr, 3 + info.attributes.length);
       const values = info.vertexCount * info.dimension;
-      // Fresh copies, not views of the module's memory (the next call reuses it).
-      const copy = (T, p, count) => (p ? new T(buf, p, count).slice() : null);
+      // Fresh copies, not views of the module's memory (the next call reuses it); with
+      // sharedBuffer, views of one copy of the outputs' block (one ArrayBuffer, not one each).
+      const t = this._t, at = t[14], one = options.sharedBuffer && buf.slice(at, at + t[15]);
+      const copy = (T, p, count) => (p ? (one ? new T(one, p - at, count) : new T(buf, p, count).slice()) : null);
       return {
         info,
         positions: copy(Float32Array, o[0], values),

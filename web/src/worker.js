@@ -21,7 +21,7 @@ async function onMessage(msg) {
     const { attribute, ...plain } = mesh;
     const transfer = [];
     for (const a of [plain.positions, plain.gridCoords, plain.cells, ...plain.attributes.map((x) => x.array)])
-      if (a) transfer.push(a.buffer);
+      if (a && !transfer.includes(a.buffer)) transfer.push(a.buffer); // once (options.sharedBuffer)
     post({ id, ok: true, mesh: plain }, transfer);
   } catch (e) {
     post({ id, ok: false, name: e && e.name, message: e && e.message ? e.message : String(e) });

@@ -119,3 +119,19 @@ test('each decode gives its own arrays: later decodes (larger, smaller, other li
   assert.deepEqual(one.attributes[0].array, b.attributes[0].array);
   assert.ok(decoder.decode(large, { attributes: [String(ids[0])] }).attributes.every((x) => x.array === null));
 });
+
+test('sharedBuffer: the same arrays as views of one fresh ArrayBuffer, which later decodes leave as they were', async () => {
+  for (const [name, under] of [['full', decoder], ['core', core]])
+  for (const path of [...fixtures('streams', 'valid'), ...fixtures('attributes', 'valid')]) {
+    const bytes = readFileSync(path);
+    await under.prepare(bytes);
+    const want = canonicalDump(under.decode(bytes, { gridCoords: true }));
+    const got = under.decode(bytes, { gridCoords: true, sharedBuffer: true });
+    assert.equal(canonicalDump(got), want, `${name}: ${path}`);
+    const arrays = [got.positions, got.gridCoords, got.cells, ...got.attributes.map((a) => a.array)].filter(Boolean);
+    assert.equal(new Set(arrays.map((a) => a.buffer)).size, 1, `${name}: ${path}: one buffer`);
+    assert.ok(arrays.every((a) => a.buffer !== (under._full || under)._x.memory.buffer), 'not the module memory');
+    under.decode(bytes, { sharedBuffer: true });
+    assert.equal(canonicalDump(got), want, `${name}: ${path}: left as it was`);
+  }
+});

@@ -29,6 +29,9 @@ test(`the worker pool (${module} module) decodes as the main thread does`, async
       want.attributes.forEach((a) => assert.deepEqual(got.attribute(a.id).array, a.array));
       assert.ok(b.length > 0, 'the caller keeps its bytes');
     });
+    // One buffer for all of a stream's arrays: transferred once.
+    const shared = await pool.decode(files[0], { sharedBuffer: true });
+    assert.deepEqual(shared.positions, decoder.decode(files[0]).positions);
     const bad = readFileSync(join(repoDir, 'conformance/streams/invalid/bad_magic.gnc'));
     await assert.rejects(pool.decode(bad), (e) => e instanceof GencodeError && /bad magic/.test(e.message));
   } finally {

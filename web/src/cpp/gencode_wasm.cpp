@@ -75,7 +75,8 @@ uint8_t* gc_input(size_t n) {
 //  [6] step  [7] cell_size  [8] cell_count  [9] attribute count A  [10] header_bytes
 //  [11] total_bytes  [12] connectivity sections (the classic method's cells, which the core
 //  module does not decode: src/cpp/classic_connectivity_stub.cpp)  [13] 1 in the core module
-//  [14..15] unused  [16 .. 16+D) origin  [16+D .. 16+2D) extent
+//  [14] the outputs' address and [15] their bytes (one block, in the order of gc_outputs; set
+//  by a decode)  [16 .. 16+D) origin  [16+D .. 16+2D) extent
 //  then A records of 8 words: id kind components type normalized bits output_bytes section
 // limits: null (the codec's defaults) or 6 words in gencode::Limits' field order. Then, unless
 // want has bit 16 (the header only) or the core module meets a connectivity section (returns 2:
@@ -129,6 +130,7 @@ int gc_decode(size_t size, const double* limits, uint32_t want, const double* id
   uint8_t* base =
       total < (uint64_t(1) << 32) - (uint64_t(1) << 24) ? static_cast<uint8_t*>(std::malloc(size_t(total))) : nullptr;
   if (!base) return fail(gencode::failure({"cannot allocate ", total, " bytes of output"}).message);
+  t[14] = double(reinterpret_cast<uintptr_t>(base)), t[15] = double(total);
   for (size_t k = 0; k < count; ++k) {
     const uint64_t n = bytes(k);
     g_outputs[k] = n + 1 ? base : nullptr;
