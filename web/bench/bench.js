@@ -2,7 +2,7 @@
 // Decode speed of the WebAssembly decoder (in node and in headless Chromium) against the native
 // decoder, on the same streams, in process, measured in interleaved rounds after warm-up:
 //   node web/bench/bench.js [--module core|full] [--repeats ROUNDS] [--warmup W] [--batch-ms MS] [--stat min|median]
-//                           [--no-browser] [--check] [STREAM.gnc ...]
+//                           [--no-browser] [--check] [--shared-buffer] [STREAM.gnc ...]
 // Without files: the GEncode streams of every corpus glTF asset (`gencode compress`, default
 // options; one row per asset, its primitives' streams decoded one after the other) and, when the
 // shared corpus is there, three large scanned surfaces (`gencode encode --bits 14`). The native
@@ -24,6 +24,8 @@ const warmup = Number(opt('--warmup', 3));
 const browser = !flag('--no-browser');
 // --check: exit status 1 when a row is above the goal (for scripts).
 const check = flag('--check');
+// --shared-buffer: decode(bytes, { sharedBuffer: true }), the arrays as views of one ArrayBuffer.
+const decodeOptions = flag('--shared-buffer') ? { sharedBuffer: true } : {};
 // The wasm build: the full module, or the core one (which hands the streams with a
 // connectivity section to the full module, loaded before timing).
 const wasmModule = opt('--module', 'full');
@@ -109,7 +111,7 @@ async function nodeDecoder(rows) {
   const batch = rows.map(() => 1);
   const once = (i) => {
     const t = cpuMs();
-    for (let k = 0; k < batch[i]; k++) for (const b of bytes[i]) decoder.decode(b);
+    for (let k = 0; k < batch[i]; k++) for (const b of bytes[i]) decoder.decode(b, decodeOptions);
     return (cpuMs() - t) / batch[i];
   };
   for (let w = 0; w < warmup; w++) rows.forEach((_, i) => { batch[i] = Math.max(1, Math.ceil(runMs / Math.max(once(i), 1e-4))); });
@@ -122,7 +124,7 @@ async function chromiumDecoder(rows) {
   const server = await startServer({ '/': webDir, '/bench-data/': work });
   const b = await launchBrowser();
   const page = await b.newPage();
-  await page.goto(server.url + 'bench/bench.html?module=' + wasmModule);
+  await page.goto(server.url + 'bench/bench.html?module=' + wasmModule + (decodeOptions.sharedBuffer ? '&shared=1' : ''));
   await page.waitForFunction('window.ready === true');
   await page.evaluate((u) => window.load(u), rows.map((r) => r.files.map((f) => '/bench-data/' + basename(f))));
   const cdp = await page.createCDPSession();
@@ -175,7 +177,7 @@ const pad = (s, n) => String(s).padStart(n);
 const ratioNode = rows.map((_, i) => inNode[i] / native[i]), ratioChromium = rows.map((_, i) => inChromium[i] / native[i]);
 const mark = (x) => (x > goal ? ' >' + goal : '');
 const fmt = (x) => (x < 0.1 ? x.toFixed(4) : x.toFixed(3));
-console.log(`module: ${wasmModule}; decode CPU time per stream group, ms (per row: the ${stat === 'median' ? 'median' : 'best'} over ${repeats} rounds of the best of ${inner} runs, ` +
+console.log(`module: ${wasmModule}${decodeOptions.sharedBuffer ? ', sharedBuffer' : ''}; decode CPU time per stream group, ms (per row: the ${stat === 'median' ? 'median' : 'best'} over ${repeats} rounds of the best of ${inner} runs, ` +
   `a run at least ${runMs} ms; ${warmup} warm-up runs); ratio = wasm / native, marked when above ${goal}`);
 console.log(`${'stream'.padEnd(28)}${pad('bytes', 8)}${pad('native', 9)}${pad('node', 9)}${pad('ratio', 10)}${pad('chromium', 10)}${pad('ratio', 10)}`);
 rows.forEach((r, i) => {
