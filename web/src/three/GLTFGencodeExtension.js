@@ -127,7 +127,8 @@ export class GLTFGencodeExtension {
     try {
       // A core-module decoder loads the full module here when the stream needs it.
       if (this.decoder.prepare) await this.decoder.prepare(bytes);
-      mesh = await this.decoder.decode(bytes, { limits: this.options.limits });
+      // One ArrayBuffer for all of a primitive's arrays (each its own view): one allocation, not one each.
+      mesh = await this.decoder.decode(bytes, { limits: this.options.limits, sharedBuffer: true });
     } catch (e) {
       throw new Error(`${where} ${e && e.message}`);
     }
