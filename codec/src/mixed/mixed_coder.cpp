@@ -98,76 +98,140 @@ void sort_candidates(std::vector<Candidate>& c) {
   }
 }
 
-// What the encoder knows: the welded regular triangles, each edge's triangles, and which
-// triangles and positions the front has reached.
+// What the encoder knows: the welded regular triangles (the input's cells through `welded_of`),
+// each edge's triangles, and which triangles and positions the front has reached.
 struct EncoderOracle {
   const uint32_t* grid = nullptr;       // welded positions' grid coordinates
-  LargeTable<uint32_t> triangles;       // welded ids, 3 per regular triangle
-  LargeTable<uint32_t> input_triangle;  // regular triangle -> input cell index
-  // Each welded edge's triangles, as (higher end, triangle) pairs bucketed by the lower end and
-  // sorted in each bucket; the first pair of an edge holds the edge's cursor (the pairs before
-  // it are decoded triangles). One record a pair, so that a lookup touches few cache lines.
+  const uint32_t* cells = nullptr;      // the input's cells
+  const uint32_t* welded_of = nullptr;  // input vertex -> welded id
+  size_t triangle_count = 0;            // regular triangles
+  // Regular triangle -> input cell, empty when every cell is regular (triangle t is then cell t:
+  // 4 bytes a triangle not written).
+  LargeTable<uint32_t> input_triangle;
+  // Each welded edge's triangles, as pairs bucketed by the lower end and sorted in each bucket
+  // by (higher end, triangle). A pair holds what the front pass asks of its triangle (the apex
+  // across the edge, the orientation), so that a triangle costs one pair and no row of a
+  // triangle table (a cache line a triangle at addresses that follow the input's order while
+  // the front spirals). The edge's cursor (the pairs before it are decoded triangles) lives in
+  // its first pair once that pair's triangle is decoded: `side` kNoIndex, `apex` the cursor.
   struct EdgePair {
-    uint32_t hi, triangle, cursor;
+    uint32_t hi;
+    uint32_t side;  // triangle << 1, | 1 when the triangle holds the directed edge lo -> hi
+    uint32_t apex;  // the triangle's vertex off the edge
+    EdgePair() {}   // (left unwritten by a resize: build writes every pair)
+    EdgePair(uint32_t h, uint32_t s, uint32_t a) : hi(h), side(s), apex(a) {}
   };
-  LargeTable<EdgePair> pairs;   // the big tables: LargeTables (large_table.h)
-  LargeTable<size_t> lo_start;  // the pairs of lower end v: lo_start[v] .. lo_start[v + 1]
-  LargeTable<uint8_t> decoded;
+  LargeTable<EdgePair> pairs;     // the big tables: LargeTables (large_table.h)
+  LargeTable<uint32_t> lo_start;  // the pairs of lower end v: lo_start[v] .. lo_start[v + 1]
+  // A bit a triangle: read by triangle index, in the input's order, so kept small enough for
+  // the cache (1.25 MB at 10^7 triangles; a byte a triangle was 10 MB).
+  LargeTable<uint64_t> decoded;
   LargeTable<uint32_t> front_index;       // welded id -> front vertex (kNoIndex: not reached)
   LargeTable<uint32_t> welded_of_front;   // front vertex -> welded id
   LargeTable<uint32_t> decoded_triangle;  // front triangle -> regular triangle
   // Every new vertex the front created, to replay the position coding with other modes: what
-  // its setup is computed from (the gate a, b, c, the front neighbours at a and b with their gap
-  // bins) and its own front index, 28 bytes. The setup itself (PositionSetup, 240 bytes: 1.2 GB
-  // at 10^7 triangles, first touched while recording) is computed again when the vertex is coded.
+  // its setup is computed from, 16 bytes: the front triangle it is the apex of (which holds the
+  // gate a, b and the vertex, its parent the gate's c), the front neighbours at a and b with
+  // their gap bins. The setup itself (PositionSetup, 240 bytes: 1.2 GB at 10^7 triangles, first
+  // touched while recording) is computed again when the vertex is coded.
   struct NewVertex {
-    uint32_t a, b, c, pn, nn, apex;  // front vertices; pn, nn kNoIndex: none
+    uint32_t triangle;
+    uint32_t pn, nn;  // front vertices, kNoIndex: none
     uint8_t bin_a, bin_b;
+    uint8_t flipped;  // the triangle is (a, b, apex), else (b, a, apex)
+    uint32_t apex(const SurfaceFront& front) const { return front.triangle(triangle)[2]; }
   };
   LargeTable<NewVertex> new_vertices;
   size_t seed_cursor = 0;
+  // The last triangle next_triangle found: its apex (welded) and whether it holds the gate's
+  // directed edge a -> b.
+  uint32_t next_apex = kNoIndex, next_flipped = 0;
+  uint64_t gate_length_sum = 0;  // for search_shift_for
+  size_t reached = 0;            // welded ids in regular triangles
 
-  void build(size_t welded_count) {
-    const size_t n = triangles.size() / 3;
-    // A counting sort on the lower end (linear), then each vertex's few pairs sorted.
+  size_t cell(uint32_t t) const { return input_triangle.empty() ? t : input_triangle[t]; }
+  void welded_triangle(uint32_t t, uint32_t* w) const {
+    const uint32_t* c = cells + cell(t) * 3;
+    for (int k = 0; k < 3; ++k) w[k] = welded_of[c[k]];
+  }
+  bool is_decoded(size_t t) const { return (decoded[t >> 6] >> (t & 63) & 1) != 0; }
+  void set_decoded(size_t t) { decoded[t >> 6] |= uint64_t(1) << (t & 63); }
+
+  // From the cells, in two passes over them (no table of welded triangles): the regular
+  // triangles' edges counted by lower end, then placed (a counting sort, linear), then each
+  // vertex's few pairs sorted. Irregular cells (two corners welded together) go to `irregular`.
+  void build(size_t cell_count, size_t welded_count, std::vector<uint32_t>& irregular) {
     lo_start.assign(welded_count + 1, 0);
-    for (uint32_t t = 0; t < n; ++t)
-      for (uint32_t s = 0; s < 3; ++s)
-        ++lo_start[size_t(std::min(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3])) + 1];
-    for (size_t v = 0; v < welded_count; ++v) lo_start[v + 1] += lo_start[v];
-    pairs.resize(n * 3);
-    {
-      std::vector<size_t> fill(lo_start.begin(), lo_start.end() - 1);
-      for (uint32_t t = 0; t < n; ++t)
-        for (uint32_t s = 0; s < 3; ++s) {
-          const uint32_t u = triangles[t * 3 + s], v = triangles[t * 3 + (s + 1) % 3];
-          pairs[fill[std::min(u, v)]++] = {std::max(u, v), t, 0};
+    front_index.assign(welded_count, kNoIndex);  // (marks the reached ids first)
+    for (uint32_t c = 0; c < cell_count; ++c) {
+      const uint32_t w[3] = {welded_of[cells[c * 3]], welded_of[cells[c * 3 + 1]], welded_of[cells[c * 3 + 2]]};
+      if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) {
+        if (input_triangle.empty() && irregular.empty()) {  // the first: triangle t is no longer cell t
+          input_triangle.reserve(cell_count);
+          for (uint32_t t = 0; t < c; ++t) input_triangle.push_back(t);
         }
+        irregular.push_back(c);
+        continue;
+      }
+      if (!irregular.empty()) input_triangle.push_back(c);
+      for (uint32_t s = 0; s < 3; ++s) {
+        const uint32_t u = w[s], v = w[(s + 1) % 3];
+        ++lo_start[std::min(u, v)];
+        if (front_index[u] == kNoIndex) front_index[u] = 0, ++reached;
+        const uint32_t *p = grid + size_t(u) * 3, *q = grid + size_t(v) * 3;
+        uint32_t m = 0;
+        for (int i = 0; i < 3; ++i) m = std::max(m, p[i] > q[i] ? p[i] - q[i] : q[i] - p[i]);
+        gate_length_sum += m;
+      }
     }
-    for (size_t v = 0; v < welded_count; ++v)
-      std::sort(
-          pairs.begin() + ptrdiff_t(lo_start[v]), pairs.begin() + ptrdiff_t(lo_start[v + 1]),
-          [](const EdgePair& x, const EdgePair& y) { return x.hi != y.hi ? x.hi < y.hi : x.triangle < y.triangle; });
-    decoded.assign(n, 0);
-    front_index.assign(welded_count, kNoIndex);
+    std::fill(front_index.begin(), front_index.end(), kNoIndex);
+    triangle_count = cell_count - irregular.size();
+    // lo_start[v]: the end of v's pairs, then (each pair placed before it) their start.
+    for (size_t v = 0; v < welded_count; ++v) lo_start[v + 1] += lo_start[v];
+    pairs.resize(triangle_count * 3);
+    for (uint32_t t = uint32_t(triangle_count); t-- > 0;) {  // backwards: each bucket in triangle order
+      uint32_t w[3];
+      welded_triangle(t, w);
+      for (uint32_t s = 0; s < 3; ++s) {
+        const uint32_t u = w[s], v = w[(s + 1) % 3];
+        pairs[--lo_start[std::min(u, v)]] = EdgePair(std::max(u, v), t << 1 | uint32_t(u < v), w[(s + 2) % 3]);
+      }
+    }
+    // By higher end, stably (a bucket holds a few pairs: an insertion sort).
+    for (size_t v = 0; v < welded_count; ++v) {
+      EdgePair* const begin = pairs.data() + lo_start[v];
+      EdgePair* const end = pairs.data() + lo_start[v + 1];
+      for (EdgePair* i = begin + 1; i < end; ++i) {
+        const EdgePair x = *i;
+        EdgePair* j = i;
+        for (; j > begin && (j - 1)->hi > x.hi; --j) *j = *(j - 1);
+        *j = x;
+      }
+    }
+    decoded.assign((triangle_count + 63) / 64, 0);
   }
 
   // The next triangle on edge (a, b) of welded ids that the front has not decoded, in the order
-  // of the triangles' indices.
+  // of the triangles' indices (next_apex and next_flipped: its apex, its orientation).
   uint32_t next_triangle(uint32_t a, uint32_t b) {
     const uint32_t lo = std::min(a, b), hi = std::max(a, b);
-    const auto begin = pairs.begin() + ptrdiff_t(lo_start[lo]), end = pairs.begin() + ptrdiff_t(lo_start[lo + 1]);
-    const auto first = std::lower_bound(begin, end, hi, [](const EdgePair& x, uint32_t h) { return x.hi < h; });
-    if (first == end) return kNoIndex;
-    uint32_t& cursor = first->cursor;
-    for (auto i = first + cursor; i < end && i->hi == hi; ++i, ++cursor)
-      if (!decoded[i->triangle]) return i->triangle;
-    return kNoIndex;
+    EdgePair* const end = pairs.data() + lo_start[lo + 1];
+    EdgePair* const first =
+        std::lower_bound(pairs.data() + lo_start[lo], end, hi, [](const EdgePair& x, uint32_t h) { return x.hi < h; });
+    if (first == end || first->hi != hi) return kNoIndex;
+    EdgePair* i = first->side == kNoIndex ? first + first->apex : first;
+    for (; i < end && i->hi == hi && is_decoded(i->side >> 1); ++i) {
+    }
+    if (i != first) first->side = kNoIndex, first->apex = uint32_t(i - first);
+    if (i == end || i->hi != hi) return kNoIndex;
+    next_apex = i->apex;
+    next_flipped = uint32_t((a < b) == ((i->side & 1) != 0));
+    return i->side >> 1;
   }
 
   uint32_t next_seed() {
-    while (seed_cursor < decoded.size() && decoded[seed_cursor]) ++seed_cursor;
-    return seed_cursor < decoded.size() ? uint32_t(seed_cursor) : kNoIndex;
+    while (seed_cursor < triangle_count && is_decoded(seed_cursor)) ++seed_cursor;
+    return seed_cursor < triangle_count ? uint32_t(seed_cursor) : kNoIndex;
   }
 };
 
@@ -223,15 +287,8 @@ class FrontPass {
   // A triangle across gate (a, b) of triangle `parent` (opposite c).
   Status attach(uint32_t parent, uint32_t edge, uint32_t a, uint32_t b, uint32_t c, uint32_t input) {
     uint32_t flipped = 0, apex_welded = kNoIndex;
-    if constexpr (Side::encoding) {
-      const uint32_t* w = &oracle_->triangles[size_t(input) * 3];
-      const uint32_t wa = oracle_->welded_of_front[a], wb = oracle_->welded_of_front[b];
-      // Consistent orientation: the input triangle holds the directed edge b -> a.
-      for (uint32_t s = 0; s < 3; ++s) {
-        if (w[s] == wa && w[(s + 1) % 3] == wb) flipped = 1;
-        if (w[s] != wa && w[s] != wb) apex_welded = w[s];
-      }
-    }
+    // (Consistent orientation: the input triangle holds the directed edge b -> a.)
+    if constexpr (Side::encoding) flipped = oracle_->next_flipped, apex_welded = oracle_->next_apex;
     flipped = side_.bit(models_.flipped, flipped);
     const int64_t* pa = front_.position(a);
     const int64_t* pb = front_.position(b);
@@ -278,7 +335,8 @@ class FrontPass {
         // Coded when the record is replayed, in the mode chosen then, from a setup computed
         // then (the front's positions do not change).
         side_.position();
-        oracle_->new_vertices.push_back({a, b, c, pn, nn, front_.vertex_count(), uint8_t(bin_a), uint8_t(bin_b)});
+        oracle_->new_vertices.push_back(
+            {front_.triangle_count(), pn, nn, uint8_t(bin_a), uint8_t(bin_b), uint8_t(flipped)});
       } else {
         const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
         const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
@@ -303,7 +361,7 @@ class FrontPass {
     const uint32_t tuple[3] = {flipped ? a : b, flipped ? b : a, apex};
     if (!front_.add_triangle(tuple, parent, edge)) return Status::failure("mixed section: a triangle on a closed edge");
     if constexpr (Side::encoding) {
-      oracle_->decoded[input] = 1;
+      oracle_->set_decoded(input);
       oracle_->decoded_triangle.push_back(input);
     }
     return Status::success();
@@ -368,11 +426,10 @@ class FrontPass {
   // A new component: three vertices, each an existing one (by index) or a new position coded
   // from the previous seed's first vertex, the seed's first, the middle of its first two.
   Status seed() {
-    uint32_t input = kNoIndex;
-    const uint32_t* w = nullptr;
+    uint32_t input = kNoIndex, w[3] = {0, 0, 0};
     if constexpr (Side::encoding) {
       input = oracle_->next_seed();
-      w = &oracle_->triangles[size_t(input) * 3];
+      oracle_->welded_triangle(input, w);
     }
     uint32_t tuple[3];
     for (uint32_t j = 0; j < 3; ++j) {
@@ -414,7 +471,7 @@ class FrontPass {
       return Status::failure("mixed section: a seed triangle on a closed edge");
     std::copy(front_.position(tuple[0]), front_.position(tuple[0]) + 3, last_seed_);
     if constexpr (Side::encoding) {
-      oracle_->decoded[input] = 1;
+      oracle_->set_decoded(input);
       oracle_->decoded_triangle.push_back(input);
     }
     return Status::success();
@@ -435,18 +492,9 @@ class FrontPass {
 // The search grid's cell: about the mean gate length (the bit length of the mean of the
 // triangles' largest coordinate differences), so that the 27 cells around a prediction hold
 // the front a few edges around it.
-uint32_t search_shift_for(const uint32_t* grid, const LargeTable<uint32_t>& triangles) {
-  const size_t n = triangles.size() / 3;
+// (The sum is EncoderOracle::gate_length_sum, over the n regular triangles' edges.)
+uint32_t search_shift_for(uint64_t sum, size_t n) {
   if (n == 0) return 0;
-  uint64_t sum = 0;
-  for (size_t t = 0; t < n; ++t)
-    for (uint32_t s = 0; s < 3; ++s) {
-      const uint32_t* p = grid + size_t(triangles[t * 3 + s]) * 3;
-      const uint32_t* q = grid + size_t(triangles[t * 3 + (s + 1) % 3]) * 3;
-      uint32_t m = 0;
-      for (int i = 0; i < 3; ++i) m = std::max(m, p[i] > q[i] ? p[i] - q[i] : q[i] - p[i]);
-      sum += m;
-    }
   return std::min(bit_length(sum / (3 * n)), 30u);
 }
 
@@ -504,7 +552,11 @@ constexpr size_t kSampleTarget = 4096;
 // frame, axis: as setup_position's (the sample's setups serve every mode's trial: both).
 void recorded_setup(const SurfaceFront& front, const EncoderOracle::NewVertex& v, bool frame, bool axis,
                     PositionSetup& s) {
-  setup_position(front.position(v.a), front.position(v.b), front.position(v.c),
+  const uint32_t* t = front.triangle(v.triangle);
+  const uint32_t a = v.flipped ? t[0] : t[1], b = v.flipped ? t[1] : t[0];
+  const uint32_t* g = front.triangle(front.parent(v.triangle));
+  const uint32_t c = g[0] != a && g[0] != b ? g[0] : g[1] != a && g[1] != b ? g[1] : g[2];
+  setup_position(front.position(a), front.position(b), front.position(c),
                  v.pn == kNoIndex ? nullptr : front.position(v.pn), v.nn == kNoIndex ? nullptr : front.position(v.nn),
                  v.bin_a, v.bin_b, frame, axis, s);
 }
@@ -524,7 +576,7 @@ struct PositionSample {
       for (size_t i = run * kSampleRun; i < end; ++i) {
         setups.emplace_back();
         recorded_setup(front, new_vertices[i], true, true, setups.back());
-        vertices.push_back(new_vertices[i].apex);
+        vertices.push_back(new_vertices[i].apex(front));
       }
     }
   }
@@ -587,7 +639,7 @@ void replay_front(const FrontRecord& record, const SurfaceFront& front,
       const EncoderOracle::NewVertex& v = new_vertices[vertex];
       const PositionSetup* s = sample.find(vertex++);
       if (s == nullptr) recorded_setup(front, v, !positions.axes(), positions.axes(), setup), s = &setup;
-      const int64_t* q = front.position(v.apex);
+      const int64_t* q = front.position(v.apex(front));
       int64_t p[3] = {q[0], q[1], q[2]};
       positions.code(side, *s, p);
       continue;
@@ -660,30 +712,15 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
 
   EncoderOracle oracle;
   oracle.grid = welded_grid.data();
-  oracle.triangles.reserve(cell_count * 3);
-  oracle.input_triangle.reserve(cell_count);
+  oracle.cells = cells;
+  oracle.welded_of = welded_of.data();
   std::vector<uint32_t> irregular;
-  for (uint32_t c = 0; c < cell_count; ++c) {
-    const uint32_t w0 = welded_of[cells[c * 3]], w1 = welded_of[cells[c * 3 + 1]], w2 = welded_of[cells[c * 3 + 2]];
-    if (w0 == w1 || w1 == w2 || w0 == w2) {
-      irregular.push_back(c);
-      continue;
-    }
-    oracle.triangles.push_back(w0), oracle.triangles.push_back(w1), oracle.triangles.push_back(w2);
-    oracle.input_triangle.push_back(c);
-  }
-  oracle.build(welded_count);
-  const size_t front_triangles = oracle.input_triangle.size();
-  const uint32_t shift = search_shift_for(welded_grid.data(), oracle.triangles);
-
+  oracle.build(cell_count, welded_count, irregular);
+  const size_t front_triangles = oracle.triangle_count;
+  const uint32_t shift = search_shift_for(oracle.gate_length_sum, front_triangles);
   // The front pass, with the tables sized as the decoder sizes them (from the front's own
   // vertex count: the search grid's bucket count decides which vertices a search visits).
-  size_t reached = 0;
-  {
-    LargeTable<uint8_t> in_front(welded_count, 0);
-    for (uint32_t w : oracle.triangles) in_front[w] = 1;
-    for (uint8_t f : in_front) reached += f;
-  }
+  const size_t reached = oracle.reached;
   SurfaceFront front;
   front.reserve(reached, front_triangles, shift);
   std::vector<uint8_t> coded;
@@ -775,7 +812,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   };
   for (uint32_t t = 0; t < front.triangle_count(); ++t) {
     const uint32_t* tuple = front.triangle(t);
-    const uint32_t c = oracle.input_triangle[oracle.decoded_triangle[t]];
+    const size_t c = oracle.cell(oracle.decoded_triangle[t]);
     for (uint32_t j = 0; j < 3; ++j) {
       const uint32_t w = oracle.welded_of_front[tuple[j]];
       uint32_t v = kNoIndex;
