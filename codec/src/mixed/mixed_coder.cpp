@@ -101,7 +101,15 @@ void sort_candidates(std::vector<Candidate>& c) {
 // What the encoder knows: the welded regular triangles (the input's cells through `welded_of`),
 // each edge's triangles, and which triangles and positions the front has reached.
 struct EncoderOracle {
-  const uint32_t* grid = nullptr;       // welded positions' grid coordinates
+  // The welded vertices, a record each (its tables interleaved: a new apex's front index and
+  // position are read together, and the next gate's lower end is often that apex; as separate
+  // tables by welded id they were three cache misses a triangle at 10^7 triangles), 20 bytes.
+  struct Vertex {
+    uint32_t pairs;  // its pairs as the lower end: vertices[v].pairs .. vertices[v + 1].pairs
+    uint32_t front;  // its front vertex, kNoIndex: not reached
+    uint32_t grid[3];
+  };
+  LargeTable<Vertex> vertices;          // by welded id, then one more for the end of the pairs
   const uint32_t* cells = nullptr;      // the input's cells
   const uint32_t* welded_of = nullptr;  // input vertex -> welded id
   size_t triangle_count = 0;            // regular triangles
@@ -121,12 +129,10 @@ struct EncoderOracle {
     EdgePair() {}   // (left unwritten by a resize: build writes every pair)
     EdgePair(uint32_t h, uint32_t s, uint32_t a) : hi(h), side(s), apex(a) {}
   };
-  LargeTable<EdgePair> pairs;     // the big tables: LargeTables (large_table.h)
-  LargeTable<uint32_t> lo_start;  // the pairs of lower end v: lo_start[v] .. lo_start[v + 1]
+  LargeTable<EdgePair> pairs;  // the big tables: LargeTables (large_table.h)
   // A bit a triangle: read by triangle index, in the input's order, so kept small enough for
   // the cache (1.25 MB at 10^7 triangles; a byte a triangle was 10 MB).
   LargeTable<uint64_t> decoded;
-  LargeTable<uint32_t> front_index;       // welded id -> front vertex (kNoIndex: not reached)
   LargeTable<uint32_t> welded_of_front;   // front vertex -> welded id
   LargeTable<uint32_t> decoded_triangle;  // front triangle -> regular triangle
   // Every new vertex the front created, to replay the position coding with other modes: what
@@ -160,9 +166,10 @@ struct EncoderOracle {
   // From the cells, in two passes over them (no table of welded triangles): the regular
   // triangles' edges counted by lower end, then placed (a counting sort, linear), then each
   // vertex's few pairs sorted. Irregular cells (two corners welded together) go to `irregular`.
-  void build(size_t cell_count, size_t welded_count, std::vector<uint32_t>& irregular) {
-    lo_start.assign(welded_count + 1, 0);
-    front_index.assign(welded_count, kNoIndex);  // (marks the reached ids first)
+  // `vertices` holds the welded vertices with `front` kNoIndex.
+  void build(size_t cell_count, std::vector<uint32_t>& irregular) {
+    const size_t welded_count = vertices.size();
+    vertices.push_back({0, kNoIndex, {0, 0, 0}});
     for (uint32_t c = 0; c < cell_count; ++c) {
       const uint32_t w[3] = {welded_of[cells[c * 3]], welded_of[cells[c * 3 + 1]], welded_of[cells[c * 3 + 2]]};
       if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) {
@@ -176,31 +183,31 @@ struct EncoderOracle {
       if (!irregular.empty()) input_triangle.push_back(c);
       for (uint32_t s = 0; s < 3; ++s) {
         const uint32_t u = w[s], v = w[(s + 1) % 3];
-        ++lo_start[std::min(u, v)];
-        if (front_index[u] == kNoIndex) front_index[u] = 0, ++reached;
-        const uint32_t *p = grid + size_t(u) * 3, *q = grid + size_t(v) * 3;
+        ++vertices[std::min(u, v)].pairs;
+        if (vertices[u].front == kNoIndex) vertices[u].front = 0, ++reached;  // (marked, then reset)
+        const uint32_t *p = vertices[u].grid, *q = vertices[v].grid;
         uint32_t m = 0;
         for (int i = 0; i < 3; ++i) m = std::max(m, p[i] > q[i] ? p[i] - q[i] : q[i] - p[i]);
         gate_length_sum += m;
       }
     }
-    std::fill(front_index.begin(), front_index.end(), kNoIndex);
+    for (Vertex& v : vertices) v.front = kNoIndex;
     triangle_count = cell_count - irregular.size();
-    // lo_start[v]: the end of v's pairs, then (each pair placed before it) their start.
-    for (size_t v = 0; v < welded_count; ++v) lo_start[v + 1] += lo_start[v];
+    // vertices[v].pairs: the end of v's pairs, then (each pair placed before it) their start.
+    for (size_t v = 0; v < welded_count; ++v) vertices[v + 1].pairs += vertices[v].pairs;
     pairs.resize(triangle_count * 3);
     for (uint32_t t = uint32_t(triangle_count); t-- > 0;) {  // backwards: each bucket in triangle order
       uint32_t w[3];
       welded_triangle(t, w);
       for (uint32_t s = 0; s < 3; ++s) {
         const uint32_t u = w[s], v = w[(s + 1) % 3];
-        pairs[--lo_start[std::min(u, v)]] = EdgePair(std::max(u, v), t << 1 | uint32_t(u < v), w[(s + 2) % 3]);
+        pairs[--vertices[std::min(u, v)].pairs] = EdgePair(std::max(u, v), t << 1 | uint32_t(u < v), w[(s + 2) % 3]);
       }
     }
     // By higher end, stably (a bucket holds a few pairs: an insertion sort).
     for (size_t v = 0; v < welded_count; ++v) {
-      EdgePair* const begin = pairs.data() + lo_start[v];
-      EdgePair* const end = pairs.data() + lo_start[v + 1];
+      EdgePair* const begin = pairs.data() + vertices[v].pairs;
+      EdgePair* const end = pairs.data() + vertices[v + 1].pairs;
       for (EdgePair* i = begin + 1; i < end; ++i) {
         const EdgePair x = *i;
         EdgePair* j = i;
@@ -215,9 +222,9 @@ struct EncoderOracle {
   // of the triangles' indices (next_apex and next_flipped: its apex, its orientation).
   uint32_t next_triangle(uint32_t a, uint32_t b) {
     const uint32_t lo = std::min(a, b), hi = std::max(a, b);
-    EdgePair* const end = pairs.data() + lo_start[lo + 1];
-    EdgePair* const first =
-        std::lower_bound(pairs.data() + lo_start[lo], end, hi, [](const EdgePair& x, uint32_t h) { return x.hi < h; });
+    EdgePair* const end = pairs.data() + vertices[lo + 1].pairs;
+    EdgePair* const first = std::lower_bound(pairs.data() + vertices[lo].pairs, end, hi,
+                                             [](const EdgePair& x, uint32_t h) { return x.hi < h; });
     if (first == end || first->hi != hi) return kNoIndex;
     EdgePair* i = first->side == kNoIndex ? first + first->apex : first;
     for (; i < end && i->hi == hi && is_decoded(i->side >> 1); ++i) {
@@ -308,7 +315,7 @@ class FrontPass {
     uint32_t apex = kNoIndex;
     bool is_new = false;
     if constexpr (Side::encoding) {
-      apex = oracle_->front_index[apex_welded];
+      apex = oracle_->vertices[apex_welded].front;
       is_new = apex == kNoIndex;
     }
     // The sharper of the two front angles at the gate's ends: a sharp one is usually closed by
@@ -330,7 +337,7 @@ class FrontPass {
         return Status::failure("mixed section: more new vertices than the header announces");
       int64_t p[3];
       if constexpr (Side::encoding)
-        for (int i = 0; i < 3; ++i) p[i] = oracle_->grid[size_t(apex_welded) * 3 + i];
+        for (int i = 0; i < 3; ++i) p[i] = oracle_->vertices[apex_welded].grid[i];
       if constexpr (Side::recording) {
         // Coded when the record is replayed, in the mode chosen then, from a setup computed
         // then (the front's positions do not change).
@@ -350,7 +357,7 @@ class FrontPass {
       if (!st) return st;
       apex = front_.add_vertex(p);
       if constexpr (Side::encoding) {
-        oracle_->front_index[apex_welded] = apex;
+        oracle_->vertices[apex_welded].front = apex;
         oracle_->welded_of_front.push_back(apex_welded);
       }
     } else {
@@ -434,7 +441,7 @@ class FrontPass {
     uint32_t tuple[3];
     for (uint32_t j = 0; j < 3; ++j) {
       uint32_t v = kNoIndex;
-      if constexpr (Side::encoding) v = oracle_->front_index[w[j]];
+      if constexpr (Side::encoding) v = oracle_->vertices[w[j]].front;
       if (side_.bit(models_.seed_existing, v != kNoIndex)) {
         Status st = vertex_index(v);
         if (!st) return st;
@@ -449,7 +456,7 @@ class FrontPass {
         }
         int64_t p[3];
         for (int i = 0; i < 3; ++i) {
-          if constexpr (Side::encoding) p[i] = oracle_->grid[size_t(w[j]) * 3 + i];
+          if constexpr (Side::encoding) p[i] = oracle_->vertices[w[j]].grid[i];
           int64_t d = p[i] - ref[i];
           if (!side_.residual(models_.seed_residuals[j], d))
             return Status::failure("mixed section: corrupt seed position");
@@ -459,7 +466,7 @@ class FrontPass {
         if (!st) return st;
         v = front_.add_vertex(p);
         if constexpr (Side::encoding) {
-          oracle_->front_index[w[j]] = v;
+          oracle_->vertices[w[j]].front = v;
           oracle_->welded_of_front.push_back(w[j]);
         }
       }
@@ -684,7 +691,8 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // by welded id (EncoderOracle) are then read with locality (numbered by position, the front's
   // lookups missed the cache on almost every triangle). Nothing coded depends on the numbering;
   // the positions the front leaves go to the kd-tree in position order, as before.
-  LargeTable<uint32_t> welded_of(vertex_count, kNoIndex), welded_grid;
+  EncoderOracle oracle;  // (its welded vertices)
+  LargeTable<uint32_t> welded_of(vertex_count, kNoIndex);
   LargeTable<uint32_t> welded_by_position;  // welded ids in position order
   {
     LargeTable<uint32_t> position_rank(vertex_count, kNoIndex);  // input vertex -> its position's rank
@@ -696,26 +704,24 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
     }
     const uint32_t position_count = by_position.empty() ? 0 : ranks + 1;
     LargeTable<uint32_t> welded_of_rank(position_count, kNoIndex);
-    welded_grid.reserve(size_t(position_count) * 3);
+    oracle.vertices.reserve(size_t(position_count) + 1);
     for (size_t i = 0; i < cell_count * 3; ++i) {
       const uint32_t v = cells[i];
       uint32_t& w = welded_of_rank[position_rank[v]];
       if (w == kNoIndex) {
-        w = uint32_t(welded_grid.size() / 3);
-        for (int k = 0; k < 3; ++k) welded_grid.push_back(q[size_t(v) * 3 + k]);
+        w = uint32_t(oracle.vertices.size());
+        oracle.vertices.push_back({0, kNoIndex, {q[size_t(v) * 3], q[size_t(v) * 3 + 1], q[size_t(v) * 3 + 2]}});
       }
       welded_of[v] = w;
     }
     welded_by_position = std::move(welded_of_rank);
   }
-  const size_t welded_count = welded_grid.size() / 3;
+  const size_t welded_count = oracle.vertices.size();
 
-  EncoderOracle oracle;
-  oracle.grid = welded_grid.data();
   oracle.cells = cells;
   oracle.welded_of = welded_of.data();
   std::vector<uint32_t> irregular;
-  oracle.build(cell_count, welded_count, irregular);
+  oracle.build(cell_count, irregular);
   const size_t front_triangles = oracle.triangle_count;
   const uint32_t shift = search_shift_for(oracle.gate_length_sum, front_triangles);
   // The front pass, with the tables sized as the decoder sizes them (from the front's own
@@ -758,9 +764,9 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   std::vector<uint32_t> rest_source;  // welded id, or vertex_count + input vertex
   std::vector<uint32_t> rest_grid;
   for (const uint32_t w : welded_by_position)
-    if (oracle.front_index[w] == kNoIndex) {
+    if (oracle.vertices[w].front == kNoIndex) {
       rest_source.push_back(w);
-      rest_grid.insert(rest_grid.end(), &welded_grid[size_t(w) * 3], &welded_grid[size_t(w) * 3] + 3);
+      rest_grid.insert(rest_grid.end(), oracle.vertices[w].grid, oracle.vertices[w].grid + 3);
     }
   for (uint32_t v = 0; v < vertex_count; ++v)
     if (!referenced[v]) {
@@ -772,7 +778,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   kdtree_encode(grid, rest_grid.data(), rest_source.size(), 0, rest_order, kd);
   // Position index of every welded id, and of the unreferenced vertices.
   LargeTable<uint32_t> position_of_welded(welded_count, kNoIndex);
-  for (uint32_t w = 0; w < welded_count; ++w) position_of_welded[w] = oracle.front_index[w];
+  for (uint32_t w = 0; w < welded_count; ++w) position_of_welded[w] = oracle.vertices[w].front;
   std::vector<uint32_t> lone_position;  // (position, input vertex) of unreferenced vertices
   const uint32_t positions = front_vertices + uint32_t(rest_source.size());
   for (uint32_t i = 0; i < rest_order.size(); ++i) {
