@@ -670,51 +670,52 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
                   size_t cell_count, bool axis_residuals, std::vector<uint8_t>& out, std::vector<uint32_t>& order,
                   std::vector<uint32_t>& decoded_cells, uint32_t& version_minor) {
   out.clear();
-  // Weld the referenced vertices by grid position.
-  // The tables by vertex and by cell are LargeTables (huge pages, large_table.h): at 10^7
-  // triangles this function's 4 KiB page faults were a tenth of its time.
-  LargeTable<uint8_t> referenced(vertex_count, 0);
-  for (size_t i = 0; i < cell_count * 3; ++i) referenced[cells[i]] = 1;
-  LargeTable<uint32_t> by_position;
-  by_position.reserve(vertex_count);
-  for (uint32_t v = 0; v < vertex_count; ++v)
-    if (referenced[v]) by_position.push_back(v);
-  std::sort(by_position.begin(), by_position.end(), [&](uint32_t x, uint32_t y) {
-    const uint32_t *px = q + size_t(x) * 3, *py = q + size_t(y) * 3;
-    if (px[0] != py[0]) return px[0] < py[0];
-    if (px[1] != py[1]) return px[1] < py[1];
-    if (px[2] != py[2]) return px[2] < py[2];
-    return x < y;
-  });
-  // Welded ids are numbered by first use in the cells, not by position: the front walks the
-  // cells' neighbourhoods, and input meshes list nearby cells together, so the encoder's tables
-  // by welded id (EncoderOracle) are then read with locality (numbered by position, the front's
-  // lookups missed the cache on almost every triangle). Nothing coded depends on the numbering;
-  // the positions the front leaves go to the kd-tree in position order, as before.
-  EncoderOracle oracle;  // (its welded vertices)
-  LargeTable<uint32_t> welded_of(vertex_count, kNoIndex);
-  LargeTable<uint32_t> welded_by_position;  // welded ids in position order
+  // Weld the referenced vertices by grid position. Welded ids are numbered by first use in the
+  // cells, not by position: the front walks the cells' neighbourhoods, and input meshes list
+  // nearby cells together, so the encoder's tables by welded id (EncoderOracle) are then read
+  // with locality (numbered by position, the front's lookups missed the cache on almost every
+  // triangle). Nothing coded depends on the numbering; the positions the front leaves go to
+  // the kd-tree in position order, as before. Equal positions are found in a hash table of the
+  // welded ids (linear probing, its slots prefetched a few corners ahead; a sort of the
+  // vertices by position was a tenth of a 10^7-triangle encode). The tables by vertex and by
+  // cell are LargeTables (huge pages, large_table.h): at 10^7 triangles this function's 4 KiB
+  // page faults were a tenth of its time.
+  EncoderOracle oracle;                                    // (its welded vertices)
+  LargeTable<uint32_t> welded_of(vertex_count, kNoIndex);  // kNoIndex: in no cell
+  size_t referenced = 0;
   {
-    LargeTable<uint32_t> position_rank(vertex_count, kNoIndex);  // input vertex -> its position's rank
-    uint32_t ranks = 0;
-    for (size_t i = 0; i < by_position.size(); ++i) {
-      const uint32_t v = by_position[i];
-      if (i > 0 && !std::equal(q + size_t(v) * 3, q + size_t(v) * 3 + 3, q + size_t(by_position[i - 1]) * 3)) ++ranks;
-      position_rank[v] = ranks;
-    }
-    const uint32_t position_count = by_position.empty() ? 0 : ranks + 1;
-    LargeTable<uint32_t> welded_of_rank(position_count, kNoIndex);
-    oracle.vertices.reserve(size_t(position_count) + 1);
-    for (size_t i = 0; i < cell_count * 3; ++i) {
+    const size_t bound = std::min(vertex_count, cell_count * 3);
+    uint32_t bits = 1;
+    while ((size_t(1) << bits) < bound + bound / 2) ++bits;
+    const size_t mask = (size_t(1) << bits) - 1;
+    LargeTable<uint32_t> table(mask + 1, kNoIndex);
+    const auto slot_of = [&](const uint32_t* p) {
+      const uint64_t key = (uint64_t(p[0]) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(p[1]) * 0xC2B2AE3D27D4EB4Full) ^
+                           (uint64_t(p[2]) * 0x165667B19E3779F9ull);
+      return size_t((key ^ key >> 29) * 0xBF58476D1CE4E5B9ull >> (64 - bits));
+    };
+    constexpr size_t kAhead = 16;
+    const size_t corners = cell_count * 3;
+    oracle.vertices.reserve(bound + 1);
+    for (size_t i = 0; i < corners; ++i) {
+      if (i + kAhead < corners && welded_of[cells[i + kAhead]] == kNoIndex)
+        __builtin_prefetch(&table[slot_of(q + size_t(cells[i + kAhead]) * 3)]);
       const uint32_t v = cells[i];
-      uint32_t& w = welded_of_rank[position_rank[v]];
-      if (w == kNoIndex) {
-        w = uint32_t(oracle.vertices.size());
-        oracle.vertices.push_back({0, kNoIndex, {q[size_t(v) * 3], q[size_t(v) * 3 + 1], q[size_t(v) * 3 + 2]}});
+      if (welded_of[v] != kNoIndex) continue;
+      ++referenced;
+      const uint32_t* p = q + size_t(v) * 3;
+      uint32_t w = kNoIndex;
+      for (size_t slot = slot_of(p);; slot = (slot + 1) & mask) {
+        w = table[slot];
+        if (w == kNoIndex) {
+          w = table[slot] = uint32_t(oracle.vertices.size());
+          oracle.vertices.push_back({0, kNoIndex, {p[0], p[1], p[2]}});
+          break;
+        }
+        if (std::equal(p, p + 3, oracle.vertices[w].grid)) break;
       }
       welded_of[v] = w;
     }
-    welded_by_position = std::move(welded_of_rank);
   }
   const size_t welded_count = oracle.vertices.size();
 
@@ -763,13 +764,16 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // unreferenced vertices, one point each.
   std::vector<uint32_t> rest_source;  // welded id, or vertex_count + input vertex
   std::vector<uint32_t> rest_grid;
-  for (const uint32_t w : welded_by_position)
-    if (oracle.vertices[w].front == kNoIndex) {
-      rest_source.push_back(w);
-      rest_grid.insert(rest_grid.end(), oracle.vertices[w].grid, oracle.vertices[w].grid + 3);
-    }
+  for (uint32_t w = 0; w < welded_count; ++w)
+    if (oracle.vertices[w].front == kNoIndex) rest_source.push_back(w);
+  std::sort(rest_source.begin(), rest_source.end(), [&](uint32_t x, uint32_t y) {
+    return std::lexicographical_compare(oracle.vertices[x].grid, oracle.vertices[x].grid + 3, oracle.vertices[y].grid,
+                                        oracle.vertices[y].grid + 3);
+  });
+  for (const uint32_t w : rest_source)
+    rest_grid.insert(rest_grid.end(), oracle.vertices[w].grid, oracle.vertices[w].grid + 3);
   for (uint32_t v = 0; v < vertex_count; ++v)
-    if (!referenced[v]) {
+    if (welded_of[v] == kNoIndex) {
       rest_source.push_back(uint32_t(welded_count) + v);
       rest_grid.insert(rest_grid.end(), q + size_t(v) * 3, q + size_t(v) * 3 + 3);
     }
@@ -797,7 +801,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // the corner list the copies are coded from; without, position p is decoded vertex p and the
   // corners go straight to `order` and `decoded_cells` (the corner list and its copies were 3 + 3 +
   // 1 + 3 words a triangle, first touched here).
-  const bool has_copies = welded_count + (vertex_count - by_position.size()) != vertex_count;
+  const bool has_copies = welded_count + (vertex_count - referenced) != vertex_count;
   CornerList corners;
   order.clear();
   resize_with_huge_pages(order, vertex_count);
