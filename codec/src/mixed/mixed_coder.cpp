@@ -133,8 +133,11 @@ struct EncoderOracle {
   // A bit a triangle: read by triangle index, in the input's order, so kept small enough for
   // the cache (1.25 MB at 10^7 triangles; a byte a triangle was 10 MB).
   LargeTable<uint64_t> decoded;
-  LargeTable<uint32_t> welded_of_front;   // front vertex -> welded id
-  LargeTable<uint32_t> decoded_triangle;  // front triangle -> regular triangle
+  LargeTable<uint32_t> welded_of_front;  // front vertex -> welded id
+  // Front triangle -> regular triangle, for the corners' input vertices; kept only when a
+  // welded id has several (copies): otherwise its one input vertex is the corner's.
+  LargeTable<uint32_t> decoded_triangle;
+  bool keep_decoded_triangles = true;
   // Every new vertex the front created, to replay the position coding with other modes: what
   // its setup is computed from, 16 bytes: the front triangle it is the apex of (which holds the
   // gate a, b and the vertex, its parent the gate's c), the front neighbours at a and b with
@@ -161,7 +164,10 @@ struct EncoderOracle {
     for (int k = 0; k < 3; ++k) w[k] = welded_of[c[k]];
   }
   bool is_decoded(size_t t) const { return (decoded[t >> 6] >> (t & 63) & 1) != 0; }
-  void set_decoded(size_t t) { decoded[t >> 6] |= uint64_t(1) << (t & 63); }
+  void decode(uint32_t t) {
+    decoded[t >> 6] |= uint64_t(1) << (t & 63);
+    if (keep_decoded_triangles) decoded_triangle.push_back(t);
+  }
 
   // From the cells, in two passes over them (no table of welded triangles): the regular
   // triangles' edges counted by lower end, then placed (a counting sort, linear), then each
@@ -367,10 +373,7 @@ class FrontPass {
     if (apex == a || apex == b) return Status::failure("mixed section: a triangle repeats a vertex");
     const uint32_t tuple[3] = {flipped ? a : b, flipped ? b : a, apex};
     if (!front_.add_triangle(tuple, parent, edge)) return Status::failure("mixed section: a triangle on a closed edge");
-    if constexpr (Side::encoding) {
-      oracle_->set_decoded(input);
-      oracle_->decoded_triangle.push_back(input);
-    }
+    if constexpr (Side::encoding) oracle_->decode(input);
     return Status::success();
   }
 
@@ -477,10 +480,7 @@ class FrontPass {
     if (!front_.add_triangle(tuple, kNoIndex, kNoIndex))
       return Status::failure("mixed section: a seed triangle on a closed edge");
     std::copy(front_.position(tuple[0]), front_.position(tuple[0]) + 3, last_seed_);
-    if constexpr (Side::encoding) {
-      oracle_->set_decoded(input);
-      oracle_->decoded_triangle.push_back(input);
-    }
+    if constexpr (Side::encoding) oracle_->decode(input);
     return Status::success();
   }
 
@@ -742,7 +742,10 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   record.others.reserve(front_triangles / 8 + 64);
   oracle.new_vertices.reserve(reached);
   oracle.welded_of_front.reserve(reached);
-  oracle.decoded_triangle.reserve(front_triangles);
+  // (Without copies, position p is decoded vertex p, see the corners below.)
+  const bool has_copies = welded_count + (vertex_count - referenced) != vertex_count;
+  oracle.keep_decoded_triangles = has_copies;
+  if (has_copies) oracle.decoded_triangle.reserve(front_triangles);
   FrontPass<RecordSide> pass(RecordSide{record}, front, grid, reached, front_triangles, 0, &oracle);
   pass.run();
   // The oracle's edge pairs are no longer needed: released before the replay and the rest
@@ -801,7 +804,6 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // the corner list the copies are coded from; without, position p is decoded vertex p and the
   // corners go straight to `order` and `decoded_cells` (the corner list and its copies were 3 + 3 +
   // 1 + 3 words a triangle, first touched here).
-  const bool has_copies = welded_count + (vertex_count - referenced) != vertex_count;
   CornerList corners;
   order.clear();
   resize_with_huge_pages(order, vertex_count);
@@ -820,17 +822,27 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
     else order[p] = v, decoded_cells[corner_index] = p;
     ++corner_index;
   };
-  for (uint32_t t = 0; t < front.triangle_count(); ++t) {
-    const uint32_t* tuple = front.triangle(t);
-    const size_t c = oracle.cell(oracle.decoded_triangle[t]);
-    for (uint32_t j = 0; j < 3; ++j) {
-      const uint32_t w = oracle.welded_of_front[tuple[j]];
-      uint32_t v = kNoIndex;
-      for (uint32_t k = 0; k < 3; ++k)
-        if (welded_of[cells[c * 3 + k]] == w) v = cells[c * 3 + k];
-      corner(v, tuple[j]);
+  if (has_copies) {
+    for (uint32_t t = 0; t < front.triangle_count(); ++t) {
+      const uint32_t* tuple = front.triangle(t);
+      const size_t c = oracle.cell(oracle.decoded_triangle[t]);
+      for (uint32_t j = 0; j < 3; ++j) {
+        const uint32_t w = oracle.welded_of_front[tuple[j]];
+        uint32_t v = kNoIndex;
+        for (uint32_t k = 0; k < 3; ++k)
+          if (welded_of[cells[c * 3 + k]] == w) v = cells[c * 3 + k];
+        corner(v, tuple[j]);
+      }
+      corners.parent.push_back(front.parent(t));
     }
-    if (has_copies) corners.parent.push_back(front.parent(t));
+  } else {
+    // Each welded id is one input vertex: kept in its record's `pairs` (no longer used), so
+    // that the front's vertices and triangles are copied as they are.
+    for (uint32_t v = 0; v < vertex_count; ++v)
+      if (welded_of[v] != kNoIndex) oracle.vertices[welded_of[v]].pairs = v;
+    for (uint32_t p = 0; p < front_vertices; ++p) order[p] = oracle.vertices[oracle.welded_of_front[p]].pairs;
+    corner_index = size_t(front.triangle_count()) * 3;
+    if (corner_index > 0) std::copy(front.triangle(0), front.triangle(0) + corner_index, decoded_cells.begin());
   }
   for (const uint32_t c : irregular) {
     for (uint32_t j = 0; j < 3; ++j) corner(cells[c * 3 + j], position_of_welded[welded_of[cells[c * 3 + j]]]);
