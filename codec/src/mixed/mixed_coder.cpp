@@ -239,6 +239,11 @@ struct EncoderOracle {
     if (i == end || i->hi != hi) return kNoIndex;
     next_apex = i->apex;
     next_flipped = uint32_t((a < b) == ((i->side & 1) != 0));
+    // The pass reads the apex's record after it has ranked the front neighbours: fetched now,
+    // the miss overlaps that work. (Fetching the pairs of the triangle's two other edges, the
+    // next gates as often as not, cost more than it saved.)
+    __builtin_prefetch(&vertices[next_apex]);
+    __builtin_prefetch(reinterpret_cast<const char*>(&vertices[next_apex]) + sizeof(Vertex) - 1);
     return i->side >> 1;
   }
 
