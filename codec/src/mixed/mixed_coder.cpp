@@ -681,8 +681,8 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // with locality (numbered by position, the front's lookups missed the cache on almost every
   // triangle). Nothing coded depends on the numbering; the positions the front leaves go to
   // the kd-tree in position order, as before. Equal positions are found in a hash table of the
-  // welded ids (linear probing, its slots prefetched a few corners ahead; a sort of the
-  // vertices by position was a tenth of a 10^7-triangle encode). The tables by vertex and by
+  // welded ids (linear probing, its slots prefetched a few corners ahead: linear, where the
+  // sort of the vertices by position it replaces was not). The tables by vertex and by
   // cell are LargeTables (huge pages, large_table.h): at 10^7 triangles this function's 4 KiB
   // page faults were a tenth of its time.
   EncoderOracle oracle;                                    // (its welded vertices)
