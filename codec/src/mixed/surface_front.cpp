@@ -20,28 +20,35 @@ uint32_t bits_for(size_t n) {
 }  // namespace
 
 void SurfaceFront::reserve(size_t vertices, size_t triangles, uint32_t search_shift, uint32_t* triangle_buffer) {
-  positions_.reserve(vertices * 3);
-  // Its own table is filled by push_back within the reserve, so data() stays where it is.
-  if (triangle_buffer == nullptr) triangles_.reserve(triangles * 3);
-  external_triangles_ = triangle_buffer != nullptr;
-  triangle_data_ = external_triangles_ ? triangle_buffer : triangles_.data();
-  parents_.reserve(triangles);
-  gates_.reserve(triangles + 64);
-  heads_.reserve(vertices);
-  bucket_next_.reserve(vertices);
   // A closed surface has 1.5 edges a triangle, a surface with a boundary a few more; separate
   // triangles have 3. The table grows (a reallocation copies it: about a
   // tenth of the decode time of a 10^6-triangle grid when the reserve was exactly 1.5).
   const size_t edges = triangles + triangles / 2 + triangles / 8 + 64;
+  const size_t local_slots = vertices * 4 + kLocalWindow;
+  bucket_bits_ = bits_for(vertices + 1);
+  external_triangles_ = triangle_buffer != nullptr;
+  // The block for every table below, each slice rounded to 64 bytes; the gates last, since
+  // only the stack's deepest point is ever touched.
+  arena_.reserve(vertices * 3 * sizeof(int64_t) + (external_triangles_ ? 0 : triangles * 3 * sizeof(uint32_t)) +
+                 triangles * sizeof(uint32_t) + 2 * vertices * sizeof(uint32_t) + edges * sizeof(EdgeState) +
+                 local_slots * sizeof(LocalSlot) + (size_t(1) << bucket_bits_) * sizeof(uint32_t) +
+                 (triangles + 64) * sizeof(Gate) + 10 * 64);
+  positions_.reserve(vertices * 3);
+  // Its own table is filled by push_back within the reserve, so data() stays where it is.
+  if (!external_triangles_) triangles_.reserve(triangles * 3);
+  triangle_data_ = external_triangles_ ? triangle_buffer : triangles_.data();
+  parents_.reserve(triangles);
+  heads_.reserve(vertices);
+  bucket_next_.reserve(vertices);
   edges_.reserve(edges);
   // (Sized exactly, not to a power of 2: at 5M vertices 160 MB instead of 268 MB, all of it
   // written here.)
-  local_.assign(vertices * 4 + kLocalWindow, LocalSlot{0, 0});
+  local_.assign(local_slots, LocalSlot{0, 0});
   slot_bits_ = 4;
   slots_.assign(size_t(1) << slot_bits_, Slot{0, 0});
   search_shift_ = search_shift;
-  bucket_bits_ = bits_for(vertices + 1);
   bucket_heads_.assign(size_t(1) << bucket_bits_, kNoIndex);
+  gates_.reserve(triangles + 64);
 }
 
 size_t SurfaceFront::bucket(int64_t cx, int64_t cy, int64_t cz) const {
@@ -111,7 +118,7 @@ void SurfaceFront::grow_edges() {
   }
 }
 
-uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
+[[gnu::always_inline]] inline uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
   const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
   const uint32_t id = uint32_t(edges_.size());
   const size_t start = size_t(lo) * 4 + (hi & 3);
@@ -140,7 +147,7 @@ uint32_t SurfaceFront::insert_edge(uint32_t a, uint32_t b) {
   return id;
 }
 
-void SurfaceFront::link(uint32_t id) {
+[[gnu::always_inline]] inline void SurfaceFront::link(uint32_t id) {
   uint32_t pair = free_links_;
   if (pair != kNoIndex) {
     free_links_ = links_[pair].next[0];
@@ -161,7 +168,7 @@ void SurfaceFront::link(uint32_t id) {
   }
 }
 
-void SurfaceFront::unlink(uint32_t id) {
+[[gnu::always_inline]] inline void SurfaceFront::unlink(uint32_t id) {
   EdgeState& e = edges_[id];
   const uint32_t pair = e.links;
   if (pair == kNoIndex) return;
@@ -210,15 +217,18 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
   return true;
 }
 
-void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
+void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out, uint32_t* first) const {
   out.clear();
-  for (const uint32_t v : {a, b}) {
+  for (uint32_t side = 0; side < 2; ++side) {
+    const uint32_t v = side ? b : a;
+    first[side] = kNoIndex;
     uint32_t seen = 0;
     for (uint32_t entry = heads_[v]; entry != kNoIndex && seen < kMaxNeighbours;
          entry = links_[entry >> 1].next[entry & 1], ++seen) {
       const FrontLinks& l = links_[entry >> 1];
       const uint32_t other = (entry & 1) ? l.lo : l.hi;
       if (other == a || other == b) continue;
+      if (first[side] == kNoIndex) first[side] = other;
       if (std::find(out.begin(), out.end(), other) != out.end()) continue;
       out.push_back(other);
     }
