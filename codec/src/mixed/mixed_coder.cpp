@@ -124,76 +124,158 @@ void sort_candidates(std::vector<Candidate>& c) {
   }
 }
 
-// What the encoder knows: the welded regular triangles, each edge's triangles, and which
-// triangles and positions the front has reached.
+// What the encoder knows: the welded regular triangles (the input's cells through `welded_of`),
+// each edge's triangles, and which triangles and positions the front has reached.
 struct EncoderOracle {
-  const uint32_t* grid = nullptr;       // welded positions' grid coordinates
-  LargeTable<uint32_t> triangles;       // welded ids, 3 per regular triangle
-  LargeTable<uint32_t> input_triangle;  // regular triangle -> input cell index
-  // Each welded edge's triangles, as (higher end, triangle) pairs bucketed by the lower end and
-  // sorted in each bucket; the first pair of an edge holds the edge's cursor (the pairs before
-  // it are decoded triangles). One record a pair, so that a lookup touches few cache lines.
-  struct EdgePair {
-    uint32_t hi, triangle, cursor;
+  // The welded vertices, a record each (its tables interleaved: a new apex's front index and
+  // position are read together, and the next gate's lower end is often that apex; as separate
+  // tables by welded id they were three cache misses a triangle at 10^7 triangles), 20 bytes.
+  struct Vertex {
+    uint32_t pairs;  // its pairs as the lower end: vertices[v].pairs .. vertices[v + 1].pairs
+    uint32_t front;  // its front vertex, kNoIndex: not reached
+    uint32_t grid[3];
   };
-  LargeTable<EdgePair> pairs;   // the big tables: LargeTables (large_table.h)
-  LargeTable<size_t> lo_start;  // the pairs of lower end v: lo_start[v] .. lo_start[v + 1]
-  LargeTable<uint8_t> decoded;
-  LargeTable<uint32_t> front_index;       // welded id -> front vertex (kNoIndex: not reached)
-  LargeTable<uint32_t> welded_of_front;   // front vertex -> welded id
-  LargeTable<uint32_t> decoded_triangle;  // front triangle -> regular triangle
+  LargeTable<Vertex> vertices;          // by welded id, then one more for the end of the pairs
+  const uint32_t* cells = nullptr;      // the input's cells
+  const uint32_t* welded_of = nullptr;  // input vertex -> welded id
+  size_t triangle_count = 0;            // regular triangles
+  // Regular triangle -> input cell, empty when every cell is regular (triangle t is then cell t:
+  // 4 bytes a triangle not written).
+  LargeTable<uint32_t> input_triangle;
+  // Each welded edge's triangles, as pairs bucketed by the lower end and sorted in each bucket
+  // by (higher end, triangle). A pair holds what the front pass asks of its triangle (the apex
+  // across the edge, the orientation), so that a triangle costs one pair and no row of a
+  // triangle table (a cache line a triangle at addresses that follow the input's order while
+  // the front spirals). The edge's cursor (the pairs before it are decoded triangles) lives in
+  // its first pair once that pair's triangle is decoded: `side` kNoIndex, `apex` the cursor.
+  struct EdgePair {
+    uint32_t hi;
+    uint32_t side;  // triangle << 1, | 1 when the triangle holds the directed edge lo -> hi
+    uint32_t apex;  // the triangle's vertex off the edge
+    EdgePair() {}   // (left unwritten by a resize: build writes every pair)
+    EdgePair(uint32_t h, uint32_t s, uint32_t a) : hi(h), side(s), apex(a) {}
+  };
+  LargeTable<EdgePair> pairs;  // the big tables: LargeTables (large_table.h)
+  // A bit a triangle: read by triangle index, in the input's order, so kept small enough for
+  // the cache (1.25 MB at 10^7 triangles; a byte a triangle was 10 MB).
+  LargeTable<uint64_t> decoded;
+  LargeTable<uint32_t> welded_of_front;  // front vertex -> welded id
+  // Front triangle -> regular triangle, for the corners' input vertices; kept only when a
+  // welded id has several (copies): otherwise its one input vertex is the corner's.
+  LargeTable<uint32_t> decoded_triangle;
+  bool keep_decoded_triangles = true;
   // Every new vertex the front created, to replay the position coding with other modes: what
-  // its setup is computed from (the gate a, b, c, the front neighbours at a and b with their gap
-  // bins) and its own front index, 28 bytes. The setup itself (PositionSetup, 240 bytes: 1.2 GB
-  // at 10^7 triangles, first touched while recording) is computed again when the vertex is coded.
+  // its setup is computed from, 16 bytes: the front triangle it is the apex of (which holds the
+  // gate a, b and the vertex, its parent the gate's c), the front neighbours at a and b with
+  // their gap bins. The setup itself (PositionSetup, 240 bytes: 1.2 GB at 10^7 triangles, first
+  // touched while recording) is computed again when the vertex is coded.
   struct NewVertex {
-    uint32_t a, b, c, pn, nn, apex;  // front vertices; pn, nn kNoIndex: none
+    uint32_t triangle;
+    uint32_t pn, nn;  // front vertices, kNoIndex: none
     uint8_t bin_a, bin_b;
+    uint8_t flipped;  // the triangle is (a, b, apex), else (b, a, apex)
+    uint32_t apex(const SurfaceFront& front) const { return front.triangle(triangle)[2]; }
   };
   LargeTable<NewVertex> new_vertices;
   size_t seed_cursor = 0;
+  // The last triangle next_triangle found: its apex (welded) and whether it holds the gate's
+  // directed edge a -> b.
+  uint32_t next_apex = kNoIndex, next_flipped = 0;
+  uint64_t gate_length_sum = 0;  // for search_shift_for
+  size_t reached = 0;            // welded ids in regular triangles
 
-  void build(size_t welded_count) {
-    const size_t n = triangles.size() / 3;
-    // A counting sort on the lower end (linear), then each vertex's few pairs sorted.
-    lo_start.assign(welded_count + 1, 0);
-    for (uint32_t t = 0; t < n; ++t)
-      for (uint32_t s = 0; s < 3; ++s)
-        ++lo_start[size_t(std::min(triangles[t * 3 + s], triangles[t * 3 + (s + 1) % 3])) + 1];
-    for (size_t v = 0; v < welded_count; ++v) lo_start[v + 1] += lo_start[v];
-    pairs.resize(n * 3);
-    {
-      std::vector<size_t> fill(lo_start.begin(), lo_start.end() - 1);
-      for (uint32_t t = 0; t < n; ++t)
-        for (uint32_t s = 0; s < 3; ++s) {
-          const uint32_t u = triangles[t * 3 + s], v = triangles[t * 3 + (s + 1) % 3];
-          pairs[fill[std::min(u, v)]++] = {std::max(u, v), t, 0};
+  size_t cell(uint32_t t) const { return input_triangle.empty() ? t : input_triangle[t]; }
+  void welded_triangle(uint32_t t, uint32_t* w) const {
+    const uint32_t* c = cells + cell(t) * 3;
+    for (int k = 0; k < 3; ++k) w[k] = welded_of[c[k]];
+  }
+  bool is_decoded(size_t t) const { return (decoded[t >> 6] >> (t & 63) & 1) != 0; }
+  void decode(uint32_t t) {
+    decoded[t >> 6] |= uint64_t(1) << (t & 63);
+    if (keep_decoded_triangles) decoded_triangle.push_back(t);
+  }
+
+  // From the cells, in two passes over them (no table of welded triangles): the regular
+  // triangles' edges counted by lower end, then placed (a counting sort, linear), then each
+  // vertex's few pairs sorted. Irregular cells (two corners welded together) go to `irregular`.
+  // `vertices` holds the welded vertices with `front` kNoIndex.
+  void build(size_t cell_count, std::vector<uint32_t>& irregular) {
+    const size_t welded_count = vertices.size();
+    vertices.push_back({0, kNoIndex, {0, 0, 0}});
+    for (uint32_t c = 0; c < cell_count; ++c) {
+      const uint32_t w[3] = {welded_of[cells[c * 3]], welded_of[cells[c * 3 + 1]], welded_of[cells[c * 3 + 2]]};
+      if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) {
+        if (input_triangle.empty() && irregular.empty()) {  // the first: triangle t is no longer cell t
+          input_triangle.reserve(cell_count);
+          for (uint32_t t = 0; t < c; ++t) input_triangle.push_back(t);
         }
+        irregular.push_back(c);
+        continue;
+      }
+      if (!irregular.empty()) input_triangle.push_back(c);
+      for (uint32_t s = 0; s < 3; ++s) {
+        const uint32_t u = w[s], v = w[(s + 1) % 3];
+        ++vertices[std::min(u, v)].pairs;
+        if (vertices[u].front == kNoIndex) vertices[u].front = 0, ++reached;  // (marked, then reset)
+        const uint32_t *p = vertices[u].grid, *q = vertices[v].grid;
+        uint32_t m = 0;
+        for (int i = 0; i < 3; ++i) m = std::max(m, p[i] > q[i] ? p[i] - q[i] : q[i] - p[i]);
+        gate_length_sum += m;
+      }
     }
-    for (size_t v = 0; v < welded_count; ++v)
-      std::sort(
-          pairs.begin() + ptrdiff_t(lo_start[v]), pairs.begin() + ptrdiff_t(lo_start[v + 1]),
-          [](const EdgePair& x, const EdgePair& y) { return x.hi != y.hi ? x.hi < y.hi : x.triangle < y.triangle; });
-    decoded.assign(n, 0);
-    front_index.assign(welded_count, kNoIndex);
+    for (Vertex& v : vertices) v.front = kNoIndex;
+    triangle_count = cell_count - irregular.size();
+    // vertices[v].pairs: the end of v's pairs, then (each pair placed before it) their start.
+    for (size_t v = 0; v < welded_count; ++v) vertices[v + 1].pairs += vertices[v].pairs;
+    pairs.resize(triangle_count * 3);
+    for (uint32_t t = uint32_t(triangle_count); t-- > 0;) {  // backwards: each bucket in triangle order
+      uint32_t w[3];
+      welded_triangle(t, w);
+      for (uint32_t s = 0; s < 3; ++s) {
+        const uint32_t u = w[s], v = w[(s + 1) % 3];
+        pairs[--vertices[std::min(u, v)].pairs] = EdgePair(std::max(u, v), t << 1 | uint32_t(u < v), w[(s + 2) % 3]);
+      }
+    }
+    // By higher end, stably (a bucket holds a few pairs: an insertion sort).
+    for (size_t v = 0; v < welded_count; ++v) {
+      EdgePair* const begin = pairs.data() + vertices[v].pairs;
+      EdgePair* const end = pairs.data() + vertices[v + 1].pairs;
+      for (EdgePair* i = begin + 1; i < end; ++i) {
+        const EdgePair x = *i;
+        EdgePair* j = i;
+        for (; j > begin && (j - 1)->hi > x.hi; --j) *j = *(j - 1);
+        *j = x;
+      }
+    }
+    decoded.assign((triangle_count + 63) / 64, 0);
   }
 
   // The next triangle on edge (a, b) of welded ids that the front has not decoded, in the order
-  // of the triangles' indices.
+  // of the triangles' indices (next_apex and next_flipped: its apex, its orientation).
   uint32_t next_triangle(uint32_t a, uint32_t b) {
     const uint32_t lo = std::min(a, b), hi = std::max(a, b);
-    const auto begin = pairs.begin() + ptrdiff_t(lo_start[lo]), end = pairs.begin() + ptrdiff_t(lo_start[lo + 1]);
-    const auto first = std::lower_bound(begin, end, hi, [](const EdgePair& x, uint32_t h) { return x.hi < h; });
-    if (first == end) return kNoIndex;
-    uint32_t& cursor = first->cursor;
-    for (auto i = first + cursor; i < end && i->hi == hi; ++i, ++cursor)
-      if (!decoded[i->triangle]) return i->triangle;
-    return kNoIndex;
+    EdgePair* const end = pairs.data() + vertices[lo + 1].pairs;
+    EdgePair* const first = std::lower_bound(pairs.data() + vertices[lo].pairs, end, hi,
+                                             [](const EdgePair& x, uint32_t h) { return x.hi < h; });
+    if (first == end || first->hi != hi) return kNoIndex;
+    EdgePair* i = first->side == kNoIndex ? first + first->apex : first;
+    for (; i < end && i->hi == hi && is_decoded(i->side >> 1); ++i) {
+    }
+    if (i != first) first->side = kNoIndex, first->apex = uint32_t(i - first);
+    if (i == end || i->hi != hi) return kNoIndex;
+    next_apex = i->apex;
+    next_flipped = uint32_t((a < b) == ((i->side & 1) != 0));
+    // The pass reads the apex's record after it has ranked the front neighbours: fetched now,
+    // the miss overlaps that work. (Fetching the pairs of the triangle's two other edges, the
+    // next gates as often as not, cost more than it saved.)
+    __builtin_prefetch(&vertices[next_apex]);
+    __builtin_prefetch(reinterpret_cast<const char*>(&vertices[next_apex]) + sizeof(Vertex) - 1);
+    return i->side >> 1;
   }
 
   uint32_t next_seed() {
-    while (seed_cursor < decoded.size() && decoded[seed_cursor]) ++seed_cursor;
-    return seed_cursor < decoded.size() ? uint32_t(seed_cursor) : kNoIndex;
+    while (seed_cursor < triangle_count && is_decoded(seed_cursor)) ++seed_cursor;
+    return seed_cursor < triangle_count ? uint32_t(seed_cursor) : kNoIndex;
   }
 };
 
@@ -249,15 +331,8 @@ class FrontPass {
   // A triangle across gate (a, b) of triangle `parent` (opposite c).
   Status attach(uint32_t parent, uint32_t edge, uint32_t a, uint32_t b, uint32_t c, uint32_t input) {
     uint32_t flipped = 0, apex_welded = kNoIndex;
-    if constexpr (Side::encoding) {
-      const uint32_t* w = &oracle_->triangles[size_t(input) * 3];
-      const uint32_t wa = oracle_->welded_of_front[a], wb = oracle_->welded_of_front[b];
-      // Consistent orientation: the input triangle holds the directed edge b -> a.
-      for (uint32_t s = 0; s < 3; ++s) {
-        if (w[s] == wa && w[(s + 1) % 3] == wb) flipped = 1;
-        if (w[s] != wa && w[s] != wb) apex_welded = w[s];
-      }
-    }
+    // (Consistent orientation: the input triangle holds the directed edge b -> a.)
+    if constexpr (Side::encoding) flipped = oracle_->next_flipped, apex_welded = oracle_->next_apex;
     flipped = side_.bit(models_.flipped, flipped);
     const int64_t* pa = front_.position(a);
     const int64_t* pb = front_.position(b);
@@ -278,7 +353,7 @@ class FrontPass {
     uint32_t apex = kNoIndex;
     bool is_new = false;
     if constexpr (Side::encoding) {
-      apex = oracle_->front_index[apex_welded];
+      apex = oracle_->vertices[apex_welded].front;
       is_new = apex == kNoIndex;
     }
     // The sharper of the two front angles at the gate's ends: a sharp one is usually closed by
@@ -300,12 +375,13 @@ class FrontPass {
         return Status::failure("mixed section: more new vertices than the header announces");
       int64_t p[3];
       if constexpr (Side::encoding)
-        for (int i = 0; i < 3; ++i) p[i] = oracle_->grid[size_t(apex_welded) * 3 + i];
+        for (int i = 0; i < 3; ++i) p[i] = oracle_->vertices[apex_welded].grid[i];
       if constexpr (Side::recording) {
         // Coded when the record is replayed, in the mode chosen then, from a setup computed
         // then (the front's positions do not change).
         side_.position();
-        oracle_->new_vertices.push_back({a, b, c, pn, nn, front_.vertex_count(), uint8_t(bin_a), uint8_t(bin_b)});
+        oracle_->new_vertices.push_back(
+            {front_.triangle_count(), pn, nn, uint8_t(bin_a), uint8_t(bin_b), uint8_t(flipped)});
       } else {
         const int64_t* ppn = pn == kNoIndex ? nullptr : front_.position(pn);
         const int64_t* pnn = nn == kNoIndex ? nullptr : front_.position(nn);
@@ -319,7 +395,7 @@ class FrontPass {
       if (!st) return st;
       apex = front_.add_vertex(p);
       if constexpr (Side::encoding) {
-        oracle_->front_index[apex_welded] = apex;
+        oracle_->vertices[apex_welded].front = apex;
         oracle_->welded_of_front.push_back(apex_welded);
       }
     } else {
@@ -329,10 +405,7 @@ class FrontPass {
     if (apex == a || apex == b) return Status::failure("mixed section: a triangle repeats a vertex");
     const uint32_t tuple[3] = {flipped ? a : b, flipped ? b : a, apex};
     if (!front_.add_triangle(tuple, parent, edge)) return Status::failure("mixed section: a triangle on a closed edge");
-    if constexpr (Side::encoding) {
-      oracle_->decoded[input] = 1;
-      oracle_->decoded_triangle.push_back(input);
-    }
+    if constexpr (Side::encoding) oracle_->decode(input);
     return Status::success();
   }
 
@@ -395,16 +468,15 @@ class FrontPass {
   // A new component: three vertices, each an existing one (by index) or a new position coded
   // from the previous seed's first vertex, the seed's first, the middle of its first two.
   Status seed() {
-    uint32_t input = kNoIndex;
-    const uint32_t* w = nullptr;
+    uint32_t input = kNoIndex, w[3] = {0, 0, 0};
     if constexpr (Side::encoding) {
       input = oracle_->next_seed();
-      w = &oracle_->triangles[size_t(input) * 3];
+      oracle_->welded_triangle(input, w);
     }
     uint32_t tuple[3];
     for (uint32_t j = 0; j < 3; ++j) {
       uint32_t v = kNoIndex;
-      if constexpr (Side::encoding) v = oracle_->front_index[w[j]];
+      if constexpr (Side::encoding) v = oracle_->vertices[w[j]].front;
       if (side_.bit(models_.seed_existing, v != kNoIndex)) {
         Status st = vertex_index(v);
         if (!st) return st;
@@ -419,7 +491,7 @@ class FrontPass {
         }
         int64_t p[3];
         for (int i = 0; i < 3; ++i) {
-          if constexpr (Side::encoding) p[i] = oracle_->grid[size_t(w[j]) * 3 + i];
+          if constexpr (Side::encoding) p[i] = oracle_->vertices[w[j]].grid[i];
           int64_t d = p[i] - ref[i];
           if (!side_.residual(models_.seed_residuals[j], d))
             return Status::failure("mixed section: corrupt seed position");
@@ -429,7 +501,7 @@ class FrontPass {
         if (!st) return st;
         v = front_.add_vertex(p);
         if constexpr (Side::encoding) {
-          oracle_->front_index[w[j]] = v;
+          oracle_->vertices[w[j]].front = v;
           oracle_->welded_of_front.push_back(w[j]);
         }
       }
@@ -440,10 +512,7 @@ class FrontPass {
     if (!front_.add_triangle(tuple, kNoIndex, kNoIndex))
       return Status::failure("mixed section: a seed triangle on a closed edge");
     std::copy(front_.position(tuple[0]), front_.position(tuple[0]) + 3, last_seed_);
-    if constexpr (Side::encoding) {
-      oracle_->decoded[input] = 1;
-      oracle_->decoded_triangle.push_back(input);
-    }
+    if constexpr (Side::encoding) oracle_->decode(input);
     return Status::success();
   }
 
@@ -462,18 +531,9 @@ class FrontPass {
 // The search grid's cell: about the mean gate length (the bit length of the mean of the
 // triangles' largest coordinate differences), so that the 27 cells around a prediction hold
 // the front a few edges around it.
-uint32_t search_shift_for(const uint32_t* grid, const LargeTable<uint32_t>& triangles) {
-  const size_t n = triangles.size() / 3;
+// (The sum is EncoderOracle::gate_length_sum, over the n regular triangles' edges.)
+uint32_t search_shift_for(uint64_t sum, size_t n) {
   if (n == 0) return 0;
-  uint64_t sum = 0;
-  for (size_t t = 0; t < n; ++t)
-    for (uint32_t s = 0; s < 3; ++s) {
-      const uint32_t* p = grid + size_t(triangles[t * 3 + s]) * 3;
-      const uint32_t* q = grid + size_t(triangles[t * 3 + (s + 1) % 3]) * 3;
-      uint32_t m = 0;
-      for (int i = 0; i < 3; ++i) m = std::max(m, p[i] > q[i] ? p[i] - q[i] : q[i] - p[i]);
-      sum += m;
-    }
   return std::min(bit_length(sum / (3 * n)), 30u);
 }
 
@@ -531,7 +591,11 @@ constexpr size_t kSampleTarget = 4096;
 // frame, axis: as setup_position's (the sample's setups serve every mode's trial: both).
 void recorded_setup(const SurfaceFront& front, const EncoderOracle::NewVertex& v, bool frame, bool axis,
                     PositionSetup& s) {
-  setup_position(front.position(v.a), front.position(v.b), front.position(v.c),
+  const uint32_t* t = front.triangle(v.triangle);
+  const uint32_t a = v.flipped ? t[0] : t[1], b = v.flipped ? t[1] : t[0];
+  const uint32_t* g = front.triangle(front.parent(v.triangle));
+  const uint32_t c = g[0] != a && g[0] != b ? g[0] : g[1] != a && g[1] != b ? g[1] : g[2];
+  setup_position(front.position(a), front.position(b), front.position(c),
                  v.pn == kNoIndex ? nullptr : front.position(v.pn), v.nn == kNoIndex ? nullptr : front.position(v.nn),
                  v.bin_a, v.bin_b, frame, axis, s);
 }
@@ -551,7 +615,7 @@ struct PositionSample {
       for (size_t i = run * kSampleRun; i < end; ++i) {
         setups.emplace_back();
         recorded_setup(front, new_vertices[i], true, true, setups.back());
-        vertices.push_back(new_vertices[i].apex);
+        vertices.push_back(new_vertices[i].apex(front));
       }
     }
   }
@@ -620,7 +684,7 @@ void replay_front(const FrontRecord& record, const SurfaceFront& front,
       const EncoderOracle::NewVertex& v = new_vertices[vertex];
       const PositionSetup* s = sample.find(vertex++);
       if (s == nullptr) recorded_setup(front, v, !positions.axes(), positions.axes(), setup), s = &setup;
-      const int64_t* q = front.position(v.apex);
+      const int64_t* q = front.position(v.apex(front));
       int64_t p[3] = {q[0], q[1], q[2]};
       positions.code(side, *s, p);
       continue;
@@ -644,79 +708,64 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
                   size_t cell_count, bool axis_residuals, bool magnitude_contexts, std::vector<uint8_t>& out,
                   std::vector<uint32_t>& order, std::vector<uint32_t>& decoded_cells, uint32_t& version_minor) {
   out.clear();
-  // Weld the referenced vertices by grid position.
-  // The tables by vertex and by cell are LargeTables (huge pages, large_table.h): at 10^7
-  // triangles this function's 4 KiB page faults were a tenth of its time.
-  LargeTable<uint8_t> referenced(vertex_count, 0);
-  for (size_t i = 0; i < cell_count * 3; ++i) referenced[cells[i]] = 1;
-  LargeTable<uint32_t> by_position;
-  by_position.reserve(vertex_count);
-  for (uint32_t v = 0; v < vertex_count; ++v)
-    if (referenced[v]) by_position.push_back(v);
-  std::sort(by_position.begin(), by_position.end(), [&](uint32_t x, uint32_t y) {
-    const uint32_t *px = q + size_t(x) * 3, *py = q + size_t(y) * 3;
-    if (px[0] != py[0]) return px[0] < py[0];
-    if (px[1] != py[1]) return px[1] < py[1];
-    if (px[2] != py[2]) return px[2] < py[2];
-    return x < y;
-  });
-  // Welded ids are numbered by first use in the cells, not by position: the front walks the
-  // cells' neighbourhoods, and input meshes list nearby cells together, so the encoder's tables
-  // by welded id (EncoderOracle) are then read with locality (numbered by position, the front's
-  // lookups missed the cache on almost every triangle). Nothing coded depends on the numbering;
-  // the positions the front leaves go to the kd-tree in position order, as before.
-  LargeTable<uint32_t> welded_of(vertex_count, kNoIndex), welded_grid;
-  LargeTable<uint32_t> welded_by_position;  // welded ids in position order
+  // Weld the referenced vertices by grid position. Welded ids are numbered by first use in the
+  // cells, not by position: the front walks the cells' neighbourhoods, and input meshes list
+  // nearby cells together, so the encoder's tables by welded id (EncoderOracle) are then read
+  // with locality (numbered by position, the front's lookups missed the cache on almost every
+  // triangle). Nothing coded depends on the numbering; the positions the front leaves go to
+  // the kd-tree in position order, as before. Equal positions are found in a hash table of the
+  // welded ids (linear probing, its slots prefetched a few corners ahead: linear, where the
+  // sort of the vertices by position it replaces was not). The tables by vertex and by
+  // cell are LargeTables (huge pages, large_table.h): at 10^7 triangles this function's 4 KiB
+  // page faults were a tenth of its time.
+  EncoderOracle oracle;                                    // (its welded vertices)
+  LargeTable<uint32_t> welded_of(vertex_count, kNoIndex);  // kNoIndex: in no cell
+  size_t referenced = 0;
   {
-    LargeTable<uint32_t> position_rank(vertex_count, kNoIndex);  // input vertex -> its position's rank
-    uint32_t ranks = 0;
-    for (size_t i = 0; i < by_position.size(); ++i) {
-      const uint32_t v = by_position[i];
-      if (i > 0 && !std::equal(q + size_t(v) * 3, q + size_t(v) * 3 + 3, q + size_t(by_position[i - 1]) * 3)) ++ranks;
-      position_rank[v] = ranks;
-    }
-    const uint32_t position_count = by_position.empty() ? 0 : ranks + 1;
-    LargeTable<uint32_t> welded_of_rank(position_count, kNoIndex);
-    welded_grid.reserve(size_t(position_count) * 3);
-    for (size_t i = 0; i < cell_count * 3; ++i) {
+    const size_t bound = std::min(vertex_count, cell_count * 3);
+    uint32_t bits = 1;
+    while ((size_t(1) << bits) < bound + bound / 2) ++bits;
+    const size_t mask = (size_t(1) << bits) - 1;
+    LargeTable<uint32_t> table(mask + 1, kNoIndex);
+    const auto slot_of = [&](const uint32_t* p) {
+      const uint64_t key = (uint64_t(p[0]) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(p[1]) * 0xC2B2AE3D27D4EB4Full) ^
+                           (uint64_t(p[2]) * 0x165667B19E3779F9ull);
+      return size_t((key ^ key >> 29) * 0xBF58476D1CE4E5B9ull >> (64 - bits));
+    };
+    constexpr size_t kAhead = 16;
+    const size_t corners = cell_count * 3;
+    oracle.vertices.reserve(bound + 1);
+    for (size_t i = 0; i < corners; ++i) {
+      if (i + kAhead < corners && welded_of[cells[i + kAhead]] == kNoIndex)
+        __builtin_prefetch(&table[slot_of(q + size_t(cells[i + kAhead]) * 3)]);
       const uint32_t v = cells[i];
-      uint32_t& w = welded_of_rank[position_rank[v]];
-      if (w == kNoIndex) {
-        w = uint32_t(welded_grid.size() / 3);
-        for (int k = 0; k < 3; ++k) welded_grid.push_back(q[size_t(v) * 3 + k]);
+      if (welded_of[v] != kNoIndex) continue;
+      ++referenced;
+      const uint32_t* p = q + size_t(v) * 3;
+      uint32_t w = kNoIndex;
+      for (size_t slot = slot_of(p);; slot = (slot + 1) & mask) {
+        w = table[slot];
+        if (w == kNoIndex) {
+          w = table[slot] = uint32_t(oracle.vertices.size());
+          oracle.vertices.push_back({0, kNoIndex, {p[0], p[1], p[2]}});
+          break;
+        }
+        if (std::equal(p, p + 3, oracle.vertices[w].grid)) break;
       }
       welded_of[v] = w;
     }
-    welded_by_position = std::move(welded_of_rank);
   }
-  const size_t welded_count = welded_grid.size() / 3;
+  const size_t welded_count = oracle.vertices.size();
 
-  EncoderOracle oracle;
-  oracle.grid = welded_grid.data();
-  oracle.triangles.reserve(cell_count * 3);
-  oracle.input_triangle.reserve(cell_count);
+  oracle.cells = cells;
+  oracle.welded_of = welded_of.data();
   std::vector<uint32_t> irregular;
-  for (uint32_t c = 0; c < cell_count; ++c) {
-    const uint32_t w0 = welded_of[cells[c * 3]], w1 = welded_of[cells[c * 3 + 1]], w2 = welded_of[cells[c * 3 + 2]];
-    if (w0 == w1 || w1 == w2 || w0 == w2) {
-      irregular.push_back(c);
-      continue;
-    }
-    oracle.triangles.push_back(w0), oracle.triangles.push_back(w1), oracle.triangles.push_back(w2);
-    oracle.input_triangle.push_back(c);
-  }
-  oracle.build(welded_count);
-  const size_t front_triangles = oracle.input_triangle.size();
-  const uint32_t shift = search_shift_for(welded_grid.data(), oracle.triangles);
-
+  oracle.build(cell_count, irregular);
+  const size_t front_triangles = oracle.triangle_count;
+  const uint32_t shift = search_shift_for(oracle.gate_length_sum, front_triangles);
   // The front pass, with the tables sized as the decoder sizes them (from the front's own
   // vertex count: the search grid's bucket count decides which vertices a search visits).
-  size_t reached = 0;
-  {
-    LargeTable<uint8_t> in_front(welded_count, 0);
-    for (uint32_t w : oracle.triangles) in_front[w] = 1;
-    for (uint8_t f : in_front) reached += f;
-  }
+  const size_t reached = oracle.reached;
   SurfaceFront front;
   front.reserve(reached, front_triangles, shift);
   std::vector<uint8_t> coded;
@@ -731,7 +780,10 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   record.others.reserve(front_triangles / 8 + 64);
   oracle.new_vertices.reserve(reached);
   oracle.welded_of_front.reserve(reached);
-  oracle.decoded_triangle.reserve(front_triangles);
+  // (Without copies, position p is decoded vertex p, see the corners below.)
+  const bool has_copies = welded_count + (vertex_count - referenced) != vertex_count;
+  oracle.keep_decoded_triangles = has_copies;
+  if (has_copies) oracle.decoded_triangle.reserve(front_triangles);
   FrontPass<RecordSide> pass(RecordSide{record}, front, grid, reached, front_triangles, 0, &oracle);
   pass.run();
   // The oracle's edge pairs are no longer needed: released before the replay and the rest
@@ -755,13 +807,16 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // unreferenced vertices, one point each.
   std::vector<uint32_t> rest_source;  // welded id, or vertex_count + input vertex
   std::vector<uint32_t> rest_grid;
-  for (const uint32_t w : welded_by_position)
-    if (oracle.front_index[w] == kNoIndex) {
-      rest_source.push_back(w);
-      rest_grid.insert(rest_grid.end(), &welded_grid[size_t(w) * 3], &welded_grid[size_t(w) * 3] + 3);
-    }
+  for (uint32_t w = 0; w < welded_count; ++w)
+    if (oracle.vertices[w].front == kNoIndex) rest_source.push_back(w);
+  std::sort(rest_source.begin(), rest_source.end(), [&](uint32_t x, uint32_t y) {
+    return std::lexicographical_compare(oracle.vertices[x].grid, oracle.vertices[x].grid + 3, oracle.vertices[y].grid,
+                                        oracle.vertices[y].grid + 3);
+  });
+  for (const uint32_t w : rest_source)
+    rest_grid.insert(rest_grid.end(), oracle.vertices[w].grid, oracle.vertices[w].grid + 3);
   for (uint32_t v = 0; v < vertex_count; ++v)
-    if (!referenced[v]) {
+    if (welded_of[v] == kNoIndex) {
       rest_source.push_back(uint32_t(welded_count) + v);
       rest_grid.insert(rest_grid.end(), q + size_t(v) * 3, q + size_t(v) * 3 + 3);
     }
@@ -770,7 +825,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   kdtree_encode(grid, rest_grid.data(), rest_source.size(), 0, rest_order, kd);
   // Position index of every welded id, and of the unreferenced vertices.
   LargeTable<uint32_t> position_of_welded(welded_count, kNoIndex);
-  for (uint32_t w = 0; w < welded_count; ++w) position_of_welded[w] = oracle.front_index[w];
+  for (uint32_t w = 0; w < welded_count; ++w) position_of_welded[w] = oracle.vertices[w].front;
   std::vector<uint32_t> lone_position;  // (position, input vertex) of unreferenced vertices
   const uint32_t positions = front_vertices + uint32_t(rest_source.size());
   for (uint32_t i = 0; i < rest_order.size(); ++i) {
@@ -789,7 +844,6 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   // the corner list the copies are coded from; without, position p is decoded vertex p and the
   // corners go straight to `order` and `decoded_cells` (the corner list and its copies were 3 + 3 +
   // 1 + 3 words a triangle, first touched here).
-  const bool has_copies = welded_count + (vertex_count - by_position.size()) != vertex_count;
   CornerList corners;
   order.clear();
   resize_with_huge_pages(order, vertex_count);
@@ -808,17 +862,27 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
     else order[p] = v, decoded_cells[corner_index] = p;
     ++corner_index;
   };
-  for (uint32_t t = 0; t < front.triangle_count(); ++t) {
-    const uint32_t* tuple = front.triangle(t);
-    const uint32_t c = oracle.input_triangle[oracle.decoded_triangle[t]];
-    for (uint32_t j = 0; j < 3; ++j) {
-      const uint32_t w = oracle.welded_of_front[tuple[j]];
-      uint32_t v = kNoIndex;
-      for (uint32_t k = 0; k < 3; ++k)
-        if (welded_of[cells[c * 3 + k]] == w) v = cells[c * 3 + k];
-      corner(v, tuple[j]);
+  if (has_copies) {
+    for (uint32_t t = 0; t < front.triangle_count(); ++t) {
+      const uint32_t* tuple = front.triangle(t);
+      const size_t c = oracle.cell(oracle.decoded_triangle[t]);
+      for (uint32_t j = 0; j < 3; ++j) {
+        const uint32_t w = oracle.welded_of_front[tuple[j]];
+        uint32_t v = kNoIndex;
+        for (uint32_t k = 0; k < 3; ++k)
+          if (welded_of[cells[c * 3 + k]] == w) v = cells[c * 3 + k];
+        corner(v, tuple[j]);
+      }
+      corners.parent.push_back(front.parent(t));
     }
-    if (has_copies) corners.parent.push_back(front.parent(t));
+  } else {
+    // Each welded id is one input vertex: kept in its record's `pairs` (no longer used), so
+    // that the front's vertices and triangles are copied as they are.
+    for (uint32_t v = 0; v < vertex_count; ++v)
+      if (welded_of[v] != kNoIndex) oracle.vertices[welded_of[v]].pairs = v;
+    for (uint32_t p = 0; p < front_vertices; ++p) order[p] = oracle.vertices[oracle.welded_of_front[p]].pairs;
+    corner_index = size_t(front.triangle_count()) * 3;
+    if (corner_index > 0) std::copy(front.triangle(0), front.triangle(0) + corner_index, decoded_cells.begin());
   }
   for (const uint32_t c : irregular) {
     for (uint32_t j = 0; j < 3; ++j) corner(cells[c * 3 + j], position_of_welded[welded_of[cells[c * 3 + j]]]);
