@@ -122,6 +122,12 @@ tet_pts = [[0, 0, 0], [10, 0, 0], [0, 10, 0], [0, 0, 10], [0, 0, 0]]
 tet_faces = [[0, 2, 1], [0, 1, 3], [1, 2, 3], [4, 3, 2]]
 valid("mixed_tetrahedron_seam_copy", encode_obj("tet", tet_pts, tet_faces, 4))
 
+# A closed octahedron on the 30-bit grid: its gates span half the grid, so the squared
+# distances of the score bin exceed 2^56 (the decoder's 128-bit path of score_bin).
+octa_pts = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]]
+octa_faces = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]]
+valid("mixed_octahedron_30_bits", encode_obj("octahedron_30", octa_pts, octa_faces, 30))
+
 # A bumpy grid with a boundary, a region of flipped orientation (the 'flipped' bit 1), and a
 # seam: the vertices of column 5 duplicated for the triangles right of it (copies: same, fresh).
 W = 10
