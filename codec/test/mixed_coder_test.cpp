@@ -392,30 +392,43 @@ TEST(MixedMethod, AutoTakesTheSmallerStream) {
 // A height field's lattice is exact on x and y: residuals on the grid axes cost less than
 // those in the rotated frame (a sixth less on this smooth one). The label says 0.7, the stream
 // decodes exactly; with axis residuals off, the stream is a 0.6 one of the same content.
-TEST(MixedMethod, HeightFieldTakesAxisResiduals) {
-  const Mesh m = grid_mesh(48, 0.25);
+// A mesh coded by the mixed method with two option sets that change only how residuals are
+// coded: both streams decode to the same content (the traversal does not depend on the
+// prediction mode), within half a step of the input. Returns the streams' sizes and labels.
+struct Twins {
+  size_t size[2];
+  uint32_t minor[2];
+};
+Twins mixed_twins(const Mesh& m, EncodeOptions first, EncodeOptions second) {
   const size_t n = m.vertices(), cells = m.cells.size() / 3;
-  EncodeOptions axes, frame;
-  axes.method = frame.method = Method::Mixed;
-  axes.magnitude_contexts = frame.magnitude_contexts = false;  // the labels: 0.7 and 0.6
-  frame.axis_residuals = false;
-  EncodeResult a, f;
-  ASSERT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, axes, a));
-  ASSERT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, frame, f));
-  StreamInfo ia, ifr;
-  ASSERT_TRUE(read_stream_info(a.stream.data(), a.stream.size(), ia));
-  ASSERT_TRUE(read_stream_info(f.stream.data(), f.stream.size(), ifr));
-  EXPECT_EQ(ia.version_minor, kVersionMinorAxisResiduals);
-  EXPECT_EQ(ifr.version_minor, 6u);  // binary32 grids, no axis residuals
-  EXPECT_LT(a.stream.size() * 10, f.stream.size() * 9) << a.stream.size() << " against " << f.stream.size();
-  DecodedMesh da, df;
-  ASSERT_TRUE(decode(a.stream.data(), a.stream.size(), da));
-  ASSERT_TRUE(decode(f.stream.data(), f.stream.size(), df));
-  EXPECT_EQ(da.grid_coords, df.grid_coords);  // the traversal does not depend on the mode
-  EXPECT_EQ(da.cells, df.cells);
+  first.method = second.method = Method::Mixed;
+  EncodeResult r[2];
+  DecodedMesh d[2];
+  Twins t{};
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, s == 0 ? first : second, r[s]));
+    StreamInfo info;
+    EXPECT_TRUE(read_stream_info(r[s].stream.data(), r[s].stream.size(), info));
+    EXPECT_TRUE(decode(r[s].stream.data(), r[s].stream.size(), d[s]));
+    t.size[s] = r[s].stream.size(), t.minor[s] = info.version_minor;
+  }
+  EXPECT_EQ(d[0].grid_coords, d[1].grid_coords);
+  EXPECT_EQ(d[0].cells, d[1].cells);
+  const double half_step = 0.5 * d[0].info.grid.step + 1e-6;
   for (size_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k)
-      EXPECT_LE(std::abs(da.positions[i * 3 + k] - m.coords[a.order[i] * 3 + k]), 0.5 * ia.grid.step + 1e-6);
+      EXPECT_LE(std::abs(d[0].positions[i * 3 + k] - m.coords[r[0].order[i] * 3 + k]), half_step);
+  return t;
+}
+
+TEST(MixedMethod, HeightFieldTakesAxisResiduals) {
+  EncodeOptions axes, frame;
+  axes.magnitude_contexts = frame.magnitude_contexts = false;  // the labels: 0.7 and 0.6
+  frame.axis_residuals = false;
+  const Twins t = mixed_twins(grid_mesh(48, 0.25), axes, frame);
+  EXPECT_EQ(t.minor[0], kVersionMinorAxisResiduals);
+  EXPECT_EQ(t.minor[1], 6u);  // binary32 grids, no axis residuals
+  EXPECT_LT(t.size[0] * 10, t.size[1] * 9) << t.size[0] << " against " << t.size[1];
 }
 
 // Magnitude contexts (format 0.8): a height field sampled with a scan's noise (displacements in
@@ -433,27 +446,12 @@ TEST(MixedMethod, ScanNoiseTakesMagnitudeContexts) {
     const double length = -region * std::log(1.0 - unit(rng));
     for (int k = 0; k < 3; ++k) m.coords[v * 3 + k] += length * u[k] / std::sqrt(norm);
   }
-  const size_t n = m.vertices(), cells = m.cells.size() / 3;
   EncodeOptions with, without;
-  with.method = without.method = Method::Mixed;
   without.magnitude_contexts = false;
-  EncodeResult a, b;
-  ASSERT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, with, a));
-  ASSERT_TRUE(encode_mesh(m.coords.data(), n, 3, 3, m.cells.data(), cells, without, b));
-  StreamInfo ia, ib;
-  ASSERT_TRUE(read_stream_info(a.stream.data(), a.stream.size(), ia));
-  ASSERT_TRUE(read_stream_info(b.stream.data(), b.stream.size(), ib));
-  EXPECT_EQ(ia.version_minor, kVersionMinorMagnitudeContexts);
-  EXPECT_LE(ib.version_minor, kVersionMinorAxisResiduals);
-  EXPECT_LT(a.stream.size(), b.stream.size());
-  DecodedMesh da, db;
-  ASSERT_TRUE(decode(a.stream.data(), a.stream.size(), da));
-  ASSERT_TRUE(decode(b.stream.data(), b.stream.size(), db));
-  EXPECT_EQ(da.grid_coords, db.grid_coords);  // only the residuals' contexts differ
-  EXPECT_EQ(da.cells, db.cells);
-  for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k)
-      EXPECT_LE(std::abs(da.positions[i * 3 + k] - m.coords[a.order[i] * 3 + k]), 0.5 * ia.grid.step + 1e-6);
+  const Twins t = mixed_twins(m, with, without);
+  EXPECT_EQ(t.minor[0], kVersionMinorMagnitudeContexts);
+  EXPECT_LE(t.minor[1], kVersionMinorAxisResiduals);
+  EXPECT_LT(t.size[0], t.size[1]);
 }
 
 // The normal axis of a gate triangle: exact cross products, the lowest axis on ties, axis 0 for
