@@ -59,7 +59,7 @@ struct FrontModels {
 
 GENCODE_HOT u128 squared_distance(const int64_t* p, const int64_t* q) {
   const int64_t d0 = p[0] - q[0], d1 = p[1] - q[1], d2 = p[2] - q[2];
-  const uint64_t m0 = uint64_t(d0 < 0 ? -d0 : d0), m1 = uint64_t(d1 < 0 ? -d1 : d1), m2 = uint64_t(d2 < 0 ? -d2 : d2);
+  const uint64_t m0 = magnitude(d0), m1 = magnitude(d1), m2 = magnitude(d2);
   // The whole sum in 64 bits when every difference is below 2^31 (3 squares below 2^62 each:
   // every grid up to 30 bits): 128-bit arithmetic is two words an operation, and a
   // 64 x 64 -> 128-bit product a library call in WebAssembly (__multi3).
@@ -71,19 +71,19 @@ GENCODE_HOT u128 squared_distance(const int64_t* p, const int64_t* q) {
 // prediction, in units of the gate's length (bin 0 within a quarter of it).
 // The comparisons hold for every t up to the first that fails: the count stops there, and
 // t |b - a|^2 is a shift (a 128-bit multiply each was a tenth of the front's decode time).
+template <class Word>
+uint32_t count_score_bins(Word d16, Word len2) {
+  uint32_t bin = 0;
+  for (Word l = len2; bin < kScoreBins - 1 && d16 >= l; l <<= 1) ++bin;
+  return bin;
+}
+
 inline uint32_t score_bin(u128 d2, u128 len2) {
 #ifndef GENCODE_SMALL_DECODER
-  if ((d2 >> 59) == 0 && (len2 >> 56) == 0) {  // the same in 64 bits: no shift overflows
-    const uint64_t d16 = uint64_t(d2) << 4;
-    uint32_t bin = 0;
-    for (uint64_t l = uint64_t(len2); bin < kScoreBins - 1 && d16 >= l; l <<= 1) ++bin;
-    return bin;
-  }
+  // The same in 64 bits when no shift can overflow them.
+  if ((d2 >> 59) == 0 && (len2 >> 56) == 0) return count_score_bins(uint64_t(d2) << 4, uint64_t(len2));
 #endif
-  const u128 d16 = d2 << 4;
-  uint32_t bin = 0;
-  for (u128 l = len2; bin < kScoreBins - 1 && d16 >= l; l <<= 1) ++bin;
-  return bin;
+  return count_score_bins(d2 << 4, len2);
 }
 
 struct Candidate {
@@ -261,8 +261,7 @@ struct EncoderOracle {
                                              [](const EdgePair& x, uint32_t h) { return x.hi < h; });
     if (first == end || first->hi != hi) return kNoIndex;
     EdgePair* i = first->side == kNoIndex ? first + first->apex : first;
-    for (; i < end && i->hi == hi && is_taken(i->side >> 1); ++i) {
-    }
+    while (i < end && i->hi == hi && is_taken(i->side >> 1)) ++i;
     if (i != first) first->side = kNoIndex, first->apex = uint32_t(i - first);
     if (i == end || i->hi != hi) return kNoIndex;
     next_apex = i->apex;

@@ -28,8 +28,10 @@ constexpr uint32_t kGapClasses = 8;  // see front_gap: cls
 
 inline uint32_t bit_length(uint64_t v) { return v == 0 ? 0 : 64u - uint32_t(__builtin_clzll(v)); }
 
+inline uint64_t magnitude(int64_t w) { return uint64_t(w < 0 ? -w : w); }
+
 // A bumpy region (a large normal residual) has large tangential residuals too.
-inline uint32_t normal_bin(int64_t w) { return std::min(bit_length(uint64_t(w < 0 ? -w : w)), kNormalBins - 1); }
+inline uint32_t normal_bin(int64_t w) { return std::min(bit_length(magnitude(w)), kNormalBins - 1); }
 
 // Magnitude contexts (prediction mode bit 4, format 0.8): the third residual's context is the
 // bit length of |first| + |second| (0 .. 5+) instead of the first's class. A vertex the
@@ -37,14 +39,13 @@ inline uint32_t normal_bin(int64_t w) { return std::min(bit_length(uint64_t(w < 
 // together, which the normal's 3 classes alone do not see (codec/notes/mixed-method.md,
 // "Magnitude contexts"). |w| <= 2^33 each, so the sum cannot overflow.
 constexpr uint32_t kMagnitudeClasses = 6;
-inline uint64_t magnitude(int64_t w) { return uint64_t(w < 0 ? -w : w); }
 inline uint32_t magnitude_class(uint64_t m) { return std::min(bit_length(m), kMagnitudeClasses - 1); }
 
 inline uint32_t length_bin(const int64_t* a, const int64_t* b) {
   uint64_t m = 0;
   for (int i = 0; i < 3; ++i) {
     const int64_t d = b[i] - a[i];
-    m = std::max(m, uint64_t(d < 0 ? -d : d));
+    m = std::max(m, magnitude(d));
   }
   return std::min(bit_length(m), kLengthBins - 1);
 }
@@ -233,7 +234,7 @@ class PositionCoder {
       for (int i = 0; i < 3; ++i) {
         const int64_t d = p[i] - cand[k][i];
         // bit_length(m) as the index of the top bit of 2 m + 1: no test for 0 (m < 2^41).
-        const uint64_t m = std::min(uint64_t(d < 0 ? -d : d), uint64_t(1) << 40);
+        const uint64_t m = std::min(magnitude(d), uint64_t(1) << 40);
         e += 63u ^ uint32_t(__builtin_clzll(2 * m + 1));
       }
       choice_.error[gctx][k] += e;
