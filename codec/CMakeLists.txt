@@ -12,6 +12,7 @@ set(GENCODE_SOURCES
   src/exact/wide_int.cpp
   src/exact/exact_geometry.cpp
   src/mixed/surface_front.cpp
+  src/mixed/surface_points.cpp
   src/mixed/vertex_copies.cpp
   src/mixed/mixed_coder.cpp
   src/attribute_traversal.cpp

@@ -32,14 +32,16 @@ namespace gencode {
 // method, 0.5 when it holds a mixed section (Method::Mixed), 0.6 when a grid is written in
 // binary32 (EncodeOptions::binary32_grids), 0.7 when its mixed section codes residuals on the
 // grid axes (EncodeOptions::axis_residuals), 0.8 when it takes their contexts on the previous
-// residuals' magnitudes (EncodeOptions::magnitude_contexts), so that streams without them still
-// decode with older decoders.
+// residuals' magnitudes (EncodeOptions::magnitude_contexts), 0.9 when it codes leftover points
+// from the surface's triangles (EncodeOptions::surface_points), so that streams without them
+// still decode with older decoders.
 constexpr uint32_t kVersionMajor = 0;
-constexpr uint32_t kVersionMinor = 8;
+constexpr uint32_t kVersionMinor = 9;
 constexpr uint32_t kVersionMinorClassic = 4;
 constexpr uint32_t kVersionMinorMixed = 5;
 constexpr uint32_t kVersionMinorAxisResiduals = 7;
 constexpr uint32_t kVersionMinorMagnitudeContexts = 8;
+constexpr uint32_t kVersionMinorSurfacePoints = 9;
 
 constexpr uint32_t kMaxDimension = 16;  // ambient dimensions 1..16
 constexpr uint32_t kMinBits = 1;        // quantisation bits per coordinate
@@ -200,6 +202,11 @@ struct EncodeOptions {
   // prediction errors are large on all axes at once. Off: streams for 0.7 decoders (and, with
   // axis_residuals off too, for older ones).
   bool magnitude_contexts = true;
+  // Let the mixed method code the points that no triangle uses (or only degenerate ones) from a
+  // triangle near them, when they lie on the surface and that is smaller than the kd-tree
+  // (format 0.9): scans whose bad triangles were removed keep their vertices on the surface.
+  // Off: streams for 0.8 decoders (and, with the options above off, for older ones).
+  bool surface_points = true;
   // An executor for the encoder's independent parts: the two methods' first passes (Auto), the
   // attribute sections, and each attribute's prediction trials. Empty (the default): they run in
   // turn on the calling thread. The stream is the same byte for byte either way.
@@ -338,6 +345,8 @@ struct StreamInfo {
   // cell_size vertices (cell dimension + 1). 0 and 0 for a point set.
   uint32_t cell_size = 0;
   uint64_t cell_count = 0;
+  // The mixed section's surface points (format 0.9: leftover points coded from its triangles).
+  uint64_t surface_points = 0;
   std::vector<SectionInfo> sections;
   std::vector<AttributeInfo> attributes;  // in section order
   uint64_t header_bytes = 0;

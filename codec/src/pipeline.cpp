@@ -166,7 +166,8 @@ Status encode(const MeshInput& mesh, const EncodeOptions& options, EncodeResult&
   if (try_mixed) mixed_sections.push_back({uint32_t(SectionType::Mixed), {}});
   run_parts(options.parallel_for, 2, [&](size_t part) {
     if (part == 0 && try_mixed)
-      mixed_encode(grid, q.data(), vertex_count, cells, cell_count, options.axis_residuals, options.magnitude_contexts,
+      mixed_encode(grid, q.data(), vertex_count, cells, cell_count,
+                   {options.axis_residuals, options.magnitude_contexts, options.surface_points},
                    mixed_sections[0].bytes, mixed_order, mixed_cells, mixed_minor);
     if (part == 1 && try_classic) {
       kd_bytes.assign(1, kGeometryKdTree);
@@ -249,6 +250,7 @@ Status read_stage_headers(const uint8_t* data, const Limits& limits, StreamInfo&
     if (!st) return st;
     info.cell_size = h.cell_count > 0 ? h.cell_size : 0;
     info.cell_count = h.cell_count;
+    info.surface_points = h.surface_points;
   }
   uint64_t attribute_bytes = 0;
   for (uint32_t i = 0; i < info.sections.size(); ++i) {

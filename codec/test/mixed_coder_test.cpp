@@ -83,7 +83,7 @@ size_t round_trip(const Mesh& m, uint32_t bits = 12) {
   std::vector<uint8_t> stream;
   std::vector<uint32_t> order, reported;
   uint32_t minor = 0;
-  mixed_encode(grid, q.data(), n, m.cells.data(), cells, true, true, stream, order, reported, minor);
+  mixed_encode(grid, q.data(), n, m.cells.data(), cells, {}, stream, order, reported, minor);
   MixedHeader header;
   EXPECT_TRUE(mixed_read_header(stream.data(), stream.size(), n, Limits{}, header));
   EXPECT_EQ(header.cell_count, cells);
@@ -270,7 +270,7 @@ TEST(MixedCoder, HostileSectionsFailCleanly) {
   std::vector<uint8_t> stream;
   std::vector<uint32_t> order, reported;
   uint32_t minor = 0;
-  mixed_encode(grid, q.data(), n, m.cells.data(), cells, true, true, stream, order, reported, minor);
+  mixed_encode(grid, q.data(), n, m.cells.data(), cells, {}, stream, order, reported, minor);
   std::vector<uint32_t> out_q(n * 3), out_c(cells * 3);
   // Every truncation fails with a message.
   for (size_t len = 0; len < stream.size(); ++len) {

@@ -90,6 +90,17 @@ def fnv1a(data):
     return h
 
 
+def exp_golomb(e, models, v):
+    """v as an Exp-Golomb value (bitstream.md, "Exp-Golomb values"): prefix bit i in models[min(i, 15)],
+    then the suffix as bypass bits."""
+    x = v + 1
+    k = x.bit_length() - 1
+    for i in range(k + 1):
+        e.bit(models[min(i, 15)], int(i < k))
+    if k:
+        e.bypass(x - (1 << k), k)
+
+
 def short_stream(e):
     m = Model()
     for b in [0, 1, 1, 0, 1, 1, 1, 0]:

@@ -44,8 +44,8 @@ DECODER_FILES = [
     "exact/int128.h", "exact/circumcentre_key.h", "exact/circumsphere_key.h", "exact/wide_int.h",
     "exact/wide_int.cpp", "exact/exact_geometry.h", "exact/exact_geometry.cpp",
     "mixed/mixed_coder.cpp", "mixed/coding_sides.h", "mixed/local_frame.h", "mixed/position_coder.h",
-    "mixed/residual_coder.h", "mixed/surface_front.h", "mixed/surface_front.cpp", "mixed/vertex_copies.h",
-    "mixed/vertex_copies.cpp",
+    "mixed/residual_coder.h", "mixed/surface_front.h", "mixed/surface_front.cpp", "mixed/surface_points.cpp",
+    "mixed/vertex_copies.h", "mixed/vertex_copies.cpp",
 ]
 # A function that no fixture enters is a gap when its name says it decodes or reads.
 DECODER_NAME = re.compile(r"decode|Decode|parse|read|Reader|dequant")

@@ -3,7 +3,7 @@
 
 Runs every generator (make_fixtures.py, make_gltf_fixtures.py, make_mixed_fixtures.py,
 make_spec_fixtures.py, make_binary32_fixtures.py, make_axis_residual_fixtures.py,
-make_magnitude_context_fixtures.py, and gencode_attribute_fixture, whose valid streams get their dump) into a
+make_magnitude_context_fixtures.py, make_surface_point_fixtures.py, and gencode_attribute_fixture, whose valid streams get their dump) into a
 temporary directory, then fails when
 
   * a file a generator writes differs from the committed one, or is not committed, or
@@ -23,7 +23,8 @@ SUITES = ("streams", "attributes", "gltf")
 FIXTURE = re.compile(r"\.(gnc|glb|txt|err)$")
 FROZEN = re.compile(r"^format_0_\d+_")
 GENERATORS = ("make_fixtures.py", "make_gltf_fixtures.py", "make_mixed_fixtures.py", "make_spec_fixtures.py",
-              "make_binary32_fixtures.py", "make_axis_residual_fixtures.py", "make_magnitude_context_fixtures.py")
+              "make_binary32_fixtures.py", "make_axis_residual_fixtures.py", "make_magnitude_context_fixtures.py",
+              "make_surface_point_fixtures.py")
 
 
 def files(root):

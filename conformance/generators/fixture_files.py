@@ -21,6 +21,17 @@ def arguments(doc):
     return os.path.abspath(args.gencode), os.path.abspath(args.out)
 
 
+class Lcg:
+    """A fixed pseudo-random sequence (the same on every Python): Knuth's MMIX constants."""
+
+    def __init__(self, seed):
+        self.state = seed
+
+    def uniform(self):
+        self.state = (self.state * 6364136223846793005 + 1442695040888963407) % (1 << 64)
+        return (self.state >> 11) / float(1 << 53)
+
+
 def content(text):
     """A dump without its version line: what two labels of one stream share."""
     return [line for line in text.split(b"\n") if not line.startswith(b"version ")]

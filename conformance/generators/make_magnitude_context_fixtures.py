@@ -15,22 +15,11 @@ of small streams (a stream that decodes is valid whatever wrote it: its expected
 reference decoder's)."""
 import math
 
-from fixture_files import Fixtures, arguments, content
+from fixture_files import Fixtures, Lcg, arguments, content
 from stream_container import mixed_mode_at
 
 gencode, out = arguments(__doc__)
 fixtures = Fixtures(gencode, out)
-
-
-class Lcg:
-    """A fixed pseudo-random sequence (the same on every Python): Knuth's MMIX constants."""
-
-    def __init__(self, seed):
-        self.state = seed
-
-    def uniform(self):
-        self.state = (self.state * 6364136223846793005 + 1442695040888963407) % (1 << 64)
-        return (self.state >> 11) / float(1 << 53)
 
 
 rng = Lcg(2026)

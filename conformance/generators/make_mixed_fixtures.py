@@ -55,54 +55,8 @@ def decodes(data):
 
 
 # The container, parsed and rebuilt.
-from stream_container import build, parse, read_varint, varint  # noqa: E402
-
-
-FIELDS = ["method", "cell_size", "cell_count", "front_vertices", "rest_vertices", "irregular_cells",
-          "flags", "search_shift", "prediction_mode", "kdtree_bytes"]
-BYTE_FIELDS = {"method", "flags", "search_shift", "prediction_mode"}
-
-
-def split_mixed(payload):
-    """{field: value}, {field: offset}, offset of the kd-tree part."""
-    values, offsets, pos = {}, {}, 0
-    for f in FIELDS:
-        offsets[f] = pos
-        if f in BYTE_FIELDS:
-            values[f], pos = payload[pos], pos + 1
-        else:
-            values[f], pos = read_varint(payload, pos)
-    return values, offsets, pos
-
-
-def join_mixed(values, rest):
-    out = bytearray()
-    for f in FIELDS:
-        out += bytes([values[f]]) if f in BYTE_FIELDS else varint(values[f])
-    return bytes(out) + rest
-
-
-def mixed_of(stream):
-    head, sections = parse(stream)
-    (payload,) = [p for t, p in sections if t == 4]
-    return head, sections, payload
-
-
-def mixed_header(stream):
-    _, _, payload = mixed_of(stream)
-    return split_mixed(payload)[0]
-
-
-def with_mixed(stream, payload):
-    head, sections, _ = mixed_of(stream)
-    return build(head, [(t, payload if t == 4 else p) for t, p in sections])
-
-
-def edit_field(stream, field, value):
-    _, _, payload = mixed_of(stream)
-    values, _, end = split_mixed(payload)
-    values = dict(values, **{field: value})
-    return with_mixed(stream, join_mixed(values, payload[end:]))
+from stream_container import (build, edit_field, mixed_header, mixed_of, parse, read_varint, split_mixed,  # noqa: E402
+                              varint, with_mixed)
 
 
 # --- Meshes ----------------------------------------------------------------------------------
@@ -283,7 +237,7 @@ invalid("mixed_truncated_stream", src[:len(src) - 3], "")
 invalid("mixed_truncated_header", with_mixed(src, payload[:offsets["prediction_mode"]]), "mixed section: truncated header")
 invalid("mixed_unknown_method", edit_field(src, "method", 1), "mixed section: unknown method 1")
 invalid("mixed_cell_size_4", edit_field(src, "cell_size", 4), "mixed section: cells of 4 vertices (3 expected)")
-invalid("mixed_unknown_flags", edit_field(src, "flags", 2), "mixed section: unknown flags")
+invalid("mixed_unknown_flags", edit_field(src, "flags", 4), "mixed section: unknown flags")
 invalid("mixed_search_shift_31", edit_field(src, "search_shift", 31), "mixed section: search shift above 30")
 invalid("mixed_prediction_mode_32", edit_field(src, "prediction_mode", 32), "mixed section: unknown prediction mode")
 invalid("mixed_more_positions_than_vertices",
@@ -352,78 +306,8 @@ invalid("mixed_front_vertices_one_more_than_decoded", edit_field(src, "front_ver
 # per gate `more`, and for a triangle `flipped`, `is_new` and a new vertex's residuals (its
 # prediction is computed, not coded); each model is fresh or used only by these symbols, so
 # their states are known whichever context index the decoder picks.
-import sys  # noqa: E402
-
-sys.path.insert(0, os.path.join(root, "codec", "test"))
-from reference_range_coder import Encoder, Model  # noqa: E402
-
-
-class HandCoded:
-    def __init__(self):
-        self.e = Encoder()
-        self.existing = Model()
-        self.seed_residuals = [self.residual_models() for _ in range(3)]
-
-    @staticmethod
-    def residual_models():
-        return {"nonzero": Model(), "negative": Model(), "prefix": [Model() for _ in range(34)],
-                "suffix": [[Model() for _ in range(3)] for _ in range(34)]}
-
-    def residual(self, m, v, prefix_ones=None):
-        """v as a residual (bitstream.md, "Residuals"); prefix_ones: that many prefix bits 1 and
-        nothing after (a prefix the decoder refuses)."""
-        e = self.e
-        e.bit(m["nonzero"], int(v != 0 or prefix_ones is not None))
-        if v == 0 and prefix_ones is None:
-            return
-        e.bit(m["negative"], int(v < 0))
-        if prefix_ones is not None:
-            for k in range(prefix_ones):
-                e.bit(m["prefix"][k], 1)
-            return
-        u = abs(v)
-        k = u.bit_length() - 1
-        for i in range(k):
-            e.bit(m["prefix"][i], 1)
-        e.bit(m["prefix"][k], 0)
-        if k >= 1:
-            b1 = (u >> (k - 1)) & 1
-            e.bit(m["suffix"][k][0], b1)
-            if k >= 2:
-                b2 = (u >> (k - 2)) & 1
-                e.bit(m["suffix"][k][1 + b1], b2)
-                low = k - 2
-                if low > 32:
-                    e.bypass((u >> 32) & ((1 << (low - 32)) - 1), low - 32)
-                if low > 0:
-                    e.bypass(u & ((1 << min(low, 32)) - 1), min(low, 32))
-
-    def new_seed_vertex(self, j, d):
-        self.e.bit(self.existing, 0)
-        for x in d:
-            self.residual(self.seed_residuals[j], x)
-
-    def existing_seed_vertex(self, index, bits):
-        self.e.bit(self.existing, 1)
-        if bits:
-            self.e.bypass(index, bits)
-
-    def stream(self, source, **fields):
-        payload = mixed_of(source)[2]
-        values, _, kd = split_mixed(payload)
-        coded = payload[:kd + values["kdtree_bytes"]] + self.e.finish()
-        out = with_mixed(source, coded)
-        for f, v in fields.items():
-            out = edit_field(out, f, v)
-        return out
-
-
-def first_seed(h):
-    """A seed of three new vertices: (0, 0, 0), (1, 0, 0), (0, 1, 0) (the references: the previous
-    seed's first vertex, initially the origin; the first vertex; the first two's mean)."""
-    h.new_seed_vertex(0, (0, 0, 0))
-    h.new_seed_vertex(1, (1, 0, 0))
-    h.new_seed_vertex(2, (0, 1, 0))
+from mixed_hand_coding import HandCoded, first_seed  # noqa: E402
+from reference_range_coder import Model  # noqa: E402
 
 
 h = HandCoded()

@@ -448,16 +448,7 @@ invalid("attribute_integer_residual_beyond_its_type", build(head, relabelled), "
 import sys  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(conformance), "codec", "test"))
-from reference_range_coder import Encoder, Model  # noqa: E402
-
-
-def coded_exp_golomb(e, models, v):
-    x = v + 1
-    k = x.bit_length() - 1
-    for i in range(k + 1):
-        e.bit(models[min(i, 15)], int(i < k))
-    if k:
-        e.bypass(x - (1 << k), k)
+from reference_range_coder import Encoder, Model, exp_golomb as coded_exp_golomb  # noqa: E402
 
 
 def hand_coded(tree_symbol, escape=None, seed_ranks=(0, 0), index_bits=6, rank=0, flags=0, source=None):

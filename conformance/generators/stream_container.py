@@ -89,3 +89,60 @@ def mixed_mode_at(stream):
             return start + pos, p[pos]
         start += len(p)
     raise AssertionError("no mixed section")
+
+
+# The mixed section's header (bitstream.md, "Mixed header"): `surface_points` is present when flag
+# bit 1 is set (format 0.9).
+FIELDS = ["method", "cell_size", "cell_count", "front_vertices", "rest_vertices", "irregular_cells",
+          "flags", "search_shift", "prediction_mode", "surface_points", "kdtree_bytes"]
+BYTE_FIELDS = {"method", "flags", "search_shift", "prediction_mode"}
+SURFACE_POINTS = 2  # the flag
+
+
+def present(field, values):
+    return field != "surface_points" or values["flags"] & SURFACE_POINTS
+
+
+def split_mixed(payload):
+    """{field: value}, {field: offset}, offset of the kd-tree part (surface_points: 0 when absent)."""
+    values, offsets, pos = {"surface_points": 0}, {}, 0
+    for f in FIELDS:
+        if not present(f, values):
+            continue
+        offsets[f] = pos
+        if f in BYTE_FIELDS:
+            values[f], pos = payload[pos], pos + 1
+        else:
+            values[f], pos = read_varint(payload, pos)
+    return values, offsets, pos
+
+
+def join_mixed(values, rest):
+    out = bytearray()
+    for f in FIELDS:
+        if present(f, values):
+            out += bytes([values[f]]) if f in BYTE_FIELDS else varint(values[f])
+    return bytes(out) + rest
+
+
+def mixed_of(stream):
+    head, sections = parse(stream)
+    (payload,) = [p for t, p in sections if t == 4]
+    return head, sections, payload
+
+
+def mixed_header(stream):
+    _, _, payload = mixed_of(stream)
+    return split_mixed(payload)[0]
+
+
+def with_mixed(stream, payload):
+    head, sections, _ = mixed_of(stream)
+    return build(head, [(t, payload if t == 4 else p) for t, p in sections])
+
+
+def edit_field(stream, field, value):
+    _, _, payload = mixed_of(stream)
+    values, _, end = split_mixed(payload)
+    values = dict(values, **{field: value})
+    return with_mixed(stream, join_mixed(values, payload[end:]))

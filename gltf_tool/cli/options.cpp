@@ -106,19 +106,24 @@ const OptionRow kOptions[] =
      false,
      [](Context& c) {
   gencode::EncodeOptions& e = c.encode();
-  return e.binary32_grids = e.axis_residuals = e.magnitude_contexts = false, true;
+  return e.binary32_grids = e.axis_residuals = e.magnitude_contexts = e.surface_points = false, true;
      }},
     // Streams for 0.6 decoders: the mixed method's residuals in the frame only (0.7 adds axes),
-    // on the normal's contexts (0.8 adds magnitudes).
+    // on the normal's contexts (0.8 adds magnitudes), leftover points by the kd-tree (0.9).
     {{"--no-axis-residuals"},
      kConnectivity,
      false,
-     [](Context& c) { return c.encode().axis_residuals = c.encode().magnitude_contexts = false, true; }},
+     [](Context& c) {
+  gencode::EncodeOptions& e = c.encode();
+  return e.axis_residuals = e.magnitude_contexts = e.surface_points = false, true;
+     }},
     // Streams for 0.7 decoders: the mixed method's residuals on the normal's contexts only.
     {{"--no-magnitude-contexts"},
      kConnectivity,
      false,
-     [](Context& c) { return c.encode().magnitude_contexts = false, true; }},
+     [](Context& c) { return c.encode().magnitude_contexts = c.encode().surface_points = false, true; }},
+    // Streams for 0.8 decoders: every leftover point by the kd-tree.
+    {{"--no-surface-points"}, kConnectivity, false, [](Context& c) { return c.encode().surface_points = false, true; }},
     // glTF: the attributes' bits, with Draco's meanings and spellings.
     {{"--normal-bits", "-qn"}, kCompress, true, attribute_bits<&CompressOptions::normal_bits, 2>},
     {{"--texcoord-bits", "-qt"}, kCompress, true, attribute_bits<&CompressOptions::texcoord_bits, 1>},

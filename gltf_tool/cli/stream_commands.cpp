@@ -227,6 +227,7 @@ int run_info(const Options& args) {
     j["geometry_bytes"] = geometry;
     j["cells"] = info.cell_count;
     j["cell_dimension"] = info.cell_size ? int(info.cell_size) - 1 : 0;
+    j["surface_points"] = info.surface_points;
     j["connectivity_bytes"] = connectivity;
     j["bits_per_vertex"] = bpv;
     j["sections"] = nlohmann::ordered_json::array();
@@ -251,6 +252,8 @@ int run_info(const Options& args) {
   std::printf("  vertices          %" PRIu64 "\n", info.vertex_count);
   if (info.cell_count)
     std::printf("  cells             %" PRIu64 " of dimension %u\n", info.cell_count, info.cell_size - 1);
+  if (info.surface_points)
+    std::printf("  surface points    %" PRIu64 " (leftover vertices coded from the triangles)\n", info.surface_points);
   std::printf("  ambient dimension %u\n", g.dimension);
   std::printf("  quantisation      %u bits, step %.17g\n", g.bits, g.step);
   std::printf("  origin           ");

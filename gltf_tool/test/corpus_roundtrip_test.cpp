@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
+#include <map>
 
 #include "gencode.h"
 #include "mesh_io.h"
@@ -13,17 +14,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Decoded vertex i must be input vertex order[i] within half a step, order a permutation, and
-// the decoded cells the input's cells with their orientations.
-// Returns the connectivity section's bits per vertex (classic), or the whole stream's (other
-// methods); stream_bytes, when given, receives the stream's size.
-double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = gencode::ConnectivityOptions{}.prior,
-                  gencode::Method method = gencode::Method::Classic, size_t* stream_bytes = nullptr) {
-  SCOPED_TRACE(path.string() + " at " + std::to_string(bits) + " bits, method " + std::to_string(int(method)));
-  gencode::io::Mesh mesh;
-  std::string error;
-  EXPECT_TRUE(gencode::io::read_mesh(path.string(), mesh, error)) << error;
-  if (!error.empty()) return 0;
+// Encodes a mesh and checks the round trip: decoded vertex i is input vertex order[i] within half
+// a step, order a permutation, and the decoded cells the input's cells with their orientations.
+gencode::EncodeResult check_mesh(const gencode::io::Mesh& mesh, const gencode::EncodeOptions& options) {
   const size_t n = mesh.vertex_count();
   const uint32_t d = mesh.dimension;
   uint32_t cell_size = 0;
@@ -32,13 +25,10 @@ double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = ge
   gencode::io::simplicial_cells(mesh, cell_size, cells, notes);
   const size_t cell_count = cell_size ? cells.size() / cell_size : 0;
   gencode::EncodeResult enc;
-  gencode::EncodeOptions options{bits};
-  options.connectivity.prior = prior;
-  options.method = method;
   gencode::Status st =
       gencode::encode_mesh(mesh.positions.data(), n, d, cell_size, cells.data(), cell_count, options, enc);
   EXPECT_TRUE(st) << st.message;
-  if (!st) return 0;
+  if (!st) return enc;
   [&] {
     gencode::DecodedMesh out;
     st = gencode::decode(enc.stream.data(), enc.stream.size(), out);
@@ -62,10 +52,28 @@ double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = ge
     for (size_t i = 0; i < back.size(); ++i) back[i] = enc.order[out.cells[i]];
     EXPECT_TRUE(gencode::same_oriented_cells(cells.data(), back.data(), cell_count, cell_size)) << "cells differ";
       }();
-  if (stream_bytes != nullptr) *stream_bytes = enc.stream.size();
-  if (method == gencode::Method::Mixed) {
+  if (options.method == gencode::Method::Mixed) {
     EXPECT_TRUE(cell_size != 3 || d != 3 || enc.method == gencode::Method::Mixed);
   }
+  return enc;
+}
+
+// The round trip of a file (check_mesh). Returns the connectivity section's bits per vertex
+// (classic), or the whole stream's (other methods); stream_bytes, when given, receives the
+// stream's size.
+double check_file(const fs::path& path, uint32_t bits, gencode::Prior prior = gencode::ConnectivityOptions{}.prior,
+                  gencode::Method method = gencode::Method::Classic, size_t* stream_bytes = nullptr) {
+  SCOPED_TRACE(path.string() + " at " + std::to_string(bits) + " bits, method " + std::to_string(int(method)));
+  gencode::io::Mesh mesh;
+  std::string error;
+  EXPECT_TRUE(gencode::io::read_mesh(path.string(), mesh, error)) << error;
+  if (!error.empty()) return 0;
+  gencode::EncodeOptions options{bits};
+  options.connectivity.prior = prior;
+  options.method = method;
+  const gencode::EncodeResult enc = check_mesh(mesh, options);
+  if (stream_bytes != nullptr) *stream_bytes = enc.stream.size();
+  const size_t n = mesh.vertex_count();
   return 8.0 * double(method == gencode::Method::Classic ? enc.connectivity_bytes : enc.stream.size()) / double(n);
 }
 
@@ -199,6 +207,112 @@ TEST(CorpusRoundTrip, WeldRealMeshesAndTheirSoups) {
   check_weld(fs::path(GENCODE_TESTDATA_DIR) / "surfaces" / "beetle.obj");
   for (const fs::path& f : corpus_files())
     if (f.parent_path().filename() == "surfaces") check_weld(f);
+}
+
+// Surface points (format 0.9): a dense mesh decimated by half-edge collapses that keep the vertex
+// they remove, as cleaning tools do (each removed vertex is then on the surface, in no triangle).
+// The mixed method codes those points from the triangles near them, smaller than by the kd-tree,
+// and the round trip stays exact. The beetle, made dense by two midpoint subdivisions (which
+// keep its faces flat), always; stanford-bunny (1,113 such vertices) as it is, when the shared
+// corpus is there.
+std::vector<uint32_t> triangles_of(const gencode::io::Mesh& mesh) {
+  uint32_t cell_size = 0;
+  std::vector<uint32_t> cells;
+  std::vector<std::string> notes;
+  gencode::io::simplicial_cells(mesh, cell_size, cells, notes);
+  EXPECT_EQ(cell_size, 3u);
+  return cells;
+}
+
+gencode::io::Mesh with_triangles(gencode::io::Mesh mesh, const std::vector<uint32_t>& cells) {
+  mesh.polygon_vertices = cells;
+  mesh.polygon_offsets.clear();
+  for (size_t i = 0; i <= cells.size(); i += 3) mesh.polygon_offsets.push_back(uint32_t(i));
+  return mesh;
+}
+
+// Each triangle into four, by its edges' midpoints (shared by the two triangles of an edge).
+gencode::io::Mesh subdivided(gencode::io::Mesh mesh) {
+  const std::vector<uint32_t> cells = triangles_of(mesh);
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> midpoint;
+  const auto mid = [&](uint32_t a, uint32_t b) {
+    const auto key = std::minmax(a, b);
+    const auto it = midpoint.find(key);
+    if (it != midpoint.end()) return it->second;
+    const uint32_t m = uint32_t(mesh.vertex_count());
+    for (int k = 0; k < 3; ++k) mesh.positions.push_back(0.5 * (mesh.positions[a * 3 + k] + mesh.positions[b * 3 + k]));
+    return midpoint[key] = m;
+  };
+  std::vector<uint32_t> out;
+  for (size_t c = 0; c < cells.size(); c += 3) {
+    const uint32_t a = cells[c], b = cells[c + 1], d = cells[c + 2];
+    const uint32_t ab = mid(a, b), bd = mid(b, d), da = mid(d, a);
+    out.insert(out.end(), {a, ab, da, ab, b, bd, da, bd, d, ab, bd, da});
+  }
+  return with_triangles(mesh, out);
+}
+
+gencode::io::Mesh decimated(const gencode::io::Mesh& mesh, uint32_t every) {
+  const size_t n = mesh.vertex_count();
+  std::vector<uint32_t> cells = triangles_of(mesh);
+  std::vector<bool> touched(n, false);
+  for (uint32_t v = 0; v < n; v += every) {
+    // Collapse v onto its first neighbour w unless a triangle around v was changed already.
+    uint32_t w = UINT32_MAX;
+    bool clean = true;
+    for (size_t c = 0; c + 2 < cells.size(); c += 3)
+      for (int k = 0; k < 3; ++k)
+        if (cells[c + k] == v) {
+          for (int j = 0; j < 3; ++j) clean = clean && !touched[cells[c + j]];
+          if (w == UINT32_MAX) w = cells[c + (k + 1) % 3];
+        }
+    if (w == UINT32_MAX || !clean) continue;
+    std::vector<uint32_t> kept;
+    for (size_t c = 0; c + 2 < cells.size(); c += 3) {
+      const uint32_t t[3] = {cells[c], cells[c + 1], cells[c + 2]};
+      const bool has_v = t[0] == v || t[1] == v || t[2] == v, has_w = t[0] == w || t[1] == w || t[2] == w;
+      if (has_v && has_w) continue;
+      for (uint32_t x : t) {
+        if (has_v) touched[x] = true;
+        kept.push_back(x == v ? w : x);
+      }
+    }
+    touched[w] = true;
+    cells.swap(kept);
+  }
+  return with_triangles(mesh, cells);
+}
+
+void check_surface_points(const gencode::io::Mesh& mesh) {
+  gencode::EncodeOptions with{12}, without{12};
+  with.method = without.method = gencode::Method::Mixed;
+  without.surface_points = false;
+  const gencode::EncodeResult a = check_mesh(mesh, with), b = check_mesh(mesh, without);
+  gencode::StreamInfo info_a, info_b;
+  ASSERT_TRUE(gencode::read_stream_info(a.stream.data(), a.stream.size(), info_a));
+  ASSERT_TRUE(gencode::read_stream_info(b.stream.data(), b.stream.size(), info_b));
+  EXPECT_EQ(info_a.version_minor, gencode::kVersionMinorSurfacePoints);
+  EXPECT_LT(info_b.version_minor, gencode::kVersionMinorSurfacePoints);
+  EXPECT_LT(a.stream.size(), b.stream.size());
+}
+
+TEST(CorpusRoundTrip, LeftoverVerticesOnTheSurface) {
+  gencode::io::Mesh beetle;
+  std::string error;
+  ASSERT_TRUE(
+      gencode::io::read_mesh((fs::path(GENCODE_TESTDATA_DIR) / "surfaces" / "beetle.obj").string(), beetle, error))
+      << error;
+  const gencode::io::Mesh m = decimated(subdivided(subdivided(beetle)), 9);
+  std::vector<bool> used(m.vertex_count(), false);
+  for (uint32_t v : m.polygon_vertices) used[v] = true;
+  EXPECT_GT(std::count(used.begin(), used.end(), false), 60) << "the decimation left too few vertices out";
+  check_surface_points(m);
+  const fs::path bunny = fs::path(GENCODE_CORPUS_DIR) / "surfaces" / "stanford-bunny.obj";
+  std::error_code ec;
+  if (!fs::exists(bunny, ec)) return;
+  gencode::io::Mesh scan;
+  ASSERT_TRUE(gencode::io::read_mesh(bunny.string(), scan, error)) << error;
+  check_surface_points(scan);
 }
 
 }  // namespace

@@ -243,14 +243,16 @@ export class Decoder {
   /**
    * Makes sure this decoder can decode `bytes` synchronously: with the core module, a stream
    * whose cells the classic method coded (a connectivity section: lines, and some triangle
-   * meshes) needs the full module, which is loaded (once) here. Nothing to do otherwise; a
+   * meshes) or whose mixed section has surface points (vertices in no triangle, on the surface:
+   * some scans) needs the full module, which is loaded (once) here. Nothing to do otherwise; a
    * stream the header check refuses is left for decode() to report.
    * @param {ArrayBuffer|ArrayBufferView} bytes  one whole stream
    */
   async prepare(bytes) {
     if (this._full || !this.isCore) return;
     let needs = false;
-    // A stream with a connectivity section, read by the core module: only the full one decodes it.
+    // A stream with a connectivity section or surface points, read by the core module: only the
+    // full one decodes it.
     try { this.readInfo(bytes); needs = this._t[12] > 0; } catch { return; }
     if (needs) this._full = await createDecoder({ wasm: this._fullWasm, limits: this._limits });
   }
@@ -291,10 +293,12 @@ export class Decoder {
         (options.gridCoords ? 2 : 0) | (options.cells === false ? 0 : 4) | (want === true ? 8 : 0), this._idsPtr, ids.length);
       if (!r) throw new GencodeError(this._message());
       if (r === 2) {
-        // A stream with a connectivity section, read by the core module: only the full one decodes it.
+        // A stream with a connectivity section or surface points, read by the core module: only
+        // the full one decodes it.
         if (this._full) return this._full.decode(bytes, options);
         throw new GencodeError('the core module does not decode the classic method\'s cells (a connectivity ' +
-          'section): await decoder.prepare(bytes) first, which loads the full module, or createDecoder({ module: \'full\' })');
+          'section) or surface points: await decoder.prepare(bytes) first, which loads the full module, or ' +
+          'createDecoder({ module: \'full\' })');
       }
       const info = this._readTable();
       const buf = x.memory.buffer;

@@ -44,7 +44,11 @@ for (const set of ['streams', 'attributes']) {
   }
 }
 
-test('the core module decodes every stream without a connectivity section itself, and no other', async () => {
+// What the core module leaves to the full one (src/cpp/classic_connectivity_stub.cpp,
+// surface_points_stub.cpp): the classic method's cells and the mixed section's surface points.
+const needsFull = (path) => /section connectivity|surface points/.test(runNative(['info', path]).toString());
+
+test('the core module decodes every stream without a connectivity section or surface points itself, and no other', async () => {
   const fresh = await createDecoder({ module: 'core' });
   assert.equal(fresh.isCore, true);
   assert.equal(decoder.isCore, false);
@@ -52,8 +56,7 @@ test('the core module decodes every stream without a connectivity section itself
   let own = 0, classic = 0;
   for (const path of valid) {
     const bytes = readFileSync(path);
-    const native = runNative(['info', path]).toString();
-    if (/section connectivity/.test(native)) {
+    if (needsFull(path)) {
       classic++;
       assert.throws(() => fresh.decode(bytes), (e) => e instanceof GencodeError && /prepare\(bytes\)/.test(e.message), path);
     } else {
@@ -68,6 +71,13 @@ test('the core module decodes every stream without a connectivity section itself
   const bytes = readFileSync(withCells);
   assert.deepEqual((await fresh.decodeAsync(bytes)).cells, decoder.decode(bytes).cells);
   assert.notEqual(fresh._full, null);
+  // A stream with surface points too, in a fresh core decoder.
+  const withPoints = valid.find((p) => /surface points/.test(runNative(['info', p]).toString()));
+  assert.ok(withPoints, 'a fixture with surface points');
+  const points = readFileSync(withPoints), other = await createDecoder({ module: 'core' });
+  assert.equal(canonicalDump(await other.decodeAsync(points, { gridCoords: true })),
+    canonicalDump(decoder.decode(points, { gridCoords: true })));
+  assert.notEqual(other._full, null);
 });
 
 test('the native tool was found and compared with', { skip: native ? false : 'no native gencode (set GENCODE)' }, () => {

@@ -17,6 +17,7 @@
 #include "mixed/coding_sides.h"
 #include "mixed/position_coder.h"
 #include "mixed/surface_front.h"
+#include "mixed/surface_points.h"
 #include "mixed/vertex_copies.h"
 #include "range_coder.h"
 
@@ -552,16 +553,20 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
   h.flags = r.u8();
   h.search_shift = r.u8();
   h.prediction_mode = r.u8();
+  if (h.flags & kMixedSurfacePoints) h.surface_points = r.varint();
   h.kdtree_bytes = r.varint();
   if (r.failed()) return Status::failure("mixed section: truncated header");
   if (method != kMixedMethodSurface) return failure({"mixed section: unknown method ", method});
   if (h.cell_size != 3) return failure({"mixed section: cells of ", h.cell_size, " vertices (3 expected)"});
-  if (h.flags > kMixedHasCopies) return Status::failure("mixed section: unknown flags");
+  if (h.flags > (kMixedHasCopies | kMixedSurfacePoints)) return Status::failure("mixed section: unknown flags");
   if (h.search_shift > 30) return Status::failure("mixed section: search shift above 30");
   if (h.prediction_mode > kMaxPredictionMode) return Status::failure("mixed section: unknown prediction mode");
   if (h.front_vertices > vertex_count || h.rest_vertices > vertex_count - h.front_vertices)
     return Status::failure("mixed section: more positions than vertices");
   if (h.irregular_cells > h.cell_count) return Status::failure("mixed section: more irregular cells than cells");
+  if ((h.flags & kMixedSurfacePoints) &&
+      (h.surface_points == 0 || h.surface_points > h.rest_vertices || h.cell_count == h.irregular_cells))
+    return Status::failure("mixed section: surface points without leftover points or without front triangles");
   if (h.cell_count > limits.max_cells) return Status::failure("mixed section: cell count above the limit");
   if (h.cell_count > (uint64_t(size) + 1) * limits.max_cells_per_byte)
     return Status::failure("mixed section: more cells than its size can hold");
@@ -706,7 +711,7 @@ void replay_front(const FrontRecord& record, const SurfaceFront& front,
 }  // namespace
 
 void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_count, const uint32_t* cells,
-                  size_t cell_count, bool axis_residuals, bool magnitude_contexts, std::vector<uint8_t>& out,
+                  size_t cell_count, const MixedFeatures& features, std::vector<uint8_t>& out,
                   std::vector<uint32_t>& order, std::vector<uint32_t>& decoded_cells, uint32_t& version_minor) {
   out.clear();
   // Weld the referenced vertices by grid position. Welded ids are numbered by first use in the
@@ -793,7 +798,7 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   uint32_t prediction_mode = 0;
   {
     const PositionSample sample(front, oracle.new_vertices);
-    const uint32_t mode = choose_prediction_mode(front, sample, axis_residuals, magnitude_contexts);
+    const uint32_t mode = choose_prediction_mode(front, sample, features.axis_residuals, features.magnitude_contexts);
     replay_front(record, front, oracle.new_vertices, sample, mode, enc);
     prediction_mode = mode;
     version_minor = (mode & kMagnitudeContexts) != 0 ? kVersionMinorMagnitudeContexts
@@ -821,18 +826,67 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
       rest_source.push_back(uint32_t(welded_count) + v);
       rest_grid.insert(rest_grid.end(), q + size_t(v) * 3, q + size_t(v) * 3 + 3);
     }
-  std::vector<uint32_t> rest_order;
+  // Surface points: the rest points with a front triangle near them, when coding them from it
+  // (and the others by the kd-tree) is smaller than the kd-tree of them all.
+  std::vector<uint32_t> kd_points(rest_source.size());  // indices into rest_source
+  std::iota(kd_points.begin(), kd_points.end(), 0u);
+  std::vector<std::pair<uint32_t, uint32_t>> surface;  // (triangle, index into rest_source), coding order
   std::vector<uint8_t> kd;
-  kdtree_encode(grid, rest_grid.data(), rest_source.size(), 0, rest_order, kd);
-  // Position index of every welded id, and of the unreferenced vertices.
+  std::vector<uint32_t> kd_order;  // the kd-tree's output order, as indices into kd_points
+  const auto kd_encode =
+      [&](const std::vector<uint32_t>& points, std::vector<uint32_t>& kd_out_order, std::vector<uint8_t>& bytes) {
+    std::vector<uint32_t> xyz;
+    xyz.reserve(points.size() * 3);
+    for (const uint32_t i : points) xyz.insert(xyz.end(), &rest_grid[size_t(i) * 3], &rest_grid[size_t(i) * 3] + 3);
+    kdtree_encode(grid, xyz.data(), points.size(), 0, kd_out_order, bytes);
+  };
+  kd_encode(kd_points, kd_order, kd);
+  if (features.surface_points && !rest_source.empty() && front.triangle_count() > 0) {
+    const std::vector<uint32_t> chosen =
+        choose_surface_triangles(front, shift, rest_grid.data(), rest_source.size(), 3 * grid.bits);
+    std::vector<uint32_t> others;
+    for (uint32_t i = 0; i < chosen.size(); ++i)
+      if (chosen[i] == kNoIndex) others.push_back(i);
+      else surface.push_back({chosen[i], i});
+    // (Points on one triangle in grid order: the order is free, it only has to be fixed.)
+    std::sort(surface.begin(), surface.end(), [&](const auto& x, const auto& y) {
+      if (x.first != y.first) return x.first < y.first;
+      const uint32_t *p = &rest_grid[size_t(x.second) * 3], *r = &rest_grid[size_t(y.second) * 3];
+      return std::lexicographical_compare(p, p + 3, r, r + 3) || (std::equal(p, p + 3, r) && x.second < y.second);
+    });
+    std::vector<uint8_t> alone, others_kd;
+    std::vector<uint32_t> others_order;
+    if (!surface.empty()) {
+      RangeEncoder trial(alone);
+      encode_surface_points(trial, front, grid.extent.data(), surface, rest_grid);
+      trial.finish();
+      kd_encode(others, others_order, others_kd);
+    }
+    if (!surface.empty() && others_kd.size() + alone.size() + 2 < kd.size()) {
+      kd_points = std::move(others);
+      kd_order = std::move(others_order);
+      kd = std::move(others_kd);
+    } else {
+      surface.clear();
+    }
+  }
+  // Position index of every welded id, and of the unreferenced vertices: the kd-tree's points
+  // in its order, then the surface points in theirs.
   LargeTable<uint32_t> position_of_welded(welded_count, kNoIndex);
   for (uint32_t w = 0; w < welded_count; ++w) position_of_welded[w] = oracle.vertices[w].front;
   std::vector<uint32_t> lone_position;  // (position, input vertex) of unreferenced vertices
   const uint32_t positions = front_vertices + uint32_t(rest_source.size());
-  for (uint32_t i = 0; i < rest_order.size(); ++i) {
-    const uint32_t src = rest_source[rest_order[i]];
-    if (src < welded_count) position_of_welded[src] = front_vertices + i;
-    else lone_position.insert(lone_position.end(), {front_vertices + i, src - uint32_t(welded_count)});
+  const auto place = [&](uint32_t rest, uint32_t position) {
+    const uint32_t src = rest_source[rest];
+    if (src < welded_count) position_of_welded[src] = position;
+    else lone_position.insert(lone_position.end(), {position, src - uint32_t(welded_count)});
+  };
+  for (uint32_t i = 0; i < kd_order.size(); ++i) place(kd_points[kd_order[i]], front_vertices + i);
+  for (uint32_t j = 0; j < surface.size(); ++j)
+    place(surface[j].second, front_vertices + uint32_t(kd_points.size()) + j);
+  if (!surface.empty()) {
+    encode_surface_points(enc, front, grid.extent.data(), surface, rest_grid);
+    version_minor = kVersionMinorSurfacePoints;
   }
 
   // Irregular cells by position index, then the corners' copies.
@@ -918,9 +972,10 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   w.varint(front_vertices);
   w.varint(rest_source.size());
   w.varint(irregular.size());
-  w.u8(has_copies ? kMixedHasCopies : 0);
+  w.u8((has_copies ? kMixedHasCopies : 0) | (surface.empty() ? 0 : kMixedSurfacePoints));
   w.u8(shift);
   w.u8(prediction_mode);
+  if (!surface.empty()) w.varint(surface.size());
   w.varint(kd.size());
   w.bytes(kd.data(), kd.size());
   w.bytes(coded.data(), coded.size());
@@ -934,7 +989,8 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
   if (!st) return st;
   const uint64_t front_triangles = h.cell_count - h.irregular_cells;
   std::vector<uint32_t> rest(size_t(h.rest_vertices) * 3);
-  st = kdtree_decode(grid, size_t(h.rest_vertices), data + h.kdtree_offset, size_t(h.kdtree_bytes), rest.data());
+  const uint64_t kd_points = h.rest_vertices - h.surface_points;
+  st = kdtree_decode(grid, size_t(kd_points), data + h.kdtree_offset, size_t(h.kdtree_bytes), rest.data());
   if (!st) return st;
 
   SurfaceFront front;
@@ -949,6 +1005,10 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
   }
   if (front.vertex_count() != h.front_vertices)
     return Status::failure("mixed section: fewer new vertices than the header announces");
+  if (h.surface_points > 0) {
+    st = decode_surface_points(dec, front, grid.extent.data(), size_t(h.surface_points), &rest[size_t(kd_points) * 3]);
+    if (!st) return st;
+  }
   const uint64_t positions = h.front_vertices + h.rest_vertices;
   DecodeSide side{dec};
   const uint32_t index_bits = bit_length(positions > 0 ? positions - 1 : 0);

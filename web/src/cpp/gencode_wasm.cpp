@@ -73,13 +73,14 @@ uint8_t* gc_input(size_t n) {
 // is exact):
 //  [0] version_major  [1] version_minor  [2] flags  [3] vertex_count  [4] dimension  [5] bits
 //  [6] step  [7] cell_size  [8] cell_count  [9] attribute count A  [10] header_bytes
-//  [11] total_bytes  [12] connectivity sections (the classic method's cells, which the core
-//  module does not decode: src/cpp/classic_connectivity_stub.cpp)  [13] 1 in the core module
+//  [11] total_bytes  [12] what the core module does not decode: the connectivity sections (the
+//  classic method's cells: src/cpp/classic_connectivity_stub.cpp), plus 1 when the mixed section
+//  has surface points (src/cpp/surface_points_stub.cpp)  [13] 1 in the core module
 //  [14] the outputs' address and [15] their bytes (one block, in the order of gc_outputs; set
 //  by a decode)  [16 .. 16+D) origin  [16+D .. 16+2D) extent
 //  then A records of 8 words: id kind components type normalized bits output_bytes section
 // limits: null (the codec's defaults) or 6 words in gencode::Limits' field order. Then, unless
-// want has bit 16 (the header only) or the core module meets a connectivity section (returns 2:
+// want has bit 16 (the header only) or the core module meets what it does not decode (returns 2:
 // the full module decodes it), decodes the stream (read once: not again by decode_into) into
 // this module's output buffers, whose addresses it leaves in gc_outputs() (null: not wanted).
 // want: 1 positions, 2 grid coordinates, 4 cells, 8 every attribute (else those whose id is one
@@ -99,6 +100,7 @@ int gc_decode(size_t size, const double* limits, uint32_t want, const double* id
   t[10] = double(info.header_bytes), t[11] = double(info.total_bytes);
   t[12] = 0;
   for (const gencode::SectionInfo& s : info.sections) t[12] += s.type == uint32_t(gencode::SectionType::Connectivity);
+  t[12] += info.surface_points > 0;
   t[13] = gc_is_core();
   for (uint32_t a = 0; a < d; ++a) {
     t[16 + a] = a < info.grid.origin.size() ? info.grid.origin[a] : 0.0;
