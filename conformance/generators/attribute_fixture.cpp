@@ -171,6 +171,7 @@ int main(int argc, char** argv) {
   gencode::EncodeOptions options{10};
   options.checksum = false;        // these four were written before the checksum section
   options.binary32_grids = false;  // and before binary32 grids (format 0.6)
+  options.surface_points = false;  // and before the mixed section lost its empty kd-tree part (0.9)
   gencode::Status st = gencode::encode(in, options, enc);
   if (!st) return std::fprintf(stderr, "%s\n", st.message.c_str()), 1;
   gencode::StreamInfo info;

@@ -44,7 +44,7 @@ for y in range(side - 1):
         cells += [(a, a + 1, a + side + 1), (a, a + side + 1, a + side)]
 
 name = "noisy_height_field"
-magnitudes = fixtures.encode_mesh(name, points, cells)
+magnitudes = fixtures.encode_mesh(name, points, cells, "--no-surface-points")  # a 0.8 stream (0.9 drops its kd-tree part)
 plain = fixtures.encode_mesh(name + "_plain", points, cells, "--no-magnitude-contexts")
 at, mode = mixed_mode_at(magnitudes)
 assert mode & 16 and magnitudes[5] == 8, (mode, magnitudes[5])

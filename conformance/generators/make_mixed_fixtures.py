@@ -237,7 +237,7 @@ invalid("mixed_truncated_stream", src[:len(src) - 3], "")
 invalid("mixed_truncated_header", with_mixed(src, payload[:offsets["prediction_mode"]]), "mixed section: truncated header")
 invalid("mixed_unknown_method", edit_field(src, "method", 1), "mixed section: unknown method 1")
 invalid("mixed_cell_size_4", edit_field(src, "cell_size", 4), "mixed section: cells of 4 vertices (3 expected)")
-invalid("mixed_unknown_flags", edit_field(src, "flags", 4), "mixed section: unknown flags")
+invalid("mixed_unknown_flags", edit_field(src, "flags", 8), "mixed section: unknown flags")
 invalid("mixed_search_shift_31", edit_field(src, "search_shift", 31), "mixed section: search shift above 30")
 invalid("mixed_prediction_mode_32", edit_field(src, "prediction_mode", 32), "mixed section: unknown prediction mode")
 invalid("mixed_more_positions_than_vertices",

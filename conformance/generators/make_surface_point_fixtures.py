@@ -9,7 +9,9 @@ The encoder's streams: a noisy geodesic sphere with points on its surface that n
 whose plane is degenerate) with a point beside it, and points far from every triangle (left to
 the kd-tree part). It is written twice: by default (the encoder must code the sphere's and the
 needle's points as surface points and label the stream 0.9) and with --no-surface-points
-(labelled 0.8, every leftover point by the kd-tree); both must decode to the same content.
+(labelled 0.8, every leftover point by the kd-tree); both must decode to the same content. So
+are the sphere with its surface points only and the sphere alone, whose streams have no kd-tree
+part (flag bit 2).
 Hand-coded streams (mixed_hand_coding.py) cover what the encoder does not write: several points
 on one triangle of a seed, and the refusals of a surface point's symbols. Invalid streams are
 valid ones damaged in the one way their name says."""
@@ -89,7 +91,24 @@ def vertices_apart(text):
 
 assert vertices_apart(text) == vertices_apart(twin)
 
-# Header rules (bitstream.md, "Mixed header", rule 12).
+# No kd-tree part (flag bit 2): the sphere without its far points (every leftover point a surface
+# point) and without any leftover point, each beside its 0.8 twin (an empty kd-tree part).
+sphere_vertices = base  # the sphere's vertices and its points on the surface, before the needle
+for what, count in (("every_leftover_point_on_the_surface", sphere_vertices), ("no_leftover_point", 258)):
+    pts, tris = points[:count], [c for c in cells if max(c) < 258]
+    stream = fixtures.encode_mesh(what, pts, tris)
+    plain = fixtures.encode_mesh(what + "_plain", pts, tris, "--no-surface-points")
+    values = mixed_header(stream)
+    assert stream[5] == 9 and values["flags"] & 4 and values["rest_vertices"] == values["surface_points"], values
+    assert plain[5] == 8 and len(stream) < len(plain), (plain[5], len(stream), len(plain))
+    a = fixtures.valid("streams", "surface_points_without_kdtree_part_" + what, stream)
+    b = fixtures.valid("streams", "surface_points_without_kdtree_part_" + what + "_twin", plain)
+    assert vertices_apart(a) == vertices_apart(b)
+
+# Header rules (bitstream.md, "Mixed header", rules 12 and 13).
+fixtures.invalid("streams", "mixed_surface_points_no_kdtree_part_for_kdtree_points",
+                 edit_field(with_them, "flags", header["flags"] | 4),
+                 "mixed section: no kd-tree part for the leftover points it must code")
 refusal = "mixed section: surface points without leftover points or without front triangles"
 for field, value, what in (("surface_points", 0, "zero"),
                            ("surface_points", header["rest_vertices"] + 1, "above_the_leftover_points"),

@@ -92,20 +92,26 @@ def mixed_mode_at(stream):
 
 
 # The mixed section's header (bitstream.md, "Mixed header"): `surface_points` is present when flag
-# bit 1 is set (format 0.9).
+# bit 1 is set, `kdtree_bytes` unless flag bit 2 is (format 0.9).
 FIELDS = ["method", "cell_size", "cell_count", "front_vertices", "rest_vertices", "irregular_cells",
           "flags", "search_shift", "prediction_mode", "surface_points", "kdtree_bytes"]
 BYTE_FIELDS = {"method", "flags", "search_shift", "prediction_mode"}
 SURFACE_POINTS = 2  # the flag
 
 
+NO_KDTREE = 4  # the flag: no kd-tree part, and no `kdtree_bytes` field
+
+
 def present(field, values):
-    return field != "surface_points" or values["flags"] & SURFACE_POINTS
+    if field == "surface_points":
+        return values["flags"] & SURFACE_POINTS
+    return field != "kdtree_bytes" or not values["flags"] & NO_KDTREE
 
 
 def split_mixed(payload):
-    """{field: value}, {field: offset}, offset of the kd-tree part (surface_points: 0 when absent)."""
-    values, offsets, pos = {"surface_points": 0}, {}, 0
+    """{field: value}, {field: offset}, offset of the kd-tree part (surface_points, kdtree_bytes: 0 when
+    absent)."""
+    values, offsets, pos = {"surface_points": 0, "kdtree_bytes": 0}, {}, 0
     for f in FIELDS:
         if not present(f, values):
             continue

@@ -77,7 +77,14 @@ expect_text encode-mixed "$tmp/out" "mixed method"
 expect_text encode-mixed "$tmp/out" "cells and orientations identical"
 check info-mixed 0 "$bin" info "$tmp/tri_m.gnc" --json
 expect_text info-mixed "$tmp/out" '"method": "mixed"'
-expect_text info-mixed "$tmp/out" '"version": "0.6"'
+# No leftover vertex: format 0.9 leaves the kd-tree part out; --no-surface-points writes the
+# same mesh for 0.8 decoders (a 0.6 stream here: binary32 grids, no other newer feature).
+expect_text info-mixed "$tmp/out" '"version": "0.9"'
+check encode-mixed-for-0.8 0 "$bin" encode "$tmp/tri.obj" "$tmp/tri_m8.gnc" --method mixed --no-surface-points --quiet
+check info-mixed-for-0.8 0 "$bin" info "$tmp/tri_m8.gnc" --json
+expect_text info-mixed-for-0.8 "$tmp/out" '"version": "0.6"'
+[ "$(stat -c %s "$tmp/tri_m8.gnc")" -eq $(($(stat -c %s "$tmp/tri_m.gnc") + 7)) ] ||
+  { echo "FAIL info-mixed-for-0.8: 7 bytes more than the 0.9 stream expected"; failures=$((failures + 1)); }
 check decode-mixed 0 "$bin" decode "$tmp/tri_m.gnc" "$tmp/tri_m.obj"
 [ "$(grep -c '^f ' "$tmp/tri_m.obj")" -eq 3 ] || { echo "FAIL decode-mixed: 3 faces expected"; failures=$((failures + 1)); }
 check encode-bad-method 2 "$bin" encode "$tmp/tri.obj" "$tmp/x.gnc" --method fast

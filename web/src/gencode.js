@@ -296,9 +296,8 @@ export class Decoder {
         // A stream with a connectivity section or surface points, read by the core module: only
         // the full one decodes it.
         if (this._full) return this._full.decode(bytes, options);
-        throw new GencodeError('the core module does not decode the classic method\'s cells (a connectivity ' +
-          'section) or surface points: await decoder.prepare(bytes) first, which loads the full module, or ' +
-          'createDecoder({ module: \'full\' })');
+        throw new GencodeError('the core module does not decode the classic method\'s cells or surface points: ' +
+          'await decoder.prepare(bytes) first, which loads the full module, or createDecoder({ module: \'full\' })');
       }
       const info = this._readTable();
       const buf = x.memory.buffer;

@@ -554,11 +554,12 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
   h.search_shift = r.u8();
   h.prediction_mode = r.u8();
   if (h.flags & kMixedSurfacePoints) h.surface_points = r.varint();
-  h.kdtree_bytes = r.varint();
+  if (!(h.flags & kMixedNoKdTree)) h.kdtree_bytes = r.varint();
   if (r.failed()) return Status::failure("mixed section: truncated header");
   if (method != kMixedMethodSurface) return failure({"mixed section: unknown method ", method});
   if (h.cell_size != 3) return failure({"mixed section: cells of ", h.cell_size, " vertices (3 expected)"});
-  if (h.flags > (kMixedHasCopies | kMixedSurfacePoints)) return Status::failure("mixed section: unknown flags");
+  if (h.flags > (kMixedHasCopies | kMixedSurfacePoints | kMixedNoKdTree))
+    return Status::failure("mixed section: unknown flags");
   if (h.search_shift > 30) return Status::failure("mixed section: search shift above 30");
   if (h.prediction_mode > kMaxPredictionMode) return Status::failure("mixed section: unknown prediction mode");
   if (h.front_vertices > vertex_count || h.rest_vertices > vertex_count - h.front_vertices)
@@ -567,6 +568,8 @@ Status mixed_read_header(const uint8_t* data, size_t size, uint64_t vertex_count
   if ((h.flags & kMixedSurfacePoints) &&
       (h.surface_points == 0 || h.surface_points > h.rest_vertices || h.cell_count == h.irregular_cells))
     return Status::failure("mixed section: surface points without leftover points or without front triangles");
+  if ((h.flags & kMixedNoKdTree) && h.rest_vertices != h.surface_points)
+    return Status::failure("mixed section: no kd-tree part for the leftover points it must code");
   if (h.cell_count > limits.max_cells) return Status::failure("mixed section: cell count above the limit");
   if (h.cell_count > (uint64_t(size) + 1) * limits.max_cells_per_byte)
     return Status::failure("mixed section: more cells than its size can hold");
@@ -862,7 +865,8 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
       trial.finish();
       kd_encode(others, others_order, others_kd);
     }
-    if (!surface.empty() && others_kd.size() + alone.size() + 2 < kd.size()) {
+    // (Without other points the kd-tree part is left out: kMixedNoKdTree.)
+    if (!surface.empty() && (others.empty() ? 0 : others_kd.size()) + alone.size() + 2 < kd.size()) {
       kd_points = std::move(others);
       kd_order = std::move(others_order);
       kd = std::move(others_kd);
@@ -884,10 +888,9 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   for (uint32_t i = 0; i < kd_order.size(); ++i) place(kd_points[kd_order[i]], front_vertices + i);
   for (uint32_t j = 0; j < surface.size(); ++j)
     place(surface[j].second, front_vertices + uint32_t(kd_points.size()) + j);
-  if (!surface.empty()) {
-    encode_surface_points(enc, front, grid.extent.data(), surface, rest_grid);
-    version_minor = kVersionMinorSurfacePoints;
-  }
+  if (!surface.empty()) encode_surface_points(enc, front, grid.extent.data(), surface, rest_grid);
+  const bool kd_part = !features.surface_points || !kd_points.empty();
+  if (!surface.empty() || !kd_part) version_minor = kVersionMinorSurfacePoints;
 
   // Irregular cells by position index, then the corners' copies.
   EncodeSide side{enc};
@@ -972,12 +975,15 @@ void mixed_encode(const Quantization& grid, const uint32_t* q, size_t vertex_cou
   w.varint(front_vertices);
   w.varint(rest_source.size());
   w.varint(irregular.size());
-  w.u8((has_copies ? kMixedHasCopies : 0) | (surface.empty() ? 0 : kMixedSurfacePoints));
+  w.u8((has_copies ? kMixedHasCopies : 0) | (surface.empty() ? 0 : kMixedSurfacePoints) |
+       (kd_part ? 0 : kMixedNoKdTree));
   w.u8(shift);
   w.u8(prediction_mode);
   if (!surface.empty()) w.varint(surface.size());
-  w.varint(kd.size());
-  w.bytes(kd.data(), kd.size());
+  if (kd_part) {
+    w.varint(kd.size());
+    w.bytes(kd.data(), kd.size());
+  }
   w.bytes(coded.data(), coded.size());
 }
 
@@ -990,8 +996,10 @@ Status mixed_decode(const Quantization& grid, uint64_t vertex_count, const uint8
   const uint64_t front_triangles = h.cell_count - h.irregular_cells;
   std::vector<uint32_t> rest(size_t(h.rest_vertices) * 3);
   const uint64_t kd_points = h.rest_vertices - h.surface_points;
-  st = kdtree_decode(grid, size_t(kd_points), data + h.kdtree_offset, size_t(h.kdtree_bytes), rest.data());
-  if (!st) return st;
+  if (!(h.flags & kMixedNoKdTree)) {
+    st = kdtree_decode(grid, size_t(kd_points), data + h.kdtree_offset, size_t(h.kdtree_bytes), rest.data());
+    if (!st) return st;
+  }
 
   SurfaceFront front;
   // The front's triangles go straight to the cells output, when wanted (see the end).

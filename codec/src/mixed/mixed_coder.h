@@ -32,7 +32,8 @@ struct MixedHeader {
   uint64_t rest_vertices = 0;    // leftover points: kd-tree coded, then surface points
   uint64_t surface_points = 0;   // of them, coded from the front's triangles (flag bit 1, 0.9)
   uint64_t irregular_cells = 0;  // triangles with a repeated position, coded by index
-  uint32_t flags = 0;            // bit 0: some position has several copies; bit 1: surface points
+  uint32_t flags = 0;            // bit 0: some position has several copies; bit 1: surface points;
+                                 // bit 2: no kd-tree part (0.9)
   uint32_t search_shift = 0;     // log2 of the near-vertex search grid's cell side
   uint32_t prediction_mode = 0;  // bits 0-1: quarters of the way from the parallelogram to the
                                  // regular apex; bit 2: adaptive choice among the predictions;
@@ -44,13 +45,17 @@ struct MixedHeader {
 
 constexpr uint32_t kMixedHasCopies = 1;
 constexpr uint32_t kMixedSurfacePoints = 2;
+// Format 0.9: no leftover point is coded by the kd-tree, whose part (and its size field) is then
+// left out: 7 bytes a stream (the empty part's 6 and the field's 1), most mixed streams.
+constexpr uint32_t kMixedNoKdTree = 4;
 
 // The features of the newer format versions the encoder may use (each only where it is smaller;
 // off: streams for older decoders). See EncodeOptions.
 struct MixedFeatures {
   bool axis_residuals = true;      // 0.7: residuals on the grid axes
   bool magnitude_contexts = true;  // 0.8: residual contexts on the previous residuals' sizes
-  bool surface_points = true;      // 0.9: leftover points coded from the front's triangles
+  bool surface_points = true;      // 0.9: leftover points coded from the front's triangles, and
+                                   // no kd-tree part when no point needs it
 };
 
 // Whether the mixed method can code cells of cell_size vertices in this ambient dimension.

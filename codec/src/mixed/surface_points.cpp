@@ -83,7 +83,10 @@ struct PointPrediction {
   const uint32_t u = f.axis[1], v = f.axis[2];
   const int64_t lo_u = std::min({t[0][u], t[1][u], t[2][u]}), hi_u = std::max({t[0][u], t[1][u], t[2][u]});
   const uint32_t span_bin = interval_bin(uint64_t(hi_u - lo_u));
-  if (r == 0) return {third_rounded(t[0][u] + t[1][u] + t[2][u]), span_bin};
+  if (r == 0) {
+    const int64_t sum = t[0][u] + t[1][u] + t[2][u], middle = sum - lo_u - hi_u;
+    return {(third_rounded(sum) + middle) >> 1, span_bin};
+  }
   if (r == 2) return {plane_height(f, t[0], p[u], p[v]), 2 * kPointSizeBins};
   // The section: the v of each edge at x (an end's when the edge lies along v), x in the span.
   const int64_t x = std::min(std::max(p[u], lo_u), hi_u);
