@@ -157,17 +157,14 @@ bool projects_inside(const PointFrame& f, const int64_t* const* t, const int64_t
   return true;
 }
 
-// A point in the triangle's projection costs about log2 of the intervals it is predicted in,
-// whatever its place in them; outside, its residuals cost about twice their bit lengths, and
-// (the coder's contexts are those of points inside) more.
-uint32_t residuals_bits(const SurfaceFront& front, uint32_t triangle, const int64_t* p) {
-  const uint32_t* t = front.triangle(triangle);
-  const int64_t* corners[3] = {front.position(t[0]), front.position(t[1]), front.position(t[2])};
-  const PointFrame f = point_frame(corners[0], corners[1], corners[2]);
-  const bool inside = projects_inside(f, corners, p);
+// A point's estimated bits from a triangle (its corners t, frame f): inside the triangle's
+// projection about log2 of the intervals u and v are predicted in, whatever its place in them,
+// plus the normal residual; outside, 8 and its residuals at about twice their bit lengths (the
+// coder's contexts are those of points inside).
+uint32_t residuals_bits(const PointFrame& f, const int64_t* const* t, const int64_t* p, bool inside) {
   uint32_t bits = inside ? 0 : 8;
   for (uint32_t r = 0; r < 3; ++r) {
-    const PointPrediction predicted = predict_point(f, corners, r, p);
+    const PointPrediction predicted = predict_point(f, t, r, p);
     const int64_t w = p[f.axis[r == 2 ? 0 : r + 1]] - predicted.value;
     bits += r < 2 && inside ? predicted.context % kPointSizeBins : residual_bits(w);
   }
@@ -228,11 +225,15 @@ std::vector<uint32_t> choose_surface_triangles(const SurfaceFront& front, uint32
   std::vector<std::pair<uint64_t, uint32_t>> cells(vertices);
   for (uint32_t v = 0; v < vertices; ++v) cells[v] = {key_of(front.position(v)), v};
   std::sort(cells.begin(), cells.end());
-  // Bounded work a point: the vertices of 27 cells, at most kMaxVisits of them.
-  constexpr uint32_t kMaxVisits = 256;
+  // Bounded work a point: the vertices of 27 cells, at most kMaxVisits of them, and at most
+  // kMaxCandidates of their triangles (a vertex may have thousands: a fan, a cone's apex).
+  constexpr uint32_t kMaxVisits = 256, kMaxCandidates = 2048;
+  std::vector<uint32_t> candidates;
+  std::vector<uint8_t> inside;
   for (size_t i = 0; i < count; ++i) {
     const int64_t p[3] = {points[i * 3], points[i * 3 + 1], points[i * 3 + 2]};
-    uint32_t best = kNoIndex, best_bits = max_bits + 1, visits = 0;
+    candidates.clear();
+    uint32_t visits = 0;
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -242,12 +243,30 @@ std::vector<uint32_t> choose_surface_triangles(const SurfaceFront& front, uint32
           const uint64_t key = cell_key(cx, cy, cz);
           auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(key, uint32_t(0)));
           for (; it != cells.end() && it->first == key && visits < kMaxVisits; ++it, ++visits)
-            for (uint32_t k = first[it->second]; k < first[it->second + 1]; ++k) {
-              const uint32_t t = incident[k];
-              const uint32_t bits = residuals_bits(front, t, p);
-              if (bits < best_bits || (bits == best_bits && t < best)) best = t, best_bits = bits;
-            }
+            for (uint32_t k = first[it->second]; k < first[it->second + 1] && candidates.size() < kMaxCandidates; ++k)
+              candidates.push_back(incident[k]);
         }
+    // Each triangle once (it comes with each of its vertices), the lowest first. Those whose
+    // projection holds the point are scored first, the others only when there is none: the
+    // projection test is a few products, the score three predictions.
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    inside.assign(candidates.size(), 0);
+    bool any_inside = false;
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      const uint32_t* t = front.triangle(candidates[c]);
+      const int64_t* corners[3] = {front.position(t[0]), front.position(t[1]), front.position(t[2])};
+      inside[c] = projects_inside(point_frame(corners[0], corners[1], corners[2]), corners, p);
+      any_inside = any_inside || inside[c];
+    }
+    uint32_t best = kNoIndex, best_bits = max_bits + 1;
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      if (any_inside && !inside[c]) continue;
+      const uint32_t* t = front.triangle(candidates[c]);
+      const int64_t* corners[3] = {front.position(t[0]), front.position(t[1]), front.position(t[2])};
+      const uint32_t bits = residuals_bits(point_frame(corners[0], corners[1], corners[2]), corners, p, inside[c]);
+      if (bits < best_bits) best = candidates[c], best_bits = bits;
+    }
     chosen[i] = best;
   }
   return chosen;
