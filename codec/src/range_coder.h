@@ -40,15 +40,25 @@ constexpr uint32_t kProbBits = 16;
 constexpr uint32_t kMaxAdaptShift = 7;
 
 // Shift for a model that has seen `count` bits: floor(log2(count + 2)), at most kMaxAdaptShift.
-inline uint32_t adapt_shift(uint32_t count) {
+constexpr uint32_t adapt_shift(uint32_t count) {
   const uint32_t s = 31u - uint32_t(__builtin_clz(count + 2));
   return s < kMaxAdaptShift ? s : kMaxAdaptShift;
 }
 
+// adapt_shift for every count a model holds (0 .. 255): one load at every coded bit instead of
+// seven instructions (a count, a bit scan, the cap).
+struct AdaptShifts {
+  uint8_t shift[256];
+  constexpr AdaptShifts() : shift() {
+    for (uint32_t c = 0; c < 256; ++c) shift[c] = uint8_t(adapt_shift(c));
+  }
+};
+inline constexpr AdaptShifts kAdaptShifts{};
+
 // Written without branches on the bit: coded bits are close to random, so branches on them
 // mispredict about half the time in the hot loops.
 inline void adapt(BitModel& m, uint32_t bit) {
-  const uint32_t s = adapt_shift(m.count);
+  const uint32_t s = kAdaptShifts.shift[m.count];
   const uint32_t p = GENCODE_MODEL_P0(m);
   const uint32_t up = p + ((65536u - p) >> s), down = p - (p >> s);
   GENCODE_SET_MODEL_P0(m, bit ? down : up);

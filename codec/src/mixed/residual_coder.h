@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "hot_inline.h"
 #include "range_coder.h"
 
 namespace gencode {
@@ -53,8 +54,9 @@ inline void encode_residual(RangeEncoder& enc, ResidualContext& m, int64_t v) {
     enc.encode_bypass(uint32_t(rest & (low >= 32 ? 0xFFFFFFFFull : ((uint64_t(1) << low) - 1))), low > 32 ? 32 : low);
 }
 
-// False when the prefix is longer than kResidualMaxPrefix (a corrupt stream).
-inline bool decode_residual(RangeDecoder& dec, ResidualContext& m, int64_t& v) {
+// False when the prefix is longer than kResidualMaxPrefix (a corrupt stream). (Forced inline:
+// GCC's heuristics left it a call in PositionCoder::code once the bit decode got shorter.)
+GENCODE_HOT bool decode_residual(RangeDecoder& dec, ResidualContext& m, int64_t& v) {
   if (!dec.decode(m.nonzero)) {
     v = 0;
     return true;
