@@ -98,6 +98,13 @@ inline int64_t third_rounded(int64_t s) {
   return q - (t % 6 != 0 && t < 0);
 }
 
+// A candidate's error on one axis: the bit length of the difference, capped at 41 (the index of
+// the top bit of 2 m + 1: no test for 0).
+inline uint32_t bit_cost(int64_t d) {
+  const uint64_t m = std::min(magnitude(d), uint64_t(1) << 40);
+  return 63u ^ uint32_t(__builtin_clzll(2 * m + 1));
+}
+
 // Which prediction of a new vertex has had the smallest squared error in this gap context.
 struct PredictorChoice {
   uint32_t error[kGapBins * kGapBins][kPredictors] = {};
@@ -228,17 +235,12 @@ class PositionCoder {
     // squared error: a few outliers must not decide), halved every 64 vertices of the context.
     // Only the adaptive choice reads them.
     if (!adaptive_) return Status::success();
-    for (uint32_t k = 0; k < kPredictors; ++k) {
-      if (!have[k]) continue;
-      uint32_t e = 0;
-      for (int i = 0; i < 3; ++i) {
-        const int64_t d = p[i] - cand[k][i];
-        // bit_length(m) as the index of the top bit of 2 m + 1: no test for 0 (m < 2^41).
-        const uint64_t m = std::min(magnitude(d), uint64_t(1) << 40);
-        e += 63u ^ uint32_t(__builtin_clzll(2 * m + 1));
-      }
-      choice_.error[gctx][k] += e;
-    }
+    // (The axes written out, the position in registers: as a loop over them this update took
+    // half as many instructions again, 2% of a decode.)
+    const int64_t p0 = p[0], p1 = p[1], p2 = p[2];
+    uint32_t* const errors = choice_.error[gctx];
+    for (uint32_t k = 0; k < kPredictors; ++k)
+      if (have[k]) errors[k] += bit_cost(p0 - cand[k][0]) + bit_cost(p1 - cand[k][1]) + bit_cost(p2 - cand[k][2]);
     if (++choice_.count[gctx] == 64) {
       choice_.count[gctx] = 32;
       for (uint32_t& e : choice_.error[gctx]) e >>= 1;
