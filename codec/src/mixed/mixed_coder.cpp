@@ -345,9 +345,9 @@ class FrontPass {
     if (len2 == 0) len2 = 1;
 
     uint32_t first[2];
-    front_.front_neighbours(a, b, neighbours_, first);
-    ranked_.resize(neighbours_.size());  // filled by index: a push_back a candidate was not inlined
-    for (size_t i = 0; i < neighbours_.size(); ++i)
+    neighbour_count_ = front_.front_neighbours(a, b, neighbours_, first);
+    ranked_.resize(neighbour_count_);  // filled by index: a push_back a candidate was not inlined
+    for (size_t i = 0; i < neighbour_count_; ++i)
       ranked_[i] = {squared_distance(front_.position(neighbours_[i]), prediction), neighbours_[i]};
     sort_candidates(ranked_);
     const uint32_t bin = ranked_.empty() ? kScoreBins : score_bin(ranked_[0].d2, len2);
@@ -432,7 +432,7 @@ class FrontPass {
         return Status::success();
       }
     }
-    front_.near_front_vertices(prediction, a, b, neighbours_, near_);
+    front_.near_front_vertices(prediction, a, b, neighbours_, neighbour_count_, near_);
     ranked_.resize(near_.size());
     for (size_t i = 0; i < near_.size(); ++i)
       ranked_[i] = {squared_distance(front_.position(near_[i]), prediction), near_[i]};
@@ -526,7 +526,9 @@ class FrontPass {
   FrontModels models_;
   PositionCoder<Side> positions_;
   int64_t last_seed_[3] = {0, 0, 0};
-  std::vector<uint32_t> neighbours_, near_;
+  uint32_t neighbours_[2 * kMaxNeighbours];  // the gate's front neighbours: neighbour_count_
+  uint32_t neighbour_count_ = 0;
+  std::vector<uint32_t> near_;
   std::vector<Candidate> ranked_;
 };
 

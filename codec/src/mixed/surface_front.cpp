@@ -219,26 +219,8 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
   return true;
 }
 
-void SurfaceFront::front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out, uint32_t* first) const {
-  out.clear();
-  for (uint32_t side = 0; side < 2; ++side) {
-    const uint32_t v = side ? b : a;
-    first[side] = kNoIndex;
-    uint32_t seen = 0;
-    for (uint32_t entry = heads_[v]; entry != kNoIndex && seen < kMaxNeighbours;
-         entry = links_[entry >> 1].next[entry & 1], ++seen) {
-      const FrontLinks& l = links_[entry >> 1];
-      const uint32_t other = (entry & 1) ? l.lo : l.hi;
-      if (other == a || other == b) continue;
-      if (first[side] == kNoIndex) first[side] = other;
-      if (std::find(out.begin(), out.end(), other) != out.end()) continue;
-      out.push_back(other);
-    }
-  }
-}
-
-void SurfaceFront::near_front_vertices(const int64_t* p, uint32_t a, uint32_t b, const std::vector<uint32_t>& exclude,
-                                       std::vector<uint32_t>& out) {
+void SurfaceFront::near_front_vertices(const int64_t* p, uint32_t a, uint32_t b, const uint32_t* exclude,
+                                       uint32_t exclude_count, std::vector<uint32_t>& out) {
   index_pending();
   out.clear();
   int64_t centre[3];
@@ -257,7 +239,7 @@ void SurfaceFront::near_front_vertices(const int64_t* p, uint32_t a, uint32_t b,
           const int64_t* q = position(v);
           if ((q[0] >> search_shift_) != cx || (q[1] >> search_shift_) != cy || (q[2] >> search_shift_) != cz) continue;
           if (v == a || v == b || heads_[v] == kNoIndex) continue;
-          if (std::find(exclude.begin(), exclude.end(), v) != exclude.end()) continue;
+          if (std::find(exclude, exclude + exclude_count, v) != exclude + exclude_count) continue;
           out.push_back(v);
         }
       }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "exact/int128.h"
+#include "hot_inline.h"
 #include "large_table.h"
 
 namespace gencode {
@@ -87,16 +88,35 @@ class SurfaceFront {
   }
 
   // The front neighbours of a gate (a, b): the other ends of the front edges at a, then at b,
-  // at most kMaxNeighbours each, without a, b or repeats, in list order (newest first); and in
-  // first[0] the other end of a's newest front edge that does not lead to b, first[1] the same
-  // at b (kNoIndex: none), whether or not it repeats (a list holds an edge once, so it is among
-  // the first two entries).
-  void front_neighbours(uint32_t a, uint32_t b, std::vector<uint32_t>& out, uint32_t* first) const;
+  // at most kMaxNeighbours each, without a, b or repeats, in list order (newest first), into
+  // out (room for 2 kMaxNeighbours), returning their count; and in first[0] the other end of
+  // a's newest front edge that does not lead to b, first[1] the same at b (kNoIndex: none),
+  // whether or not it repeats (a list holds an edge once, so it is among the first two entries).
+  // (Inline, into an array: a call filling a vector was 8% of a decode, for two or three
+  // neighbours.)
+  GENCODE_HOT uint32_t front_neighbours(uint32_t a, uint32_t b, uint32_t* out, uint32_t* first) const {
+    uint32_t count = 0;
+    for (uint32_t side = 0; side < 2; ++side) {
+      first[side] = kNoIndex;
+      uint32_t seen = 0;
+      for (uint32_t entry = heads_[side ? b : a]; entry != kNoIndex && seen < kMaxNeighbours;
+           entry = links_[entry >> 1].next[entry & 1], ++seen) {
+        const FrontLinks& l = links_[entry >> 1];
+        const uint32_t other = (entry & 1) ? l.lo : l.hi;
+        if (other == a || other == b) continue;
+        if (first[side] == kNoIndex) first[side] = other;
+        uint32_t i = 0;
+        while (i < count && out[i] != other) ++i;
+        if (i == count) out[count++] = other;
+      }
+    }
+    return count;
+  }
   bool on_front(uint32_t v) const { return heads_[v] != kNoIndex; }
   // Front vertices in the 27 search cells around p, visited in a fixed order, at most
   // kMaxNearVisits positions looked at, without a, b and `exclude`.
   // (Not const: it first files the vertices added since the last search, see index_pending.)
-  void near_front_vertices(const int64_t* p, uint32_t a, uint32_t b, const std::vector<uint32_t>& exclude,
+  void near_front_vertices(const int64_t* p, uint32_t a, uint32_t b, const uint32_t* exclude, uint32_t exclude_count,
                            std::vector<uint32_t>& out);
 
  private:
