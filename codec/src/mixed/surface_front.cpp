@@ -192,16 +192,20 @@ void SurfaceFront::close_edge(uint32_t id) {
 }
 
 bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gate_edge) {
-  uint32_t ids[3];
-  for (uint32_t s = 0; s < 3; ++s) {
-    ids[s] = s == 0 && gate_edge != kNoIndex ? gate_edge : insert_edge(t[s], t[s == 2 ? 0 : s + 1]);
-    if (edges_[ids[s]].closed) return false;
-  }
+  // (Written out slot by slot: as loops over the slots, with the tests for a seed and for the
+  // external buffer inside them, this function took a fifth more instructions.)
+  const bool seed = gate_edge == kNoIndex;
+  const uint32_t ids[3] = {seed ? insert_edge(t[0], t[1]) : gate_edge, insert_edge(t[1], t[2]),
+                           insert_edge(t[2], t[0])};
+  // (An edge inserted before a closed one is found stays in the table: the decode stops there.)
+  if (edges_[ids[0]].closed || edges_[ids[1]].closed || edges_[ids[2]].closed) return false;
   const uint32_t index = triangle_count();
   // (At most the reserved count: the passes stop there.)
-  for (uint32_t s = 0; s < 3; ++s) {
-    if (external_triangles_) triangle_data_[size_t(index) * 3 + s] = t[s];
-    else triangles_.push_back(t[s]);
+  if (external_triangles_) {
+    uint32_t* out = triangle_data_ + size_t(index) * 3;
+    out[0] = t[0], out[1] = t[1], out[2] = t[2];
+  } else {
+    for (uint32_t s = 0; s < 3; ++s) triangles_.push_back(t[s]);
   }
   parents_.push_back(parent);
   for (uint32_t s = 0; s < 3; ++s) {
@@ -212,10 +216,9 @@ bool SurfaceFront::add_triangle(const uint32_t* t, uint32_t parent, uint32_t gat
   }
   // Gates are pushed slot 0 (seeds only), 2, 1: the edge (t[1], t[2]), next to the gate's
   // second vertex, is popped first (measured: 0.5% smaller than the other order).
-  for (uint32_t s = 0; s < 3; ++s) {
-    const uint32_t slot = s == 0 ? 0 : 3 - s;
-    if (slot != 0 || gate_edge == kNoIndex) gates_.push_back({index, ids[slot]});
-  }
+  if (seed) gates_.push_back({index, ids[0]});
+  gates_.push_back({index, ids[2]});
+  gates_.push_back({index, ids[1]});
   return true;
 }
 
