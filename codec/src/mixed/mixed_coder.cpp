@@ -94,23 +94,12 @@ struct Candidate {
 };
 
 // Candidates in increasing order. The order is total (no two candidates share a vertex), so any
-// correct sort gives the same list. Short lists by insertion, longer ones by a heap sort written out: std::sort's
+// correct sort gives the same list. Longer lists by a heap sort written out: std::sort's
 // introsort (its partitioning, insertion and heap phases, inlined for 128-bit keys) was the largest single piece of the
 // WebAssembly decoder's mixed code, and the lists are short (front neighbours, or the near vertices of one search) so
 // its speed does not show.
-void sort_candidates(std::vector<Candidate>& c) {
+[[gnu::noinline]] void heap_sort_candidates(std::vector<Candidate>& c) {
   const size_t n = c.size();
-#ifndef GENCODE_SMALL_DECODER
-  if (n <= 8) {  // most lists (a gate's front neighbours: two or three): an insertion sort
-    for (size_t i = 1; i < n; ++i) {
-      const Candidate x = c[i];
-      size_t j = i;
-      for (; j > 0 && x < c[j - 1]; --j) c[j] = c[j - 1];
-      c[j] = x;
-    }
-    return;
-  }
-#endif
   auto sift_down = [&c](size_t root, size_t end) {
     for (size_t child; (child = 2 * root + 1) < end; root = child) {
       if (child + 1 < end && c[child] < c[child + 1]) ++child;
@@ -123,6 +112,24 @@ void sort_candidates(std::vector<Candidate>& c) {
     std::swap(c[0], c[end - 1]);
     sift_down(0, end - 1);
   }
+}
+
+GENCODE_HOT void sort_candidates(std::vector<Candidate>& c) {
+#ifndef GENCODE_SMALL_DECODER
+  // Most lists (a gate's front neighbours: two or three) by an insertion sort, inline (as a
+  // call it was 3% of a decode).
+  const size_t n = c.size();
+  if (n <= 8) {
+    for (size_t i = 1; i < n; ++i) {
+      const Candidate x = c[i];
+      size_t j = i;
+      for (; j > 0 && x < c[j - 1]; --j) c[j] = c[j - 1];
+      c[j] = x;
+    }
+    return;
+  }
+#endif
+  heap_sort_candidates(c);
 }
 
 // What the encoder knows: the welded regular triangles (the input's cells through `welded_of`),
@@ -311,7 +318,8 @@ class FrontPass {
       if (front_.edge(edge).closed) continue;
       const uint32_t* t = front_.triangle(g.triangle);
       const uint32_t slot = SurfaceFront::gate_slot(t, front_.edge(edge));
-      const uint32_t a = t[slot], b = t[(slot + 1) % 3], c = t[(slot + 2) % 3];
+      // (Not (slot + 1) % 3: a multiply and a shift each.)
+      const uint32_t a = t[slot], b = t[slot == 2 ? 0 : slot + 1], c = t[slot == 0 ? 2 : slot - 1];
       // Every remaining triangle on the edge, then the edge closes.
       while (front_.triangle_count() < front_triangles_) {
         const uint32_t count = front_.edge(edge).count;
@@ -349,8 +357,14 @@ class FrontPass {
     ranked_.resize(neighbour_count_);  // filled by index: a push_back a candidate was not inlined
     for (size_t i = 0; i < neighbour_count_; ++i)
       ranked_[i] = {squared_distance(front_.position(neighbours_[i]), prediction), neighbours_[i]};
-    sort_candidates(ranked_);
-    const uint32_t bin = ranked_.empty() ? kScoreBins : score_bin(ranked_[0].d2, len2);
+    // The bin needs only the nearest distance; the order, only an existing apex (existing_apex
+    // sorts the list: about half the triangles take a new vertex).
+    uint32_t bin = kScoreBins;
+    if (!ranked_.empty()) {
+      u128 nearest = ranked_[0].d2;
+      for (size_t i = 1; i < ranked_.size(); ++i) nearest = std::min(nearest, ranked_[i].d2);
+      bin = score_bin(nearest, len2);
+    }
 
     uint32_t apex = kNoIndex;
     bool is_new = false;
@@ -414,6 +428,7 @@ class FrontPass {
   // An apex already decoded: its rank among the front neighbours (by distance to the
   // prediction), else among the front vertices near the prediction, else its index.
   Status existing_apex(uint32_t a, uint32_t b, const int64_t* prediction, uint32_t bin, uint32_t gap, uint32_t& apex) {
+    sort_candidates(ranked_);
     const uint32_t f = uint32_t(ranked_.size());
     uint32_t r = f;
     if constexpr (Side::encoding)
