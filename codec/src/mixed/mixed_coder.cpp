@@ -116,8 +116,8 @@ struct Candidate {
 
 GENCODE_HOT void sort_candidates(std::vector<Candidate>& c) {
 #ifndef GENCODE_SMALL_DECODER
-  // Most lists (a gate's front neighbours: two or three) by an insertion sort, inline (as a
-  // call it was 3% of a decode).
+  // Most lists (a gate's front neighbours: two or three) by an insertion sort, inline (a call
+  // at every existing apex; the call and the sort were 3% of a decode).
   const size_t n = c.size();
   if (n <= 8) {
     for (size_t i = 1; i < n; ++i) {
