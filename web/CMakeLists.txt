@@ -82,9 +82,9 @@ target_link_options(gencode_decoder PRIVATE ${GENCODE_WASM_OPT} ${link_options})
 
 # The core module (gencode_core.wasm): the same sources less the classic method's connectivity
 # decoder (connectivity/coder.cpp and the candidate search and exact predicates only it uses),
-# whose entry points src/cpp/classic_connectivity_stub.cpp replaces by a refusal, and less the
+# whose entry points src/cpp/core_stubs.cpp replaces by a refusal, and less the
 # mixed section's surface points (mixed/surface_points.cpp, format 0.9: about 900 bytes brotli
-# for the rare streams with vertices in no triangle; src/cpp/surface_points_stub.cpp). It
+# for the rare streams with vertices in no triangle; src/cpp/core_stubs.cpp too). It
 # decodes every stream without a connectivity section or surface points: the mixed method (what
 # gencode compress writes for triangles), point sets, every attribute; src/gencode.js hands the
 # others (lines, triangles the classic method coded, scans with unused vertices on the surface)
@@ -117,7 +117,7 @@ target_include_directories(gencode_core_unrolled PRIVATE ${codec_includes})
 set(core_unrolled_opt ${GENCODE_WASM_CORE_OPT})
 list(REMOVE_ITEM core_unrolled_opt -fno-unroll-loops)
 target_compile_options(gencode_core_unrolled PRIVATE ${core_unrolled_opt})
-add_executable(gencode_core src/cpp/classic_connectivity_stub.cpp src/cpp/surface_points_stub.cpp ${core_sources} $<TARGET_OBJECTS:gencode_core_cold>
+add_executable(gencode_core src/cpp/core_stubs.cpp ${core_sources} $<TARGET_OBJECTS:gencode_core_cold>
   $<TARGET_OBJECTS:gencode_core_unrolled>)
 target_include_directories(gencode_core PRIVATE ${codec_includes})
 target_compile_options(gencode_core PRIVATE ${GENCODE_WASM_CORE_OPT})

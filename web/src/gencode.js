@@ -237,7 +237,7 @@ export class Decoder {
     });
   }
 
-  /** Whether this decoder runs the core module (src/cpp/classic_connectivity_stub.cpp). */
+  /** Whether this decoder runs the core module (src/cpp/core_stubs.cpp). */
   get isCore() { return this._x.gc_is_core() === 1; }
 
   /**
@@ -296,8 +296,8 @@ export class Decoder {
         // A stream with a connectivity section or surface points, read by the core module: only
         // the full one decodes it.
         if (this._full) return this._full.decode(bytes, options);
-        throw new GencodeError('the core module does not decode the classic method\'s cells or surface points: ' +
-          'await decoder.prepare(bytes) first, which loads the full module, or createDecoder({ module: \'full\' })');
+        throw new GencodeError('this stream needs the full module (the classic method\'s cells, or surface points): ' +
+          'await decoder.prepare(bytes) first, or createDecoder({ module: \'full\' })');
       }
       const info = this._readTable();
       const buf = x.memory.buffer;

@@ -44,8 +44,8 @@ for (const set of ['streams', 'attributes']) {
   }
 }
 
-// What the core module leaves to the full one (src/cpp/classic_connectivity_stub.cpp,
-// surface_points_stub.cpp): the classic method's cells and the mixed section's surface points.
+// What the core module leaves to the full one (src/cpp/core_stubs.cpp):
+// the classic method's cells and the mixed section's surface points.
 const needsFull = (path) => /section connectivity|surface points/.test(runNative(['info', path]).toString());
 
 test('the core module decodes every stream without a connectivity section or surface points itself, and no other', async () => {

@@ -16,7 +16,7 @@
 #include "gencode.h"
 #include "message.h"
 
-// Defined by classic_connectivity_stub.cpp in the core module (1), weak here for the full one.
+// Defined by core_stubs.cpp in the core module (1), weak here for the full one.
 extern "C" __attribute__((weak)) int gc_is_core() { return 0; }
 
 void arena_reset();  // arena.cpp
@@ -73,9 +73,9 @@ uint8_t* gc_input(size_t n) {
 // is exact):
 //  [0] version_major  [1] version_minor  [2] flags  [3] vertex_count  [4] dimension  [5] bits
 //  [6] step  [7] cell_size  [8] cell_count  [9] attribute count A  [10] header_bytes
-//  [11] total_bytes  [12] what the core module does not decode: the connectivity sections (the
-//  classic method's cells: src/cpp/classic_connectivity_stub.cpp), plus 1 when the mixed section
-//  has surface points (src/cpp/surface_points_stub.cpp)  [13] 1 in the core module
+//  [11] total_bytes  [12] what the core module does not decode (src/cpp/core_stubs.cpp): the
+//  connectivity sections (the classic method's cells), plus 1 when the mixed section has surface
+//  points  [13] 1 in the core module
 //  [14] the outputs' address and [15] their bytes (one block, in the order of gc_outputs; set
 //  by a decode)  [16 .. 16+D) origin  [16+D .. 16+2D) extent
 //  then A records of 8 words: id kind components type normalized bits output_bytes section
