@@ -312,8 +312,8 @@ TEST(MixedMethod, ThroughThePublicApiWithAttributes) {
   for (const Method method : {Method::Mixed, Method::Auto, Method::Classic}) {
     EncodeOptions options;
     options.method = method;
-    // The labels below: without 0.7 and 0.8 features (see HeightFieldTakesAxisResiduals).
-    options.axis_residuals = options.magnitude_contexts = false;
+    // The labels below: without 0.7, 0.8 and 0.9 features (see HeightFieldTakesAxisResiduals).
+    options.axis_residuals = options.magnitude_contexts = options.surface_points = false;
     EncodeResult enc;
     ASSERT_TRUE(encode(in, options, enc));
     if (method != Method::Auto) {
@@ -424,6 +424,7 @@ Twins mixed_twins(const Mesh& m, EncodeOptions first, EncodeOptions second) {
 TEST(MixedMethod, HeightFieldTakesAxisResiduals) {
   EncodeOptions axes, frame;
   axes.magnitude_contexts = frame.magnitude_contexts = false;  // the labels: 0.7 and 0.6
+  axes.surface_points = frame.surface_points = false;          // (0.9 drops the empty kd-tree part)
   frame.axis_residuals = false;
   const Twins t = mixed_twins(grid_mesh(48, 0.25), axes, frame);
   EXPECT_EQ(t.minor[0], kVersionMinorAxisResiduals);
@@ -447,6 +448,7 @@ TEST(MixedMethod, ScanNoiseTakesMagnitudeContexts) {
     for (int k = 0; k < 3; ++k) m.coords[v * 3 + k] += length * u[k] / std::sqrt(norm);
   }
   EncodeOptions with, without;
+  with.surface_points = without.surface_points = false;  // the labels: 0.8 and 0.7 at most
   without.magnitude_contexts = false;
   const Twins t = mixed_twins(m, with, without);
   EXPECT_EQ(t.minor[0], kVersionMinorMagnitudeContexts);

@@ -357,14 +357,21 @@ class FrontPass {
     ranked_.resize(neighbour_count_);  // filled by index: a push_back a candidate was not inlined
     for (size_t i = 0; i < neighbour_count_; ++i)
       ranked_[i] = {squared_distance(front_.position(neighbours_[i]), prediction), neighbours_[i]};
-    // The bin needs only the nearest distance; the order, only an existing apex (existing_apex
-    // sorts the list: about half the triangles take a new vertex).
+      // The bin needs only the nearest distance; the order, only an existing apex (existing_apex
+      // sorts the list: about half the triangles take a new vertex).
+#ifdef GENCODE_SMALL_DECODER
+    // (The WebAssembly core sorts here, as before the fifth round: 90 bytes brotli less, and the
+    // same bin, the nearest's, and the same order when existing_apex reads it.)
+    sort_candidates(ranked_);
+    const uint32_t bin = ranked_.empty() ? kScoreBins : score_bin(ranked_[0].d2, len2);
+#else
     uint32_t bin = kScoreBins;
     if (!ranked_.empty()) {
       u128 nearest = ranked_[0].d2;
       for (size_t i = 1; i < ranked_.size(); ++i) nearest = std::min(nearest, ranked_[i].d2);
       bin = score_bin(nearest, len2);
     }
+#endif
 
     uint32_t apex = kNoIndex;
     bool is_new = false;
@@ -428,7 +435,9 @@ class FrontPass {
   // An apex already decoded: its rank among the front neighbours (by distance to the
   // prediction), else among the front vertices near the prediction, else its index.
   Status existing_apex(uint32_t a, uint32_t b, const int64_t* prediction, uint32_t bin, uint32_t gap, uint32_t& apex) {
+#ifndef GENCODE_SMALL_DECODER
     sort_candidates(ranked_);
+#endif
     const uint32_t f = uint32_t(ranked_.size());
     uint32_t r = f;
     if constexpr (Side::encoding)
