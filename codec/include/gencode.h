@@ -205,7 +205,9 @@ struct EncodeOptions {
   // Let the mixed method code the points that no triangle uses (or only degenerate ones) from a
   // triangle near them, when they lie on the surface and that is smaller than the kd-tree
   // (format 0.9): scans whose bad triangles were removed keep their vertices on the surface.
-  // Off: streams for 0.8 decoders (and, with the options above off, for older ones).
+  // With it, a mixed section whose points all go that way (or that has none: most meshes) leaves
+  // out the kd-tree part, 7 bytes. Off: streams for 0.8 decoders (and, with the options above
+  // off, for older ones).
   bool surface_points = true;
   // An executor for the encoder's independent parts: the two methods' first passes (Auto), the
   // attribute sections, and each attribute's prediction trials. Empty (the default): they run in
