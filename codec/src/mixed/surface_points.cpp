@@ -10,6 +10,7 @@
 #include "mixed/coding_sides.h"
 #include "mixed/position_coder.h"
 #include "mixed/residual_coder.h"
+#include "octahedral.h"  // floor_div, floor_div64
 
 namespace gencode::mixed {
 
@@ -41,13 +42,6 @@ inline PointFrame point_frame(const int64_t* a, const int64_t* b, const int64_t*
   return f;
 }
 
-// floor(m / d), d != 0, exact.
-inline int64_t floor_quotient(int64_t m, int64_t d) {
-  if (d < 0) m = -m, d = -d;
-  const int64_t q = m / d;
-  return q - (q * d != m && m < 0);
-}
-
 // The normal coordinate of the triangle's plane above (pu, pv) on the two other axes, rounded
 // half up: a_n + floor((2 m + d) / (2 d)) with m / d = -(N_u (pu - a_u) + N_v (pv - a_v)) / N_n,
 // d > 0 (both negated when N_n < 0). |N_u|, |N_v| <= |N_n|, so the offset is at most
@@ -59,14 +53,14 @@ inline int64_t floor_quotient(int64_t m, int64_t d) {
   if (d == 0) return a[n];
   __int128 m = -(__int128(f.normal[u]) * (pu - a[u]) + __int128(f.normal[v]) * (pv - a[v]));
   if (d < 0) m = -m, d = -d;
-  const __int128 t = 2 * m + d, q = t / (2 * d);
-  return a[n] + int64_t(q - (q * 2 * d != t && t < 0));
+  return a[n] + int64_t(floor_div(2 * m + d, 2 * d));
 }
 
 // A point's prediction for its coordinate r (0: on u, 1: on v, 2: on n) and the context of its
 // residual, from the coordinates coded before it (p[u] for r >= 1, p[u] and p[v] for r = 2). A
-// point in the triangle's projection is about uniform in it: u is predicted by the centroid, in
-// the context of the bit length of the triangle's span on u; v by the middle of the triangle's
+// point in the triangle's projection is about uniform in it: u is predicted halfway between the
+// centroid and the middle corner (where the density of u peaks), in the context of the bit
+// length of the triangle's span on u; v by the middle of the triangle's
 // section at p[u] (clamped to the span), in the context of the section's bit length, so that
 // both cost about log2 of the projected area; n by the plane, in one context.
 inline uint32_t interval_bin(uint64_t w) { return std::min(bit_length(w), kPointSizeBins - 1); }
@@ -94,8 +88,10 @@ struct PointPrediction {
   for (uint32_t s = 0; s < 3; ++s) {
     const int64_t *e = t[s], *g = t[s == 2 ? 0 : s + 1];
     if ((x < e[u] && x < g[u]) || (x > e[u] && x > g[u])) continue;
-    const int64_t y0 = e[u] == g[u] ? e[v] : e[v] + floor_quotient((g[v] - e[v]) * (x - e[u]), g[u] - e[u]);
-    const int64_t y1 = e[u] == g[u] ? g[v] : y0;
+    // (floor_div64 wants d > 0: both signs flipped when the edge runs toward lower u.)
+    const int64_t du = g[u] - e[u], dv = (g[v] - e[v]) * (x - e[u]);
+    const int64_t y0 = du == 0 ? e[v] : e[v] + (du > 0 ? floor_div64(dv, du) : floor_div64(-dv, -du));
+    const int64_t y1 = du == 0 ? g[v] : y0;
     lo = std::min({lo, y0, y1}), hi = std::max({hi, y0, y1});
   }
   return {lo + ((hi - lo) >> 1), kPointSizeBins + interval_bin(uint64_t(hi - lo))};
